@@ -1,0 +1,27 @@
+# Imported targets for the Debian packages. OMPL 1.5.2, orocos_kdl and urdfdom export variables,
+# not targets; find_package(kdl_parser) drags in ROS, so kdl_parser is found as a plain library.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)                 # exports target `fcl`
+find_package(ompl REQUIRED)                # OMPL_INCLUDE_DIRS, OMPL_LIBRARIES
+find_package(orocos_kdl REQUIRED)          # orocos_kdl_INCLUDE_DIRS, orocos_kdl_LIBRARIES
+find_package(urdfdom REQUIRED)             # urdfdom_INCLUDE_DIRS, urdfdom_LIBRARIES
+find_package(Threads REQUIRED)
+find_library(SIMPNET_KDL_PARSER_LIBRARY NAMES kdl_parser REQUIRED)
+find_path(SIMPNET_KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+
+if(NOT TARGET simpnet_deps::ompl)
+  add_library(simpnet_deps::ompl INTERFACE IMPORTED)
+  target_include_directories(simpnet_deps::ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(simpnet_deps::ompl INTERFACE ${OMPL_LIBRARIES})
+
+  add_library(simpnet_deps::kdl INTERFACE IMPORTED)
+  find_library(SIMPNET_OROCOS_KDL_LIBRARY NAMES orocos-kdl REQUIRED)
+  target_include_directories(simpnet_deps::kdl SYSTEM INTERFACE ${orocos_kdl_INCLUDE_DIRS}
+                             ${SIMPNET_KDL_PARSER_INCLUDE_DIR})
+  target_link_libraries(simpnet_deps::kdl INTERFACE ${SIMPNET_KDL_PARSER_LIBRARY}
+                        ${SIMPNET_OROCOS_KDL_LIBRARY})
+
+  add_library(simpnet_deps::urdf INTERFACE IMPORTED)
+  target_include_directories(simpnet_deps::urdf SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(simpnet_deps::urdf INTERFACE ${urdfdom_LIBRARIES})
+endif()

@@ -1,0 +1,10 @@
+# -DSIMPNET_SANITIZE=address (ASan + LSan + UBSan) or thread (TSan), for the CI sanitizer steps.
+if(SIMPNET_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+elseif(SIMPNET_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=thread)
+elseif(NOT SIMPNET_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "SIMPNET_SANITIZE must be empty, 'address' or 'thread', got '${SIMPNET_SANITIZE}'")
+endif()

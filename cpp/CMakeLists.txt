@@ -1,0 +1,29 @@
+add_library(simpnet_core
+  src/robot.cpp
+  src/scene.cpp
+  src/collision_checker.cpp
+  src/motion.cpp
+  src/resources.cpp
+  src/fcl_shapes.cpp
+)
+add_library(simpnet::core ALIAS simpnet_core)
+set_target_properties(simpnet_core PROPERTIES
+  OUTPUT_NAME simpnet_core
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME core)
+target_include_directories(simpnet_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(simpnet_core PUBLIC cxx_std_17)
+target_link_libraries(simpnet_core
+  PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:fcl> $<BUILD_INTERFACE:simpnet_deps::kdl>
+          $<BUILD_INTERFACE:simpnet_deps::urdf> $<BUILD_INTERFACE:simpnet_deps::ompl> ${CMAKE_DL_LIBS})
+target_compile_options(simpnet_core PRIVATE -Wall -Wextra)
+# Where Robot::ur5e() looks for robots/*.urdf, besides SIMPNET_DATA_DIR and the paths next to
+# the loaded library: the source tree (build-tree use) and the configured install prefix.
+target_compile_definitions(simpnet_core PRIVATE
+  SIMPNET_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/python/simpnet"
+  SIMPNET_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/simpnet"
+  SIMPNET_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,14 @@
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+pybind11_add_module(_core MODULE
+  module.cpp
+  arrays.cpp
+  bind_robot.cpp
+  bind_scene.cpp
+  bind_checker.cpp
+  bind_motion.cpp
+)
+target_link_libraries(_core PRIVATE simpnet::core)
+target_compile_definitions(_core PRIVATE SIMPNET_VERSION="${PROJECT_VERSION}")
+install(TARGETS _core DESTINATION simpnet)

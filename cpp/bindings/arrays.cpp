@@ -1,0 +1,72 @@
+#include "arrays.h"
+
+namespace simpnet::bindings {
+
+namespace {
+std::string shape_of(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+}  // namespace
+
+py::array_t<double, py::array::c_style | py::array::forcecast> as_array(const py::handle& obj,
+                                                                        const char* name) {
+  if (obj.is_none()) throw py::value_error(std::string(name) + ": expected an array of numbers, got None");
+  py::array raw;
+  try {
+    raw = py::module_::import("numpy").attr("asarray")(obj);
+  } catch (py::error_already_set&) {
+    throw py::value_error(std::string(name) + ": expected an array of numbers");
+  }
+  const char kind = raw.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b')
+    throw py::value_error(std::string(name) + ": expected an array of numbers, got dtype " +
+                          std::string(py::str(raw.dtype())));
+  return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
+}
+
+Config to_config(const py::handle& obj, int dof, const char* name) {
+  auto a = as_array(obj, name);
+  if (a.ndim() != 1 || a.shape(0) != dof)
+    throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(dof) +
+                          ",), got " + shape_of(a));
+  Config q = Eigen::Map<const Config>(a.data(), dof);
+  if (!q.allFinite())
+    throw py::value_error(std::string(name) + ": expected finite values (NaN or inf given)");
+  return q;
+}
+
+RowMatrix to_matrix(const py::handle& obj, int cols, const char* name, int min_rows) {
+  auto a = as_array(obj, name);
+  const std::string want = "(N" + std::string(min_rows > 0 ? " >= " + std::to_string(min_rows) : "") +
+                           ", " + (cols < 0 ? std::string("M") : std::to_string(cols)) + ")";
+  if (a.ndim() != 2 || (cols >= 0 && a.shape(1) != cols) || a.shape(0) < min_rows)
+    throw py::value_error(std::string(name) + ": expected shape " + want + ", got " + shape_of(a));
+  RowMatrix m = Eigen::Map<const RowMatrix>(a.data(), a.shape(0), a.shape(1));
+  if (!m.allFinite())
+    throw py::value_error(std::string(name) + ": expected finite values (NaN or inf given)");
+  return m;
+}
+
+Eigen::Vector3d to_vec3(const py::handle& obj, const char* name) { return to_config(obj, 3, name); }
+
+Eigen::Quaterniond to_quat_xyzw(const py::handle& obj, const char* name) {
+  if (obj.is_none()) return Eigen::Quaterniond::Identity();
+  const Config q = to_config(obj, 4, name);
+  return Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
+}
+
+py::array_t<double> to_numpy(const Config& v) {
+  py::array_t<double> out(v.size());
+  std::copy(v.data(), v.data() + v.size(), out.mutable_data());
+  return out;
+}
+
+py::array_t<double> to_numpy(const RowMatrix& m) {
+  py::array_t<double> out({m.rows(), m.cols()});
+  std::copy(m.data(), m.data() + m.size(), out.mutable_data());
+  return out;
+}
+
+}  // namespace simpnet::bindings

@@ -1,0 +1,98 @@
+#include <pybind11/stl.h>
+
+#include "arrays.h"
+#include "simpnet/collision_checker.h"
+
+namespace simpnet::bindings {
+
+void bind_checker(py::module_& m) {
+  py::class_<CollisionChecker>(m, "CollisionChecker", R"doc(
+FCL collision checking of a robot against a scene (with a broadphase) and against itself.
+A state is valid when it lies in the planning bounds and touches no obstacle and no non-skipped
+link. Motions are checked by joint-space interpolation: no step longer than `resolution` (rad,
+joint-space L2), both ends included. Safe to call from several threads; the GIL is released
+while it checks.)doc")
+      .def(py::init<const Robot&, const Scene&>(), py::arg("robot"), py::arg("scene"),
+           "Copies the robot and the scene: later changes to `scene` do not affect the checker.")
+      .def_property_readonly("robot", &CollisionChecker::robot)
+      .def_property_readonly("scene", &CollisionChecker::scene)
+      .def(
+          "is_valid",
+          [](const CollisionChecker& c, const py::object& q) {
+            const Config cq = to_config(q, c.robot().dof(), "q");
+            py::gil_scoped_release release;
+            return c.is_valid(cq);
+          },
+          py::arg("q"), "True when q is in bounds and free of obstacle and self collision.")
+      .def(
+          "is_valid_batch",
+          [](const CollisionChecker& c, const py::object& q) {
+            const RowMatrix qs = to_matrix(q, c.robot().dof(), "q");
+            std::vector<bool> valid;
+            {
+              py::gil_scoped_release release;
+              valid = c.is_valid_batch(qs);
+            }
+            py::array_t<bool> out(static_cast<py::ssize_t>(valid.size()));
+            for (std::size_t i = 0; i < valid.size(); ++i) out.mutable_data()[i] = valid[i];
+            return out;
+          },
+          py::arg("q"), "(N,) bool validity of (N, dof) configurations.")
+      .def(
+          "is_collision_free_with_scene",
+          [](const CollisionChecker& c, const py::object& q) {
+            const Config cq = to_config(q, c.robot().dof(), "q");
+            py::gil_scoped_release release;
+            return c.is_collision_free_with_scene(cq);
+          },
+          py::arg("q"), "True when no link touches an obstacle (bounds and self collision ignored).")
+      .def(
+          "is_self_collision_free",
+          [](const CollisionChecker& c, const py::object& q) {
+            const Config cq = to_config(q, c.robot().dof(), "q");
+            py::gil_scoped_release release;
+            return c.is_self_collision_free(cq);
+          },
+          py::arg("q"), "True when no non-skipped pair of links touches (bounds and obstacles ignored).")
+      .def(
+          "check_motion",
+          [](const CollisionChecker& c, const py::object& q0, const py::object& q1, double resolution) {
+            const Config a = to_config(q0, c.robot().dof(), "q0");
+            const Config b = to_config(q1, c.robot().dof(), "q1");
+            py::gil_scoped_release release;
+            return c.check_motion(a, b, resolution);
+          },
+          py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.05,
+          "True when every interpolated state of the straight segment q0 -> q1 is valid.")
+      .def(
+          "check_path",
+          [](const CollisionChecker& c, const py::object& path, double resolution) {
+            const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
+            py::gil_scoped_release release;
+            return c.check_path(p, resolution);
+          },
+          py::arg("path"), py::arg("resolution") = 0.05,
+          "True when every waypoint and every segment of (N, dof) `path` is valid.")
+      .def(
+          "first_invalid_segment",
+          [](const CollisionChecker& c, const py::object& path, double resolution) {
+            const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
+            py::gil_scoped_release release;
+            return c.first_invalid_segment(p, resolution);
+          },
+          py::arg("path"), py::arg("resolution") = 0.05,
+          "Index of the first invalid segment of `path` (-1 when the whole path is valid).")
+      .def_property_readonly(
+          "counters",
+          [](const CollisionChecker& c) {
+            const CheckCounters k = c.counters();
+            py::dict d;
+            d["state_checks"] = k.state_checks;
+            d["motion_checks"] = k.motion_checks;
+            return d;
+          },
+          "Checks done since construction or reset_counters(): {'state_checks', 'motion_checks'}.")
+      .def("reset_counters", &CollisionChecker::reset_counters);
+}
+
+}  // namespace simpnet::bindings

@@ -1,0 +1,28 @@
+#include "arrays.h"
+#include "simpnet/motion.h"
+
+namespace simpnet::bindings {
+
+void bind_motion(py::module_& m) {
+  m.def(
+      "path_cost",
+      [](const py::object& path) { return path_cost(to_matrix(path, -1, "path", 1)); },
+      py::arg("path"),
+      "Sum over segments of the joint-space L2 norm, each joint difference wrapped into [-pi, pi).");
+  m.def(
+      "path_length",
+      [](const py::object& path) { return path_length(to_matrix(path, -1, "path", 1)); },
+      py::arg("path"), "Sum of the straight joint-space segment lengths (no wrapping).");
+  m.def(
+      "interpolate_path",
+      [](const py::object& path, double resolution) {
+        return to_numpy(interpolate_path(to_matrix(path, -1, "path", 1), resolution));
+      },
+      py::arg("path"), py::arg("resolution") = 0.05,
+      "The path with each segment split into equal steps no longer than `resolution`.");
+  m.def("segment_steps", &segment_steps, py::arg("length"), py::arg("resolution"),
+        "Steps a segment of `length` is checked in: max(1, ceil(length / resolution)).");
+  m.def("wrap_angle", &wrap_angle, py::arg("delta"), "An angle difference wrapped into [-pi, pi).");
+}
+
+}  // namespace simpnet::bindings

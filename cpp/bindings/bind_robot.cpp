@@ -1,0 +1,105 @@
+#include <pybind11/stl.h>
+
+#include "arrays.h"
+#include "simpnet/robot.h"
+
+namespace simpnet::bindings {
+
+void bind_robot(py::module_& m) {
+  py::class_<Robot>(m, "Robot", R"doc(
+A serial-chain robot loaded from a URDF: KDL kinematics, planning bounds and the collision
+primitives (box, cylinder, sphere) of every link. Immutable except for its planning bounds;
+safe to share between threads.)doc")
+      .def_static(
+          "from_urdf",
+          [](const py::object& path, const py::object& base_link, const py::object& tip_link,
+             int self_collision_samples, unsigned int self_collision_seed) {
+            const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+            const std::string base = base_link.is_none() ? "" : base_link.cast<std::string>();
+            const std::string tip = tip_link.is_none() ? "" : tip_link.cast<std::string>();
+            py::gil_scoped_release release;
+            return Robot::from_urdf(p, base, tip, {self_collision_samples, self_collision_seed});
+          },
+          py::arg("path"), py::arg("base_link") = py::none(), py::arg("tip_link") = py::none(),
+          py::arg("self_collision_samples") = 10000, py::arg("self_collision_seed") = 42,
+          R"doc(Load the chain from base_link (default: the root link) to tip_link (default: the
+deepest leaf) of a URDF file. Self-collision skips adjacent links and the link pairs that touch
+in all or none of `self_collision_samples` seeded random configurations.
+Raises FileNotFoundError for a missing file, ValueError for a malformed URDF or unknown link.)doc")
+      .def_static(
+          "from_urdf_string",
+          [](const std::string& xml, const py::object& base_link, const py::object& tip_link) {
+            const std::string base = base_link.is_none() ? "" : base_link.cast<std::string>();
+            const std::string tip = tip_link.is_none() ? "" : tip_link.cast<std::string>();
+            py::gil_scoped_release release;
+            return Robot::from_urdf_string(xml, base, tip);
+          },
+          py::arg("xml"), py::arg("base_link") = py::none(), py::arg("tip_link") = py::none(),
+          "Same as from_urdf, from URDF text.")
+      .def_static("ur5e", &Robot::ur5e, py::call_guard<py::gil_scoped_release>(),
+                  "The shipped UR5e (simpnet/robots/ur5e.urdf), built from UR's DH parameters.")
+      .def_property_readonly("name", &Robot::name, "The URDF's robot name.")
+      .def_property_readonly("dof", &Robot::dof, "Number of movable joints.")
+      .def_property_readonly("joint_names", &Robot::joint_names, "Movable joints, base first.")
+      .def_property_readonly("base_link", &Robot::base_link)
+      .def_property_readonly("tip_link", &Robot::tip_link)
+      .def_property_readonly("urdf_path", &Robot::urdf_path,
+                             "Path of the URDF it was loaded from ('' for a string).")
+      .def_property_readonly("link_names",
+                             [](const Robot& r) {
+                               std::vector<std::string> names;
+                               for (const auto& l : r.links()) names.push_back(l.name);
+                               return names;
+                             },
+                             "The chain's links, base first.")
+      .def_property_readonly("self_collision_skip", &Robot::self_collision_skip,
+                             "Link index pairs (into link_names) the self-collision check skips.")
+      .def_property_readonly("lower", [](const Robot& r) { return to_numpy(r.lower()); },
+                             "(dof,) lower planning bounds.")
+      .def_property_readonly("upper", [](const Robot& r) { return to_numpy(r.upper()); },
+                             "(dof,) upper planning bounds.")
+      .def(
+          "set_bounds",
+          [](Robot& r, const py::object& lower, const py::object& upper) {
+            r.set_bounds(to_config(lower, r.dof(), "lower"), to_config(upper, r.dof(), "upper"));
+          },
+          py::arg("lower"), py::arg("upper"),
+          "Replace the planning bounds ((dof,) each, lower < upper).")
+      .def(
+          "in_bounds",
+          [](const Robot& r, const py::object& q) { return r.in_bounds(to_config(q, r.dof(), "q")); },
+          py::arg("q"), "True when q lies inside the planning bounds.")
+      .def(
+          "joint_positions",
+          [](const Robot& r, const py::object& q) {
+            return to_numpy(r.joint_positions(to_config(q, r.dof(), "q")));
+          },
+          py::arg("q"), "(dof, 3) world positions of the movable joints' origins, base first.")
+      .def(
+          "joint_positions_batch",
+          [](const Robot& r, const py::object& q) {
+            const RowMatrix qs = to_matrix(q, r.dof(), "q");
+            RowMatrix flat;
+            {
+              py::gil_scoped_release release;
+              flat = r.joint_positions_batch(qs);
+            }
+            py::array_t<double> out({static_cast<py::ssize_t>(qs.rows()),
+                                     static_cast<py::ssize_t>(r.dof()), py::ssize_t{3}});
+            std::copy(flat.data(), flat.data() + flat.size(), out.mutable_data());
+            return out;
+          },
+          py::arg("q"), "(N, dof, 3) joint-origin positions for (N, dof) configurations.")
+      .def(
+          "ee_position",
+          [](const Robot& r, const py::object& q) {
+            return to_numpy(Config(r.ee_position(to_config(q, r.dof(), "q"))));
+          },
+          py::arg("q"), "(3,) world position of the tip link's origin.")
+      .def("__repr__", [](const Robot& r) {
+        return "<simpnet.Robot '" + r.name() + "' dof=" + std::to_string(r.dof()) + " " +
+               r.base_link() + " -> " + r.tip_link() + ">";
+      });
+}
+
+}  // namespace simpnet::bindings

@@ -1,0 +1,59 @@
+#pragma once
+// Collision checking of a Robot against a Scene (and itself) with FCL.
+#include <cstdint>
+#include <memory>
+
+#include "simpnet/robot.h"
+#include "simpnet/scene.h"
+
+namespace simpnet {
+
+/// Counters of the work a checker has done since construction or reset_counters().
+struct CheckCounters {
+  std::uint64_t state_checks = 0;   ///< configurations tested (including those inside motions)
+  std::uint64_t motion_checks = 0;  ///< check_motion calls
+};
+
+/// A state is valid when it is inside the robot's planning bounds, no link primitive touches
+/// an obstacle, and no pair of links outside Robot::self_collision_skip() touches.
+///
+/// Thread safety: every method may be called from several threads at once. Each call borrows
+/// a per-thread scratch context from a pool, so after warm-up a state check allocates nothing.
+/// Motions are checked by discrete joint-space interpolation: a segment a -> b is split into
+/// segment_steps(|b - a|, resolution) equal steps and every state, both ends included, is
+/// tested, coarse-to-fine (bisection order) so collisions are usually found early.
+class CollisionChecker {
+ public:
+  CollisionChecker(const Robot& robot, const Scene& scene);
+  ~CollisionChecker();
+  CollisionChecker(const CollisionChecker&) = delete;
+  CollisionChecker& operator=(const CollisionChecker&) = delete;
+
+  const Robot& robot() const;
+  const Scene& scene() const;
+
+  bool is_valid(const Config& q) const;
+  /// Raw form for hot loops: q holds dof doubles, assumed finite.
+  bool is_valid(const double* q) const;
+  /// True when no obstacle is touched (bounds and self-collision ignored).
+  bool is_collision_free_with_scene(const Config& q) const;
+  /// True when no non-skipped link pair touches (bounds and obstacles ignored).
+  bool is_self_collision_free(const Config& q) const;
+  std::vector<bool> is_valid_batch(const RowMatrix& qs) const;
+
+  bool check_motion(const Config& a, const Config& b, double resolution = 0.05) const;
+  /// Every waypoint and every segment at `resolution`.
+  bool check_path(const Path& path, double resolution = 0.05) const;
+  /// Index of the first segment of `path` that is not valid (waypoints included), or -1.
+  int first_invalid_segment(const Path& path, double resolution = 0.05) const;
+
+  CheckCounters counters() const;
+  void reset_counters();
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace simpnet

@@ -1,0 +1,27 @@
+#pragma once
+// Joint-space interpolation, distances and path cost: the one definition every planner uses.
+#include "simpnet/types.h"
+
+namespace simpnet {
+
+/// Wraps an angle difference into [-pi, pi).
+double wrap_angle(double delta);
+/// Joint-space L2 distance of the straight segment a -> b (no wrapping: joints are bounded).
+double distance(const Config& a, const Config& b);
+/// Path cost as SPEC.md defines it: sum over segments of the L2 norm of the per-joint
+/// differences wrapped into [-pi, pi).
+double path_cost(const Path& path);
+/// Sum of the straight-segment lengths (the distance actually travelled in joint space).
+double path_length(const Path& path);
+/// Number of equal steps a segment of length `length` needs so that no step exceeds
+/// `resolution` (at least 1). Throws std::invalid_argument unless resolution > 0.
+int segment_steps(double length, double resolution);
+/// The path with every segment subdivided so that no step exceeds `resolution`.
+Path interpolate_path(const Path& path, double resolution);
+/// Throws std::invalid_argument naming `argument` unless value is finite and > 0.
+void check_positive(double value, const char* argument);
+/// Throws std::invalid_argument naming `argument` unless the path has >= 1 row of `dof`
+/// finite columns.
+void check_path_shape(const Path& path, int dof, const char* argument);
+
+}  // namespace simpnet

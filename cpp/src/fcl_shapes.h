@@ -1,0 +1,30 @@
+#pragma once
+// Private: FCL geometry for link primitives and obstacles, and the one narrow-phase request
+// every check uses.
+#include <fcl/fcl.h>
+
+#include <memory>
+
+#include "simpnet/robot.h"
+#include "simpnet/scene.h"
+
+namespace simpnet::detail {
+
+std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const LinkShape& shape);
+std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const Obstacle& obstacle);
+
+/// Boolean request: first contact only, the libccd-free GJK solver.
+inline fcl::CollisionRequestd boolean_request() {
+  fcl::CollisionRequestd request(1, false);
+  request.gjk_solver_type = fcl::GST_INDEP;
+  return request;
+}
+
+/// True when the two posed objects touch.
+inline bool objects_touch(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  static const fcl::CollisionRequestd request = boolean_request();
+  fcl::CollisionResultd result;
+  return fcl::collide(&a, &b, request, result) > 0;
+}
+
+}  // namespace simpnet::detail
