@@ -5,6 +5,7 @@ add_library(simpnet_core
   src/motion.cpp
   src/resources.cpp
   src/fcl_shapes.cpp
+  src/plan_result.cpp
 )
 add_library(simpnet::core ALIAS simpnet_core)
 set_target_properties(simpnet_core PROPERTIES

@@ -8,6 +8,7 @@ pybind11_add_module(_core MODULE
   bind_scene.cpp
   bind_checker.cpp
   bind_motion.cpp
+  bind_plan_result.cpp
 )
 target_link_libraries(_core PRIVATE simpnet::core)
 target_compile_definitions(_core PRIVATE SIMPNET_VERSION="${PROJECT_VERSION}")

@@ -10,6 +10,7 @@ void bind_robot(py::module_& m);
 void bind_scene(py::module_& m);
 void bind_checker(py::module_& m);
 void bind_motion(py::module_& m);
+void bind_plan_result(py::module_& m);
 }  // namespace simpnet::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -26,6 +27,7 @@ PYBIND11_MODULE(_core, m) {
   simpnet::bindings::bind_scene(m);
   simpnet::bindings::bind_checker(m);
   simpnet::bindings::bind_motion(m);
+  simpnet::bindings::bind_plan_result(m);
   m.def("data_dirs", &simpnet::data_dirs, "Directories searched for shipped data (robots/*.urdf).");
   m.attr("__version__") = simpnet::version();
 }
