@@ -107,15 +107,36 @@ std::string deepest_leaf(const urdf::ModelInterface& model, const std::string& r
   return best;
 }
 
-void compute_link_frames(const Robot::Impl& impl, const double* q, Eigen::Isometry3d* frames) {
-  KDL::Frame f = KDL::Frame::Identity();
-  frames[0] = Eigen::Isometry3d::Identity();
-  const unsigned n = impl.chain.getNrOfSegments();
-  for (unsigned s = 0; s < n; ++s) {
-    const int j = impl.segment_joint[s];
-    f = f * impl.chain.getSegment(s).pose(j >= 0 ? q[j] : 0.0);
-    frames[s + 1] = to_isometry(f);
+/// The joint's motion for value q, in the joint frame.
+Eigen::Isometry3d joint_motion(const Robot::Impl::Segment& seg, double q) {
+  using Motion = Robot::Impl::Segment::Motion;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  if (seg.motion == Motion::Revolute)
+    t.linear() = Eigen::AngleAxisd(q, seg.axis).toRotationMatrix();
+  else if (seg.motion == Motion::Prismatic)
+    t.translation() = q * seg.axis;
+  return t;
+}
+
+/// Forward kinematics over the plain segments: link frames (links() order, may be null) and
+/// joint-origin positions (dof x 3 row-major, may be null). Allocation-free and thread-safe.
+void forward_kinematics(const Robot::Impl& impl, const double* q, Eigen::Isometry3d* frames,
+                        double* joint_origins) {
+  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
+  if (frames) frames[0] = f;
+  for (std::size_t s = 0; s < impl.segments.size(); ++s) {
+    const auto& seg = impl.segments[s];
+    f = f * seg.origin;
+    if (seg.joint >= 0) {
+      if (joint_origins) Eigen::Map<Eigen::Vector3d>(joint_origins + 3 * seg.joint) = f.translation();
+      f = f * joint_motion(seg, q[seg.joint]);
+    }
+    if (frames) frames[s + 1] = f;
   }
+}
+
+void compute_link_frames(const Robot::Impl& impl, const double* q, Eigen::Isometry3d* frames) {
+  forward_kinematics(impl, q, frames, nullptr);
 }
 
 /// Link pairs to skip: adjacent, always touching, or never touching over the samples.
@@ -234,6 +255,13 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
   if (!model->getLink(impl->tip_link))
     throw std::invalid_argument("tip_link: no link named '" + impl->tip_link + "' in " + source);
 
+  bool below = false;
+  for (auto link = model->getLink(impl->tip_link); link; link = link->getParent())
+    if (link->name == impl->base_link) { below = true; break; }
+  if (!below)
+    throw std::invalid_argument("tip_link: '" + impl->tip_link + "' is not below base_link '" +
+                                impl->base_link + "' in " + source);
+
   KDL::Tree tree;
   if (!kdl_parser::treeFromUrdfModel(*model, tree))
     throw std::invalid_argument(source + ": kdl_parser could not build a kinematic tree");
@@ -248,11 +276,24 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
     const KDL::Segment& seg = impl->chain.getSegment(s);
     const KDL::Joint& joint = seg.getJoint();
     impl->links.push_back({seg.getName(), link_shapes(model->getLink(seg.getName()), source)});
+    Impl::Segment plain;
+    // kdl_parser builds each segment with its tip at the URDF joint origin and the joint axis
+    // expressed in the parent frame; pose(0) is therefore the origin (zero offset, unit scale).
+    plain.origin = to_isometry(seg.pose(0.0));
     if (joint.getType() == KDL::Joint::None) {
-      impl->segment_joint.push_back(-1);
+      impl->segments.push_back(plain);
       continue;
     }
-    impl->segment_joint.push_back(static_cast<int>(impl->joint_names.size()));
+    const KDL::Vector axis = joint.JointAxis();
+    plain.axis = plain.origin.linear().transpose() * Eigen::Vector3d(axis.x(), axis.y(), axis.z());
+    plain.axis.normalize();
+    const bool prismatic = joint.getType() == KDL::Joint::TransAxis ||
+                           joint.getType() == KDL::Joint::TransX ||
+                           joint.getType() == KDL::Joint::TransY ||
+                           joint.getType() == KDL::Joint::TransZ;
+    plain.motion = prismatic ? Impl::Segment::Motion::Prismatic : Impl::Segment::Motion::Revolute;
+    plain.joint = static_cast<int>(impl->joint_names.size());
+    impl->segments.push_back(plain);
     impl->joint_names.push_back(joint.getName());
     auto urdf_joint = model->getJoint(joint.getName());
     double l = -kPi, u = kPi;
@@ -337,17 +378,7 @@ void Robot::check_config(const Config& q, const char* argument) const {
 }
 
 void Robot::joint_positions(const double* q, double* out) const {
-  KDL::Frame f = KDL::Frame::Identity();
-  const unsigned n = impl_->chain.getNrOfSegments();
-  for (unsigned s = 0; s < n; ++s) {
-    const KDL::Segment& seg = impl_->chain.getSegment(s);
-    const int j = impl_->segment_joint[s];
-    if (j >= 0) {
-      const KDL::Vector p = f * seg.getJoint().JointOrigin();
-      out[3 * j] = p.x(), out[3 * j + 1] = p.y(), out[3 * j + 2] = p.z();
-    }
-    f = f * seg.pose(j >= 0 ? q[j] : 0.0);
-  }
+  forward_kinematics(*impl_, q, nullptr, out);
 }
 
 RowMatrix Robot::joint_positions(const Config& q) const {

@@ -18,8 +18,17 @@ struct Robot::Impl {
   Config hard_lower, hard_upper;     ///< the URDF's joint limits
   Config default_lower, default_upper;  ///< planning bounds: the limits clipped to [-pi, pi]
   KDL::Chain chain;
-  /// Per chain segment: the joint index it moves, or -1 for a fixed joint.
-  std::vector<int> segment_joint;
+  /// The chain's segments as plain data, read from the KDL chain at load. FK runs on these,
+  /// not on KDL::Segment::pose(): KDL::Joint caches its last pose in `mutable` members, which
+  /// is a data race when several threads evaluate the same chain.
+  struct Segment {
+    enum class Motion { Fixed, Revolute, Prismatic };
+    Motion motion = Motion::Fixed;
+    int joint = -1;                                            ///< joint index, -1 when fixed
+    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< parent link -> joint frame
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit, in the joint frame
+  };
+  std::vector<Segment> segments;
   std::vector<Link> links;  ///< links[0] = base, links[s + 1] = chain segment s
   /// Every collision primitive of every link, flattened.
   struct Primitive {
