@@ -1,1 +1,22 @@
+# Micro-benchmarks of the per-state work (Google Benchmark); `ctest -L bench` runs them and
+# writes bench_core.json in the build directory.
+find_package(benchmark REQUIRED)
 
+execute_process(COMMAND git rev-parse --short=12 HEAD
+                WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+                OUTPUT_VARIABLE SIMPNET_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE _simpnet_git_result)
+if(NOT _simpnet_git_result EQUAL 0 OR SIMPNET_GIT_COMMIT STREQUAL "")
+  set(SIMPNET_GIT_COMMIT "unknown")
+endif()
+
+add_executable(bench_core bench_core.cpp)
+target_link_libraries(bench_core PRIVATE simpnet::core benchmark::benchmark)
+target_compile_definitions(bench_core PRIVATE SIMPNET_GIT_COMMIT="${SIMPNET_GIT_COMMIT}")
+target_compile_options(bench_core PRIVATE -Wall -Wextra)
+
+# libbenchmark 1.7.1 reads --benchmark_min_time as plain seconds (the "0.2s" form is 1.8+).
+add_test(NAME bench_core
+         COMMAND bench_core --benchmark_out=${CMAKE_BINARY_DIR}/bench_core.json
+                 --benchmark_out_format=json --benchmark_min_time=0.2)
+set_tests_properties(bench_core PROPERTIES LABELS bench TIMEOUT 300)

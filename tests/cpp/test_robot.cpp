@@ -1,0 +1,287 @@
+// Robot: UR5e kinematics against the published DH parameters, URDF loading and its errors.
+#include <gtest/gtest.h>
+
+#include <simpnet/resources.h>
+#include <simpnet/robot.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <string>
+
+namespace simpnet {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::array<double, 6> kA = {0, -0.425, -0.3922, 0, 0, 0};
+constexpr std::array<double, 6> kD = {0.1625, 0, 0, 0.1333, 0.0997, 0.0996};
+constexpr std::array<double, 6> kAlpha = {kPi / 2, 0, 0, kPi / 2, -kPi / 2, 0};
+
+Eigen::Isometry3d rot_z(double q) { return Eigen::Isometry3d(Eigen::AngleAxisd(q, Eigen::Vector3d::UnitZ())); }
+Eigen::Isometry3d rot_x(double a) { return Eigen::Isometry3d(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX())); }
+Eigen::Isometry3d trans(double x, double y, double z) {
+  return Eigen::Isometry3d(Eigen::Translation3d(x, y, z));
+}
+
+/// Standard DH transform of joint i: Rz(q) Tz(d) Tx(a) Rx(alpha).
+Eigen::Isometry3d dh(int i, double q) {
+  return rot_z(q) * trans(0, 0, kD[i]) * trans(kA[i], 0, 0) * rot_x(kAlpha[i]);
+}
+
+/// Frames of the DH chain: out[k] = DH_1 ... DH_k (out[0] = identity).
+std::array<Eigen::Isometry3d, 7> dh_frames(const Config& q) {
+  std::array<Eigen::Isometry3d, 7> out;
+  out[0] = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 6; ++i) out[i + 1] = out[i] * dh(i, q[i]);
+  return out;
+}
+
+Config random_config(std::mt19937& rng, double range = 2 * kPi) {
+  std::uniform_real_distribution<double> u(-range, range);
+  Config q(6);
+  for (int j = 0; j < 6; ++j) q[j] = u(rng);
+  return q;
+}
+
+const Robot& ur5e() {
+  static const Robot robot = Robot::ur5e();
+  return robot;
+}
+
+TEST(Robot, Ur5eBasics) {
+  const Robot& robot = ur5e();
+  EXPECT_EQ(robot.name(), "ur5e");
+  EXPECT_EQ(robot.dof(), 6);
+  const std::vector<std::string> names = {"shoulder_pan_joint", "shoulder_lift_joint",
+                                          "elbow_joint",        "wrist_1_joint",
+                                          "wrist_2_joint",      "wrist_3_joint"};
+  EXPECT_EQ(robot.joint_names(), names);
+  EXPECT_EQ(robot.base_link(), "base_link");
+  EXPECT_EQ(robot.tip_link(), "tool0");
+  EXPECT_FALSE(robot.urdf_path().empty());
+  // Planning bounds default to [-pi, pi] on every joint.
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_DOUBLE_EQ(robot.lower()[j], -kPi);
+    EXPECT_DOUBLE_EQ(robot.upper()[j], kPi);
+  }
+  // base + 6 moving links + tool0.
+  ASSERT_EQ(robot.links().size(), 8u);
+  EXPECT_EQ(robot.links()[0].name, "base_link");
+  EXPECT_EQ(robot.links()[3].name, "forearm_link");
+  EXPECT_EQ(robot.links()[7].name, "tool0");
+}
+
+TEST(Robot, EePositionMatchesDhOn1000RandomConfigs) {
+  const Robot& robot = ur5e();
+  std::mt19937 rng(7);
+  double worst = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const Config q = random_config(rng);
+    const Eigen::Vector3d expected = dh_frames(q)[6].translation();
+    worst = std::max(worst, (robot.ee_position(q) - expected).norm());
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Robot, TipFrameOrientationMatchesDh) {
+  const Robot& robot = ur5e();
+  std::mt19937 rng(8);
+  std::vector<Eigen::Isometry3d> frames(robot.links().size());
+  for (int trial = 0; trial < 200; ++trial) {
+    const Config q = random_config(rng);
+    robot.link_frames(q.data(), frames.data());
+    const Eigen::Isometry3d expected = dh_frames(q)[6];
+    EXPECT_LT((frames.back().matrix() - expected.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+// Joint i's origin is the DH product of the joints before it, then Tz(d_i) (the URDF header's
+// regrouping: Rz commutes with Tz, so the origin sits d_i along the previous z axis).
+TEST(Robot, JointPositionsAreJointOriginsInBaseOrder) {
+  const Robot& robot = ur5e();
+  std::mt19937 rng(9);
+  double worst = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const Config q = random_config(rng);
+    const RowMatrix p = robot.joint_positions(q);
+    ASSERT_EQ(p.rows(), 6);
+    ASSERT_EQ(p.cols(), 3);
+    const auto frames = dh_frames(q);
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::Vector3d expected = (frames[i] * trans(0, 0, kD[i])).translation();
+      worst = std::max(worst, (p.row(i).transpose() - expected).norm());
+    }
+    // Row 0 never moves.
+    EXPECT_NEAR(p(0, 0), 0.0, 1e-12);
+    EXPECT_NEAR(p(0, 1), 0.0, 1e-12);
+    EXPECT_NEAR(p(0, 2), 0.1625, 1e-12);
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Robot, JointPositionsAtZero) {
+  // At q = 0 the UR arm lies along -x. Frame axes after the alphas: joint 1-3 axes along world
+  // -y (alpha1 = pi/2), joint 4's along world -z (alpha4 = pi/2), joint 5's along -y again.
+  const Config zero = Config::Zero(6);
+  const RowMatrix p = ur5e().joint_positions(zero);
+  const double d1 = 0.1625, a2 = -0.425, a3 = -0.3922, d4 = 0.1333, d5 = 0.0997, d6 = 0.0996;
+  RowMatrix expected(6, 3);
+  expected << 0, 0, d1,            // shoulder pan
+      0, 0, d1,                    // shoulder lift (d2 = 0)
+      a2, 0, d1,                   // elbow
+      a2 + a3, -d4, d1,            // wrist 1
+      a2 + a3, -d4, d1 - d5,       // wrist 2
+      a2 + a3, -d4 - d6, d1 - d5;  // wrist 3
+  EXPECT_LT((p - expected).cwiseAbs().maxCoeff(), 1e-9) << p;
+  // The tool flange sits on wrist 3's origin: UR's published zero pose (-0.8172, -0.2329, 0.0628).
+  EXPECT_LT((ur5e().ee_position(zero) - Eigen::Vector3d(-0.8172, -0.2329, 0.0628)).norm(), 1e-9);
+}
+
+TEST(Robot, JointPositionsRawPointerBatchAndChecks) {
+  const Robot& robot = ur5e();
+  std::mt19937 rng(10);
+  RowMatrix qs(5, 6);
+  for (int i = 0; i < 5; ++i) qs.row(i) = random_config(rng).transpose();
+  const RowMatrix batch = robot.joint_positions_batch(qs);
+  ASSERT_EQ(batch.rows(), 5);
+  ASSERT_EQ(batch.cols(), 18);
+  for (int i = 0; i < 5; ++i) {
+    const Config q = qs.row(i).transpose();
+    const RowMatrix single = robot.joint_positions(q);
+    double raw[18];
+    robot.joint_positions(q.data(), raw);
+    for (int k = 0; k < 18; ++k) {
+      EXPECT_DOUBLE_EQ(batch(i, k), single(k / 3, k % 3));
+      EXPECT_DOUBLE_EQ(raw[k], single(k / 3, k % 3));
+    }
+  }
+  EXPECT_THROW(robot.joint_positions(Config::Zero(5)), std::invalid_argument);
+  Config nan = Config::Zero(6);
+  nan[2] = std::nan("");
+  EXPECT_THROW(robot.joint_positions(nan), std::invalid_argument);
+  EXPECT_THROW(robot.ee_position(nan), std::invalid_argument);
+  EXPECT_THROW(robot.joint_positions_batch(RowMatrix::Zero(3, 7)), std::invalid_argument);
+}
+
+TEST(Robot, BoundsAndSetBounds) {
+  Robot robot = ur5e();  // a cheap copy: its bounds are its own
+  Config q = Config::Zero(6);
+  EXPECT_TRUE(robot.in_bounds(q));
+  q[4] = 3.2;
+  EXPECT_FALSE(robot.in_bounds(q));
+  Config lo = Config::Constant(6, -1.0), hi = Config::Constant(6, 1.0);
+  robot.set_bounds(lo, hi);
+  EXPECT_EQ(robot.lower(), lo);
+  EXPECT_EQ(robot.upper(), hi);
+  q[4] = 1.5;
+  EXPECT_FALSE(robot.in_bounds(q));
+  EXPECT_DOUBLE_EQ(ur5e().upper()[4], kPi);  // the original is untouched
+  EXPECT_THROW(robot.set_bounds(hi, lo), std::invalid_argument);
+  EXPECT_THROW(robot.set_bounds(Config::Zero(5), hi), std::invalid_argument);
+}
+
+TEST(Robot, Ur5eCollisionGeometryIsPrimitives) {
+  const Robot& robot = ur5e();
+  // The forearm tube: a cylinder of radius 0.055 and length a3 in forearm_link.
+  const auto& forearm = robot.links()[3].shapes;
+  ASSERT_EQ(forearm.size(), 2u);
+  EXPECT_EQ(forearm[1].type, LinkShape::Type::Cylinder);
+  EXPECT_DOUBLE_EQ(forearm[1].radius, 0.055);
+  EXPECT_DOUBLE_EQ(forearm[1].length, 0.3922);
+  // Adjacent links are never checked against each other.
+  const auto& skip = robot.self_collision_skip();
+  for (int l = 0; l + 1 < static_cast<int>(robot.links().size()); ++l)
+    EXPECT_TRUE(std::binary_search(skip.begin(), skip.end(), std::make_pair(l, l + 1))) << l;
+}
+
+// --- a hand-written 7-DOF arm -------------------------------------------------------------
+
+std::string seven_dof_urdf(const std::string& base_geometry =
+                               "<cylinder radius=\"0.08\" length=\"0.1\"/>") {
+  std::string xml = "<?xml version=\"1.0\"?>\n<robot name=\"arm7\">\n";
+  xml += "<link name=\"base\"><collision><origin xyz=\"0 0 0.05\"/><geometry>" + base_geometry +
+         "</geometry></collision></link>\n";
+  std::string parent = "base";
+  for (int i = 1; i <= 7; ++i) {
+    const std::string link = "link" + std::to_string(i);
+    const char* axis = i % 2 ? "0 0 1" : "0 1 0";  // alternate yaw and pitch joints
+    xml += "<joint name=\"joint" + std::to_string(i) + "\" type=\"revolute\"><parent link=\"" +
+           parent + "\"/><child link=\"" + link + "\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"" + axis +
+           "\"/><limit lower=\"-2.5\" upper=\"2.5\" effort=\"10\" "
+           "velocity=\"1\"/></joint>\n";
+    xml += "<link name=\"" + link +
+           "\"><collision><origin xyz=\"0 0 0.1\"/><geometry><cylinder radius=\"0.04\" "
+           "length=\"0.15\"/></geometry></collision></link>\n";
+    parent = link;
+  }
+  xml += "<joint name=\"flange\" type=\"fixed\"><parent link=\"link7\"/><child link=\"hand\"/>"
+         "<origin xyz=\"0 0 0.1\"/></joint>\n"
+         "<link name=\"hand\"><collision><geometry><box size=\"0.05 0.1 0.02\"/></geometry>"
+         "</collision></link>\n</robot>\n";
+  return xml;
+}
+
+TEST(Robot, LoadsSevenDofUrdfString) {
+  const Robot robot = Robot::from_urdf_string(seven_dof_urdf());
+  EXPECT_EQ(robot.name(), "arm7");
+  EXPECT_EQ(robot.dof(), 7);
+  EXPECT_EQ(robot.joint_names().size(), 7u);
+  EXPECT_EQ(robot.joint_names().front(), "joint1");
+  EXPECT_EQ(robot.base_link(), "base");
+  EXPECT_EQ(robot.tip_link(), "hand");
+  EXPECT_TRUE(robot.urdf_path().empty());
+  // The limits (+-2.5) lie inside [-pi, pi], so they are the planning bounds.
+  EXPECT_DOUBLE_EQ(robot.lower()[6], -2.5);
+  EXPECT_DOUBLE_EQ(robot.upper()[0], 2.5);
+  const RowMatrix p = robot.joint_positions(Config::Zero(7));
+  ASSERT_EQ(p.rows(), 7);
+  for (int i = 0; i < 7; ++i) {
+    // Straight up at q = 0: every joint 0.2 above the previous one.
+    EXPECT_NEAR(p(i, 2), 0.2 * (i + 1), 1e-12);
+    EXPECT_NEAR(std::hypot(p(i, 0), p(i, 1)), 0.0, 1e-12);
+  }
+  EXPECT_NEAR(robot.ee_position(Config::Zero(7)).z(), 1.5, 1e-12);
+  // A shorter chain when the tip is chosen.
+  const Robot sub = Robot::from_urdf_string(seven_dof_urdf(), "", "link4");
+  EXPECT_EQ(sub.dof(), 4);
+  const Robot mid = Robot::from_urdf_string(seven_dof_urdf(), "link2", "link5");
+  EXPECT_EQ(mid.dof(), 3);
+}
+
+TEST(Robot, MissingFileIsFileNotFoundError) {
+  EXPECT_THROW(Robot::from_urdf("/nonexistent/dir/robot.urdf"), FileNotFoundError);
+}
+
+TEST(Robot, MalformedXmlIsInvalidArgument) {
+  EXPECT_THROW(Robot::from_urdf_string("<robot name=\"x\"><link name=\"a\">"), std::invalid_argument);
+  EXPECT_THROW(Robot::from_urdf_string("not xml at all"), std::invalid_argument);
+  EXPECT_THROW(Robot::from_urdf_string(""), std::invalid_argument);
+}
+
+TEST(Robot, UnknownBaseOrTipLinkIsInvalidArgument) {
+  EXPECT_THROW(Robot::from_urdf_string(seven_dof_urdf(), "no_such_base"), std::invalid_argument);
+  EXPECT_THROW(Robot::from_urdf_string(seven_dof_urdf(), "", "no_such_tip"), std::invalid_argument);
+  // A tip that is not below the base.
+  EXPECT_THROW(Robot::from_urdf_string(seven_dof_urdf(), "link5", "link2"), std::invalid_argument);
+}
+
+TEST(Robot, MeshGeometryIsInvalidArgument) {
+  const std::string xml = seven_dof_urdf("<mesh filename=\"package://arm/base.stl\"/>");
+  try {
+    Robot::from_urdf_string(xml);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mesh"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Resources, FindsTheShippedUrdf) {
+  const std::string path = find_data_file("robots/ur5e.urdf");
+  EXPECT_NE(path.find("ur5e.urdf"), std::string::npos);
+  EXPECT_EQ(ur5e().urdf_path(), path);
+  EXPECT_THROW(find_data_file("robots/no_such_robot.urdf"), FileNotFoundError);
+  EXPECT_FALSE(version().empty());
+}
+
+}  // namespace
+}  // namespace simpnet
