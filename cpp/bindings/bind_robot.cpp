@@ -96,6 +96,44 @@ Raises FileNotFoundError for a missing file, ValueError for a malformed URDF or 
             return to_numpy(Config(r.ee_position(to_config(q, r.dof(), "q"))));
           },
           py::arg("q"), "(3,) world position of the tip link's origin.")
+      .def(
+          "link_frames",
+          [](const Robot& r, const py::object& q) {
+            const Config cq = to_config(q, r.dof(), "q");
+            std::vector<Eigen::Isometry3d> frames(r.links().size());
+            r.link_frames(cq.data(), frames.data());
+            py::array_t<double> out({static_cast<py::ssize_t>(frames.size()), py::ssize_t{4}, py::ssize_t{4}});
+            auto view = out.mutable_unchecked<3>();
+            for (std::size_t l = 0; l < frames.size(); ++l)
+              for (int i = 0; i < 4; ++i)
+                for (int j = 0; j < 4; ++j) view(l, i, j) = frames[l].matrix()(i, j);
+            return out;
+          },
+          py::arg("q"), "(n_links, 4, 4) world transforms of the links in link_names order.")
+      .def_property_readonly(
+          "link_shapes",
+          [](const Robot& r) {
+            py::list out;
+            for (const auto& link : r.links()) {
+              py::list shapes;
+              for (const auto& s : link.shapes) {
+                py::dict d;
+                d["type"] = s.type == LinkShape::Type::Box        ? "box"
+                            : s.type == LinkShape::Type::Cylinder ? "cylinder"
+                                                                  : "sphere";
+                RowMatrix origin = s.origin.matrix();
+                d["origin"] = to_numpy(origin);
+                if (s.type == LinkShape::Type::Box) d["size"] = std::vector<double>{s.size.x(), s.size.y(), s.size.z()};
+                if (s.type != LinkShape::Type::Box) d["radius"] = s.radius;
+                if (s.type == LinkShape::Type::Cylinder) d["length"] = s.length;
+                shapes.append(d);
+              }
+              out.append(shapes);
+            }
+            return out;
+          },
+          "Per link (link_names order), its collision primitives: dicts with type, origin (4x4 in "
+          "the link frame), size (box) or radius [, length] (cylinder, along local z).")
       .def("__repr__", [](const Robot& r) {
         return "<simpnet.Robot '" + r.name() + "' dof=" + std::to_string(r.dof()) + " " +
                r.base_link() + " -> " + r.tip_link() + ">";

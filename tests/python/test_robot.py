@@ -154,3 +154,21 @@ def test_urdf_errors(tmp_path):
                                       '<mesh filename="x.stl"/>', 1))
     with pytest.raises(ValueError, match="mesh collision geometry"):
         simpnet.Robot.from_urdf(mesh)
+
+
+def test_link_frames_and_shapes(robot, rng):
+    q = rng.uniform(-np.pi, np.pi, 6)
+    frames = robot.link_frames(q)
+    assert frames.shape == (len(robot.link_names), 4, 4)
+    np.testing.assert_allclose(frames[0], np.eye(4))
+    np.testing.assert_allclose(frames[-1][:3, 3], robot.ee_position(q), atol=1e-12)
+    for f in frames:
+        np.testing.assert_allclose(f[:3, :3] @ f[:3, :3].T, np.eye(3), atol=1e-12)
+    shapes = robot.link_shapes
+    assert len(shapes) == len(robot.link_names)
+    upper_arm = shapes[robot.link_names.index("upper_arm_link")]
+    assert [s["type"] for s in upper_arm] == ["cylinder", "cylinder"]
+    assert upper_arm[1]["radius"] == pytest.approx(0.06) and upper_arm[1]["length"] == pytest.approx(0.425)
+    assert shapes[-1] == []  # tool0 has no geometry
+    with pytest.raises(ValueError, match=r"q: expected shape \(6,\)"):
+        robot.link_frames(np.zeros(3))

@@ -1,0 +1,260 @@
+"""``simpnet collect``: the paper's training data from an OMPL oracle (SPEC section 3).
+
+Per family, each workspace seed gets ``paths_per_workspace`` oracle paths, split into shards of
+``shard_size``. A shard is a pure function of (settings, family, workspace seed, shard index):
+its queries come from :func:`simpnet.workspaces.sample_queries` with a seed derived from those,
+and each oracle run is seeded and ended by an iteration budget (a wall-clock cap only guards
+against runaway runs), so an interrupted collection, rerun with the same command, skips the
+shards already on disk and produces the same files as one uninterrupted run.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+import numpy as np
+
+from simpnet import _core, workspaces
+from simpnet.data import shards as shard_io
+
+FORMAT = "simpnet.dataset"
+
+
+@dataclass(frozen=True)
+class OracleConfig:
+    """The oracle: an OMPL planner run per query, then path simplification."""
+    planner: str = "rrt-star"
+    #: Iterations per query: what ends each run, so runs are reproducible.
+    max_iterations: int = 1500
+    #: Wall-clock cap per query (s): a guard only; a run that hits it is not reproducible.
+    time_limit: float = 5.0
+    simplify: bool = True
+    resolution: float = 0.05
+    range: float = 0.0
+
+
+@dataclass(frozen=True)
+class CollectConfig:
+    families: tuple[str, ...] = ("simple", "complex")
+    workspace_seeds: tuple[int, ...] = workspaces.SEEN_SEEDS
+    paths_per_workspace: int = 1000
+    shard_size: int = 50
+    seed: int = 0
+    oracle: OracleConfig = field(default_factory=OracleConfig)
+
+    def __post_init__(self) -> None:
+        for fam in self.families:
+            if fam not in workspaces.FAMILIES:
+                raise ValueError(f"families: expected names from {workspaces.FAMILIES}, got {fam!r}")
+        if not self.families or not self.workspace_seeds:
+            raise ValueError("families, workspace_seeds: expected at least one of each")
+        if self.paths_per_workspace < 1 or self.shard_size < 1:
+            raise ValueError("paths_per_workspace, shard_size: expected >= 1")
+        if self.oracle.planner not in ("rrt-connect", "rrt-star", "informed-rrt-star", "bit-star"):
+            raise ValueError(f"oracle.planner: unknown planner {self.oracle.planner!r}")
+        if self.oracle.max_iterations < 1 or not self.oracle.time_limit > 0:
+            raise ValueError("oracle: expected max_iterations >= 1 and time_limit > 0")
+
+    def to_dict(self) -> dict[str, Any]:
+        d = dataclasses.asdict(self)
+        d["families"], d["workspace_seeds"] = list(self.families), list(self.workspace_seeds)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "CollectConfig":
+        d = dict(d)
+        d["oracle"] = OracleConfig(**d.get("oracle", {}))
+        d["families"] = tuple(d["families"])
+        d["workspace_seeds"] = tuple(int(s) for s in d["workspace_seeds"])
+        return cls(**d)
+
+    def digest(self) -> str:
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class ShardSpec:
+    family: str
+    workspace_seed: int
+    index: int
+    n_paths: int
+
+    @property
+    def file(self) -> str:
+        return shard_io.shard_name(self.family, self.workspace_seed, self.index)
+
+
+def plan_shards(config: CollectConfig) -> list[ShardSpec]:
+    specs = []
+    for family in config.families:
+        for ws in config.workspace_seeds:
+            full, rest = divmod(config.paths_per_workspace, config.shard_size)
+            sizes = [config.shard_size] * full + ([rest] if rest else [])
+            specs += [ShardSpec(family, ws, k, n) for k, n in enumerate(sizes)]
+    return specs
+
+
+def _query_seed(config: CollectConfig, spec: ShardSpec) -> int:
+    text = f"{config.seed}/{spec.family}/{spec.workspace_seed}/{spec.index}"
+    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:4], "little")
+
+
+def run_shard(config: CollectConfig, spec: ShardSpec, out: Path,
+              progress: Callable[[int], None] | None = None) -> dict[str, Any]:
+    """Collect one shard and write it; returns its manifest entry."""
+    robot = _core.Robot.ur5e()
+    scene = workspaces.generate(spec.family, spec.workspace_seed)
+    checker = _core.CollisionChecker(robot, scene)
+    oracle = config.oracle
+    qseed = _query_seed(config, spec)
+    paths, queries, attempted = [], [], 0
+    # Failed queries are replaced by the next candidates of the same seeded stream.
+    n_candidates = spec.n_paths
+    while len(paths) < spec.n_paths:
+        n_candidates *= 2
+        candidates = workspaces.sample_queries(robot, scene, n_candidates, qseed, checker=checker)
+        for start, goal in candidates[attempted:]:
+            result = _core.plan_classical(
+                checker, start, goal, planner=oracle.planner, time_limit=oracle.time_limit,
+                seed=(qseed + attempted) % 2**32, resolution=oracle.resolution,
+                simplify=oracle.simplify, range=oracle.range, max_iterations=oracle.max_iterations)
+            attempted += 1
+            if result.success:
+                paths.append(result.path)
+                queries.append((start, goal))
+                if progress:
+                    progress(1)
+                if len(paths) == spec.n_paths:
+                    break
+        if attempted > 20 * spec.n_paths + 100:
+            raise RuntimeError(f"shard {spec.file}: the oracle solved only {len(paths)} of "
+                               f"{attempted} queries; raise oracle.max_iterations")
+    meta = {"family": spec.family, "workspace_seed": spec.workspace_seed, "index": spec.index,
+            "config_digest": config.digest(), "robot": robot.name}
+    sha = shard_io.write_shard(out / "shards" / spec.file, paths=paths, queries=np.asarray(queries),
+                               attempted=attempted, boxes=workspaces.network_boxes(scene),
+                               scene_json=json.dumps(scene.to_dict()), meta=meta)
+    return {"file": spec.file, "family": spec.family, "workspace_seed": spec.workspace_seed,
+            "index": spec.index, "paths": len(paths), "attempted": attempted,
+            "waypoints": int(sum(len(p) for p in paths)), "sha256": sha}
+
+
+def _existing_entry(config: CollectConfig, spec: ShardSpec, out: Path) -> dict[str, Any] | None:
+    """The manifest entry of a finished shard already on disk, or None (missing, stale, corrupt)."""
+    path = out / "shards" / spec.file
+    if not path.is_file():
+        return None
+    try:
+        shard = shard_io.read_shard(path)
+    except ValueError:
+        return None
+    if shard.meta.get("config_digest") != config.digest() or len(shard.paths) != spec.n_paths:
+        return None
+    data = path.read_bytes()
+    return {"file": spec.file, "family": spec.family, "workspace_seed": spec.workspace_seed,
+            "index": spec.index, "paths": len(shard.paths), "attempted": shard.attempted,
+            "waypoints": int(sum(len(p) for p in shard.paths)),
+            "sha256": hashlib.sha256(data).hexdigest()}
+
+
+def _worker(args: tuple[dict[str, Any], ShardSpec, str]) -> dict[str, Any]:
+    config_dict, spec, out = args
+    return run_shard(CollectConfig.from_dict(config_dict), spec, Path(out))
+
+
+def _ray_results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int | None) -> Iterable[dict[str, Any]]:
+    try:
+        import ray
+    except ImportError:
+        raise RuntimeError("backend 'ray' needs Ray: pip install 'ray[default]'") from None
+    if not ray.is_initialized():
+        # RAY_ADDRESS (if set) joins an existing cluster; otherwise a local one starts.
+        ray.init(address=os.environ.get("RAY_ADDRESS"), num_cpus=None if os.environ.get("RAY_ADDRESS") else workers,
+                 log_to_driver=False, include_dashboard=False)
+    remote = ray.remote(num_cpus=1)(_worker)
+    pending = [remote.remote(job) for job in jobs]
+    while pending:
+        done, pending = ray.wait(pending, num_returns=1)
+        yield ray.get(done[0])
+
+
+def _process_results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int) -> Iterable[dict[str, Any]]:
+    import multiprocessing as mp
+
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as pool:
+        futures = {pool.submit(_worker, job) for job in jobs}
+        while futures:
+            done, futures = wait(futures, return_when=FIRST_COMPLETED)
+            for f in done:
+                yield f.result()
+
+
+def collect(config: CollectConfig, out: str | Path, *, workers: int | None = None,
+            backend: str = "process", progress: bool = True, overwrite: bool = False) -> dict[str, Any]:
+    """Collect (or finish collecting) the data set into ``out``; returns the manifest.
+
+    ``backend``: "process" (a local process pool, ``workers`` processes, default all cores),
+    "serial" (in this process) or "ray" (Ray tasks; ``RAY_ADDRESS`` joins a cluster).
+    """
+    out = Path(out)
+    if backend not in ("process", "serial", "ray"):
+        raise ValueError(f"backend: expected 'process', 'serial' or 'ray', got {backend!r}")
+    workers = workers or os.cpu_count() or 1
+    if workers < 1:
+        raise ValueError(f"workers: expected >= 1, got {workers}")
+    manifest_path = out / shard_io.MANIFEST
+    if manifest_path.is_file() and not overwrite:
+        old = shard_io.load_manifest(out)
+        if old.get("config_digest") != config.digest():
+            raise ValueError(f"out: '{out}' holds a data set collected with other settings; "
+                             "choose another directory or pass overwrite=True (--overwrite)")
+    specs = plan_shards(config)
+    entries: dict[str, dict[str, Any]] = {}
+    todo = []
+    for spec in specs:
+        entry = _existing_entry(config, spec, out)
+        if entry is not None:
+            entries[spec.file] = entry
+        else:
+            todo.append(spec)
+
+    def write_manifest(complete: bool, seconds: float) -> dict[str, Any]:
+        manifest = {"format": FORMAT, "version": shard_io.SHARD_VERSION, "config": config.to_dict(),
+                    "config_digest": config.digest(), "complete": complete,
+                    "paths": sum(e["paths"] for e in entries.values()),
+                    "shards": [entries[s.file] for s in specs if s.file in entries],
+                    "last_run_seconds": round(seconds, 3)}
+        shard_io.write_manifest(out, manifest)
+        return manifest
+
+    total = sum(s.n_paths for s in specs)
+    start = time.perf_counter()
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, initial=total - sum(s.n_paths for s in todo), unit="path",
+               desc="collect", disable=not progress, smoothing=0.05)
+    out.mkdir(parents=True, exist_ok=True)
+    write_manifest(not todo, 0.0)
+    try:
+        if backend == "serial" or (backend == "process" and workers == 1):
+            for spec in todo:
+                entries[spec.file] = run_shard(config, spec, out, progress=bar.update)
+                write_manifest(False, time.perf_counter() - start)
+        else:
+            jobs = [(config.to_dict(), spec, str(out)) for spec in todo]
+            results = _ray_results(jobs, workers) if backend == "ray" else _process_results(jobs, workers)
+            for entry in results:
+                entries[entry["file"]] = entry
+                bar.update(entry["paths"])
+                write_manifest(False, time.perf_counter() - start)
+    finally:
+        bar.close()
+    return write_manifest(True, time.perf_counter() - start)
