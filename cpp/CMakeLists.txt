@@ -6,6 +6,10 @@ add_library(simpnet_core
   src/resources.cpp
   src/fcl_shapes.cpp
   src/plan_result.cpp
+  src/ompl_planner.cpp
+  src/node_features.cpp
+  src/path_ops.cpp
+  src/neural_planner.cpp
 )
 add_library(simpnet::core ALIAS simpnet_core)
 set_target_properties(simpnet_core PROPERTIES
@@ -19,8 +23,11 @@ target_include_directories(simpnet_core PUBLIC
 target_compile_features(simpnet_core PUBLIC cxx_std_17)
 target_link_libraries(simpnet_core
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:fcl> $<BUILD_INTERFACE:simpnet_deps::kdl>
-          $<BUILD_INTERFACE:simpnet_deps::urdf> $<BUILD_INTERFACE:simpnet_deps::ompl> ${CMAKE_DL_LIBS})
+  # OMPL first: liborocos-kdl exports its own instantiations of Eigen templates, and the
+  # dynamic linker binds OMPL's calls to whichever library it finds first (the informed samplers
+  # broke with KDL's copy; see ompl_planner.cpp).
+  PRIVATE $<BUILD_INTERFACE:simpnet_deps::ompl> $<BUILD_INTERFACE:fcl>
+          $<BUILD_INTERFACE:simpnet_deps::kdl> $<BUILD_INTERFACE:simpnet_deps::urdf> ${CMAKE_DL_LIBS})
 target_compile_options(simpnet_core PRIVATE -Wall -Wextra)
 # Where Robot::ur5e() looks for robots/*.urdf, besides SIMPNET_DATA_DIR and the paths next to
 # the loaded library: the source tree (build-tree use) and the configured install prefix.
@@ -28,3 +35,12 @@ target_compile_definitions(simpnet_core PRIVATE
   SIMPNET_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/python/simpnet"
   SIMPNET_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/simpnet"
   SIMPNET_VERSION="${PROJECT_VERSION}")
+
+# The libtorch sampler backend (simpnet_torch, never linked into the Python module).
+option(SIMPNET_WITH_TORCH "Build simpnet_torch, the libtorch sampler backend (Torch from the torch wheel)" OFF)
+if(SIMPNET_WITH_TORCH)
+  if(SIMPNET_BUILD_TESTS)
+    enable_testing()  # here, before the subdirectory, so that ctest sees its test
+  endif()
+  add_subdirectory(torch)
+endif()

@@ -9,6 +9,8 @@ pybind11_add_module(_core MODULE
   bind_checker.cpp
   bind_motion.cpp
   bind_plan_result.cpp
+  bind_ompl.cpp
+  bind_neural.cpp
 )
 target_link_libraries(_core PRIVATE simpnet::core)
 target_compile_definitions(_core PRIVATE SIMPNET_VERSION="${PROJECT_VERSION}")

@@ -11,6 +11,8 @@ void bind_scene(py::module_& m);
 void bind_checker(py::module_& m);
 void bind_motion(py::module_& m);
 void bind_plan_result(py::module_& m);
+void bind_ompl(py::module_& m);
+void bind_neural(py::module_& m);
 }  // namespace simpnet::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -28,6 +30,8 @@ PYBIND11_MODULE(_core, m) {
   simpnet::bindings::bind_checker(m);
   simpnet::bindings::bind_motion(m);
   simpnet::bindings::bind_plan_result(m);
+  simpnet::bindings::bind_ompl(m);
+  simpnet::bindings::bind_neural(m);
   m.def("data_dirs", &simpnet::data_dirs, "Directories searched for shipped data (robots/*.urdf).");
   m.attr("__version__") = simpnet::version();
 }

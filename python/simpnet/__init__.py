@@ -15,10 +15,13 @@ from simpnet._core import (
     segment_steps,
     wrap_angle,
 )
+from simpnet.planning import PLANNERS, plan
 from simpnet.scene import Scene
+from simpnet import workspaces
 
 __all__ = [
     "CollisionChecker",
+    "PLANNERS",
     "Robot",
     "Scene",
     "__version__",
@@ -26,6 +29,7 @@ __all__ = [
     "interpolate_path",
     "path_cost",
     "path_length",
+    "plan",
     "segment_steps",
     "wrap_angle",
 ]

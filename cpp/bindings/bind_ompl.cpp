@@ -1,0 +1,83 @@
+#include <pybind11/stl.h>
+
+#include "arrays.h"
+#include "simpnet/ompl_planner.h"
+
+namespace simpnet::bindings {
+
+void bind_ompl(py::module_& m) {
+  py::class_<ClassicalPlannerOptions>(m, "ClassicalPlannerOptions", R"doc(
+Settings of a classical (OMPL) plan call; the keyword arguments of plan_classical, as fields.
+See plan_classical for what each one means.)doc")
+      .def(py::init<>())
+      .def_readwrite("planner", &ClassicalPlannerOptions::planner)
+      .def_readwrite("time_limit", &ClassicalPlannerOptions::time_limit)
+      .def_readwrite("seed", &ClassicalPlannerOptions::seed)
+      .def_readwrite("resolution", &ClassicalPlannerOptions::resolution)
+      .def_readwrite("simplify", &ClassicalPlannerOptions::simplify)
+      .def_readwrite("range", &ClassicalPlannerOptions::range)
+      .def_readwrite("max_iterations", &ClassicalPlannerOptions::max_iterations)
+      .def_readwrite("log_level", &ClassicalPlannerOptions::log_level)
+      .def("__repr__", [](const ClassicalPlannerOptions& o) {
+        return "<ClassicalPlannerOptions planner=" + o.planner + " time_limit=" +
+               std::to_string(o.time_limit) + ">";
+      });
+
+  m.def("classical_planner_names", &classical_planner_names,
+        "Names plan_classical accepts: rrt-connect, rrt-star, informed-rrt-star, bit-star.");
+
+  m.def(
+      "plan_classical",
+      [](const CollisionChecker& checker, const py::object& start, const py::object& goal,
+         const std::string& planner, double time_limit, std::optional<unsigned> seed,
+         double resolution, bool simplify, double range, unsigned max_iterations,
+         const std::string& log_level) {
+        const int dof = checker.robot().dof();
+        const Config s = to_config(start, dof, "start");
+        const Config g = to_config(goal, dof, "goal");
+        ClassicalPlannerOptions options;
+        options.planner = planner;
+        options.time_limit = time_limit;
+        options.seed = seed;
+        options.resolution = resolution;
+        options.simplify = simplify;
+        options.range = range;
+        options.max_iterations = max_iterations;
+        options.log_level = log_level;
+        py::gil_scoped_release release;
+        return plan_classical(checker, s, g, options);
+      },
+      py::arg("checker"), py::arg("start"), py::arg("goal"), py::kw_only(),
+      py::arg("planner") = "rrt-connect", py::arg("time_limit") = 5.0, py::arg("seed") = py::none(),
+      py::arg("resolution") = 0.05, py::arg("simplify") = true, py::arg("range") = 0.0,
+      py::arg("max_iterations") = 0u, py::arg("log_level") = "",
+      R"doc(
+Plan from `start` to `goal` (each (dof,)) with an OMPL 1.5 planner in the robot's joint bounds,
+checking states with `checker` and edges with checker.check_motion at `resolution`. The GIL is
+released while OMPL plans, so several threads can plan at once.
+
+planner: "rrt-connect" (the paper's Bi-RRT; stops at its first solution), "rrt-star",
+    "informed-rrt-star", "bit-star" (asymptotically optimal: they keep shortening the path,
+    joint-space L2 length, until `time_limit` is spent).
+time_limit: wall-clock seconds for the whole call (> 0), simplification included.
+seed: seeds the call's samplers, planner and simplifier (None: OMPL's own seeding). The same
+    seed gives the same path for "rrt-connect"; the optimising planners stop on the wall
+    clock, so they repeat a path only when max_iterations ends them first.
+resolution: motion-check step in radians (joint-space L2), as check_motion.
+simplify: shorten the solution with OMPL's PathSimplifier in the remaining time (at least one
+    round, even after the optimising planners spent the budget).
+range: longest tree edge in radians (0 = OMPL's default); must be 0 for "bit-star".
+max_iterations: stop after this many iterations (0 = no limit); ending on it without a solution
+    gives status "failed".
+log_level: OMPL console output, "none", "error", "warn", "info", "debug" or "" (the environment
+    variable SIMPNET_OMPL_LOG, else "warn").
+
+Returns a PlanResult: "solved" (an exact solution; the path passes check_path at `resolution`,
+its ends are exactly start and goal), "timeout" (none within the time limit; approximate
+solutions do not count), "invalid_start"/"invalid_goal" (an end in collision or out of bounds)
+or "failed". stats: collision_checks, motion_checks, samples, iterations, simplified (0/1),
+simplify_time and the planner's own progress counters. ValueError for wrong shapes or NaN
+(naming the argument), a goal outside the bounds, an unknown planner or a bad option.)doc");
+}
+
+}  // namespace simpnet::bindings

@@ -1,0 +1,490 @@
+#include "simpnet/ompl_planner.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/Planner.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/samplers/InformedStateSampler.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "simpnet/motion.h"
+
+namespace simpnet {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+using RealState = ob::RealVectorStateSpace::StateType;
+
+std::string joined_names() {
+  std::string s;
+  for (const auto& name : classical_planner_names()) s += (s.empty() ? "\"" : ", \"") + name + "\"";
+  return s;
+}
+
+/// One independent 32-bit seed per random stream of a call (splitmix64 of seed and stream).
+std::uint_fast32_t stream_seed(unsigned seed, std::uint64_t stream) {
+  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) + stream + 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  // OMPL's RNG treats seed 0 as "pick one": avoid it.
+  const auto out = static_cast<std::uint_fast32_t>(z & 0xFFFFFFFFu);
+  return out == 0 ? 1 : out;
+}
+
+/// Streams of one call: the k-th sampler created gets stream k; the planner and the
+/// simplifier have fixed streams of their own, far from the samplers'.
+constexpr std::uint64_t kPlannerStream = 1u << 20;
+constexpr std::uint64_t kSimplifierStream = (1u << 20) + 1;
+
+/// What the samplers of one call share: the seed, the next stream, the samples drawn.
+struct SamplerShared {
+  std::optional<unsigned> seed;
+  std::atomic<std::uint64_t> next_stream{0};
+  std::atomic<std::uint64_t> samples{0};
+};
+
+/// OMPL's uniform sampler on the joint box, with a per-call seed and a sample counter.
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::shared_ptr<SamplerShared> shared)
+      : ob::RealVectorStateSampler(space), shared_(std::move(shared)) {
+    if (shared_->seed) rng_.setLocalSeed(stream_seed(*shared_->seed, shared_->next_stream++));
+  }
+  void sampleUniform(ob::State* state) override {
+    shared_->samples.fetch_add(1, std::memory_order_relaxed);
+    ob::RealVectorStateSampler::sampleUniform(state);
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    shared_->samples.fetch_add(1, std::memory_order_relaxed);
+    ob::RealVectorStateSampler::sampleUniformNear(state, near, distance);
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double stddev) override {
+    shared_->samples.fetch_add(1, std::memory_order_relaxed);
+    ob::RealVectorStateSampler::sampleGaussian(state, mean, stddev);
+  }
+
+ private:
+  std::shared_ptr<SamplerShared> shared_;
+};
+
+/// The robot's joint box. Every sampler OMPL creates on it, through allocStateSampler() or
+/// allocDefaultStateSampler() (the informed samplers' base sampler), is a SeededSampler.
+class JointSpace : public ob::RealVectorStateSpace {
+ public:
+  JointSpace(const Robot& robot, std::shared_ptr<SamplerShared> shared)
+      : ob::RealVectorStateSpace(static_cast<unsigned>(robot.dof())), shared_(std::move(shared)) {
+    ob::RealVectorBounds bounds(static_cast<unsigned>(robot.dof()));
+    for (int j = 0; j < robot.dof(); ++j) {
+      bounds.setLow(j, robot.lower()[j]);
+      bounds.setHigh(j, robot.upper()[j]);
+    }
+    setBounds(bounds);
+  }
+  ob::StateSamplerPtr allocDefaultStateSampler() const override {
+    return std::make_shared<SeededSampler>(this, shared_);
+  }
+
+ private:
+  std::shared_ptr<SamplerShared> shared_;
+};
+
+/// Direct informed sampling for the path-length objective with one start and one goal state:
+/// uniform in the prolate hyperspheroid {x : |x - start| + |x - goal| <= c} intersected with
+/// the joint box (Gammell et al., IROS 2014), the same sets OMPL's PathLengthDirectInfSampler
+/// draws from. It is ours for two reasons: its generator is seeded per call (OMPL's is private
+/// and drawn from the process-wide seed sequence), and OMPL's version runs Eigen code inside
+/// libompl whose template instances the dynamic linker may bind to another library's
+/// incompatible copies (liborocos-kdl's on Debian: a crash, or every sample at the centre).
+/// The arithmetic here is plain loops: no Eigen.
+class JointPathLengthSampler : public ob::InformedSampler {
+ public:
+  JointPathLengthSampler(const ob::ProblemDefinitionPtr& pdef, unsigned max_calls,
+                         std::shared_ptr<SamplerShared> shared)
+      : ob::InformedSampler(pdef, max_calls), base_(space_->allocDefaultStateSampler()),
+        dim_(space_->getDimension()), start_(dim_), goal_(dim_), axis_(dim_), ball_(dim_), x_(dim_) {
+    if (shared->seed) rng_.setLocalSeed(stream_seed(*shared->seed, shared->next_stream++));
+    space_->copyToReals(start_, pdef->getStartState(0));
+    space_->copyToReals(goal_, pdef->getGoal()->as<ob::GoalState>()->getState());
+    double sq = 0;
+    for (unsigned j = 0; j < dim_; ++j) sq += (goal_[j] - start_[j]) * (goal_[j] - start_[j]);
+    focal_distance_ = std::sqrt(sq);
+    // Householder reflection H = I - 2 v v^T / (v^T v), v = e1 - a, maps e1 to the focal axis a.
+    for (unsigned j = 0; j < dim_; ++j)
+      axis_[j] = (j == 0 ? 1.0 : 0.0) - (focal_distance_ > 0 ? (goal_[j] - start_[j]) / focal_distance_ : 0.0);
+    double vv = 0;
+    for (double v : axis_) vv += v * v;
+    axis_norm_sq_ = vv;
+  }
+
+  bool sampleUniform(ob::State* state, const ob::Cost& max_cost) override {
+    const double c = max_cost.value();
+    const bool box = !std::isfinite(c) || phs_measure(c) >= space_->getMeasure();
+    for (unsigned i = 0; i < numIters_; ++i) {
+      if (box) {
+        base_->sampleUniform(state);
+        if (!std::isfinite(c) || heuristic(state) <= c) return true;
+      } else {
+        sample_phs(c, state);
+        if (space_->satisfiesBounds(state)) return true;
+      }
+    }
+    return false;
+  }
+
+  bool sampleUniform(ob::State* state, const ob::Cost& min_cost, const ob::Cost& max_cost) override {
+    for (unsigned i = 0; i < numIters_; ++i)
+      if (sampleUniform(state, max_cost) && heuristic(state) >= min_cost.value()) return true;
+    return false;
+  }
+
+  bool hasInformedMeasure() const override { return true; }
+  double getInformedMeasure(const ob::Cost& cost) const override {
+    return std::isfinite(cost.value()) ? std::min(space_->getMeasure(), phs_measure(cost.value()))
+                                       : space_->getMeasure();
+  }
+
+ private:
+  /// |x - start| + |x - goal|: the cost of the best path through x, obstacles ignored.
+  double heuristic(const ob::State* state) {
+    space_->copyToReals(x_, state);
+    double a = 0, b = 0;
+    for (unsigned j = 0; j < dim_; ++j) {
+      a += (x_[j] - start_[j]) * (x_[j] - start_[j]);
+      b += (x_[j] - goal_[j]) * (x_[j] - goal_[j]);
+    }
+    return std::sqrt(a) + std::sqrt(b);
+  }
+
+  /// Volume of the hyperspheroid with transverse diameter c: unit-ball volume * prod(radii).
+  double phs_measure(double c) const {
+    if (c <= focal_distance_) return 0.0;
+    const double n = dim_;
+    const double ball = std::pow(M_PI, n / 2) / std::tgamma(n / 2 + 1);
+    const double conjugate = std::sqrt(c * c - focal_distance_ * focal_distance_) / 2;
+    return ball * (c / 2) * std::pow(conjugate, n - 1);
+  }
+
+  void sample_phs(double c, ob::State* state) {
+    rng_.uniformInBall(1.0, ball_);
+    const double conjugate = std::sqrt(std::max(0.0, c * c - focal_distance_ * focal_distance_)) / 2;
+    ball_[0] *= c / 2;
+    for (unsigned j = 1; j < dim_; ++j) ball_[j] *= conjugate;
+    double vy = 0;
+    for (unsigned j = 0; j < dim_; ++j) vy += axis_[j] * ball_[j];
+    const double scale = axis_norm_sq_ > 1e-24 ? 2 * vy / axis_norm_sq_ : 0.0;
+    for (unsigned j = 0; j < dim_; ++j)
+      x_[j] = (start_[j] + goal_[j]) / 2 + ball_[j] - scale * axis_[j];
+    space_->copyFromReals(state, x_);
+  }
+
+  ob::StateSamplerPtr base_;
+  unsigned dim_;
+  std::vector<double> start_, goal_, axis_, ball_, x_;
+  double focal_distance_ = 0, axis_norm_sq_ = 0;
+  ompl::RNG rng_;
+};
+
+/// Joint-space path length, with JointPathLengthSampler as its informed sampler.
+class JointPathLength : public ob::PathLengthOptimizationObjective {
+ public:
+  JointPathLength(const ob::SpaceInformationPtr& si, std::shared_ptr<SamplerShared> shared)
+      : ob::PathLengthOptimizationObjective(si), shared_(std::move(shared)) {}
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
+                                                   unsigned max_calls) const override {
+    return std::make_shared<JointPathLengthSampler>(pdef, max_calls, shared_);
+  }
+
+ private:
+  std::shared_ptr<SamplerShared> shared_;
+};
+
+/// CollisionChecker::is_valid as OMPL's validity checker (thread-safe, as the checker is).
+class CheckerValidity : public ob::StateValidityChecker {
+ public:
+  CheckerValidity(ob::SpaceInformation* si, const CollisionChecker& checker)
+      : ob::StateValidityChecker(si), checker_(checker) {}
+  bool isValid(const ob::State* state) const override {
+    return checker_.is_valid(state->as<RealState>()->values);
+  }
+
+ private:
+  const CollisionChecker& checker_;
+};
+
+/// CollisionChecker::check_motion as OMPL's local planner: the same joint-space L2 step rule
+/// as every other planner, instead of OMPL's longest-valid-segment fraction.
+class CheckerMotion : public ob::MotionValidator {
+ public:
+  CheckerMotion(ob::SpaceInformation* si, const CollisionChecker& checker, double resolution)
+      : ob::MotionValidator(si), checker_(checker), resolution_(resolution), dof_(checker.robot().dof()) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = checker_.check_motion(to_config(s1), to_config(s2), resolution_);
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+
+  /// States of s1 -> s2 in order from s1 (s1 assumed valid, as OMPL's contract says), the same
+  /// segment_steps() split; on failure lastValid gets the last valid state and its fraction.
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const double* a = s1->as<RealState>()->values;
+    const double* b = s2->as<RealState>()->values;
+    double sq = 0;
+    for (int j = 0; j < dof_; ++j) sq += (b[j] - a[j]) * (b[j] - a[j]);
+    const int n = segment_steps(std::sqrt(sq), resolution_);
+    Config q(dof_);
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      for (int j = 0; j < dof_; ++j) q[j] = a[j] + t * (b[j] - a[j]);
+      if (!checker_.is_valid(q.data())) {
+        const double t_valid = static_cast<double>(k - 1) / n;
+        if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, t_valid, last_valid.first);
+        last_valid.second = t_valid;
+        ++invalid_;
+        return false;
+      }
+    }
+    ++valid_;
+    return true;
+  }
+
+ private:
+  Config to_config(const ob::State* state) const {
+    return Eigen::Map<const Config>(state->as<RealState>()->values, dof_);
+  }
+
+  const CollisionChecker& checker_;
+  double resolution_;
+  int dof_;
+};
+
+/// OMPL planners whose own generator (rng_, protected) we seed per call.
+template <class Base>
+class SeededPlanner : public Base {
+ public:
+  using Base::Base;
+  void seed(std::uint_fast32_t seed) { this->rng_.setLocalSeed(seed); }
+};
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  using og::PathSimplifier::PathSimplifier;
+  void seed(std::uint_fast32_t seed) { rng_.setLocalSeed(seed); }
+};
+
+ompl::msg::LogLevel log_level_of(std::string name) {
+  if (name.empty()) {
+    const char* env = std::getenv("SIMPNET_OMPL_LOG");
+    name = env ? env : "warn";
+  }
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (name == "none") return ompl::msg::LOG_NONE;
+  if (name == "error") return ompl::msg::LOG_ERROR;
+  if (name == "warn" || name == "warning") return ompl::msg::LOG_WARN;
+  if (name == "info") return ompl::msg::LOG_INFO;
+  if (name == "debug") return ompl::msg::LOG_DEBUG;
+  throw std::invalid_argument("log_level: expected one of \"none\", \"error\", \"warn\", \"info\", "
+                              "\"debug\" (or empty), got \"" + name + "\"");
+}
+
+/// A planner ready to solve, and how to read its iteration count.
+struct PlannerHandle {
+  ob::PlannerPtr planner;
+  std::function<double()> iterations;
+};
+
+PlannerHandle make_planner(const ClassicalPlannerOptions& options, const ob::SpaceInformationPtr& si,
+                           const std::shared_ptr<SamplerShared>& shared) {
+  std::optional<std::uint_fast32_t> seed;
+  if (options.seed) seed = stream_seed(*options.seed, kPlannerStream);
+  const std::string& name = options.planner;
+  if (name == "rrt-connect") {
+    auto p = std::make_shared<SeededPlanner<og::RRTConnect>>(si);
+    if (seed) p->seed(*seed);
+    if (options.range > 0) p->setRange(options.range);
+    // One uniform sample per loop of RRTConnect: the samples drawn are its iterations.
+    return {p, [shared] { return static_cast<double>(shared->samples.load()); }};
+  }
+  if (name == "rrt-star") {
+    auto p = std::make_shared<SeededPlanner<og::RRTstar>>(si);
+    if (seed) p->seed(*seed);
+    if (options.range > 0) p->setRange(options.range);
+    og::RRTstar* raw = p.get();
+    return {p, [raw] { return static_cast<double>(raw->numIterations()); }};
+  }
+  if (name == "informed-rrt-star") {
+    auto p = std::make_shared<SeededPlanner<og::InformedRRTstar>>(si);
+    if (seed) p->seed(*seed);
+    if (options.range > 0) p->setRange(options.range);
+    og::RRTstar* raw = p.get();
+    return {p, [raw] { return static_cast<double>(raw->numIterations()); }};
+  }
+  if (name == "bit-star") {
+    if (options.range != 0)
+      throw std::invalid_argument("range: bit-star has no range parameter (expected 0)");
+    // k-nearest BIT* (OMPL 1.5 makes BITstar k-nearest by default and warns unless named so).
+    auto p = std::make_shared<og::BITstar>(si, "kBITstar");
+    og::BITstar* raw = p.get();
+    return {p, [raw] { return static_cast<double>(raw->numIterations()); }};
+  }
+  throw std::invalid_argument("planner: expected one of " + joined_names() + ", got \"" + name + "\"");
+}
+
+bool is_optimizing(const std::string& name) { return name != "rrt-connect"; }
+
+/// "motions INTEGER" -> "motions", "best cost REAL" -> "best_cost".
+std::string stat_key(const std::string& property) {
+  std::string key = property.substr(0, property.rfind(' '));
+  for (char& c : key) c = c == ' ' ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return key;
+}
+
+Path to_path(const og::PathGeometric& geometric, int dof) {
+  Path path(static_cast<Eigen::Index>(geometric.getStateCount()), dof);
+  for (std::size_t i = 0; i < geometric.getStateCount(); ++i) {
+    const double* q = geometric.getState(i)->as<RealState>()->values;
+    for (int j = 0; j < dof; ++j) path(static_cast<Eigen::Index>(i), j) = q[j];
+  }
+  return path;
+}
+
+}  // namespace
+
+const std::vector<std::string>& classical_planner_names() {
+  static const std::vector<std::string> names = {"rrt-connect", "rrt-star", "informed-rrt-star",
+                                                 "bit-star"};
+  return names;
+}
+
+PlanResult plan_classical(const CollisionChecker& checker, const Config& start, const Config& goal,
+                          const ClassicalPlannerOptions& options) {
+  PlanCall call(checker, start, goal, options.time_limit);
+  const auto& names = classical_planner_names();
+  if (std::find(names.begin(), names.end(), options.planner) == names.end())
+    throw std::invalid_argument("planner: expected one of " + joined_names() + ", got \"" +
+                                options.planner + "\"");
+  check_positive(options.resolution, "resolution");
+  if (!(std::isfinite(options.range) && options.range >= 0))
+    throw std::invalid_argument("range: expected a finite value >= 0 (0 = OMPL's default), got " +
+                                std::to_string(options.range));
+  ompl::msg::setLogLevel(log_level_of(options.log_level));
+
+  if (const auto status = call.endpoint_status()) return call.finish(*status);
+
+  const Robot& robot = checker.robot();
+  const int dof = robot.dof();
+  auto shared = std::make_shared<SamplerShared>();
+  shared->seed = options.seed;
+  auto space = std::make_shared<JointSpace>(robot, shared);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<CheckerValidity>(si.get(), checker));
+  si->setMotionValidator(std::make_shared<CheckerMotion>(si.get(), checker, options.resolution));
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start_state(space), goal_state(space);
+  for (int j = 0; j < dof; ++j) {
+    start_state[j] = start[j];
+    goal_state[j] = goal[j];
+  }
+  pdef->setStartAndGoalStates(start_state, goal_state);
+  if (is_optimizing(options.planner))
+    pdef->setOptimizationObjective(std::make_shared<JointPathLength>(si, shared));
+
+  PlannerHandle handle = make_planner(options, si, shared);
+  handle.planner->setProblemDefinition(pdef);
+  handle.planner->setup();
+
+  // The time limit covers the whole call; an iteration limit, when set, joins it.
+  ob::PlannerTerminationCondition ptc =
+      ob::timedPlannerTerminationCondition(std::max(0.0, call.deadline().remaining()));
+  bool iterations_ran_out = false;
+  if (options.max_iterations > 0) {
+    const double limit = options.max_iterations;
+    auto iterations = handle.iterations;
+    ptc = ob::plannerOrTerminationCondition(
+        ptc, ob::PlannerTerminationCondition([iterations, limit, &iterations_ran_out] {
+          return iterations_ran_out = iterations_ran_out || iterations() >= limit;
+        }));
+  }
+  if (call.deadline().remaining() > 0) handle.planner->solve(ptc);
+
+  std::map<std::string, double> stats;
+  for (const auto& [property, read] : handle.planner->getPlannerProgressProperties()) {
+    try {
+      const double value = std::stod(read());
+      if (std::isfinite(value)) stats[stat_key(property)] = value;
+    } catch (const std::exception&) {
+      // Not a number (e.g. "inf" cost before a solution): not a statistic.
+    }
+  }
+  stats["samples"] = static_cast<double>(shared->samples.load());
+  if (!stats.count("iterations")) stats["iterations"] = handle.iterations();
+  stats["simplified"] = 0;
+  stats["simplify_time"] = 0;
+
+  if (!pdef->hasExactSolution()) {
+    // Timeout only when the clock ended the search; the iteration limit or the planner giving
+    // up on its own is a failure.
+    const PlanStatus status = call.deadline().expired() && !iterations_ran_out ? PlanStatus::Timeout
+                                                                               : PlanStatus::Failed;
+    return call.finish(status, Path(), std::move(stats));
+  }
+
+  og::PathGeometric geometric(*pdef->getSolutionPath()->as<og::PathGeometric>());
+  Path path = to_path(geometric, dof);
+  if (options.simplify) {
+    const auto simplify_start = std::chrono::steady_clock::now();
+    SeededSimplifier simplifier(si);
+    if (options.seed) simplifier.seed(stream_seed(*options.seed, kSimplifierStream));
+    // OMPL's own routine (shortcuts, B-spline smoothing, vertex reduction, repeated while it
+    // helps) in the time left; at least one pass even when the budget is spent.
+    simplifier.simplify(geometric,
+                        ob::timedPlannerTerminationCondition(std::max(0.0, call.deadline().remaining())),
+                        /*atLeastOnce=*/true);
+    stats["simplify_time"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - simplify_start).count();
+    // Every edit was accepted by CheckerMotion; the full check is the contract's last word.
+    Path simplified = to_path(geometric, dof);
+    simplified.row(0) = start.transpose();
+    simplified.row(simplified.rows() - 1) = goal.transpose();
+    if (simplified.rows() >= 2 && checker.check_path(simplified, options.resolution)) {
+      path = std::move(simplified);
+      stats["simplified"] = 1;
+    }
+  }
+  path.row(0) = start.transpose();
+  path.row(path.rows() - 1) = goal.transpose();
+  if (path.rows() < 2 || (stats["simplified"] == 0 && !checker.check_path(path, options.resolution)))
+    return call.finish(PlanStatus::Failed, Path(), std::move(stats));
+  return call.finish(PlanStatus::Solved, std::move(path), std::move(stats));
+}
+
+}  // namespace simpnet
