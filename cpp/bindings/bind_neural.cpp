@@ -1,0 +1,226 @@
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "arrays.h"
+#include "simpnet/neural_planner.h"
+#include "simpnet/node_features.h"
+#include "simpnet/path_ops.h"
+#include "simpnet/sampler.h"
+
+namespace simpnet::bindings {
+
+namespace {
+
+template <typename T>
+py::array_t<T> copy_array(const T* data, std::vector<py::ssize_t> shape) {
+  py::array_t<T> out(shape);
+  std::copy_n(data, out.size(), out.mutable_data());
+  return out;
+}
+
+std::string shape_string(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// The Python backend: any callable
+//   fn(node_features, q, q_target, obstacles, obstacle_mask, seed) -> (B, dof) array
+// (float32 numpy arrays in, the shapes of docs/sampler_contract.md). The planner runs without
+// the GIL; propose() takes it only around the call and the conversions.
+class PythonSampler : public Sampler {
+ public:
+  PythonSampler(py::object fn, FeatureKind kind, int max_obstacles)
+      : fn_(std::move(fn)), kind_(kind), max_obstacles_(max_obstacles) {}
+
+  FeatureKind feature_kind() const override { return kind_; }
+  int max_obstacles() const override { return max_obstacles_; }
+
+  void propose(const SamplerQuery& q, float* out) override {
+    py::gil_scoped_acquire gil;
+    try {
+      const py::ssize_t b = q.batch, dof = q.dof, f = q.features, n = q.obstacles;
+      py::array_t<bool> mask({b, n});
+      for (py::ssize_t i = 0; i < b * n; ++i) mask.mutable_data()[i] = q.mask[i] != 0;
+      py::object result = fn_(copy_array(q.node_features, {b, dof, f}), copy_array(q.q, {b, dof}),
+                              copy_array(q.q_target, {b, dof}), copy_array(q.boxes, {b, n, 6}),
+                              mask, py::int_(q.seed));
+      py::array raw;
+      try {
+        raw = py::module_::import("numpy").attr("asarray")(result, "float32");
+      } catch (py::error_already_set& e) {
+        throw SamplerError(SamplerError::Kind::BadShape,
+                           std::string("sampler output: expected a (B, dof) array of numbers (") +
+                               e.what() + ")");
+      }
+      auto values = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(raw);
+      if (!values || values.ndim() != 2 || values.shape(0) != b || values.shape(1) != dof)
+        throw SamplerError(SamplerError::Kind::BadShape,
+                           "sampler output: expected shape (" + std::to_string(b) + ", " +
+                               std::to_string(dof) + "), got " + shape_string(raw));
+      std::copy_n(values.data(), b * dof, out);
+    } catch (py::error_already_set& e) {
+      // A Python exception raised by the sampler (released here, GIL held). An exception with an
+      // integer `sampler_error` attribute (simpnet.neural.SamplerOutputError) names its kind.
+      SamplerError::Kind kind = SamplerError::Kind::Exception;
+      const py::object value = e.value();
+      if (value && py::hasattr(value, "sampler_error")) {
+        try {
+          const int code = value.attr("sampler_error").cast<int>();
+          if (code == 2) kind = SamplerError::Kind::NonFinite;
+          if (code == 3) kind = SamplerError::Kind::BadShape;
+        } catch (const py::cast_error&) {
+        }
+      }
+      throw SamplerError(kind, kind == SamplerError::Kind::Exception
+                                   ? std::string("sampler raised ") + e.what()
+                                   : std::string(py::str(value)));
+    }
+  }
+
+ private:
+  py::object fn_;
+  FeatureKind kind_;
+  int max_obstacles_;
+};
+
+py::array_t<float> features_array(const Robot& robot, FeatureKind kind, const RowMatrix& q,
+                                  const RowMatrix& q_goal) {
+  const py::ssize_t n = q.rows(), dof = robot.dof(), f = feature_count(kind);
+  py::array_t<float> out({n, dof, f});
+  float* data = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    std::vector<double> scratch(node_features_scratch_size(robot.dof()));
+    for (py::ssize_t i = 0; i < n; ++i)
+      node_features(robot, kind, q.row(i).data(), q_goal.row(q_goal.rows() == 1 ? 0 : i).data(),
+                    data + i * dof * f, scratch.data());
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_neural(py::module_& m) {
+  m.def("feature_count", [](const std::string& kind) { return feature_count(parse_feature_kind(kind, "kind")); },
+        py::arg("kind"), "Node features per joint: 16 ('full'), 6 ('relaxed') or 0 ('none').");
+  m.def(
+      "node_features",
+      [](const Robot& robot, const py::object& q, const py::object& q_goal, const std::string& kind) {
+        const FeatureKind k = parse_feature_kind(kind, "kind");
+        RowMatrix a = to_config(q, robot.dof(), "q").transpose();
+        RowMatrix b = to_config(q_goal, robot.dof(), "q_goal").transpose();
+        py::array_t<float> batch = features_array(robot, k, a, b);
+        return batch.attr("reshape")(robot.dof(), feature_count(k));
+      },
+      py::arg("robot"), py::arg("q"), py::arg("q_goal"), py::arg("kind") = "full",
+      R"doc(The (dof, F) float32 node features of state q towards q_goal (SPEC.md section 4), the
+same definition the neural planner feeds its sampler. kind "full" (F = 16): joint-origin position
+x_t (3), x_goal (3), |x_goal - x_t| (3), ||x_goal - x_t|| (1), sin q_t, cos q_t, sin q_goal,
+cos q_goal, |sin q_goal - sin q_t|, |cos q_goal - cos q_t|; "relaxed" (F = 6): the six angle
+terms; "none" (F = 0).)doc");
+  m.def(
+      "node_features_batch",
+      [](const Robot& robot, const py::object& q, const py::object& q_goal, const std::string& kind) {
+        const FeatureKind k = parse_feature_kind(kind, "kind");
+        const RowMatrix a = to_matrix(q, robot.dof(), "q");
+        RowMatrix b;
+        if (as_array(q_goal, "q_goal").ndim() == 1)
+          b = to_config(q_goal, robot.dof(), "q_goal").transpose();
+        else
+          b = to_matrix(q_goal, robot.dof(), "q_goal");
+        if (b.rows() != 1 && b.rows() != a.rows())
+          throw py::value_error("q_goal: expected shape (" + std::to_string(a.rows()) + ", " +
+                                std::to_string(robot.dof()) + ") or (" + std::to_string(robot.dof()) +
+                                ",), got (" + std::to_string(b.rows()) + ", " +
+                                std::to_string(robot.dof()) + ")");
+        return features_array(robot, k, a, b);
+      },
+      py::arg("robot"), py::arg("q"), py::arg("q_goal"), py::arg("kind") = "full",
+      "(N, dof, F) float32 node features of (N, dof) states towards (N, dof) goals (or one (dof,) "
+      "goal for all); see node_features.");
+  m.def(
+      "contract_path",
+      [](const CollisionChecker& c, const py::object& path, double resolution) {
+        const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
+        RowMatrix out;
+        {
+          py::gil_scoped_release release;
+          out = contract_path(c, p, resolution);
+        }
+        return to_numpy(out);
+      },
+      py::arg("checker"), py::arg("path"), py::arg("resolution") = 0.05,
+      R"doc(Lazy states contraction: from each kept waypoint, jump to the farthest later waypoint
+it reaches collision-free at `resolution` and drop those between. Keeps both ends, never
+lengthens the path and never makes a valid path invalid.)doc");
+  m.def(
+      "drop_invalid_states",
+      [](const CollisionChecker& c, const py::object& path) {
+        const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
+        RowMatrix out;
+        {
+          py::gil_scoped_release release;
+          out = drop_invalid_states(c, p);
+        }
+        return to_numpy(out);
+      },
+      py::arg("checker"), py::arg("path"),
+      "The waypoints of `path` that are valid states (the first and last always kept).");
+  m.def(
+      "plan_neural",
+      [](const CollisionChecker& checker, const py::object& start, const py::object& goal,
+         const py::object& sampler, const std::string& feature_kind, int max_obstacles,
+         double time_limit, std::optional<unsigned> seed, int max_steps, double resolution,
+         int replan_attempts, std::vector<double> replan_resolutions, bool try_direct,
+         bool fallback, double fallback_time, int proposals, const py::object& obstacles) {
+        const int dof = checker.robot().dof();
+        const Config s = to_config(start, dof, "start");
+        const Config g = to_config(goal, dof, "goal");
+        if (!PyCallable_Check(sampler.ptr()))
+          throw py::value_error("sampler: expected a callable (node_features, q, q_target, "
+                                "obstacles, obstacle_mask, seed) -> (B, dof) array");
+        if (max_obstacles < 0)
+          throw py::value_error("max_obstacles: expected an integer >= 0 (0 = any count)");
+        NeuralPlannerOptions options;
+        options.time_limit = time_limit;
+        options.seed = seed;
+        options.max_steps = max_steps;
+        options.resolution = resolution;
+        options.replan_attempts = replan_attempts;
+        options.replan_resolutions = std::move(replan_resolutions);
+        options.try_direct = try_direct;
+        options.fallback = fallback;
+        options.fallback_time = fallback_time;
+        options.proposals = proposals;
+        if (!obstacles.is_none()) {
+          RowMatrix boxes = to_matrix(obstacles, 6, "obstacles");
+          options.obstacles = boxes.rows() > 0 ? boxes : RowMatrix(0, 6);
+        }
+        PythonSampler backend(sampler, parse_feature_kind(feature_kind), max_obstacles);
+        std::string message;
+        PlanResult result;
+        {
+          py::gil_scoped_release release;
+          result = plan_neural(checker, s, g, backend, options, &message);
+        }
+        return py::make_tuple(std::move(result), message);
+      },
+      py::arg("checker"), py::arg("start"), py::arg("goal"), py::arg("sampler"), py::kw_only(),
+      py::arg("feature_kind") = "full", py::arg("max_obstacles") = 0, py::arg("time_limit") = 5.0,
+      py::arg("seed") = py::none(), py::arg("max_steps") = 300, py::arg("resolution") = 0.05,
+      py::arg("replan_attempts") = 5,
+      py::arg("replan_resolutions") = std::vector<double>{0.04, 0.04, 0.03, 0.02, 0.02},
+      py::arg("try_direct") = true, py::arg("fallback") = false, py::arg("fallback_time") = 1.0,
+      py::arg("proposals") = 1, py::arg("obstacles") = py::none(),
+      R"doc(The bidirectional neural planner (SPEC.md section 5) with a Python sampler callable
+`sampler(node_features, q, q_target, obstacles, obstacle_mask, seed) -> (B, dof)` (float32 numpy
+in, see docs/sampler_contract.md). Runs with the GIL released; the GIL is taken only around each
+sampler call. Returns (PlanResult, message): message is '' unless the sampler failed, in which
+case the status is "failed" and stats["sampler_error"] is 1 (it raised), 2 (non-finite output)
+or 3 (wrong shape). Use simpnet.neural.plan_neural for TorchScript files.)doc");
+}
+
+}  // namespace simpnet::bindings

@@ -1,0 +1,68 @@
+#pragma once
+// MPNet's bidirectional neural planner, SIMPNet's Algorithm 1 (SPEC.md section 5).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "simpnet/collision_checker.h"
+#include "simpnet/plan_result.h"
+#include "simpnet/sampler.h"
+#include "simpnet/types.h"
+
+namespace simpnet {
+
+/// Settings of one neural plan call (defaults: SPEC.md section 5).
+struct NeuralPlannerOptions {
+  /// Sampler steps per bidirectional search (step 2): the first search and every replanned
+  /// segment each get this many. The loop never stops early on a failed step.
+  int max_steps = 300;
+  /// Collision resolution in radians (joint-space L2): the full-path check and the success
+  /// criterion, and the steering resolution of the first search and its contraction.
+  double resolution = 0.05;
+  /// Replanning rounds after the first full-path check fails (step 5).
+  int replan_attempts = 5;
+  /// Steering resolution of replanning round i (the last entry repeats); each > 0.
+  std::vector<double> replan_resolutions{0.04, 0.04, 0.03, 0.02, 0.02};
+  /// Try the straight segment start -> goal before asking the network.
+  bool try_direct = true;
+  /// Hybrid fallback: a segment the network cannot join during replanning is handed to OMPL
+  /// RRTConnect (plan_classical) with at most `fallback_time` seconds.
+  bool fallback = false;
+  double fallback_time = 1.0;
+  /// Proposals per sampler call (batch k). With k > 1 the planner keeps the valid proposal
+  /// nearest the target (the first proposal when none is valid).
+  int proposals = 1;
+  /// Wall-clock budget of the whole call (> 0 s); checked after every sampler call, so a slow
+  /// sampler overruns it by at most one call.
+  double time_limit = 5.0;
+  /// Seeds the planner's generator, which draws each sampler call's seed (SamplerQuery::seed)
+  /// and the fallback's seed. Unset: a random seed.
+  std::optional<unsigned> seed;
+  /// Boxes the sampler sees, rows [cx, cy, cz, L, W, H]. Unset: every box of the checker's
+  /// scene (Scene::boxes()). Collision checking always uses the whole scene.
+  std::optional<RowMatrix> obstacles;
+};
+
+/// Throws std::invalid_argument naming the field unless every option is in range.
+void validate(const NeuralPlannerOptions& options);
+
+/// Plans from `start` to `goal`, asking `sampler` for the states of two chains grown from each
+/// end, then contraction, the full check and replanning (SPEC.md section 5).
+///
+/// Misuse throws std::invalid_argument (shapes, non-finite values, a goal out of bounds, bad
+/// options, more boxes than the sampler's max_obstacles()). Outcomes are statuses: Solved (the
+/// path passes check_path at options.resolution), InvalidStart / InvalidGoal, Timeout (the
+/// budget ran out), Failed (no valid path after every replanning round, or the sampler failed:
+/// then stats["sampler_error"] is SamplerError::code() and `message`, when given, says why).
+///
+/// Stats, besides PlanCall's collision_checks and motion_checks: "steps" (states appended to
+/// the chains), "network_calls" (sampler calls), "samples" (proposals received), "replans"
+/// (replanning rounds run), "direct" (1 when the straight segment solved it),
+/// "fallback_used" (segments joined by the fallback), "fallback_calls", "sampler_error" (0 or
+/// the code), "sampler_time" (s spent inside the sampler).
+/// Thread-safe as far as the sampler is: the planner shares nothing else but the checker.
+PlanResult plan_neural(const CollisionChecker& checker, const Config& start, const Config& goal,
+                       Sampler& sampler, const NeuralPlannerOptions& options = {},
+                       std::string* message = nullptr);
+
+}  // namespace simpnet

@@ -1,0 +1,282 @@
+#include "simpnet/neural_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <utility>
+
+#include "simpnet/motion.h"
+#include "simpnet/node_features.h"
+#include "simpnet/ompl_planner.h"
+#include "simpnet/path_ops.h"
+
+namespace simpnet {
+
+void validate(const NeuralPlannerOptions& o) {
+  if (o.max_steps < 1)
+    throw std::invalid_argument("max_steps: expected an integer >= 1, got " + std::to_string(o.max_steps));
+  check_positive(o.resolution, "resolution");
+  if (o.replan_attempts < 0)
+    throw std::invalid_argument("replan_attempts: expected an integer >= 0, got " +
+                                std::to_string(o.replan_attempts));
+  if (o.replan_attempts > 0 && o.replan_resolutions.empty())
+    throw std::invalid_argument("replan_resolutions: expected at least one resolution when "
+                                "replan_attempts > 0");
+  for (double r : o.replan_resolutions) check_positive(r, "replan_resolutions");
+  check_positive(o.fallback_time, "fallback_time");
+  if (o.proposals < 1)
+    throw std::invalid_argument("proposals: expected an integer >= 1, got " + std::to_string(o.proposals));
+  check_positive(o.time_limit, "time_limit");
+  if (o.obstacles) {
+    if (o.obstacles->rows() > 0 && o.obstacles->cols() != 6)
+      throw std::invalid_argument("obstacles: expected shape (n, 6) [cx, cy, cz, L, W, H], got (" +
+                                  std::to_string(o.obstacles->rows()) + ", " +
+                                  std::to_string(o.obstacles->cols()) + ")");
+    if (!o.obstacles->allFinite())
+      throw std::invalid_argument("obstacles: expected finite values (NaN or inf given)");
+  }
+}
+
+namespace {
+
+// The state of one plan call: the sampler's input buffers (allocated once), the generator and
+// the counters. Everything shared with other planners (checks, contraction, timing, result)
+// comes from CollisionChecker, path_ops and PlanCall.
+class NeuralSearch {
+ public:
+  enum class Outcome { Joined, Exhausted, Timeout };
+
+  NeuralSearch(const CollisionChecker& checker, Sampler& sampler, const NeuralPlannerOptions& options,
+               const RowMatrix& boxes, const Deadline& deadline)
+      : checker_(checker), robot_(checker.robot()), sampler_(sampler), options_(options),
+        deadline_(deadline), dof_(robot_.dof()), k_(options.proposals),
+        features_(feature_count(sampler.feature_kind())) {
+    const int real = static_cast<int>(boxes.rows());
+    const int slots = sampler.max_obstacles() > 0 ? sampler.max_obstacles() : real;
+    if (real > slots)
+      throw std::invalid_argument("obstacles: the sampler takes at most " + std::to_string(slots) +
+                                  " boxes, got " + std::to_string(real));
+    n_obs_ = slots;
+    node_features_.assign(static_cast<std::size_t>(k_) * dof_ * features_, 0.0f);
+    q_.assign(static_cast<std::size_t>(k_) * dof_, 0.0f);
+    q_target_.assign(q_.size(), 0.0f);
+    boxes_.assign(static_cast<std::size_t>(k_) * n_obs_ * 6, 0.0f);
+    mask_.assign(static_cast<std::size_t>(k_) * n_obs_, 0);
+    out_.assign(q_.size(), 0.0f);
+    scratch_.assign(node_features_scratch_size(dof_), 0.0);
+    for (int b = 0; b < k_; ++b)
+      for (int i = 0; i < real; ++i) {
+        for (int c = 0; c < 6; ++c)
+          boxes_[(static_cast<std::size_t>(b) * n_obs_ + i) * 6 + c] = static_cast<float>(boxes(i, c));
+        mask_[static_cast<std::size_t>(b) * n_obs_ + i] = 1;
+      }
+    if (options.seed) {
+      rng_.seed(*options.seed);
+    } else {
+      std::random_device device;
+      rng_.seed((static_cast<std::uint64_t>(device()) << 32) ^ device());
+    }
+  }
+
+  std::uint64_t draw_seed() { return rng_(); }
+
+  // One sampler call from `q` towards `target`; throws SamplerError when it gives no answer.
+  Config propose(const Config& q, const Config& target) {
+    node_features(robot_, sampler_.feature_kind(), q.data(), target.data(), node_features_.data(),
+                  scratch_.data());
+    const std::size_t per_row = static_cast<std::size_t>(dof_) * features_;
+    for (int b = 0; b < k_; ++b) {
+      if (b > 0)
+        std::copy_n(node_features_.begin(), per_row, node_features_.begin() + b * per_row);
+      for (int j = 0; j < dof_; ++j) {
+        q_[static_cast<std::size_t>(b) * dof_ + j] = static_cast<float>(q[j]);
+        q_target_[static_cast<std::size_t>(b) * dof_ + j] = static_cast<float>(target[j]);
+      }
+    }
+    SamplerQuery query;
+    query.batch = k_;
+    query.dof = dof_;
+    query.features = features_;
+    query.obstacles = n_obs_;
+    query.node_features = node_features_.data();
+    query.q = q_.data();
+    query.q_target = q_target_.data();
+    query.boxes = boxes_.data();
+    query.mask = mask_.data();
+    query.seed = draw_seed();
+    const double t0 = deadline_.elapsed();
+    try {
+      ++network_calls;
+      sampler_.propose(query, out_.data());
+    } catch (const SamplerError&) {
+      sampler_time += deadline_.elapsed() - t0;
+      throw;
+    } catch (const std::exception& e) {
+      sampler_time += deadline_.elapsed() - t0;
+      throw SamplerError(SamplerError::Kind::Exception, std::string("sampler raised: ") + e.what());
+    }
+    sampler_time += deadline_.elapsed() - t0;
+    samples += k_;
+    for (float v : out_)
+      if (!std::isfinite(v))
+        throw SamplerError(SamplerError::Kind::NonFinite,
+                           "sampler returned non-finite values (NaN or inf)");
+    int best = 0;
+    if (k_ > 1) {
+      double best_distance = std::numeric_limits<double>::infinity();
+      Config candidate(dof_);
+      for (int b = 0; b < k_; ++b) {
+        for (int j = 0; j < dof_; ++j) candidate[j] = out_[static_cast<std::size_t>(b) * dof_ + j];
+        if (!checker_.is_valid(candidate)) continue;
+        const double d = distance(candidate, target);
+        if (d < best_distance) best_distance = d, best = b;
+      }
+    }
+    Config next(dof_);
+    for (int j = 0; j < dof_; ++j) next[j] = out_[static_cast<std::size_t>(best) * dof_ + j];
+    return next;
+  }
+
+  // SPEC step 2 between `a` (start side) and `b` (goal side): grows the two chains
+  // alternately until the heads join by a collision-free segment at `resolution`.
+  Outcome bidirectional(const Config& a, const Config& b, double resolution, std::vector<Config>* path) {
+    std::vector<Config> grow{a}, other{b};
+    bool grow_is_start = true;
+    for (int step = 0; step < options_.max_steps; ++step) {
+      if (deadline_.expired()) return Outcome::Timeout;
+      Config next = propose(grow.back(), other.back());
+      ++steps;
+      grow.push_back(std::move(next));
+      if (deadline_.expired()) return Outcome::Timeout;
+      if (checker_.check_motion(grow.back(), other.back(), resolution)) {
+        const std::vector<Config>& from_start = grow_is_start ? grow : other;
+        const std::vector<Config>& from_goal = grow_is_start ? other : grow;
+        path->assign(from_start.begin(), from_start.end());
+        path->insert(path->end(), from_goal.rbegin(), from_goal.rend());
+        return Outcome::Joined;
+      }
+      std::swap(grow, other);
+      grow_is_start = !grow_is_start;
+    }
+    return Outcome::Exhausted;
+  }
+
+  double steps = 0, network_calls = 0, samples = 0, sampler_time = 0;
+
+ private:
+  const CollisionChecker& checker_;
+  const Robot& robot_;
+  Sampler& sampler_;
+  const NeuralPlannerOptions& options_;
+  const Deadline& deadline_;
+  const int dof_, k_, features_;
+  int n_obs_ = 0;
+  std::vector<float> node_features_, q_, q_target_, boxes_, out_;
+  std::vector<std::uint8_t> mask_;
+  std::vector<double> scratch_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace
+
+PlanResult plan_neural(const CollisionChecker& checker, const Config& start, const Config& goal,
+                       Sampler& sampler, const NeuralPlannerOptions& options, std::string* message) {
+  PlanCall call(checker, start, goal, options.time_limit);
+  validate(options);
+  const RowMatrix boxes = options.obstacles ? *options.obstacles : checker.scene().boxes();
+  NeuralSearch search(checker, sampler, options, boxes.rows() > 0 ? boxes : RowMatrix(0, 6),
+                      call.deadline());
+  std::map<std::string, double> stats{{"steps", 0}, {"network_calls", 0}, {"samples", 0},
+                                      {"replans", 0}, {"direct", 0}, {"fallback_used", 0},
+                                      {"fallback_calls", 0}, {"sampler_error", 0},
+                                      {"sampler_time", 0}};
+  double replans = 0, fallback_used = 0, fallback_calls = 0;
+  auto finish = [&](PlanStatus status, const std::vector<Config>& path = {}) {
+    stats["steps"] = search.steps;
+    stats["network_calls"] = search.network_calls;
+    stats["samples"] = search.samples;
+    stats["sampler_time"] = search.sampler_time;
+    stats["replans"] = replans;
+    stats["fallback_used"] = fallback_used;
+    stats["fallback_calls"] = fallback_calls;
+    return call.finish(status, path.empty() ? Path() : to_path(path), stats);
+  };
+  if (message) message->clear();
+
+  if (auto status = call.endpoint_status()) return finish(*status);
+  if (options.try_direct && checker.check_motion(start, goal, options.resolution)) {
+    stats["direct"] = 1;
+    return finish(PlanStatus::Solved, {start, goal});
+  }
+
+  const Deadline& deadline = call.deadline();
+  // Hybrid fallback: OMPL RRTConnect joins `from` -> `to` (both valid states) within what is
+  // left of fallback_time and the budget; appends the states after `from` on success.
+  auto fallback = [&](const Config& from, const Config& to, double resolution,
+                      std::vector<Config>* out) {
+    if (!options.fallback || deadline.expired()) return false;
+    ClassicalPlannerOptions classical;
+    classical.planner = "rrt-connect";
+    classical.time_limit = std::min(options.fallback_time, deadline.remaining());
+    classical.seed = static_cast<unsigned>(search.draw_seed());
+    classical.resolution = resolution;
+    if (!(classical.time_limit > 0)) return false;
+    ++fallback_calls;
+    const PlanResult joined = plan_classical(checker, from, to, classical);
+    if (!joined.success()) return false;
+    ++fallback_used;
+    for (Eigen::Index row = 1; row < joined.path.rows(); ++row)
+      out->emplace_back(joined.path.row(row).transpose());
+    return true;
+  };
+  try {
+    std::vector<Config> path;
+    switch (search.bidirectional(start, goal, options.resolution, &path)) {
+      case NeuralSearch::Outcome::Timeout: return finish(PlanStatus::Timeout);
+      case NeuralSearch::Outcome::Exhausted:
+        path = {start};
+        if (!fallback(start, goal, options.resolution, &path))
+          return finish(deadline.expired() ? PlanStatus::Timeout : PlanStatus::Failed);
+        break;
+      case NeuralSearch::Outcome::Joined: break;
+    }
+    path = contract_path(checker, path, options.resolution);
+    for (int attempt = 0;; ++attempt) {
+      if (checker.first_invalid_segment(to_path(path), options.resolution) < 0)
+        return finish(PlanStatus::Solved, path);
+      if (attempt >= options.replan_attempts) return finish(PlanStatus::Failed);
+      if (deadline.expired()) return finish(PlanStatus::Timeout);
+      ++replans;
+      const double r = options.replan_resolutions[std::min<std::size_t>(
+          static_cast<std::size_t>(attempt), options.replan_resolutions.size() - 1)];
+      path = drop_invalid_states(checker, path);
+      std::vector<Config> repaired{path.front()};
+      for (std::size_t i = 1; i < path.size(); ++i) {
+        const Config& from = path[i - 1];
+        const Config& to = path[i];
+        if (checker.check_motion(from, to, r)) {
+          repaired.push_back(to);
+          continue;
+        }
+        std::vector<Config> piece;
+        const NeuralSearch::Outcome outcome = search.bidirectional(from, to, r, &piece);
+        if (outcome == NeuralSearch::Outcome::Timeout) return finish(PlanStatus::Timeout);
+        if (outcome == NeuralSearch::Outcome::Joined) {
+          repaired.insert(repaired.end(), piece.begin() + 1, piece.end());
+          continue;
+        }
+        if (fallback(from, to, r, &repaired)) continue;
+        repaired.push_back(to);  // left broken: the next round retries it at a finer resolution
+      }
+      path = contract_path(checker, repaired, r);
+    }
+  } catch (const SamplerError& e) {
+    stats["sampler_error"] = e.code();
+    if (message) *message = e.what();
+    return finish(PlanStatus::Failed);
+  }
+}
+
+}  // namespace simpnet

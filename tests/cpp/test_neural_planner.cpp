@@ -1,0 +1,509 @@
+// The neural planner (SPEC.md section 5) with C++ samplers whose behaviour is known: a step
+// toward the target, a detour-finding local sampler, samplers that fail (NaN, throw, slow),
+// plus node features and the shared path operations.
+#include <gtest/gtest.h>
+
+#include <simpnet/collision_checker.h>
+#include <simpnet/motion.h>
+#include <simpnet/neural_planner.h>
+#include <simpnet/node_features.h>
+#include <simpnet/path_ops.h>
+#include <simpnet/robot.h>
+#include <simpnet/sampler.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <thread>
+
+#include "complex_workspace.h"
+
+namespace simpnet {
+namespace {
+
+const Robot& ur5e() {
+  static const Robot robot = Robot::ur5e();
+  return robot;
+}
+
+Config arm(double pan, double lift = -1.2) {
+  Config q(6);
+  q << pan, lift, 1.2, -1.57, -1.57, 0.0;
+  return q;
+}
+
+/// A 0.12 x 0.12 x 0.5 m pillar that the wrist hits when the arm pans from -1 to +1 through 0;
+/// lifting the shoulder by 0.1 rad clears it.
+Scene pillar_scene() {
+  Scene scene;
+  scene.add_box({-0.62, -0.13, 0.25}, {0.12, 0.12, 0.5});
+  return scene;
+}
+
+/// The table slabs and the four table objects (the simple family, the authors' unseen layout).
+Scene simple_workspace() {
+  Scene scene;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto& b = bench::kComplexBoxes[i];
+    scene.add_box({b[0], b[1], b[2]}, {b[3], b[4], b[5]});
+  }
+  return scene;
+}
+
+Config from_floats(const float* v, int dof) {
+  Config q(dof);
+  for (int j = 0; j < dof; ++j) q[j] = v[j];
+  return q;
+}
+
+/// Moves a fixed fraction of the way toward the target (capped at `max_step` rad).
+class StepTowardSampler : public Sampler {
+ public:
+  explicit StepTowardSampler(double fraction = 0.5, double max_step = 10.0,
+                             FeatureKind kind = FeatureKind::Full)
+      : fraction_(fraction), max_step_(max_step), kind_(kind) {}
+  FeatureKind feature_kind() const override { return kind_; }
+  void propose(const SamplerQuery& q, float* out) override {
+    ++calls;
+    for (int b = 0; b < q.batch; ++b) {
+      const Config from = from_floats(q.q + b * q.dof, q.dof);
+      const Config to = from_floats(q.q_target + b * q.dof, q.dof);
+      Config d = to - from;
+      double t = fraction_;
+      if (d.norm() * t > max_step_) t = max_step_ / d.norm();
+      const Config next = from + t * d;
+      for (int j = 0; j < q.dof; ++j) out[b * q.dof + j] = static_cast<float>(next[j]);
+    }
+  }
+  std::atomic<int> calls{0};
+
+ private:
+  double fraction_, max_step_;
+  FeatureKind kind_;
+};
+
+/// A local sampler: steps `step` rad toward the target when that motion is free, else the free
+/// random step (seeded by the query) that ends nearest the target.
+class DetourSampler : public Sampler {
+ public:
+  DetourSampler(const CollisionChecker& checker, double step = 0.3) : checker_(checker), step_(step) {}
+  FeatureKind feature_kind() const override { return FeatureKind::Relaxed; }
+  void propose(const SamplerQuery& q, float* out) override {
+    std::mt19937_64 rng(q.seed);
+    std::normal_distribution<double> normal;
+    for (int b = 0; b < q.batch; ++b) {
+      const Config from = from_floats(q.q + b * q.dof, q.dof);
+      const Config to = from_floats(q.q_target + b * q.dof, q.dof);
+      Config best = from + std::min(1.0, step_ / std::max(1e-9, distance(from, to))) * (to - from);
+      if (!checker_.check_motion(from, best, 0.05)) {
+        double best_distance = std::numeric_limits<double>::infinity();
+        for (int trial = 0; trial < 60; ++trial) {
+          Config dir(q.dof);
+          for (int j = 0; j < q.dof; ++j) dir[j] = normal(rng);
+          const Config cand = from + step_ * dir.normalized();
+          if (!checker_.check_motion(from, cand, 0.05)) continue;
+          const double dd = distance(cand, to);
+          if (dd < best_distance) best_distance = dd, best = cand;
+        }
+      }
+      for (int j = 0; j < q.dof; ++j) out[b * q.dof + j] = static_cast<float>(best[j]);
+    }
+  }
+
+ private:
+  const CollisionChecker& checker_;
+  double step_;
+};
+
+/// Answers its first call with a fixed state (a jump that crosses the pillar), then delegates.
+class JumpThenSampler : public Sampler {
+ public:
+  JumpThenSampler(Config jump, Sampler& then) : jump_(std::move(jump)), then_(then) {}
+  FeatureKind feature_kind() const override { return then_.feature_kind(); }
+  void propose(const SamplerQuery& q, float* out) override {
+    if (!jumped_.exchange(true)) {
+      for (int b = 0; b < q.batch; ++b)
+        for (int j = 0; j < q.dof; ++j) out[b * q.dof + j] = static_cast<float>(jump_[j]);
+      return;
+    }
+    then_.propose(q, out);
+  }
+
+ private:
+  Config jump_;
+  Sampler& then_;
+  std::atomic<bool> jumped_{false};
+};
+
+class NanSampler : public Sampler {
+ public:
+  FeatureKind feature_kind() const override { return FeatureKind::None; }
+  void propose(const SamplerQuery& q, float* out) override {
+    for (int i = 0; i < q.batch * q.dof; ++i) out[i] = std::numeric_limits<float>::quiet_NaN();
+  }
+};
+
+class ThrowingSampler : public Sampler {
+ public:
+  FeatureKind feature_kind() const override { return FeatureKind::None; }
+  void propose(const SamplerQuery&, float*) override { throw std::runtime_error("model exploded"); }
+};
+
+/// Random garbage in [-pi, pi] (never joins anything on purpose), optionally slow.
+class GarbageSampler : public Sampler {
+ public:
+  explicit GarbageSampler(double delay_s = 0.0) : delay_s_(delay_s) {}
+  FeatureKind feature_kind() const override { return FeatureKind::None; }
+  void propose(const SamplerQuery& q, float* out) override {
+    if (delay_s_ > 0) std::this_thread::sleep_for(std::chrono::duration<double>(delay_s_));
+    std::mt19937_64 rng(q.seed);
+    std::uniform_real_distribution<float> u(-3.14f, 3.14f);
+    for (int i = 0; i < q.batch * q.dof; ++i) out[i] = u(rng);
+  }
+
+ private:
+  double delay_s_;
+};
+
+NeuralPlannerOptions no_direct() {
+  NeuralPlannerOptions o;
+  o.try_direct = false;
+  o.seed = 7;
+  return o;
+}
+
+// ---------------------------------------------------------------- node features
+
+TEST(NeuralFeatures, FullMatchesKinematicsAndFormula) {
+  const Robot& robot = ur5e();
+  Config q(6), g(6);
+  q << 0.3, -1.1, 0.9, -0.2, 1.4, -2.0;
+  g << -0.5, -0.4, 1.7, 0.6, -1.0, 2.5;
+  std::vector<float> f(6 * kFullFeatures);
+  node_features(robot, FeatureKind::Full, q.data(), g.data(), f.data());
+  const RowMatrix x = robot.joint_positions(q), xg = robot.joint_positions(g);
+  for (int i = 0; i < 6; ++i) {
+    const float* n = f.data() + i * kFullFeatures;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(n[k], x(i, k), 1e-6);
+      EXPECT_NEAR(n[3 + k], xg(i, k), 1e-6);
+      EXPECT_NEAR(n[6 + k], std::abs(xg(i, k) - x(i, k)), 1e-6);
+    }
+    EXPECT_NEAR(n[9], (xg.row(i) - x.row(i)).norm(), 1e-6);
+    EXPECT_NEAR(n[10], std::sin(q[i]), 1e-6);
+    EXPECT_NEAR(n[11], std::cos(q[i]), 1e-6);
+    EXPECT_NEAR(n[12], std::sin(g[i]), 1e-6);
+    EXPECT_NEAR(n[13], std::cos(g[i]), 1e-6);
+    EXPECT_NEAR(n[14], std::abs(std::sin(g[i]) - std::sin(q[i])), 1e-6);
+    EXPECT_NEAR(n[15], std::abs(std::cos(g[i]) - std::cos(q[i])), 1e-6);
+  }
+  std::vector<float> relaxed(6 * kRelaxedFeatures);
+  node_features(robot, FeatureKind::Relaxed, q.data(), g.data(), relaxed.data());
+  for (int i = 0; i < 6; ++i)
+    for (int k = 0; k < 6; ++k) EXPECT_EQ(relaxed[i * 6 + k], f[i * 16 + 10 + k]);
+}
+
+TEST(NeuralFeatures, KindNamesAndCounts) {
+  EXPECT_EQ(feature_count(FeatureKind::Full), 16);
+  EXPECT_EQ(feature_count(FeatureKind::Relaxed), 6);
+  EXPECT_EQ(feature_count(FeatureKind::None), 0);
+  for (FeatureKind k : {FeatureKind::Full, FeatureKind::Relaxed, FeatureKind::None})
+    EXPECT_EQ(parse_feature_kind(to_string(k)), k);
+  EXPECT_THROW(parse_feature_kind("fk"), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------- path operations
+
+TEST(NeuralPathOps, ContractionNeverLengthensNorBreaksAPath) {
+  const Robot& robot = ur5e();
+  const CollisionChecker checker(robot, simple_workspace());
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  int valid_paths = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    // A wiggly path around a straight line between two valid states.
+    Config a = arm(-0.4 + 0.02 * trial), b = arm(0.5 - 0.01 * trial, -1.5);
+    std::vector<Config> path{a};
+    for (int k = 1; k < 8; ++k) {
+      Config q = a + (b - a) * (k / 8.0);
+      for (int j = 0; j < 6; ++j) q[j] += noise(rng);
+      path.push_back(q);
+    }
+    path.push_back(b);
+    const Path before = to_path(path);
+    const bool was_valid = checker.check_path(before, 0.05);
+    valid_paths += was_valid;
+    const Path after = contract_path(checker, before, 0.05);
+    EXPECT_LE(path_length(after), path_length(before) + 1e-9);
+    EXPECT_LE(path_cost(after), path_cost(before) + 1e-9);
+    EXPECT_EQ(after.row(0), before.row(0));
+    EXPECT_EQ(after.row(after.rows() - 1), before.row(before.rows() - 1));
+    if (was_valid) {
+      EXPECT_TRUE(checker.check_path(after, 0.05));
+    }
+    // A subsequence of the input.
+    Eigen::Index k = 0;
+    for (Eigen::Index i = 0; i < after.rows(); ++i) {
+      while (k < before.rows() && before.row(k) != after.row(i)) ++k;
+      ASSERT_LT(k, before.rows());
+    }
+  }
+  EXPECT_GT(valid_paths, 0);
+  EXPECT_LT(valid_paths, 30);
+}
+
+TEST(NeuralPathOps, ContractionShortcutsAFreeDetour) {
+  const CollisionChecker checker(ur5e(), Scene());
+  const Path path = to_path({arm(-1.0), arm(0.0, -1.6), arm(0.5), arm(1.0)});
+  const Path out = contract_path(checker, path, 0.05);
+  EXPECT_EQ(out.rows(), 2);
+}
+
+TEST(NeuralPathOps, DropInvalidStatesKeepsEnds) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  const std::vector<Config> path{arm(-1.0), arm(0.0), arm(0.5), arm(0.0), arm(1.0)};
+  ASSERT_FALSE(checker.is_valid(arm(0.0)));
+  const std::vector<Config> out = drop_invalid_states(checker, path);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[1], arm(0.5));
+  EXPECT_EQ(out.back(), arm(1.0));
+}
+
+// ---------------------------------------------------------------- planner
+
+TEST(NeuralPlanner, StepTowardSolvesOpenProblems) {
+  const CollisionChecker checker(ur5e(), simple_workspace());
+  StepTowardSampler sampler(0.5);
+  const std::vector<std::pair<Config, Config>> problems{
+      {arm(-1.0), arm(1.0, -1.5)}, {arm(-0.6, -1.4), arm(0.3, -1.0)}, {arm(2.0, -1.5), arm(2.8, -1.3)}};
+  for (const auto& [start, goal] : problems) {
+    ASSERT_TRUE(checker.is_valid(start));
+    ASSERT_TRUE(checker.is_valid(goal));
+    const PlanResult r = plan_neural(checker, start, goal, sampler, no_direct());
+    ASSERT_EQ(r.status, PlanStatus::Solved);
+    EXPECT_TRUE(checker.check_path(r.path, 0.05));
+    EXPECT_EQ(Config(r.path.row(0).transpose()), start);
+    EXPECT_EQ(Config(r.path.row(r.path.rows() - 1).transpose()), goal);
+    EXPECT_GE(r.stats.at("steps"), 1);
+    EXPECT_EQ(r.stats.at("network_calls"), r.stats.at("steps"));
+    EXPECT_EQ(r.stats.at("direct"), 0);
+    EXPECT_EQ(r.stats.at("sampler_error"), 0);
+    EXPECT_NEAR(r.cost, path_cost(r.path), 1e-12);
+    EXPECT_GT(r.stats.at("collision_checks"), 0);
+  }
+}
+
+TEST(NeuralPlanner, DirectSegmentNeedsNoNetwork) {
+  const CollisionChecker checker(ur5e(), Scene());
+  StepTowardSampler sampler;
+  NeuralPlannerOptions o;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  ASSERT_TRUE(r.success());
+  EXPECT_EQ(r.path.rows(), 2);
+  EXPECT_EQ(r.stats.at("direct"), 1);
+  EXPECT_EQ(r.stats.at("network_calls"), 0);
+  EXPECT_EQ(sampler.calls.load(), 0);
+}
+
+TEST(NeuralPlanner, ReplanningRepairsASegmentThroughABox) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  ASSERT_FALSE(checker.check_motion(arm(-1.0), arm(1.0), 0.05));
+  // The first proposal jumps across the pillar (start -> jump collides, jump -> goal is free),
+  // so the first path's first segment crosses the box; the detour sampler repairs it.
+  ASSERT_FALSE(checker.check_motion(arm(-1.0), arm(0.6), 0.05));
+  ASSERT_TRUE(checker.check_motion(arm(0.6), arm(1.0), 0.05));
+  DetourSampler detour(checker);
+  JumpThenSampler sampler(arm(0.6), detour);
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, no_direct());
+  ASSERT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
+  EXPECT_GE(r.stats.at("replans"), 1);
+  EXPECT_TRUE(checker.check_path(r.path, 0.05));
+  EXPECT_EQ(r.stats.at("fallback_used"), 0);
+}
+
+TEST(NeuralPlanner, ReplanningGivesUpCleanlyWithoutFallback) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  StepTowardSampler straight(0.5);  // cannot go around the pillar
+  JumpThenSampler sampler(arm(0.6), straight);
+  NeuralPlannerOptions o = no_direct();
+  o.max_steps = 20;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  EXPECT_EQ(r.status, PlanStatus::Failed);
+  EXPECT_EQ(r.stats.at("replans"), 5);
+  EXPECT_EQ(r.path.rows(), 0);
+}
+
+TEST(NeuralPlanner, FallbackJoinsWhatTheNetworkCannot) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  StepTowardSampler straight(0.5);
+  JumpThenSampler sampler(arm(0.6), straight);
+  NeuralPlannerOptions o = no_direct();
+  o.max_steps = 20;
+  o.fallback = true;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  ASSERT_EQ(r.status, PlanStatus::Solved);
+  EXPECT_GE(r.stats.at("fallback_used"), 1);
+  EXPECT_TRUE(checker.check_path(r.path, 0.05));
+  // Without a single joining step the fallback plans the whole query.
+  StepTowardSampler never(0.5);
+  const PlanResult whole = plan_neural(checker, arm(-1.0), arm(1.0), never, o);
+  ASSERT_EQ(whole.status, PlanStatus::Solved);
+  EXPECT_EQ(whole.stats.at("fallback_used"), 1);
+}
+
+TEST(NeuralPlanner, NonFiniteProposalIsACleanFailure) {
+  const CollisionChecker checker(ur5e(), Scene());
+  NanSampler sampler;
+  std::string message;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, no_direct(), &message);
+  EXPECT_EQ(r.status, PlanStatus::Failed);
+  EXPECT_EQ(r.stats.at("sampler_error"), 2);
+  EXPECT_NE(message.find("non-finite"), std::string::npos);
+}
+
+TEST(NeuralPlanner, ThrowingSamplerIsACleanFailure) {
+  const CollisionChecker checker(ur5e(), Scene());
+  ThrowingSampler sampler;
+  std::string message;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, no_direct(), &message);
+  EXPECT_EQ(r.status, PlanStatus::Failed);
+  EXPECT_EQ(r.stats.at("sampler_error"), 1);
+  EXPECT_NE(message.find("model exploded"), std::string::npos);
+}
+
+TEST(NeuralPlanner, GarbageSamplerFailsOrSolvesValidly) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  GarbageSampler sampler;
+  NeuralPlannerOptions o = no_direct();
+  o.max_steps = 30;
+  o.time_limit = 2.0;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  if (r.success())
+    EXPECT_TRUE(checker.check_path(r.path, 0.05));
+  else
+    EXPECT_TRUE(r.status == PlanStatus::Failed || r.status == PlanStatus::Timeout);
+}
+
+TEST(NeuralPlanner, TimeLimitHoldsWithASlowSampler) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  GarbageSampler sampler(0.02);
+  NeuralPlannerOptions o = no_direct();
+  o.time_limit = 0.1;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  EXPECT_EQ(r.status, PlanStatus::Timeout);
+  EXPECT_LT(r.planning_time, 0.1 + 0.1);
+  EXPECT_GE(r.planning_time, 0.1);
+}
+
+TEST(NeuralPlanner, SeededPlansRepeat) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  DetourSampler sampler(checker);
+  NeuralPlannerOptions o = no_direct();
+  o.seed = 11;
+  const PlanResult a = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  const PlanResult b = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  ASSERT_TRUE(a.success());
+  EXPECT_EQ(a.path, b.path);
+}
+
+TEST(NeuralPlanner, BatchProposalsCountSamples) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  DetourSampler sampler(checker);
+  NeuralPlannerOptions o = no_direct();
+  o.proposals = 4;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  ASSERT_TRUE(r.success());
+  EXPECT_EQ(r.stats.at("samples"), 4 * r.stats.at("network_calls"));
+  EXPECT_TRUE(checker.check_path(r.path, 0.05));
+}
+
+TEST(NeuralPlanner, EndpointsAndMisuse) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  StepTowardSampler sampler;
+  EXPECT_EQ(plan_neural(checker, arm(0.0), arm(1.0), sampler).status, PlanStatus::InvalidStart);
+  EXPECT_EQ(plan_neural(checker, arm(-1.0), arm(0.0), sampler).status, PlanStatus::InvalidGoal);
+  NeuralPlannerOptions bad;
+  bad.max_steps = 0;
+  EXPECT_THROW(plan_neural(checker, arm(-1.0), arm(1.0), sampler, bad), std::invalid_argument);
+  bad = {};
+  bad.replan_resolutions = {0.04, -1.0};
+  EXPECT_THROW(plan_neural(checker, arm(-1.0), arm(1.0), sampler, bad), std::invalid_argument);
+  bad = {};
+  bad.obstacles = RowMatrix::Zero(2, 5);
+  EXPECT_THROW(plan_neural(checker, arm(-1.0), arm(1.0), sampler, bad), std::invalid_argument);
+  bad = {};
+  bad.time_limit = 0;
+  EXPECT_THROW(plan_neural(checker, arm(-1.0), arm(1.0), sampler, bad), std::invalid_argument);
+  EXPECT_THROW(plan_neural(checker, Config::Zero(5), arm(1.0), sampler), std::invalid_argument);
+}
+
+TEST(NeuralPlanner, ObstaclesReachTheSamplerPadded) {
+  struct Recorder : Sampler {
+    int slots = -1, real = -1;
+    float first_box[6] = {};
+    FeatureKind feature_kind() const override { return FeatureKind::None; }
+    int max_obstacles() const override { return 4; }
+    void propose(const SamplerQuery& q, float* out) override {
+      slots = q.obstacles;
+      real = 0;
+      for (int i = 0; i < q.obstacles; ++i) real += q.mask[i];
+      std::copy_n(q.boxes, 6, first_box);
+      std::copy_n(q.q_target, q.dof, out);  // jump to the target
+    }
+  } sampler;
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(-0.5), sampler, no_direct());
+  EXPECT_EQ(sampler.slots, 4);
+  EXPECT_EQ(sampler.real, 1);
+  EXPECT_FLOAT_EQ(sampler.first_box[0], -0.62f);
+  EXPECT_FLOAT_EQ(sampler.first_box[5], 0.5f);
+  EXPECT_TRUE(r.success());
+  NeuralPlannerOptions o = no_direct();
+  o.obstacles = RowMatrix::Zero(5, 6);
+  EXPECT_THROW(plan_neural(checker, arm(-1.0), arm(-0.5), sampler, o), std::invalid_argument);
+}
+
+TEST(NeuralPlanner, ConcurrentPlansShareOneChecker) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  DetourSampler sampler(checker);
+  std::vector<PlanResult> results(4);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      NeuralPlannerOptions o = no_direct();
+      o.seed = 100 + t;
+      results[t] = plan_neural(checker, arm(-1.0), arm(1.0 - 0.1 * t), sampler, o);
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) {
+    ASSERT_TRUE(results[t].success()) << t;
+    EXPECT_TRUE(checker.check_path(results[t].path, 0.05));
+    EXPECT_EQ(Config(results[t].path.row(results[t].path.rows() - 1).transpose()), arm(1.0 - 0.1 * t));
+  }
+}
+
+// Cost of one planning step without the network: the step-toward sampler costs ~nothing, so
+// (planning_time - sampler_time) / steps is the planner's own per-step work (features, the
+// join check). In the complex workspace the heads never join: 300 steps, each with a failing
+// join check, which is the hard-query case.
+TEST(NeuralPlannerTiming, StepCostWithoutNetwork) {
+  const CollisionChecker checker(ur5e(), bench::complex_workspace());
+  StepTowardSampler sampler(0.02);  // tiny steps: many of them
+  NeuralPlannerOptions o = no_direct();
+  double time = 0, sampler_time = 0, steps = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0, -1.5), sampler, o);
+    time += r.planning_time;
+    sampler_time += r.stats.at("sampler_time");
+    steps += r.stats.at("steps");
+  }
+  ASSERT_GT(steps, 0);
+  const double per_step_us = 1e6 * (time - sampler_time) / steps;
+  RecordProperty("step_us_without_network", std::to_string(per_step_us));
+  std::printf("[ timing ] planning step without the network: %.1f us (%g steps)\n", per_step_us, steps);
+}
+
+}  // namespace
+}  // namespace simpnet
