@@ -1,0 +1,250 @@
+"""Training configuration: typed dataclasses, read from TOML files (``configs/*.toml``).
+
+A config file has three tables, each optional (defaults below)::
+
+    [model]                      # ModelConfig
+    kind = "simpnet"             # simpnet | simpnet-relaxedfk | mpnet | kg-planner
+    obstacle_encoder = "concat"  # concat | tokens (SIMPNet kinds); MPNet: concat; KG: corners
+    [data]                       # DataConfig
+    root = "data/oracle"         # a data set written by `simpnet collect`
+    families = ["simple"]
+    [train]                      # TrainConfig
+    epochs = 30
+
+Unknown keys are an error (a typo must not silently fall back to a default). Relative paths
+(``data.root``, ``data.robot`` when it is a URDF file) are taken relative to the current
+directory, not to the config file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+try:  # Python >= 3.11
+    import tomllib as _toml
+except ImportError:  # pragma: no cover - Python 3.10
+    import tomli as _toml  # type: ignore[no-redef]
+
+PLANNER_KINDS = ("simpnet", "simpnet-relaxedfk", "mpnet", "kg-planner")
+#: The node features (simpnet._core.node_features kinds) each planner kind reads.
+FEATURE_KIND = {"simpnet": "full", "simpnet-relaxedfk": "relaxed", "mpnet": "none", "kg-planner": "none"}
+#: Obstacle encoders each planner kind accepts (the first is the default).
+ENCODERS = {"simpnet": ("concat", "tokens"), "simpnet-relaxedfk": ("concat", "tokens"),
+            "mpnet": ("concat",), "kg-planner": ("corners",)}
+#: MPNet's original hidden widths (before ModelConfig.mpnet_width_multiplier).
+MPNET_WIDTHS = (1280, 1024, 896, 768, 512, 384, 256, 256, 128, 64, 32)
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """Network sizes. ``dof`` is not here: it comes from the robot of the data set."""
+    kind: str = "simpnet"
+    #: "concat" (the paper: one MLP over max_obstacles boxes, zero padded), "tokens" (one shared
+    #: MLP per box, masked attention, any number of boxes); MPNet only "concat"; KG-Planner
+    #: "corners" (its own graph of box top-face corners). "" = the kind's default.
+    obstacle_encoder: str = ""
+    #: Box slots of the concat encoder; 0 = the largest box count in the training data.
+    max_obstacles: int = 0
+    #: Node embedding width (SIMPNet) and concat-encoder token width (all kinds).
+    d_node: int = 64
+    #: Hidden widths of the per-node feature MLP (F -> hidden -> d_node).
+    node_hidden: tuple[int, ...] = (64,)
+    #: Hidden widths of the concat obstacle MLP (max_obstacles*6 -> hidden -> dof*d_node).
+    concat_hidden: tuple[int, ...] = (256, 256)
+    #: Hidden widths of the per-box token MLP (6 -> hidden -> d_node).
+    token_hidden: tuple[int, ...] = (64, 64)
+    #: Hidden widths of the message MLP phi_e and the update MLP phi_v.
+    edge_hidden: tuple[int, ...] = (64,)
+    update_hidden: tuple[int, ...] = (64,)
+    #: Hidden widths of the per-node (sin, cos) head.
+    head_hidden: tuple[int, ...] = (64,)
+    dropout: float = 0.5
+    #: MPNet: hidden widths = round(MPNET_WIDTHS * multiplier). 1.0 is the original network
+    #: (about 4.4 M parameters, 18 MB in float32); the default 0.5 (1.37 M) gives a 5.5 MB file.
+    mpnet_width_multiplier: float = 0.5
+    #: KG-Planner: GCN layers and their width.
+    kg_layers: int = 10
+    kg_width: int = 64
+
+    def __post_init__(self) -> None:
+        if self.kind not in PLANNER_KINDS:
+            raise ValueError(f"model.kind: expected one of {PLANNER_KINDS}, got {self.kind!r}")
+        if not self.obstacle_encoder:
+            object.__setattr__(self, "obstacle_encoder", ENCODERS[self.kind][0])
+        if self.obstacle_encoder not in ENCODERS[self.kind]:
+            raise ValueError(f"model.obstacle_encoder: {self.kind} accepts {ENCODERS[self.kind]}, "
+                             f"got {self.obstacle_encoder!r}")
+        for name in ("node_hidden", "concat_hidden", "token_hidden", "edge_hidden", "update_hidden",
+                     "head_hidden"):
+            value = tuple(int(v) for v in getattr(self, name))
+            if any(v < 1 for v in value):
+                raise ValueError(f"model.{name}: expected positive widths, got {value}")
+            object.__setattr__(self, name, value)
+        if self.max_obstacles < 0 or self.d_node < 1 or self.kg_layers < 1 or self.kg_width < 1:
+            raise ValueError("model: expected max_obstacles >= 0 and d_node, kg_layers, kg_width >= 1")
+        if not 0.0 <= self.dropout < 1.0:
+            raise ValueError(f"model.dropout: expected a probability in [0, 1), got {self.dropout}")
+        if not self.mpnet_width_multiplier > 0:
+            raise ValueError("model.mpnet_width_multiplier: expected > 0")
+
+    @property
+    def feature_kind(self) -> str:
+        return FEATURE_KIND[self.kind]
+
+    @property
+    def mpnet_widths(self) -> tuple[int, ...]:
+        return tuple(max(1, round(w * self.mpnet_width_multiplier)) for w in MPNET_WIDTHS)
+
+
+@dataclass(frozen=True)
+class DataConfig:
+    #: Data set folder (manifest.json + shards/). Empty: only allowed with smoke=True, which
+    #: then writes a small synthetic data set (random paths, not collision-checked).
+    root: str = ""
+    #: Families to train on; empty = every family in the data set.
+    families: tuple[str, ...] = ()
+    #: "ur5e" (the shipped arm) or a URDF file path; must match the data set's dof.
+    robot: str = "ur5e"
+    #: "path": a seeded random val_fraction of the paths (both directions of a path stay in the
+    #: same split; the same workspaces appear in both); "shard": whole shards go to validation.
+    split: str = "path"
+    val_fraction: float = 0.1
+    #: Also learn from the reversed paths (growing from the goal side, SPEC section 3).
+    reverse_paths: bool = True
+    #: Use only the first max_paths paths (manifest order); 0 = all.
+    max_paths: int = 0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "families", tuple(str(f) for f in self.families))
+        if self.split not in ("path", "shard"):
+            raise ValueError(f"data.split: expected 'path' or 'shard', got {self.split!r}")
+        if not 0.0 <= self.val_fraction < 1.0:
+            raise ValueError(f"data.val_fraction: expected a fraction in [0, 1), got {self.val_fraction}")
+        if self.max_paths < 0:
+            raise ValueError("data.max_paths: expected >= 0")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    epochs: int = 30
+    batch_size: int = 256
+    lr: float = 3e-4
+    #: Early stopping: epochs without a better validation loss before stopping (0 = never stop).
+    patience: int = 5
+    seed: int = 0
+    #: "auto" (CUDA when available, else CPU), "cpu", "cuda", "cuda:1", ...
+    device: str = "auto"
+    #: torch.set_num_threads for training on CPU; 0 leaves torch's default.
+    threads: int = 0
+    #: Continue from out_dir/checkpoint.pt when it exists (same config and data required).
+    resume: bool = True
+    #: Stop each epoch after this many optimiser steps (0 = the whole epoch); for smoke runs.
+    max_steps_per_epoch: int = 0
+    #: tqdm progress bar on rank 0.
+    progress: bool = True
+
+    def __post_init__(self) -> None:
+        if self.epochs < 1 or self.batch_size < 1 or not self.lr > 0:
+            raise ValueError("train: expected epochs >= 1, batch_size >= 1 and lr > 0")
+        if self.patience < 0 or self.threads < 0 or self.max_steps_per_epoch < 0:
+            raise ValueError("train: expected patience, threads, max_steps_per_epoch >= 0")
+
+
+@dataclass(frozen=True)
+class Config:
+    model: ModelConfig = field(default_factory=ModelConfig)
+    data: DataConfig = field(default_factory=DataConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+    #: Where checkpoints and logs go; "" = runs/<model.kind>.
+    out_dir: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        def plain(v: Any) -> Any:
+            return list(v) if isinstance(v, tuple) else v
+
+        return {"model": {k: plain(v) for k, v in dataclasses.asdict(self.model).items()},
+                "data": {k: plain(v) for k, v in dataclasses.asdict(self.data).items()},
+                "train": dataclasses.asdict(self.train), "out_dir": self.out_dir}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "Config":
+        unknown = set(d) - {"model", "data", "train", "out_dir"}
+        if unknown:
+            raise ValueError(f"config: unknown keys {sorted(unknown)} (expected model, data, train, out_dir)")
+        return cls(model=_build(ModelConfig, d.get("model", {}), "model"),
+                   data=_build(DataConfig, d.get("data", {}), "data"),
+                   train=_build(TrainConfig, d.get("train", {}), "train"),
+                   out_dir=str(d.get("out_dir", "")))
+
+    @classmethod
+    def load(cls, path: str | Path) -> "Config":
+        """Read a TOML config file; ValueError naming the file for anything malformed."""
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"config: no such file '{path}'")
+        try:
+            d = _toml.loads(path.read_text(encoding="utf-8"))
+        except (_toml.TOMLDecodeError, UnicodeDecodeError) as err:
+            raise ValueError(f"config: '{path}' is not valid TOML: {err}") from None
+        try:
+            return cls.from_dict(d)
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"config '{path}': {err}") from None
+
+    def replace(self, **sections: Mapping[str, Any]) -> "Config":
+        """A copy with some fields changed: ``cfg.replace(train={"epochs": 2})``."""
+        d = self.to_dict()
+        for name, changes in sections.items():
+            if name == "out_dir":
+                d["out_dir"] = changes
+            else:
+                d[name] = {**d[name], **changes}
+        return Config.from_dict(d)
+
+    def to_toml(self) -> str:
+        """The config as TOML text (Config.load reads it back)."""
+        lines = [f"out_dir = {json.dumps(self.out_dir)}"]
+        for section, values in self.to_dict().items():
+            if section == "out_dir":
+                continue
+            lines.append(f"\n[{section}]")
+            lines += [f"{k} = {json.dumps(v)}" for k, v in values.items()]
+        return "\n".join(lines) + "\n"
+
+    def model_digest(self) -> str:
+        """Hash of the settings a checkpoint's weights depend on (model + data + seed)."""
+        d = self.to_dict()
+        keep = {"model": d["model"], "data": {k: v for k, v in d["data"].items()},
+                "seed": d["train"]["seed"], "batch_size": d["train"]["batch_size"], "lr": d["train"]["lr"]}
+        return hashlib.sha256(json.dumps(keep, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _build(cls: type, values: Mapping[str, Any], section: str) -> Any:
+    if not isinstance(values, Mapping):
+        raise ValueError(f"[{section}]: expected a table, got {type(values).__name__}")
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = set(values) - names
+    if unknown:
+        raise ValueError(f"[{section}]: unknown keys {sorted(unknown)} (expected some of {sorted(names)})")
+    kwargs = {}
+    for f in dataclasses.fields(cls):
+        if f.name in values:
+            v = values[f.name]
+            kwargs[f.name] = tuple(v) if isinstance(v, list) else v
+    return cls(**kwargs)
+
+
+def as_config(config: "Config | Mapping[str, Any] | str | Path") -> Config:
+    """A Config from a Config, a dict of the TOML shape, or a TOML file path."""
+    if isinstance(config, Config):
+        return config
+    if isinstance(config, Mapping):
+        return Config.from_dict(config)
+    if isinstance(config, (str, Path)):
+        return Config.load(config)
+    raise ValueError(f"config: expected a Config, a dict or a TOML path, got {type(config).__name__}")

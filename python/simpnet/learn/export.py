@@ -1,0 +1,158 @@
+"""TorchScript export of a trained sampler (the file the neural planner loads).
+
+The file (docs/sampler_contract.md, simpnet.neural) is ``torch.jit.save`` of the scripted
+model, float32, saved in training mode (dropout ON: the stochastic sampler of SPEC section 4),
+with two extra files in the archive:
+
+* ``simpnet.json``: the contract's metadata (simpnet.neural.SamplerMetadata: format, version,
+  planner, feature_kind, dof, robot, obstacle_encoder, max_obstacles);
+* ``training.json``: provenance (training data hash = sha256 of the data set's manifest.json,
+  git commit, the full training config, epoch, losses, parameter count, joint names, torch
+  version). simpnet.neural rejects unknown keys in simpnet.json, so these live apart.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import warnings
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from simpnet._atomic import atomic_write
+from simpnet.learn.config import Config
+from simpnet.learn.models import SamplerBase, build_model, parameter_count
+from simpnet.learn.train import load_checkpoint
+
+METADATA_FILE = "simpnet.json"
+TRAINING_FILE = "training.json"
+PARITY_ATOL = 1e-5
+
+
+def _jit(fn: Any, *args: Any, **kwargs: Any) -> Any:
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=DeprecationWarning, message=r".*TorchScript.*")
+        warnings.filterwarnings("ignore", category=DeprecationWarning, message=r".*torch\.jit.*")
+        return fn(*args, **kwargs)
+
+
+def git_commit() -> str | None:
+    """HEAD of the repository this file lives in, "+dirty" appended for local changes; None
+    when git or the repository is absent."""
+    here = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True,
+                                timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return commit + ("+dirty" if dirty else "") if commit else None
+
+
+def model_from_checkpoint(checkpoint: str | Path | dict[str, Any]) -> tuple[SamplerBase, dict[str, Any]]:
+    """The float32 CPU model of a checkpoint.pt / best.pt (its weights, in eval mode) and the payload."""
+    payload = checkpoint if isinstance(checkpoint, dict) else load_checkpoint(checkpoint)
+    config = Config.from_dict(payload["config"])
+    meta = payload["meta"]
+    model = build_model(config.model, meta["dof"], meta["max_obstacles"] or 1)
+    model.load_state_dict(payload["model_state"])
+    return model.float().eval(), payload
+
+
+def random_inputs(model: SamplerBase, batch: int, n_obs: int, generator: torch.Generator) -> tuple[torch.Tensor, ...]:
+    """Plausible random contract inputs for ``model`` (around its normalisation statistics)."""
+    g = generator
+    dof, f = model.dof, model.n_features
+    features = model.node_mean + model.node_std * torch.randn(batch, dof, f, generator=g)
+    q = (torch.rand(batch, dof, generator=g) * 2 - 1) * torch.pi
+    q_target = (torch.rand(batch, dof, generator=g) * 2 - 1) * torch.pi
+    boxes = model.box_mean + model.box_std * torch.randn(batch, n_obs, 6, generator=g)
+    boxes[..., 3:] = boxes[..., 3:].abs()
+    mask = torch.rand(batch, n_obs, generator=g) < 0.8
+    mask[:, 0] = True
+    return features, q, q_target, boxes * mask.unsqueeze(-1), mask
+
+
+def parity_check(model: SamplerBase, scripted: torch.jit.ScriptModule, *, batch: int = 16, seed: int = 0,
+                 atol: float = PARITY_ATOL) -> float:
+    """Max |eager - scripted| over random inputs with dropout off; raises RuntimeError above atol."""
+    g = torch.Generator().manual_seed(seed)
+    counts = [model.max_obstacles] if model.max_obstacles else [1, 4, 9]
+    worst = 0.0
+    was_training = scripted.training
+    model.eval()
+    scripted.eval()
+    with torch.no_grad():
+        for n_obs in counts:
+            inputs = random_inputs(model, batch, n_obs, g)
+            for method in ("forward", "sincos"):
+                a = getattr(model, method)(*inputs)
+                b = getattr(scripted, method)(*inputs)
+                if a.shape != b.shape:
+                    raise RuntimeError(f"export parity: {method} shapes differ, {tuple(a.shape)} vs {tuple(b.shape)}")
+                worst = max(worst, float((a - b).abs().max()))
+    scripted.train(was_training)
+    if not worst <= atol:
+        raise RuntimeError(f"export parity: scripted and eager outputs differ by {worst:.3g} (> {atol})")
+    return worst
+
+
+def export(checkpoint: str | Path, out_path: str | Path) -> Path:
+    """Write the sampler file of a training checkpoint (best.pt or checkpoint.pt) to ``out_path``.
+
+    Scripts the model (float32, CPU), checks eager == scripted (atol 1e-5, dropout off) on
+    random inputs (RuntimeError otherwise), then saves it in training mode (dropout on) with the
+    ``simpnet.json`` contract metadata and ``training.json`` provenance, atomically. Returns the
+    path. The planner loads it with ``simpnet.neural.TorchSampler(out_path)``.
+    """
+    from simpnet.neural import SamplerMetadata  # noqa: PLC0415 - the contract's own validator
+
+    model, payload = model_from_checkpoint(checkpoint)
+    config = Config.from_dict(payload["config"])
+    meta = payload["meta"]
+    scripted = _jit(torch.jit.script, model)
+    parity = parity_check(model, scripted)
+    scripted.train()
+    contract = SamplerMetadata(planner=config.model.kind, feature_kind=config.model.feature_kind,
+                               dof=int(meta["dof"]), robot=str(meta["robot"]),
+                               obstacle_encoder=config.model.obstacle_encoder,
+                               max_obstacles=int(model.max_obstacles))
+    training = {"training_data_hash": meta["data_hash"], "git_commit": git_commit(), "config": payload["config"],
+                "epoch": payload["epoch"], "val_loss": payload["val_loss"], "train_loss": payload["train_loss"],
+                "parameters": parameter_count(model), "joint_names": meta["joint_names"],
+                "robot_spec": meta["robot_spec"], "families": meta["families"], "n_train": meta["n_train"],
+                "n_val": meta["n_val"], "n_features": model.n_features, "dropout": config.model.dropout,
+                "torch_version": torch.__version__, "parity_max_abs_diff": parity,
+                "checkpoint_format": payload["format"]}
+    extra = {METADATA_FILE: json.dumps(contract.to_dict(), sort_keys=True),
+             TRAINING_FILE: json.dumps(training, sort_keys=True)}
+    out_path = Path(out_path)
+    atomic_write(out_path, lambda tmp: _jit(torch.jit.save, scripted, str(tmp), _extra_files=extra))
+    return out_path
+
+
+def read_metadata(path: str | Path) -> dict[str, Any]:
+    """Both metadata files of a sampler file: {"simpnet": {...}, "training": {...}}."""
+    extra = {METADATA_FILE: "", TRAINING_FILE: ""}
+    _jit(torch.jit.load, str(path), map_location="cpu", _extra_files=extra)
+    return {"simpnet": json.loads(extra[METADATA_FILE] or "{}"),
+            "training": json.loads(extra[TRAINING_FILE] or "{}")}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m simpnet.learn export CHECKPOINT OUT``."""
+    import argparse  # noqa: PLC0415
+
+    parser = argparse.ArgumentParser(prog="python -m simpnet.learn export", description=export.__doc__.split("\n")[0])
+    parser.add_argument("checkpoint", type=Path)
+    parser.add_argument("out", type=Path)
+    args = parser.parse_args(argv)
+    print(export(args.checkpoint, args.out))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
