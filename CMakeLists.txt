@@ -49,3 +49,8 @@ endif()
 if(NOT SKBUILD)
   include(SimpnetInstall)
 endif()
+
+if(SKBUILD)
+  # The shipped samplers and their cards travel inside the package: simpnet/models/.
+  install(DIRECTORY models/ DESTINATION simpnet/models FILES_MATCHING PATTERN "*.pt" PATTERN "*.md")
+endif()

@@ -17,6 +17,7 @@ See plan_classical for what each one means.)doc")
       .def_readwrite("simplify", &ClassicalPlannerOptions::simplify)
       .def_readwrite("range", &ClassicalPlannerOptions::range)
       .def_readwrite("max_iterations", &ClassicalPlannerOptions::max_iterations)
+      .def_readwrite("min_iterations", &ClassicalPlannerOptions::min_iterations)
       .def_readwrite("log_level", &ClassicalPlannerOptions::log_level)
       .def("__repr__", [](const ClassicalPlannerOptions& o) {
         return "<ClassicalPlannerOptions planner=" + o.planner + " time_limit=" +
@@ -31,7 +32,7 @@ See plan_classical for what each one means.)doc")
       [](const CollisionChecker& checker, const py::object& start, const py::object& goal,
          const std::string& planner, double time_limit, std::optional<unsigned> seed,
          double resolution, bool simplify, double range, unsigned max_iterations,
-         const std::string& log_level) {
+         unsigned min_iterations, const std::string& log_level) {
         const int dof = checker.robot().dof();
         const Config s = to_config(start, dof, "start");
         const Config g = to_config(goal, dof, "goal");
@@ -43,6 +44,7 @@ See plan_classical for what each one means.)doc")
         options.simplify = simplify;
         options.range = range;
         options.max_iterations = max_iterations;
+        options.min_iterations = min_iterations;
         options.log_level = log_level;
         py::gil_scoped_release release;
         return plan_classical(checker, s, g, options);
@@ -50,7 +52,7 @@ See plan_classical for what each one means.)doc")
       py::arg("checker"), py::arg("start"), py::arg("goal"), py::kw_only(),
       py::arg("planner") = "rrt-connect", py::arg("time_limit") = 5.0, py::arg("seed") = py::none(),
       py::arg("resolution") = 0.05, py::arg("simplify") = true, py::arg("range") = 0.0,
-      py::arg("max_iterations") = 0u, py::arg("log_level") = "",
+      py::arg("max_iterations") = 0u, py::arg("min_iterations") = 0u, py::arg("log_level") = "",
       R"doc(
 Plan from `start` to `goal` (each (dof,)) with an OMPL 1.5 planner in the robot's joint bounds,
 checking states with `checker` and edges with checker.check_motion at `resolution`. The GIL is
@@ -69,6 +71,8 @@ simplify: shorten the solution with OMPL's PathSimplifier in the remaining time 
 range: longest tree edge in radians (0 = OMPL's default); must be 0 for "bit-star".
 max_iterations: stop after this many iterations (0 = no limit); ending on it without a solution
     gives status "failed".
+min_iterations: stop once this many iterations ran and a solution exists (0 = off): with
+    max_iterations as the cap, a reproducible budget that stretches for hard queries.
 log_level: OMPL console output, "none", "error", "warn", "info", "debug" or "" (the environment
     variable SIMPNET_OMPL_LOG, else "warn").
 

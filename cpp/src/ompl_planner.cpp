@@ -434,6 +434,26 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
           return iterations_ran_out = iterations_ran_out || iterations() >= limit;
         }));
   }
+  if (options.min_iterations > 0) {
+    // The optimising planners hand their solution to the problem definition only when solve()
+    // returns; while they run, their "best cost" progress property tells whether one exists.
+    std::function<std::string()> best_cost;
+    for (const auto& [property, read] : handle.planner->getPlannerProgressProperties())
+      if (property.rfind("best cost", 0) == 0) best_cost = read;
+    const double limit = options.min_iterations;
+    auto iterations = handle.iterations;
+    ptc = ob::plannerOrTerminationCondition(
+        ptc, ob::PlannerTerminationCondition([iterations, limit, pdef, best_cost] {
+          if (iterations() < limit) return false;
+          if (pdef->hasExactSolution()) return true;
+          if (!best_cost) return false;
+          try {
+            return std::isfinite(std::stod(best_cost()));
+          } catch (const std::exception&) {
+            return false;  // "inf" before the first solution
+          }
+        }));
+  }
   if (call.deadline().remaining() > 0) handle.planner->solve(ptc);
 
   std::map<std::string, double> stats;

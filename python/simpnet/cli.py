@@ -30,7 +30,8 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
             paths: int = typer.Option(1000, help="Paths per workspace."),
             shard_size: int = typer.Option(50, help="Paths per shard file."),
             planner: str = typer.Option("rrt-star", help="Oracle planner."),
-            iterations: int = typer.Option(None, help="Oracle iterations per query (default: OracleConfig)."),
+            min_iterations: Optional[int] = typer.Option(None, help="Oracle: stop once solved after this many iterations (default: OracleConfig)."),
+            max_iterations: Optional[int] = typer.Option(None, help="Oracle: iteration cap per query (default: OracleConfig)."),
             time_limit: float = typer.Option(None, help="Oracle wall-clock cap per query (s)."),
             simplify: bool = typer.Option(True, help="Simplify oracle paths."),
             seed: int = typer.Option(0, help="Data set seed."),
@@ -42,7 +43,8 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
 
     defaults = OracleConfig()
     oracle = OracleConfig(planner=planner,
-                          max_iterations=iterations if iterations is not None else defaults.max_iterations,
+                          min_iterations=min_iterations if min_iterations is not None else defaults.min_iterations,
+                          max_iterations=max_iterations if max_iterations is not None else defaults.max_iterations,
                           time_limit=time_limit if time_limit is not None else defaults.time_limit,
                           simplify=simplify)
     config = CollectConfig(families=tuple(families), workspace_seeds=tuple(range(workspaces_)),
@@ -92,6 +94,82 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
 
         viz.plot_plan(world, result.path, picture)
     raise typer.Exit(0 if result.success else 1)
+
+
+@app.command()
+def train(config: Path = typer.Argument(..., help="TOML training config (configs/*.toml)."),
+          smoke: bool = typer.Option(False, help="A tiny run (seconds), e.g. for CI."),
+          out_dir: Optional[Path] = typer.Option(None, help="Output folder (default: the config's out_dir)."),
+          device: Optional[str] = typer.Option(None, help="auto | cpu | cuda | cuda:N."),
+          export_to: Optional[Path] = typer.Option(None, "--export", help="Also export the best checkpoint here.")) -> None:
+    """Train a sampler network (also runs unchanged under torchrun for DDP)."""
+    from simpnet.learn import export as export_model, train as run_train
+
+    result = run_train(config, smoke=smoke, out_dir=out_dir, device=device)
+    typer.echo(f"best epoch {result.best_epoch}: validation loss {result.best_val_loss:.5f}; "
+               f"{result.epochs_run} epochs, {result.samples_per_s:.0f} samples/s; "
+               f"checkpoint {result.best_checkpoint}")
+    if export_to is not None and result.world_size >= 1:
+        import os
+
+        if int(os.environ.get("RANK", "0")) == 0:
+            typer.echo(f"exported {export_model(result.best_checkpoint, export_to)}")
+
+
+@app.command()
+def export(checkpoint: Path = typer.Argument(..., help="A training checkpoint (best.pt)."),
+           out: Path = typer.Argument(..., help="The sampler file to write (.pt).")) -> None:
+    """Export a checkpoint as a TorchScript sampler (with a parity check)."""
+    from simpnet.learn import export as export_model
+
+    typer.echo(f"exported {export_model(checkpoint, out)}")
+
+
+@app.command()
+def show(path_file: Optional[Path] = typer.Argument(None, help="A path file: plan --output JSON/CSV or demo.json."),
+         output: Optional[Path] = typer.Option(None, help=".png, .gif, .mp4 or .html; none = the 3D viewer."),
+         scene: Optional[Path] = typer.Option(None, help="Scene JSON (else --family/--seed)."),
+         family: str = typer.Option("complex", help="Workspace family when no --scene."),
+         seed: int = typer.Option(1000, help="Workspace seed when no --scene."),
+         planner: Optional[str] = typer.Option(None, help="Which plan of a demo.json."),
+         host: str = typer.Option("127.0.0.1", help="Viewer address."),
+         port: int = typer.Option(8080, help="Viewer port.")) -> None:
+    """Draw a plan (picture, animation, standalone HTML) or open the interactive viewer."""
+    import simpnet
+    from simpnet import viz, workspaces
+
+    world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
+    path = viz.load_path(path_file, planner=planner) if path_file else None
+    written = viz.show(world, path, output, host=host, port=port)
+    if written is not None:
+        typer.echo(f"wrote {written}")
+
+
+@app.command(name="eval")
+def evaluate(suite: str = typer.Option("paper", help="paper | extended | obstacles | all."),
+             quick: bool = typer.Option(False, help="A few queries per environment (minutes)."),
+             planners: Optional[List[str]] = typer.Option(None, "--planner", help="Planners (repeat); default all."),
+             out_dir: Path = typer.Option(Path("results"), help="Results folder."),
+             workers: Optional[int] = typer.Option(None, help="Worker processes (default: all cores)."),
+             models_dir: Optional[Path] = typer.Option(None, help="Folder of sampler files (default: shipped)."),
+             resume: bool = typer.Option(True, help="Skip runs already in the results folder.")) -> None:
+    """Run the paper's evaluation protocol; write tables, JSON, OMPL logs and figures."""
+    from simpnet.eval import run_eval
+
+    typer.echo(f"results: {run_eval(suite, quick=quick, planners=planners, out_dir=out_dir, workers=workers, models_dir=models_dir, resume=resume)}")
+
+
+@app.command()
+def bench(planners: List[str] = typer.Option(["simpnet", "rrt-connect"], "--planner", help="Planners (repeat)."),
+          families: List[str] = typer.Option(["simple", "complex"], "--family", help="Families (repeat)."),
+          queries: int = typer.Option(20, help="Queries per workspace."),
+          time_limit: float = typer.Option(5.0, help="Time limit per plan (s)."),
+          out: Path = typer.Option(Path("bench_planners.json"), help="JSON output.")) -> None:
+    """End-to-end planner benchmark on seeded unseen workspaces (JSON out)."""
+    from simpnet.bench import run_bench
+
+    report = run_bench(planners, families, queries=queries, time_limit=time_limit, out=out)
+    typer.echo(f"wrote {out} (peak RSS {report['peak_rss_mib']:.0f} MiB)")
 
 
 def main() -> None:

@@ -280,16 +280,26 @@ _CACHE: dict[tuple[str, int, int, str], TorchSampler] = {}
 _CACHE_LOCK = threading.Lock()
 
 
+#: Where shipped samplers are looked for: inside the installed package (the wheel carries the
+#: repository's models/ there) and, for a source checkout, the repository's models/.
+MODEL_DIRS = (Path(__file__).resolve().parent / "models",
+              Path(__file__).resolve().parent.parent.parent / "models")
+
+
 def default_model_path(planner: str) -> Path:
-    """The shipped sampler of ``planner``: ``simpnet/models/<planner>.pt`` next to the package.
-    Raises FileNotFoundError when it is not there."""
+    """The shipped sampler of ``planner``: ``<planner>.pt`` (for "simpnet" the general model,
+    trained on both families), else ``<planner>-complex.pt`` (the baselines' complex-family
+    model), in :data:`MODEL_DIRS`. Raises FileNotFoundError when none is there."""
     _check_planner(planner)
-    path = Path(__file__).resolve().parent / "models" / f"{planner}.pt"
-    if not path.is_file():
-        raise FileNotFoundError(
-            f"model: no shipped model for planner {planner!r} (looked for {str(path)!r}); pass "
-            "model=<path to a sampler file> (simpnet export writes one)")
-    return path
+    names = (f"{planner}.pt", f"{planner}-complex.pt")
+    for directory in MODEL_DIRS:
+        for name in names:
+            if (directory / name).is_file():
+                return directory / name
+    looked = ", ".join(str(d / n) for d in MODEL_DIRS for n in names)
+    raise FileNotFoundError(
+        f"model: no shipped model for planner {planner!r} (looked for {looked}); pass "
+        "model=<path to a sampler file> (simpnet export writes one)")
 
 
 def load_sampler(model: str | os.PathLike | None, planner: str = "simpnet",

@@ -23,7 +23,8 @@ PLANNERS: tuple[str, ...] = NEURAL_PLANNERS + CLASSICAL_PLANNERS
 """Every name ``plan`` accepts."""
 
 # Keyword options plan() passes on to plan_classical (besides time_limit and seed).
-_CLASSICAL_OPTIONS = frozenset({"resolution", "simplify", "range", "max_iterations", "log_level"})
+_CLASSICAL_OPTIONS = frozenset({"resolution", "simplify", "range", "max_iterations", "min_iterations",
+                                "log_level"})
 
 
 def _checker_for(scene: Any, robot: Any) -> _core.CollisionChecker:
@@ -60,7 +61,8 @@ def plan(start: Any, goal: Any, scene: Any, planner: str = "simpnet", *, robot: 
             ``simpnet._core.plan_classical`` for the classical planners).
         **options: planner options. Classical: ``resolution`` (motion-check step, rad, default
             0.05), ``simplify`` (default True), ``range`` (rad, 0 = OMPL's default),
-            ``max_iterations`` (0 = none), ``log_level`` (OMPL output). Neural options go to
+            ``max_iterations`` (0 = none), ``min_iterations`` (stop once solved after this many,
+            0 = off), ``log_level`` (OMPL output). Neural options go to
             ``simpnet.neural.plan_neural``, which rejects the ones it does not know.
 
     Returns:

@@ -57,6 +57,7 @@ __all__ = [
     "is_seen",
     "make_query_set",
     "network_boxes",
+    "query_joint_bounds",
     "sample_queries",
     "table_positions",
     "unseen_seeds",
@@ -238,14 +239,38 @@ def network_boxes(scene: _core.Scene) -> np.ndarray:
     return np.asarray(rows, dtype=np.float64).reshape(len(rows), 6)
 
 
+#: Where query configurations of the UR5e are drawn: its planning bounds, with shoulder_lift
+#: limited to [-pi, 0] (upper arm at or above the horizontal). With bounds of [-pi, pi], the
+#: states with shoulder_lift in (pi/2, pi] (upper arm tilted below the +x horizontal) form a
+#: C-space component of their own: reaching the rest means passing +-pi, which the bounds
+#: forbid, or swinging the upper arm down through the table. Queries with one end there have no
+#: solution at all (measured: every RRTConnect timeout on seen workspaces had shoulder_lift >
+#: 2.8), so they are not drawn.
+UR5E_QUERY_SHOULDER_LIFT = (-math.pi, 0.0)
+
+
+def query_joint_bounds(robot: _core.Robot) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) joint box that :func:`sample_queries` draws from by default: the robot's
+    planning bounds, and for the UR5e :data:`UR5E_QUERY_SHOULDER_LIFT` on shoulder_lift_joint."""
+    lower = np.array(robot.lower, dtype=np.float64)
+    upper = np.array(robot.upper, dtype=np.float64)
+    if robot.name == "ur5e" and "shoulder_lift_joint" in robot.joint_names:
+        j = robot.joint_names.index("shoulder_lift_joint")
+        lower[j] = max(lower[j], UR5E_QUERY_SHOULDER_LIFT[0])
+        upper[j] = min(upper[j], UR5E_QUERY_SHOULDER_LIFT[1])
+    return lower, upper
+
+
 def sample_queries(robot: _core.Robot, scene: _core.Scene, n: int, seed: int, *,
                    checker: _core.CollisionChecker | None = None,
                    region: Sequence[Sequence[float]] = QUERY_REGION,
                    min_separation: float = 0.5,
+                   joint_bounds: tuple[Any, Any] | None = None,
                    max_tries: int | None = None) -> np.ndarray:
     """(n, 2, dof) start/goal pairs for ``robot`` in ``scene``; reproducible from ``seed``.
 
-    Each configuration is drawn uniformly in the planning bounds (``robot.lower``..``upper``)
+    Each configuration is drawn uniformly in ``joint_bounds`` (default
+    :func:`query_joint_bounds`: the planning bounds, shoulder_lift <= 0 on the UR5e)
     and kept when ``checker.is_valid`` holds and its tool point (``robot.ee_position``, the tip
     link's origin) lies in ``region`` (default :data:`QUERY_REGION`). Consecutive kept
     configurations form a pair (start, goal); a pair is dropped when the wrapped joint-space
@@ -269,8 +294,11 @@ def sample_queries(robot: _core.Robot, scene: _core.Scene, n: int, seed: int, *,
         max_tries = 20_000 + 5_000 * n
     max_tries = _count(max_tries, "max_tries")
 
-    lower = np.asarray(robot.lower, dtype=np.float64)
-    upper = np.asarray(robot.upper, dtype=np.float64)
+    lower, upper = query_joint_bounds(robot) if joint_bounds is None else joint_bounds
+    lower = np.asarray(lower, dtype=np.float64).reshape(-1)
+    upper = np.asarray(upper, dtype=np.float64).reshape(-1)
+    if lower.shape != (robot.dof,) or upper.shape != (robot.dof,):
+        raise ValueError(f"joint_bounds: expected two ({robot.dof},) arrays (lower, upper)")
     if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper))):
         raise ValueError("robot: expected finite planning bounds (robot.lower, robot.upper)")
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_QUERY_STREAM,)))

@@ -45,6 +45,10 @@ struct ClassicalPlannerOptions {
   /// An iteration is one sampled state for rrt-connect, one loop of the planner otherwise.
   /// Ending on this limit without a solution gives status Failed, not Timeout.
   unsigned max_iterations = 0;
+  /// Stop once this many iterations ran and an exact solution exists (0 = off). With
+  /// max_iterations as the cap, this is an iteration budget that stretches for hard queries:
+  /// the oracle's setting (reproducible with a seed, unlike a wall-clock budget).
+  unsigned min_iterations = 0;
   /// OMPL console output for this call: "none", "error", "warn", "info", "debug" or "" (the
   /// environment variable SIMPNET_OMPL_LOG if set, else "warn"). OMPL's level is process-wide:
   /// concurrent calls asking for different levels race for it.

@@ -32,8 +32,10 @@ FORMAT = "simpnet.dataset"
 class OracleConfig:
     """The oracle: an OMPL planner run per query, then path simplification."""
     planner: str = "rrt-star"
-    #: Iterations per query: what ends each run, so runs are reproducible.
-    max_iterations: int = 1500
+    #: Iterations per query: a run stops after min_iterations once it has a solution, else
+    #: goes on to max_iterations. Iterations, not seconds, end it, so runs are reproducible.
+    min_iterations: int = 1000
+    max_iterations: int = 20000
     #: Wall-clock cap per query (s): a guard only; a run that hits it is not reproducible.
     time_limit: float = 5.0
     simplify: bool = True
@@ -60,8 +62,8 @@ class CollectConfig:
             raise ValueError("paths_per_workspace, shard_size: expected >= 1")
         if self.oracle.planner not in ("rrt-connect", "rrt-star", "informed-rrt-star", "bit-star"):
             raise ValueError(f"oracle.planner: unknown planner {self.oracle.planner!r}")
-        if self.oracle.max_iterations < 1 or not self.oracle.time_limit > 0:
-            raise ValueError("oracle: expected max_iterations >= 1 and time_limit > 0")
+        if not (1 <= self.oracle.min_iterations <= self.oracle.max_iterations) or not self.oracle.time_limit > 0:
+            raise ValueError("oracle: expected 1 <= min_iterations <= max_iterations and time_limit > 0")
 
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
@@ -125,7 +127,8 @@ def run_shard(config: CollectConfig, spec: ShardSpec, out: Path,
             result = _core.plan_classical(
                 checker, start, goal, planner=oracle.planner, time_limit=oracle.time_limit,
                 seed=(qseed + attempted) % 2**32, resolution=oracle.resolution,
-                simplify=oracle.simplify, range=oracle.range, max_iterations=oracle.max_iterations)
+                simplify=oracle.simplify, range=oracle.range, max_iterations=oracle.max_iterations,
+                min_iterations=oracle.min_iterations)
             attempted += 1
             if result.success:
                 paths.append(result.path)
@@ -186,10 +189,23 @@ def _ray_results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int
         yield ray.get(done[0])
 
 
+def _die_with_parent() -> None:
+    """Pool initializer: a worker gets SIGTERM when the collector dies (Linux), so killing an
+    interrupted run leaves no orphan still writing shards."""
+    import ctypes
+    import signal
+    import sys
+
+    if sys.platform.startswith("linux"):
+        PR_SET_PDEATHSIG = 1
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
 def _process_results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int) -> Iterable[dict[str, Any]]:
     import multiprocessing as mp
 
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                             initializer=_die_with_parent) as pool:
         futures = {pool.submit(_worker, job) for job in jobs}
         while futures:
             done, futures = wait(futures, return_when=FIRST_COMPLETED)

@@ -43,14 +43,27 @@ def write_shard(path: Path, *, paths: list[np.ndarray], queries: np.ndarray, att
     offsets[1:] = np.cumsum([len(p) for p in paths])
     waypoints = np.concatenate(paths).astype(np.float64) if paths else np.zeros((0, dof))
     meta = dict(meta, version=SHARD_VERSION)
-    buffer = io.BytesIO()
-    np.savez_compressed(buffer, waypoints=waypoints, offsets=offsets,
-                        queries=np.asarray(queries, dtype=np.float64).reshape(-1, 2, dof),
-                        attempted=np.int64(attempted), boxes=np.asarray(boxes, dtype=np.float64),
-                        scene=np.array(scene_json), meta=np.array(json.dumps(meta, sort_keys=True)))
-    data = buffer.getvalue()
+    arrays = {"waypoints": waypoints, "offsets": offsets,
+              "queries": np.asarray(queries, dtype=np.float64).reshape(-1, 2, dof),
+              "attempted": np.int64(attempted), "boxes": np.asarray(boxes, dtype=np.float64),
+              "scene": np.array(scene_json), "meta": np.array(json.dumps(meta, sort_keys=True))}
+    data = _npz_bytes(arrays)
     atomic_write(path, lambda tmp: tmp.write_bytes(data))
     return hashlib.sha256(data).hexdigest()
+
+
+def _npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
+    """An .npz (np.load reads it) with fixed zip timestamps, so equal data gives equal bytes
+    (np.savez stamps the current time into the archive)."""
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", compression=zipfile.ZIP_DEFLATED) as archive:
+        for name, array in arrays.items():
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            member = io.BytesIO()
+            np.lib.format.write_array(member, np.asanyarray(array), allow_pickle=False)
+            archive.writestr(info, member.getvalue())
+    return buffer.getvalue()
 
 
 @dataclass
@@ -69,7 +82,7 @@ def read_shard(path: str | Path) -> Shard:
     if not path.is_file():
         raise FileNotFoundError(f"shard: no such file '{path}'")
     try:
-        with np.load(path, allow_pickle=False) as z:
+        with open(path, "rb") as f, np.load(f, allow_pickle=False) as z:
             waypoints, offsets, queries = z["waypoints"], z["offsets"], z["queries"]
             attempted, boxes = int(z["attempted"]), z["boxes"]
             scene_json, meta = str(z["scene"]), json.loads(str(z["meta"]))

@@ -118,6 +118,10 @@ class DataConfig:
     reverse_paths: bool = True
     #: Use only the first max_paths paths (manifest order); 0 = all.
     max_paths: int = 0
+    #: Split every path segment longer than this (rad, joint-space L2) into equal steps before
+    #: making samples (simpnet.interpolate_path), so the network also learns bounded steps
+    #: rather than only the oracle's few long shortcuts; 0 = the oracle's waypoints as they are.
+    max_step: float = 0.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "families", tuple(str(f) for f in self.families))
@@ -127,6 +131,8 @@ class DataConfig:
             raise ValueError(f"data.val_fraction: expected a fraction in [0, 1), got {self.val_fraction}")
         if self.max_paths < 0:
             raise ValueError("data.max_paths: expected >= 0")
+        if not self.max_step >= 0:
+            raise ValueError(f"data.max_step: expected >= 0 (0 = off), got {self.max_step}")
 
 
 @dataclass(frozen=True)

@@ -117,7 +117,7 @@ def load_dataset(config: DataConfig, feature_kind: str, robot: _core.Robot, *, s
             if p.shape[1] != robot.dof:
                 raise ValueError(f"data.robot: the data set has {p.shape[1]}-joint paths but robot "
                                  f"'{robot.name}' has {robot.dof} joints")
-            paths.append(p)
+            paths.append(_core.interpolate_path(p, config.max_step) if config.max_step > 0 else p)
             path_shard.append(s)
         if config.max_paths and len(paths) >= config.max_paths:
             paths, path_shard = paths[:config.max_paths], path_shard[:config.max_paths]

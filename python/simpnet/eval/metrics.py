@@ -1,0 +1,69 @@
+"""Metrics of the evaluation (SPEC.md section 6) from run records (``runs.jsonl`` lines).
+
+Per (environment, variant) and per subset ("all" queries, "hard" ones: the direct start-goal
+segment collides):
+
+* T: planning time (s) of every run, failures included: mean, std (sample, ddof=1), median;
+* C: cost (joint-space L2, SPEC's wrapped ``path_cost``) of the solved runs: mean, std;
+* S: solved runs / runs, in percent. A run is solved when the planner returned a path and the
+  evaluator's re-check at the fine resolution passed (``fine_check_failures`` counts the paths
+  the planner returned that failed only that re-check);
+* collision checks per plan (mean, median), the planner's own counter.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from typing import Any, Iterable
+
+import numpy as np
+
+__all__ = ["SUBSETS", "summarize", "subset_stats"]
+
+SUBSETS = ("all", "hard")
+
+
+def _mean(values: list[float]) -> float | None:
+    return float(np.mean(values)) if values else None
+
+
+def _std(values: list[float]) -> float | None:
+    return float(np.std(values, ddof=1)) if len(values) > 1 else (0.0 if values else None)
+
+
+def _median(values: list[float]) -> float | None:
+    return float(np.median(values)) if values else None
+
+
+def subset_stats(records: list[dict[str, Any]]) -> dict[str, Any]:
+    """The metrics of one group of runs (see the module docs)."""
+    times = [float(r["planning_time"]) for r in records]
+    solved = [r for r in records if r["solved"]]
+    costs = [float(r["cost"]) for r in solved]
+    checks = [float(r["collision_checks"]) for r in records if r.get("collision_checks") is not None]
+    n = len(records)
+    return {
+        "n": n,
+        "solved": len(solved),
+        "S": 100.0 * len(solved) / n if n else None,
+        "T_mean": _mean(times), "T_std": _std(times), "T_median": _median(times),
+        "C_mean": _mean(costs), "C_std": _std(costs),
+        "checks_mean": _mean(checks), "checks_median": _median(checks),
+        "fine_check_failures": sum(1 for r in records if r["planner_success"] and not r["solved"]),
+        "errors": sum(1 for r in records if r["status"] == "error"),
+        "statuses": dict(sorted(Counter(r["status"] for r in records).items())),
+        "time_limit_mean": _mean([float(r["time_limit"]) for r in records]),
+    }
+
+
+def summarize(records: Iterable[dict[str, Any]]) -> dict[str, dict[str, dict[str, dict[str, Any]]]]:
+    """environment -> variant -> subset ("all", "hard") -> :func:`subset_stats`."""
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for r in records:
+        groups.setdefault((r["environment"], r["variant"]), []).append(r)
+    out: dict[str, dict[str, dict[str, dict[str, Any]]]] = {}
+    for (env, variant), rs in groups.items():
+        rs.sort(key=lambda r: r["query"])
+        out.setdefault(env, {})[variant] = {
+            "all": subset_stats(rs), "hard": subset_stats([r for r in rs if r["hard"]])}
+    return out

@@ -1,0 +1,130 @@
+"""Train, export and card the shipped models: the commands their model cards name.
+
+    python scripts/train_models.py simpnet-complex simpnet-simple ...   # names of configs/*.toml
+
+For each name: what `simpnet train configs/<name>.toml --export models/<name>.pt` does, then the planning
+check of the card (50 queries in unseen workspaces of the model's families, pure neural mode),
+then models/<name>.md. Threads per run: SIMPNET_TRAIN_THREADS (default 1) so two runs can
+share a 2-core machine.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CARD_QUERIES = 50
+CARD_WORKSPACES = (1000, 1001)
+
+
+def planning_check(model: Path, planner: str, families: list[str]) -> dict:
+    import numpy as np
+
+    import simpnet
+    from simpnet import workspaces
+
+    robot = simpnet.Robot.ur5e()
+    rows = []
+    per = CARD_QUERIES // (len(families) * len(CARD_WORKSPACES))
+    for family in families:
+        for seed in CARD_WORKSPACES:
+            scene = workspaces.generate(family, seed)
+            checker = simpnet.CollisionChecker(robot, scene)
+            queries = workspaces.sample_queries(robot, scene, per, seed=seed, checker=checker)
+            hard = workspaces.hard_mask(checker, queries)
+            for i, (start, goal) in enumerate(queries):
+                r = simpnet.plan(start, goal, checker, planner=planner, model=str(model),
+                                 time_limit=10.0, seed=i)
+                rows.append({"family": family, "hard": bool(hard[i]), "success": r.success,
+                             "fine": bool(r.success and checker.check_path(r.path, 0.01)),
+                             "time": r.planning_time, "cost": r.cost if r.success else None})
+    ok = [r for r in rows if r["success"]]
+    hard = [r for r in rows if r["hard"]]
+    return {"queries": len(rows), "workspace_seeds": list(CARD_WORKSPACES), "families": families,
+            "success": float(np.mean([r["success"] for r in rows])),
+            "success_fine_0.01": float(np.mean([r["fine"] for r in rows])),
+            "hard_queries": len(hard),
+            "hard_success": float(np.mean([r["success"] for r in hard])) if hard else None,
+            "mean_time": float(np.mean([r["time"] for r in rows])),
+            "median_time": float(np.median([r["time"] for r in rows])),
+            "mean_cost": float(np.mean([r["cost"] for r in ok])) if ok else None}
+
+
+def card(name: str, info: dict) -> str:
+    m, t, p = info["meta"], info["train"], info["planning"]
+    lines = [
+        f"# {name}", "",
+        f"A `{m['planner']}` sampler ({m['feature_kind']} node features, `{m['obstacle_encoder']}` "
+        f"obstacle encoder, {m['max_obstacles']} box slots) for the {m['robot']} ({m['dof']} joints).", "",
+        "## Data",
+        f"- Oracle data set `{t['data_root']}` (manifest sha256 `{t['data_hash']}`), families: "
+        f"{', '.join(t['families'])}; {t['n_train']} training / {t['n_val']} validation samples "
+        "(waypoint t, last waypoint, boxes) -> waypoint t+1, paths and reversed paths, split by path.",
+        "- Collected with `simpnet collect --out data/oracle` (the default settings: RRT* oracle, "
+        "see the data set manifest).", "",
+        "## Command",
+        f"```\npython scripts/train_models.py {name}\n# = simpnet train configs/{name}.toml --export models/{name}.pt, then this card\n```", "",
+        "## Training",
+        f"- Epochs run: {t['epochs']} (best epoch {t['best_epoch']}, early stopping patience from the config), "
+        f"wall time {t['wall_time_s']:.0f} s on this machine's CPU ({t['threads']} thread(s)), "
+        f"{t['samples_per_s']:.0f} samples/s.",
+        f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}.",
+        f"- Parameters: {t['parameters']}; file size {info['file_bytes'] / 1e6:.2f} MB; git commit {t['commit']}.",
+        "- No GPU was lent to this task: trained on CPU, sized to fit (see the config for epochs).", "",
+        "## Planning check",
+        f"{p['queries']} queries in unseen workspaces (seeds {', '.join(map(str, p['workspace_seeds']))}) "
+        f"of the {', '.join(p['families'])} family, pure neural mode (no fallback), time limit 10 s, "
+        "resolution 0.05:",
+        f"- Success {100 * p['success']:.0f} % ({100 * p['success_fine_0.01']:.0f} % also valid at 0.01 rad); "
+        f"hard subset ({p['hard_queries']} queries): "
+        + (f"{100 * p['hard_success']:.0f} %" if p["hard_success"] is not None else "n/a") + ".",
+        f"- Planning time mean {p['mean_time'] * 1e3:.0f} ms, median {p['median_time'] * 1e3:.0f} ms; "
+        + (f"mean cost {p['mean_cost']:.2f}." if p["mean_cost"] is not None else "no successes."),
+        "", "Measured by `python scripts/train_models.py` on this machine; "
+        f"raw figures in `models/{name}.json`.", ""]
+    return "\n".join(lines)
+
+
+def main(names: list[str]) -> int:
+    import tomllib
+
+    import torch
+
+    from simpnet.learn import export, read_metadata, train
+
+    threads = int(os.environ.get("SIMPNET_TRAIN_THREADS", "1"))
+    torch.set_num_threads(threads)
+    for name in names:
+        config_path = ROOT / "configs" / f"{name}.toml"
+        config = tomllib.loads(config_path.read_text())
+        out = ROOT / "models" / f"{name}.pt"
+        print(f"+ simpnet train configs/{name}.toml --export models/{name}.pt", flush=True)
+        start = time.perf_counter()
+        result = train(config_path)
+        export(result.best_checkpoint, out)
+        wall = time.perf_counter() - start
+        meta = read_metadata(out)
+        manifest = ROOT / config["data"]["root"] / "manifest.json"
+        info = {"meta": meta["simpnet"],
+                "train": {"data_root": config["data"]["root"], "families": config["data"]["families"],
+                          "data_hash": hashlib.sha256(manifest.read_bytes()).hexdigest()[:16],
+                          "n_train": result.n_train, "n_val": result.n_val,
+                          "epochs": len(result.history), "best_epoch": result.best_epoch,
+                          "best_val_loss": result.best_val_loss, "stopped_early": result.stopped_early,
+                          "wall_time_s": wall, "threads": threads, "samples_per_s": result.samples_per_s,
+                          "parameters": result.parameters, "commit": meta["training"].get("git_commit")},
+                "file_bytes": out.stat().st_size}
+        info["planning"] = planning_check(out, meta["simpnet"]["planner"], config["data"]["families"])
+        (ROOT / "models" / f"{name}.json").write_text(json.dumps(info, indent=1, default=str) + "\n")
+        (ROOT / "models" / f"{name}.md").write_text(card(name, info))
+        print(json.dumps(info["planning"]), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,122 @@
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import simpnet
+from simpnet.data import CollectConfig, OracleConfig, collect, iter_paths, load_manifest, read_shard
+
+ORACLE = OracleConfig(planner="rrt-star", min_iterations=50, max_iterations=3000, time_limit=5.0)
+SMALL = CollectConfig(families=("simple",), workspace_seeds=(0,), paths_per_workspace=6,
+                      shard_size=2, seed=3, oracle=ORACLE)
+
+
+def shard_bytes(root: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted((root / "shards").glob("*.npz"))}
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    root = tmp_path_factory.mktemp("reference")
+    manifest = collect(SMALL, root, backend="serial", progress=False)
+    return root, manifest
+
+
+def test_small_collection(reference):
+    root, manifest = reference
+    assert manifest["complete"] and manifest["paths"] == 6 and len(manifest["shards"]) == 3
+    assert load_manifest(root)["config_digest"] == SMALL.digest()
+    robot = simpnet.Robot.ur5e()
+    for item in iter_paths(root):
+        scene = simpnet.workspaces.generate(item.family, item.workspace_seed)
+        checker = simpnet.CollisionChecker(robot, scene)
+        assert item.boxes.shape == (4, 6)
+        for path in item.paths:
+            assert path.shape[1] == 6 and len(path) >= 2
+            assert checker.check_path(path, ORACLE.resolution)
+    shard = read_shard(root / "shards" / manifest["shards"][0]["file"])
+    assert shard.meta["family"] == "simple" and shard.attempted >= len(shard.paths)
+    for (start, goal), path in zip(shard.queries, shard.paths):
+        np.testing.assert_array_equal(path[0], start)
+        np.testing.assert_array_equal(path[-1], goal)
+
+
+def test_same_command_same_bytes(reference, tmp_path):
+    root, _ = reference
+    collect(SMALL, tmp_path, backend="process", workers=2, progress=False)
+    assert shard_bytes(tmp_path) == shard_bytes(root)
+
+
+def test_interrupted_run_resumes_to_the_same_data(reference, tmp_path):
+    root, manifest = reference
+    cmd = [sys.executable, "-m", "simpnet.cli", "collect", "--out", str(tmp_path), "--family", "simple",
+           "--workspaces", "1", "--paths", "6", "--shard-size", "2", "--seed", "3",
+           "--planner", "rrt-star", "--min-iterations", "50", "--max-iterations", "3000",
+           "--time-limit", "5", "--workers", "1"]
+    env = dict(os.environ)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    deadline = time.time() + 60
+    while time.time() < deadline and not list((tmp_path / "shards").glob("*.npz")):
+        time.sleep(0.02)
+    proc.kill()
+    proc.wait()
+    done_before = len(list((tmp_path / "shards").glob("*.npz")))
+    assert done_before >= 1
+    # A shard cut off mid-write would be a temporary file: never a truncated .npz.
+    for f in (tmp_path / "shards").glob("*.npz"):
+        read_shard(f)
+    result = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    assert result.returncode == 0, result.stderr
+    assert shard_bytes(tmp_path) == shard_bytes(root)
+    resumed = load_manifest(tmp_path)
+    assert resumed["complete"] and resumed["paths"] == manifest["paths"]
+    assert [e["sha256"] for e in resumed["shards"]] == [e["sha256"] for e in manifest["shards"]]
+    assert not list(tmp_path.rglob("*.tmp"))
+
+
+def test_corrupt_shard_is_collected_again(reference, tmp_path):
+    root, _ = reference
+    collect(SMALL, tmp_path, backend="serial", progress=False)
+    victim = sorted((tmp_path / "shards").glob("*.npz"))[1]
+    victim.write_bytes(victim.read_bytes()[:100])
+    collect(SMALL, tmp_path, backend="serial", progress=False)
+    assert shard_bytes(tmp_path) == shard_bytes(root)
+
+
+def test_other_settings_are_refused(reference, tmp_path):
+    collect(SMALL, tmp_path, backend="serial", progress=False)
+    other = CollectConfig(families=("simple",), workspace_seeds=(0,), paths_per_workspace=6,
+                          shard_size=2, seed=4, oracle=ORACLE)
+    with pytest.raises(ValueError, match="other settings"):
+        collect(other, tmp_path, backend="serial", progress=False)
+
+
+def test_ray_backend_gives_the_same_data(reference, tmp_path):
+    ray = pytest.importorskip("ray")
+    root, _ = reference
+    try:
+        collect(SMALL, tmp_path, backend="ray", workers=2, progress=False)
+    finally:
+        ray.shutdown()
+    assert shard_bytes(tmp_path) == shard_bytes(root)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"families": ("nope",)}, "families"),
+    ({"paths_per_workspace": 0}, "paths_per_workspace"),
+    ({"oracle": OracleConfig(planner="prm")}, "oracle.planner"),
+    ({"oracle": OracleConfig(min_iterations=10, max_iterations=5)}, "min_iterations"),
+])
+def test_bad_settings(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        CollectConfig(**kwargs)
+
+
+def test_bad_backend(tmp_path):
+    with pytest.raises(ValueError, match="backend"):
+        collect(SMALL, tmp_path, backend="threads")
