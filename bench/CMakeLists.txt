@@ -20,3 +20,11 @@ add_test(NAME bench_core
          COMMAND bench_core --benchmark_out=${CMAKE_BINARY_DIR}/bench_core.json
                  --benchmark_out_format=json --benchmark_min_time=0.2)
 set_tests_properties(bench_core PROPERTIES LABELS bench TIMEOUT 300)
+
+add_executable(bench_neural bench_neural.cpp)
+target_link_libraries(bench_neural PRIVATE simpnet::core benchmark::benchmark)
+target_compile_options(bench_neural PRIVATE -Wall -Wextra)
+add_test(NAME bench_neural
+         COMMAND bench_neural --benchmark_out=${CMAKE_BINARY_DIR}/bench_neural.json
+                 --benchmark_out_format=json --benchmark_min_time=0.2)
+set_tests_properties(bench_neural PROPERTIES LABELS bench TIMEOUT 300)

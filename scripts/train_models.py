@@ -39,7 +39,7 @@ def planning_check(model: Path, planner: str, families: list[str]) -> dict:
             hard = workspaces.hard_mask(checker, queries)
             for i, (start, goal) in enumerate(queries):
                 r = simpnet.plan(start, goal, checker, planner=planner, model=str(model),
-                                 time_limit=10.0, seed=i)
+                                 time_limit=5.0, seed=i)
                 rows.append({"family": family, "hard": bool(hard[i]), "success": r.success,
                              "fine": bool(r.success and checker.check_path(r.path, 0.01)),
                              "time": r.planning_time, "cost": r.cost if r.success else None})
@@ -78,7 +78,7 @@ def card(name: str, info: dict) -> str:
         "- No GPU was lent to this task: trained on CPU, sized to fit (see the config for epochs).", "",
         "## Planning check",
         f"{p['queries']} queries in unseen workspaces (seeds {', '.join(map(str, p['workspace_seeds']))}) "
-        f"of the {', '.join(p['families'])} family, pure neural mode (no fallback), time limit 10 s, "
+        f"of the {', '.join(p['families'])} family, pure neural mode (no fallback), time limit 5 s, "
         "resolution 0.05:",
         f"- Success {100 * p['success']:.0f} % ({100 * p['success_fine_0.01']:.0f} % also valid at 0.01 rad); "
         f"hard subset ({p['hard_queries']} queries): "
