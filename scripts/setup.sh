@@ -12,7 +12,7 @@ dev=0
 packages=(build-essential cmake ninja-build python3-venv python3-dev pkg-config
           libeigen3-dev libfcl-dev libccd-dev liborocos-kdl-dev liburdfdom-dev
           libkdl-parser-dev libompl-dev)
-[ "$dev" = 1 ] && packages+=(libbenchmark-dev libgtest-dev ompl-demos)
+[ "$dev" = 1 ] && packages+=(libbenchmark-dev libgtest-dev ompl-demos chromium)
 
 missing=()
 for p in "${packages[@]}"; do

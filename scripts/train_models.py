@@ -70,7 +70,7 @@ def card(name: str, info: dict) -> str:
         "## Command",
         f"```\npython scripts/train_models.py {name}\n# = simpnet train configs/{name}.toml --export models/{name}.pt, then this card\n```", "",
         "## Training",
-        f"- Epochs run: {t['epochs']} (best epoch {t['best_epoch']}, early stopping patience from the config), "
+        f"- Epochs run: {t['epochs']} (best epoch {t['best_epoch'] + 1}, early stopping patience from the config), "
         f"wall time {t['wall_time_s']:.0f} s on this machine's CPU ({t['threads']} thread(s)), "
         f"{t['samples_per_s']:.0f} samples/s.",
         f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}.",
