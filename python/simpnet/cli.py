@@ -145,18 +145,14 @@ def show(path_file: Optional[Path] = typer.Argument(None, help="A path file: pla
         typer.echo(f"wrote {written}")
 
 
-@app.command(name="eval")
-def evaluate(suite: str = typer.Option("paper", help="paper | extended | obstacles | all."),
-             quick: bool = typer.Option(False, help="A few queries per environment (minutes)."),
-             planners: Optional[List[str]] = typer.Option(None, "--planner", help="Planners (repeat); default all."),
-             out_dir: Path = typer.Option(Path("results"), help="Results folder."),
-             workers: Optional[int] = typer.Option(None, help="Worker processes (default: all cores)."),
-             models_dir: Optional[Path] = typer.Option(None, help="Folder of sampler files (default: shipped)."),
-             resume: bool = typer.Option(True, help="Skip runs already in the results folder.")) -> None:
-    """Run the paper's evaluation protocol; write tables, JSON, OMPL logs and figures."""
-    from simpnet.eval import run_eval
+@app.command(name="eval", add_help_option=False,
+             context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
+def evaluate(ctx: typer.Context) -> None:
+    """Run the paper's evaluation protocol; write tables, JSON, OMPL logs and figures
+    (simpnet eval --help lists the options)."""
+    from simpnet.eval.__main__ import main as eval_main
 
-    typer.echo(f"results: {run_eval(suite, quick=quick, planners=planners, out_dir=out_dir, workers=workers, models_dir=models_dir, resume=resume)}")
+    raise typer.Exit(eval_main(list(ctx.args)))
 
 
 @app.command()

@@ -57,12 +57,15 @@ def plot_time_vs_success(records: Sequence[dict[str, Any]], environments: Sequen
             ax.step(np.concatenate([[t[0]], t]), np.concatenate([[0], frac]), where="post",
                     label=labels.get(v, v))
         ax.set_xscale("log")
+        from matplotlib.ticker import NullFormatter  # noqa: PLC0415
+
+        ax.xaxis.set_minor_formatter(NullFormatter())  # minor labels overlap on short ranges
         ax.set_ylim(0, 101)
         ax.set_xlabel("planning time (s)")
         ax.set_ylabel("solved (%)")
         ax.set_title(env + ("" if subset == "all" else " (hard)"), fontsize=10)
         ax.grid(True, alpha=0.3)
-        if k == 0:
+        if k == 0 and ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
     return _save(fig, path)
 
@@ -107,5 +110,6 @@ def plot_success_vs_obstacles(points: dict[str, list[tuple[int, float]]], path: 
     ax.set_ylabel("solved (%)")
     ax.set_ylim(0, 101)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
     return _save(fig, path)

@@ -8,7 +8,8 @@ segment collides):
 * S: solved runs / runs, in percent. A run is solved when the planner returned a path and the
   evaluator's re-check at the fine resolution passed (``fine_check_failures`` counts the paths
   the planner returned that failed only that re-check);
-* collision checks per plan (mean, median), the planner's own counter.
+* collision checks per plan (mean, median), the planner's own counter;
+* ``cpu_mean``: CPU seconds of the planning process per run (T far above it: CPU contention).
 """
 
 from __future__ import annotations
@@ -53,6 +54,8 @@ def subset_stats(records: list[dict[str, Any]]) -> dict[str, Any]:
         "errors": sum(1 for r in records if r["status"] == "error"),
         "statuses": dict(sorted(Counter(r["status"] for r in records).items())),
         "time_limit_mean": _mean([float(r["time_limit"]) for r in records]),
+        # CPU seconds of the planning process per run: T well above it means CPU contention.
+        "cpu_mean": _mean([float(r["cpu_time"]) for r in records if r.get("cpu_time") is not None]),
     }
 
 

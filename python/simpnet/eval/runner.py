@@ -18,7 +18,6 @@ from __future__ import annotations
 import concurrent.futures as cf
 import hashlib
 import json
-import logging
 import math
 import multiprocessing
 import os
@@ -32,7 +31,7 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 
 from simpnet import _core
-from simpnet.eval.suites import Environment, Suite, load_suite
+from simpnet.eval.suites import Environment, load_suite
 
 __all__ = [
     "DEFAULT_VARIANTS",
@@ -45,7 +44,6 @@ __all__ = [
     "run_eval",
 ]
 
-logger = logging.getLogger("simpnet.eval")
 
 RUNS_FILE = "runs.jsonl"
 CONFIG_FILE = "config.json"
@@ -244,26 +242,31 @@ def _run_job(job: _Job) -> list[dict[str, Any]]:
             "time_limit": job.time_limit, "seed": seed, "model": job.model, "model_sha": job.model_sha,
         }
         wall = time.perf_counter()
+        cpu = time.process_time()  # this process's CPU time: wall >> cpu means CPU contention
         try:
             result = simpnet.plan(np.asarray(start), np.asarray(goal), checker, planner=job.planner,
                                   model=model, time_limit=job.time_limit, seed=seed, **job.options)
         except Exception as err:  # recorded, not raised: one bad run must not end the evaluation
             record.update(status="error", error=f"{type(err).__name__}: {err}", planner_success=False,
+                          cpu_time=time.process_time() - cpu,
                           valid=None, solved=False, planning_time=time.perf_counter() - wall,
                           cost=None, length=None, waypoints=0, collision_checks=None,
                           motion_checks=None, stats={}, path=None)
             records.append(record)
             continue
+        cpu_time = time.process_time() - cpu
         path = np.asarray(result.path, dtype=np.float64)
         valid = None
         if result.success:
             valid = bool(len(path) >= 2 and np.allclose(path[0], start, atol=1e-6)
                          and np.allclose(path[-1], goal, atol=1e-6)
                          and checker.check_path(path, job.validate_resolution))
-        stats = {k: (float(v) if isinstance(v, float) else v) for k, v in dict(result.stats).items()}
+        stats = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                 for k, v in dict(result.stats).items()}
         record.update(
             status=result.status, error=None, planner_success=bool(result.success), valid=valid,
             solved=bool(result.success and valid), planning_time=float(result.planning_time),
+            cpu_time=cpu_time,
             cost=float(result.cost) if result.success else None,
             length=float(simpnet.path_length(path)) if result.success else None,
             waypoints=int(len(path)), collision_checks=stats.get("collision_checks"),
@@ -295,6 +298,32 @@ def load_runs(run_dir: str | os.PathLike) -> list[dict[str, Any]]:
             except json.JSONDecodeError:
                 continue
     return records
+
+
+def _drop_torn_tail(path: Path) -> None:
+    """Cut a last line without its newline (a run killed mid-write), so appends start clean."""
+    if not path.is_file():
+        return
+    with open(path, "rb+") as f:
+        size = f.seek(0, os.SEEK_END)
+        if size == 0:
+            return
+        f.seek(size - 1)
+        if f.read(1) == b"\n":
+            return
+        keep = 0
+        step = 1 << 16
+        pos = size
+        while pos > 0:  # find the last newline, reading backwards
+            start = max(0, pos - step)
+            f.seek(start)
+            chunk = f.read(pos - start)
+            i = chunk.rfind(b"\n")
+            if i >= 0:
+                keep = start + i + 1
+                break
+            pos = start
+        f.truncate(keep)
 
 
 def _signature(r: dict[str, Any]) -> tuple[Any, ...]:
@@ -376,6 +405,10 @@ def run_eval(suite: str | os.PathLike = "paper", *, quick: bool = False,
             raise ValueError(f"out_dir: {str(run_dir)!r} holds runs made with other settings or "
                              f"problems ({old} vs {fingerprint}); pass resume=False to start afresh "
                              "or choose another out_dir")
+    old_header: dict[str, Any] = {}
+    if resume and config_path.is_file() and runs_path.is_file():
+        old_header = json.loads(config_path.read_text(encoding="utf-8"))
+    invocations: list[dict[str, Any]] = old_header.get("invocations", [])
     if not resume:
         runs_path.unlink(missing_ok=True)
 
@@ -406,7 +439,8 @@ def run_eval(suite: str | os.PathLike = "paper", *, quick: bool = False,
               "host": socket.gethostname(), "platform": platform.platform(),
               "cpu": _cpu_name(), "cpu_count": os.cpu_count(), "started": time.strftime(
                   "%Y-%m-%d %H:%M:%S", time.localtime(started)),
-              "environments": [_env_meta(env) for env in the_suite.environments]}
+              "environments": [_env_meta(env) for env in the_suite.environments],
+              "budget_fallback": []}
 
     def spec(env: Environment, vid: str, time_limit: float) -> tuple[list[_Job], int]:
         """Jobs for the queries of (env, vid) not yet done with this signature."""
@@ -431,11 +465,21 @@ def run_eval(suite: str | os.PathLike = "paper", *, quick: bool = False,
         return jobs, len(todo)
 
     def simpnet_mean(env: Environment) -> float | None:
+        """SIMPNet's mean planning time in ``env`` from runs of the current model, when complete."""
+        model = models.get(("simpnet", env.model_family))
+        if model is None:
+            model = (None, _model_sha_of_done(env))
+        want = ("simpnet", "simpnet", model[1], round(config.neural_time_limit, 12))
         times = [done[(env.name, i, "simpnet")]["planning_time"] for i in range(len(env))
-                 if (env.name, i, "simpnet") in done]
-        if len(times) < len(env):
+                 if (env.name, i, "simpnet") in done and _signature(done[(env.name, i, "simpnet")]) == want]
+        if not times or len(times) < len(env):
             return None
         return max(config.min_budget, float(np.mean(times)))
+
+    def _model_sha_of_done(env: Environment) -> str | None:
+        """SIMPNet not asked for in this call: the model of its stored runs here, if any."""
+        path = find_model("simpnet", env.model_family, models_dir)
+        return _sha256(path) if path is not None else None
 
     # Phase order: SIMPNet, the other neural and fixed-budget variants, then the budget-rule
     # variants of each environment once SIMPNet's mean time there is known.
@@ -456,7 +500,10 @@ def run_eval(suite: str | os.PathLike = "paper", *, quick: bool = False,
     runs_simpnet = "simpnet" in variants
     for env_name, vids in list(deferred.items()):
         env = the_suite.environment(env_name)
+        if simpnet_mean(env) is not None:  # SIMPNet's runs here are already in the folder
+            continue
         if not runs_simpnet or models.get(("simpnet", env.model_family)) is None:
+            header["budget_fallback"].append(env_name)
             notes.append(f"{env_name}: SIMPNet did not run, so the budget rule had no time; "
                          f"{', '.join(vids)} got the fixed budget ({config.fixed_budget:g} s)")
             for vid in vids:
@@ -468,6 +515,21 @@ def run_eval(suite: str | os.PathLike = "paper", *, quick: bool = False,
     for env_name, vids in deferred.items():
         env = the_suite.environment(env_name)
         total += len(vids) * len(env)  # an upper bound, corrected when submitted
+    # The folder's report covers every variant it holds: merge what earlier calls recorded.
+    old_variants = [v for v in old_header.get("variants", []) if v in VARIANTS]
+    header["variants"] = [v for v in VARIANTS if v in variants or v in old_variants]
+    header["models"] = {**old_header.get("models", {}), **header["models"]}
+    if not any(VARIANTS[v].budget == "simpnet-mean" for v in variants):
+        header["budget_fallback"] = old_header.get("budget_fallback", [])
+    def still_true(note: str) -> bool:
+        for key, model in header["models"].items():
+            planner, family = key.rsplit("-", 1)
+            if note.startswith(f"{planner}: no model for the {family} family") and model is not None:
+                return False
+        env = note.split(":", 1)[0]
+        return not ("budget rule" in note and env not in header["budget_fallback"])
+
+    notes += [n for n in old_header.get("notes", []) if n not in notes and still_true(n)]
     header["notes"] = notes
     from simpnet._atomic import atomic_write_text  # noqa: PLC0415
     atomic_write_text(config_path, json.dumps(header, indent=1) + "\n")
@@ -478,6 +540,7 @@ def run_eval(suite: str | os.PathLike = "paper", *, quick: bool = False,
         bar = tqdm(total=total, unit="plan", desc=f"eval {run_dir.name}", dynamic_ncols=True)
 
     scenes = {env.name: env.query_set.scene.to_dict() for env in the_suite.environments}
+    _drop_torn_tail(runs_path)
     with open(runs_path, "a", encoding="utf-8") as out:
         def finished(records: list[dict[str, Any]]) -> None:
             _write_records(out, records)
@@ -514,6 +577,8 @@ def run_eval(suite: str | os.PathLike = "paper", *, quick: bool = False,
 
     header["finished"] = time.strftime("%Y-%m-%d %H:%M:%S")
     header["last_run_seconds"] = time.time() - started
+    header["invocations"] = invocations + [{"started": header["started"], "seconds": time.time() - started,
+                                            "workers": workers, "variants": variants}]
     atomic_write_text(config_path, json.dumps(header, indent=1) + "\n")
     if report:
         from simpnet.eval.report import write_report  # noqa: PLC0415
@@ -541,21 +606,46 @@ def _run_serial(ready: list[_Job], scenes: dict[str, Any], finished: Any, releas
             torch.set_num_threads(threads)
 
 
+#: Fresh pools _run_pool starts after a worker died (killed, out of memory) mid-job.
+POOL_RESTARTS = 3
+
+
 def _run_pool(ready: list[_Job], scenes: dict[str, Any], workers: int, finished: Any, release: Any) -> None:
+    """Runs the jobs in worker processes. A worker that dies breaks the pool: the jobs whose
+    records were not written yet run again in a fresh pool (records are written only when a whole
+    job returns, and seeds do not depend on scheduling, so nothing is lost or written twice)."""
+    from concurrent.futures.process import BrokenProcessPool  # noqa: PLC0415
+
     context = multiprocessing.get_context("spawn")  # fork() of a threaded process is unsafe
-    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_init_worker,
-                                initargs=(scenes,)) as pool:
-        pending = {pool.submit(_run_job, job) for job in ready}
-        try:
-            while pending:
-                done_now, pending = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
-                for future in done_now:
-                    finished(future.result())
-                pending |= {pool.submit(_run_job, job) for job in release()}
-        except BaseException:
-            for future in pending:
-                future.cancel()
-            raise
+    todo = list(ready)
+    for attempt in range(POOL_RESTARTS + 1):
+        with cf.ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_init_worker,
+                                    initargs=(scenes,)) as pool:
+            jobs = {pool.submit(_run_job, job): job for job in todo}
+            pending = set(jobs)
+            try:
+                while pending:
+                    done_now, pending = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+                    # Results first: a broken pool fails every unfinished future at once.
+                    for future in sorted(done_now, key=lambda f: f.exception() is not None):
+                        records = future.result()
+                        todo.remove(jobs.pop(future))
+                        finished(records)
+                    for job in release():
+                        todo.append(job)
+                        future = pool.submit(_run_job, job)
+                        jobs[future] = job
+                        pending.add(future)
+                return
+            except BrokenProcessPool:
+                if attempt == POOL_RESTARTS:
+                    raise
+                logger.warning("eval: a worker died; running %d unfinished job(s) in a fresh pool",
+                               len(todo))
+            except BaseException:
+                for future in pending:
+                    future.cancel()
+                raise
 
 
 def _env_meta(env: Environment) -> dict[str, Any]:

@@ -14,8 +14,8 @@ so rebuilding them gives byte-identical files:
   200 queries each, for Table III (the complex-trained SIMPNet only; Table III's 7-obstacle
   column is the ``complex-unseen`` environment).
 * ``obstacles``: Table III on its own: the complex unseen layout with 4, 5, 6, 7 obstacles,
-  200 queries each (SIMPNet only); its 7-obstacle environment equals ``paper``'s
-  ``complex-unseen`` (same scene, same queries).
+  200 queries each (SIMPNet only): the same problems as ``paper``'s Table III environments
+  (its 7-obstacle environment is ``paper``'s ``complex-unseen``).
 * ``extended``: every seen workspace (seeds 0..9) and ten unseen ones (seeds 1000..1009) of
   both families, 50 queries each (every planner).
 
@@ -32,7 +32,6 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Sequence
 
-import numpy as np
 
 from simpnet import _core
 from simpnet._atomic import atomic_write_text
@@ -202,7 +201,7 @@ class Suite:
             raise FileNotFoundError(f"suite: no suite file at '{path}'")
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        except (ValueError, RecursionError) as err:  # bad UTF-8 or JSON, too deeply nested
             raise ValueError(f"suite: '{path}' is not valid suite JSON: {err}") from None
         return cls.from_dict(data)
 
@@ -228,14 +227,14 @@ def _query_set(robot: _core.Robot, family: str, seed: int | None, n: int, query_
                     query_seed=query_seed, resolution=HARD_RESOLUTION, n_objects=n_objects, meta=meta)
 
 
-def _paper_envs(robot: _core.Robot, suite: str, n: int, obstacle_counts: Sequence[int],
+def _paper_envs(robot: _core.Robot, n: int, obstacle_counts: Sequence[int],
                 with_table1: bool) -> list[Environment]:
+    """Query seeds are the paper suite's, so the obstacles suite repeats its Table III problems."""
     envs = []
     if with_table1:
         for family in ("simple", "complex"):
             for seen in (True, False):
                 name = f"{family}-{'seen' if seen else 'unseen'}"
-                # The query seed is shared with the obstacles suite's 7-obstacle environment.
                 qseed = _query_seed("paper", name)
                 envs.append(Environment(name, _query_set(robot, family, 0 if seen else None, n, qseed),
                                         model_family=family, tables=("I", "II") if family != "complex"
@@ -244,7 +243,7 @@ def _paper_envs(robot: _core.Robot, suite: str, n: int, obstacle_counts: Sequenc
         if k == 7:  # identical to the paper suite's complex-unseen environment
             qs = _query_set(robot, "complex", None, n, _query_seed("paper", "complex-unseen"))
         else:
-            qs = _query_set(robot, "complex", None, n, _query_seed(suite, f"complex-unseen-{k}obs"), k)
+            qs = _query_set(robot, "complex", None, n, _query_seed("paper", f"complex-unseen-{k}obs"), k)
         envs.append(Environment(f"complex-unseen-{k}obs", qs, model_family="complex",
                                 planners=("simpnet",), tables=("III",)))
     return envs
@@ -254,12 +253,12 @@ def build_suite(name: str, *, robot: _core.Robot | None = None) -> Suite:
     """Build the shipped suite ``name`` (one of :data:`SUITE_NAMES`) from its seeds."""
     robot = _core.Robot.ur5e() if robot is None else robot
     if name == "paper":
-        envs = _paper_envs(robot, "paper", 200, (4, 5, 6), with_table1=True)
+        envs = _paper_envs(robot, 200, (4, 5, 6), with_table1=True)
         desc = ("The paper's protocol: per family a seen workspace (seed 0) and the authors' unseen "
                 "layout, 200 queries each (Tables I, II); the complex unseen layout with 4, 5, 6 "
                 "obstacles (Table III, SIMPNet only; its 7-obstacle column is complex-unseen).")
     elif name == "obstacles":
-        envs = _paper_envs(robot, "obstacles", 200, (4, 5, 6, 7), with_table1=False)
+        envs = _paper_envs(robot, 200, (4, 5, 6, 7), with_table1=False)
         desc = ("Table III: the complex-trained SIMPNet on the authors' unseen layout with 4, 5, 6, 7 "
                 "obstacles, 200 queries each (7 obstacles = the paper suite's complex-unseen).")
     elif name == "extended":
@@ -320,7 +319,3 @@ def load_suite(suite: str | os.PathLike, suites_dir: str | os.PathLike | None = 
         if (d / f"{text}.json").is_file():
             return Suite.load(d / f"{text}.json")
     return build_suite(text)
-
-
-def query_array(env: Environment) -> np.ndarray:
-    return np.asarray(env.query_set.queries, dtype=np.float64)

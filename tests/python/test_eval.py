@@ -1,0 +1,318 @@
+"""The evaluation (simpnet.eval): saved suites, the quick protocol run end to end with classical
+planners and a tiny TorchScript sampler, resume, seeding independent of scheduling, the budget
+rule, tables, figures, the results document and the OMPL log read by OMPL's own script."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sqlite3
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import simpnet
+from simpnet import eval as ev
+from simpnet.eval import paper, suites
+from simpnet.eval.runner import current_runs
+
+REPO = Path(__file__).resolve().parents[2]
+OMPL_STATS = shutil.which("ompl_benchmark_statistics") or "/usr/bin/ompl_benchmark_statistics"
+
+
+# ------------------------------------------------------------------ fixtures
+
+@pytest.fixture(scope="module")
+def paper_suite():
+    return ev.load_suite(REPO / "suites" / "paper.json")
+
+
+@pytest.fixture(scope="module")
+def tiny_suite(paper_suite, tmp_path_factory):
+    """Three queries of simple-seen and of complex-unseen (where Bi-RRT has real work)."""
+    sub = paper_suite.subset(3)
+    suite = ev.Suite("tiny", "test", [sub.environment("simple-seen"), sub.environment("complex-unseen")])
+    return suite.save(tmp_path_factory.mktemp("suite") / "tiny.json")
+
+
+@pytest.fixture(scope="module")
+def models_dir(tmp_path_factory):
+    """simpnet-simple.pt and simpnet-complex.pt: half way to the target plus noise (TorchScript);
+    no mpnet model, so mpnet must be skipped with a note."""
+    torch = pytest.importorskip("torch")
+    from simpnet import neural
+
+    class NoisyStep(torch.nn.Module):
+        def forward(self, node_features: torch.Tensor, q: torch.Tensor, q_target: torch.Tensor,
+                    obstacles: torch.Tensor, obstacle_mask: torch.Tensor) -> torch.Tensor:
+            return q + 0.5 * (q_target - q) + 0.3 * torch.randn_like(q)
+
+    out = tmp_path_factory.mktemp("models")
+    meta = neural.SamplerMetadata(planner="simpnet", feature_kind="full", dof=6, robot="ur5e")
+    for family in ("simple", "complex"):
+        neural.save_sampler(NoisyStep(), out / f"simpnet-{family}.pt", meta)
+    return out
+
+
+QUICK_CONFIG = ev.EvalConfig(neural_time_limit=0.5, fixed_budget=0.2)
+
+
+@pytest.fixture(scope="module")
+def quick_run(models_dir, tmp_path_factory):
+    """The quick paper protocol (5 queries per environment) on 2 worker processes."""
+    out = tmp_path_factory.mktemp("results")
+    t0 = time.perf_counter()
+    run_dir = ev.run_eval("paper", quick=True, planners=["simpnet", "mpnet", "rrt-connect",
+                                                         "informed-rrt-star"],
+                          out_dir=out, workers=2, models_dir=models_dir, progress=False,
+                          config=QUICK_CONFIG, suites_dir=REPO / "suites")
+    return run_dir, time.perf_counter() - t0
+
+
+# ------------------------------------------------------------------ suites
+
+def test_saved_suites_are_what_make_suites_writes(tmp_path):
+    written = ev.make_suites(tmp_path)
+    assert [p.name for p in written] == ["paper.json", "obstacles.json", "extended.json"]
+    for path in written:
+        assert path.read_bytes() == (REPO / "suites" / path.name).read_bytes(), path.name
+
+
+def test_paper_suite_follows_the_protocol(paper_suite):
+    table1 = [e for e in paper_suite.environments if "I" in e.tables]
+    assert [e.name for e in table1] == list(paper.PAPER_ENVIRONMENTS)
+    assert all(len(e) == 200 and e.planners is None for e in table1)
+    assert [e.seen for e in table1] == [True, False, True, False]
+    assert [e.family for e in table1] == ["simple", "simple", "complex", "complex"]
+    assert paper_suite.environment("simple-unseen").query_set.meta == {"layout": "paper_unseen"}
+    table3 = sorted((e for e in paper_suite.environments if "III" in e.tables), key=lambda e: e.n_objects)
+    assert [e.n_objects for e in table3] == [4, 5, 6, 7]
+    assert all(e.model_family == "complex" and len(e) == 200 for e in table3)
+    # hard flags are what the checker says at the suite's resolution
+    env = paper_suite.environment("complex-seen")
+    checker = simpnet.CollisionChecker(simpnet.Robot.ur5e(), env.query_set.scene)
+    q = env.query_set.queries[:20]
+    np.testing.assert_array_equal(env.query_set.hard[:20],
+                                  simpnet.workspaces.hard_mask(checker, q, suites.HARD_RESOLUTION))
+
+
+def test_obstacles_and_extended_suites(paper_suite):
+    obstacles = ev.load_suite(REPO / "suites" / "obstacles.json")
+    assert [e.n_objects for e in obstacles.environments] == [4, 5, 6, 7]
+    seven = obstacles.environment("complex-unseen-7obs").query_set
+    np.testing.assert_array_equal(seven.queries, paper_suite.environment("complex-unseen").query_set.queries)
+    extended = ev.load_suite(REPO / "suites" / "extended.json")
+    assert len(extended.environments) == 40 and extended.n_queries == 2000
+    assert sum(e.seen for e in extended.environments) == 20
+
+
+def test_suite_lookup_and_misuse(tmp_path, paper_suite):
+    assert ev.load_suite("paper", REPO / "suites").digest() == paper_suite.digest()
+    with pytest.raises(ValueError, match="suite"):
+        ev.load_suite("nonsense")
+    with pytest.raises(FileNotFoundError, match="suite"):
+        ev.load_suite(tmp_path / "missing.json")
+    (tmp_path / "bad.json").write_text("{")
+    with pytest.raises(ValueError, match="suite"):
+        ev.load_suite(tmp_path / "bad.json")
+    sub = paper_suite.subset(2)
+    assert all(len(e) == 2 for e in sub.environments)
+    np.testing.assert_array_equal(sub.environments[0].query_set.queries,
+                                  paper_suite.environments[0].query_set.queries[:2])
+
+
+def test_misuse_raises(tiny_suite, tmp_path):
+    with pytest.raises(ValueError, match="planners"):
+        ev.run_eval(tiny_suite, planners=["bogus"], out_dir=tmp_path, progress=False)
+    with pytest.raises(ValueError, match="workers"):
+        ev.run_eval(tiny_suite, workers=-1, out_dir=tmp_path, progress=False)
+    with pytest.raises(ValueError, match="plan_resolution"):
+        ev.EvalConfig(plan_resolution=0)
+    with pytest.raises(ValueError, match="config"):
+        ev.run_eval(tiny_suite, config={"seed": 1}, out_dir=tmp_path, progress=False)
+
+
+def test_paper_figures():
+    assert paper.paper_figure("simpnet", "complex-seen") == (7.4, 6.3, 72)
+    assert paper.paper_figure("simpnet-relaxedfk", "complex-unseen").S == 54
+    assert paper.paper_figure("simpnet-hybrid", "simple-seen") is None
+    assert paper.PAPER_TABLE3_S == {4: 90, 5: 70, 6: 62, 7: 55}
+
+
+# ------------------------------------------------------------------ the quick protocol
+
+def test_quick_run_finishes_fast_and_writes_everything(quick_run):
+    run_dir, seconds = quick_run
+    assert run_dir.name == "paper-quick"
+    for name in ("runs.jsonl", "config.json", "results.json", "tables.md", "table1.md", "table1.csv",
+                 "table2.md", "table2.csv", "table3.md", "table3.csv", "paper.ompl.log",
+                 "figures/time_vs_success_all.png", "figures/time_vs_success_hard.png",
+                 "figures/cost.png", "figures/success_vs_obstacles.png", "ompl/complex-unseen.log"):
+        assert (run_dir / name).is_file(), name
+    runs = current_runs(run_dir)
+    by_variant = {}
+    for r in runs:
+        by_variant.setdefault(r["variant"], []).append(r)
+    # SIMPNet runs in all 7 environments (Table III's three too), the classical ones in Table I's 4
+    assert len(by_variant["simpnet"]) == 7 * 5
+    assert len(by_variant["rrt-connect"]) == len(by_variant["informed-rrt-star"]) == 4 * 5
+    assert "mpnet" not in by_variant
+    config = json.loads((run_dir / "config.json").read_text())
+    assert any("mpnet" in n and "skipped" in n for n in config["notes"])
+    assert "skipped: no mpnet-simple.pt model" in (run_dir / "table1.md").read_text()
+
+
+def test_quick_run_records_are_honest(quick_run):
+    run_dir, _ = quick_run
+    runs = current_runs(run_dir)
+    suite = ev.load_suite(REPO / "suites" / "paper.json").subset(5)
+    robot = simpnet.Robot.ur5e()
+    checkers = {}
+    for r in runs:
+        env = suite.environment(r["environment"])
+        q = env.query_set.queries[r["query"]]
+        assert r["hard"] == bool(env.query_set.hard[r["query"]])
+        assert r["solved"] == bool(r["planner_success"] and r["valid"])
+        if r["solved"]:
+            checker = checkers.setdefault(env.name, simpnet.CollisionChecker(robot, env.query_set.scene))
+            path = np.array(r["path"])
+            np.testing.assert_allclose(path[0], q[0], atol=1e-6)
+            np.testing.assert_allclose(path[-1], q[1], atol=1e-6)
+            assert checker.check_path(path, QUICK_CONFIG.validate_resolution)
+            assert r["cost"] == pytest.approx(simpnet.path_cost(path))
+        assert r["status"] != "error", r.get("error")
+
+
+def test_budget_rule_gives_classical_planners_simpnets_mean_time(quick_run):
+    run_dir, _ = quick_run
+    runs = current_runs(run_dir)
+    for env in paper.PAPER_ENVIRONMENTS:
+        simp = [r["planning_time"] for r in runs if r["environment"] == env and r["variant"] == "simpnet"]
+        expected = max(QUICK_CONFIG.min_budget, float(np.mean(simp)))
+        for variant in ("rrt-connect", "informed-rrt-star"):
+            limits = [r["time_limit"] for r in runs if r["environment"] == env and r["variant"] == variant]
+            assert len(limits) == 5 and limits == pytest.approx([expected] * 5)
+
+
+def test_tables_and_results_json(quick_run):
+    run_dir, _ = quick_run
+    results = ev.load_report(run_dir)
+    s = results["summary"]["complex-unseen"]["rrt-connect"]["all"]
+    assert s["n"] == 5 and 0 <= s["S"] <= 100 and s["T_median"] is not None
+    assert results["summary"]["complex-unseen"]["simpnet"]["hard"]["n"] == sum(
+        1 for r in current_runs(run_dir) if r["environment"] == "complex-unseen"
+        and r["variant"] == "simpnet" and r["hard"])
+    table1 = (run_dir / "table1.csv").read_text().splitlines()
+    assert table1[0].startswith("subset,environment,variant")
+    assert len(table1) == 1 + 2 * 4 * 4  # subsets x environments x variants (mpnet rows say skipped)
+    t3 = (run_dir / "table3.md").read_text()
+    assert "| 4 | complex-unseen-4obs |" in t3 and "| 7 | complex-unseen |" in t3
+    assert "Paper T" in (run_dir / "table1.md").read_text()
+
+
+def test_resume_skips_done_runs_and_adds_new_variants(quick_run, models_dir, tmp_path):
+    run_dir, _ = quick_run
+    copy = tmp_path / "paper-quick"
+    shutil.copytree(run_dir, copy)
+    before = len((copy / "runs.jsonl").read_text().splitlines())
+    kwargs = dict(quick=True, out_dir=tmp_path, workers=0, models_dir=models_dir, progress=False,
+                  config=QUICK_CONFIG, suites_dir=REPO / "suites", report=False)
+    ev.run_eval("paper", planners=["simpnet", "rrt-connect", "informed-rrt-star"], **kwargs)
+    assert len((copy / "runs.jsonl").read_text().splitlines()) == before
+    ev.run_eval("paper", planners=["simpnet", "rrt-connect-1s"], **kwargs)
+    lines = (copy / "runs.jsonl").read_text().splitlines()
+    assert len(lines) == before + 4 * 5
+    # SIMPNet's stored times still set the budget rule when only a classical planner is asked for
+    ev.run_eval("paper", planners=["rrt-connect"], **kwargs)
+    assert len((copy / "runs.jsonl").read_text().splitlines()) == len(lines)
+    header = json.loads((copy / "config.json").read_text())
+    assert header["budget_fallback"] == []
+    # the folder's report still covers every variant it holds
+    assert header["variants"] == ["simpnet", "mpnet", "rrt-connect", "informed-rrt-star", "rrt-connect-1s"]
+    assert len(header["invocations"]) == 4
+    with pytest.raises(ValueError, match="other settings"):
+        ev.run_eval("paper", planners=["rrt-connect"], **{**kwargs, "config": ev.EvalConfig(seed=7)})
+
+
+def test_interrupted_file_resumes(tiny_suite, tmp_path):
+    kwargs = dict(planners=["rrt-connect-1s"], out_dir=tmp_path, workers=0, progress=False,
+                  config=ev.EvalConfig(fixed_budget=0.3))
+    run_dir = ev.run_eval(tiny_suite, **kwargs)
+    lines = (run_dir / "runs.jsonl").read_text().splitlines()
+    assert len(lines) == 6
+    # drop two runs and tear the last line, as a killed run leaves it
+    (run_dir / "runs.jsonl").write_text("\n".join(lines[:3]) + "\n" + lines[3][:40])
+    ev.run_eval(tiny_suite, **kwargs)
+    runs = current_runs(run_dir)
+    assert sorted((r["environment"], r["query"]) for r in runs) == sorted(
+        (e, q) for e in ("simple-seen", "complex-unseen") for q in range(3))
+
+
+def test_seeds_do_not_depend_on_scheduling(tiny_suite, tmp_path):
+    kwargs = dict(planners=["rrt-connect-1s"], progress=False, config=ev.EvalConfig(fixed_budget=5.0),
+                  report=False)
+    serial = current_runs(ev.run_eval(tiny_suite, out_dir=tmp_path / "a", workers=0, **kwargs))
+    pooled = current_runs(ev.run_eval(tiny_suite, out_dir=tmp_path / "b", workers=2, **kwargs))
+    key = lambda r: (r["environment"], r["query"])  # noqa: E731
+    for a, b in zip(sorted(serial, key=key), sorted(pooled, key=key)):
+        assert a["seed"] == b["seed"]
+        assert a["status"] == b["status"] == "solved"
+        np.testing.assert_array_equal(np.array(a["path"]), np.array(b["path"]))
+
+
+def test_budget_rule_without_simpnet_falls_back_with_a_note(tiny_suite, tmp_path):
+    run_dir = ev.run_eval(tiny_suite, planners=["rrt-connect"], out_dir=tmp_path, workers=0,
+                          progress=False, config=ev.EvalConfig(fixed_budget=0.25))
+    assert {r["time_limit"] for r in current_runs(run_dir)} == {0.25}
+    config = json.loads((run_dir / "config.json").read_text())
+    assert config["budget_fallback"] == ["simple-seen", "complex-unseen"]
+    assert "no SIMPNet T" in (run_dir / "table1.md").read_text()
+
+
+# ------------------------------------------------------------------ OMPL log and the results document
+
+@pytest.mark.skipif(not Path(OMPL_STATS).is_file(), reason="OMPL's ompl_benchmark_statistics is not installed")
+def test_ompl_log_parses_with_ompls_script(quick_run, tmp_path):
+    run_dir, _ = quick_run
+    db = tmp_path / "bench.db"
+    proc = subprocess.run([OMPL_STATS, str(run_dir / "paper.ompl.log"), "-d", str(db)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    con = sqlite3.connect(db)
+    try:
+        planners = dict(con.execute("SELECT name, COUNT(*) FROM plannerConfigs "
+                                    "JOIN runs ON runs.plannerid = plannerConfigs.id GROUP BY name"))
+        assert planners == {"simpnet": 35, "rrt-connect": 20, "informed-rrt-star": 20}
+        solved = con.execute("SELECT SUM(solved) FROM runs").fetchone()[0]
+        assert solved == sum(r["solved"] for r in current_runs(run_dir))
+        cols = {row[1] for row in con.execute("PRAGMA table_info(runs)")}
+        assert {"time", "solved", "status", "collision_checks", "solution_length", "hard"} <= cols
+        statuses = dict(con.execute("SELECT value, description FROM enums WHERE name = 'status'"))
+        assert statuses[6] == "Exact solution"
+        envs = [row[0] for row in con.execute("SELECT description FROM enums WHERE name = 'environment' "
+                                              "ORDER BY value")]
+        assert envs[:4] == list(paper.PAPER_ENVIRONMENTS)
+        assert con.execute("SELECT COUNT(*) FROM bestPlannerConfigs").fetchone()[0] == 3
+    finally:
+        con.close()
+    per_env = subprocess.run([OMPL_STATS, str(run_dir / "ompl" / "simple-seen.log"), "-d",
+                              str(tmp_path / "env.db")], capture_output=True, text=True, timeout=120)
+    assert per_env.returncode == 0, per_env.stdout + per_env.stderr
+
+
+def test_results_doc(quick_run, tmp_path):
+    run_dir, _ = quick_run
+    doc = ev.write_results_doc([run_dir], tmp_path / "docs" / "results.md",
+                               command="simpnet eval --suite paper --quick")
+    text = doc.read_text()
+    assert "simpnet eval --suite paper --quick" in text
+    assert "Table I" in text and "Table II" in text and "Table III" in text
+    assert "SIMPNet's planning time against the paper's" in text
+    assert "skipped" in text and "Protocol and decisions" in text
+    assert "figures/time_vs_success_all.png" in text
+    # rewriting the report from the folder alone gives the same summary
+    again = ev.write_report(run_dir)
+    assert again["summary"] == ev.load_report(run_dir)["summary"]
