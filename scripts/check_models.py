@@ -18,7 +18,7 @@ import numpy as np
 import torch
 
 import simpnet
-from simpnet import workspaces
+from simpnet import neural, workspaces
 
 PAPER_SIMPNET_UNSEEN = {"simple": (0.97, 0.67), "complex": (0.65, 6.3)}  # success, time (s)
 WORKSPACES = (2000, 2001, 2002)
@@ -44,7 +44,7 @@ def main() -> None:
                 problems[family].append((checker, start, goal, workspaces.is_hard(checker, start, goal)))
     rows = []
     for name in names:
-        meta = simpnet.neural.TorchSampler(f"models/{name}.pt").metadata
+        meta = neural.TorchSampler(f"models/{name}.pt").metadata
         fams = [f for f in ("simple", "complex") if f in name] or ["simple", "complex"]
         for family in fams:
             if meta.max_obstacles and meta.max_obstacles < len(workspaces.network_boxes(problems[family][0][0].scene)):
