@@ -11,10 +11,17 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(SIMPNET_BUILD_PYTHON "Build the pybind11 module simpnet._core" ${SKBUILD})
+# scikit-build-core defines SKBUILD (as 2, which option() does not read as ON): a wheel build
+# always builds the module.
+if(SKBUILD)
+  set(SIMPNET_BUILD_PYTHON ON CACHE BOOL "Build the pybind11 module simpnet._core" FORCE)
+else()
+  option(SIMPNET_BUILD_PYTHON "Build the pybind11 module simpnet._core" OFF)
+endif()
 option(SIMPNET_BUILD_TESTS "Build the C++ unit tests (GoogleTest)" ON)
 option(SIMPNET_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 set(SIMPNET_SANITIZE "" CACHE STRING "Build with a sanitizer: address or thread (empty = none)")
+option(SIMPNET_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang++ only)" OFF)
 
 if(SKBUILD)
   # The wheel carries the core inside the extension: no shared library, no rpath to manage.
@@ -34,6 +41,10 @@ add_subdirectory(cpp)
 
 if(SIMPNET_BUILD_PYTHON)
   add_subdirectory(cpp/bindings)
+endif()
+
+if(SIMPNET_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 if(SIMPNET_BUILD_TESTS)
