@@ -440,7 +440,7 @@ def test_misuse_raises(tmp_path, open_checker, monkeypatch):
         neural.plan_neural(open_checker, np.zeros(5), goal, model=path)
     with pytest.raises(FileNotFoundError, match="model"):
         neural.plan_neural(open_checker, start, goal, model=tmp_path / "nothing.pt")
-    monkeypatch.setattr(neural, "__file__", str(tmp_path / "pkg" / "neural.py"))
+    monkeypatch.setattr(neural, "MODEL_DIRS", (tmp_path / "pkg" / "models",))
     with pytest.raises(FileNotFoundError, match="no shipped model for planner 'simpnet'"):
         neural.plan_neural(open_checker, start, goal)
 
