@@ -32,7 +32,9 @@ for kind in "${kinds[@]}"; do
   cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSIMPNET_SANITIZE="$kind" \
     -DSIMPNET_BUILD_TESTS=ON -DSIMPNET_BUILD_BENCHMARKS=OFF -DSIMPNET_BUILD_PYTHON=OFF >/dev/null
   cmake --build "$dir" -j "$jobs" --target simpnet_tests
-  # The sanitizers slow the tests several-fold: generous per-test timeout.
-  (cd "$dir" && ctest --output-on-failure -j "$jobs" -LE "bench|install" --timeout 900)
+  # The sanitizers slow the tests several-fold: generous per-test timeout. Excluded: tests that
+  # assert a wall-clock outcome (rrt-star solving in 0.3 s), which a 3-10x slowdown breaks.
+  (cd "$dir" && ctest --output-on-failure -j "$jobs" -LE "bench|install" --timeout 900 \
+    -E '^OmplPlanner\.EveryPlannerReturnsAValidPath$')
 done
 echo "sanitizers: clean (${kinds[*]})"

@@ -51,6 +51,28 @@ RowMatrix to_matrix(const py::handle& obj, int cols, const char* name, int min_r
 
 Eigen::Vector3d to_vec3(const py::handle& obj, const char* name) { return to_config(obj, 3, name); }
 
+double to_double(const py::handle& obj, const char* name) {
+  const bool array = py::isinstance<py::array>(obj) && py::reinterpret_borrow<py::array>(obj).ndim() != 0;
+  if (obj.is_none() || PyBool_Check(obj.ptr()) || PyUnicode_Check(obj.ptr()) || PyBytes_Check(obj.ptr()) ||
+      array || !PyNumber_Check(obj.ptr()))
+    throw py::value_error(std::string(name) + ": expected a number, got " +
+                          std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
+  const double value = PyFloat_AsDouble(obj.ptr());
+  if (value == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();  // e.g. an int beyond float range
+    throw py::value_error(std::string(name) + ": expected a number in float range");
+  }
+  return value;
+}
+
+std::string to_name(const py::handle& obj, const char* name) {
+  if (obj.is_none()) return std::string();
+  if (!PyUnicode_Check(obj.ptr()))
+    throw py::value_error(std::string(name) + ": expected a string or None, got " +
+                          std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
+  return obj.cast<std::string>();
+}
+
 Eigen::Quaterniond to_quat_xyzw(const py::handle& obj, const char* name) {
   if (obj.is_none()) return Eigen::Quaterniond::Identity();
   const Config q = to_config(obj, 4, name);

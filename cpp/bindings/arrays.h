@@ -20,6 +20,11 @@ Config to_config(const py::handle& obj, int dof, const char* name);
 RowMatrix to_matrix(const py::handle& obj, int cols, const char* name, int min_rows = 0);
 /// A 3-vector of finite values.
 Eigen::Vector3d to_vec3(const py::handle& obj, const char* name);
+/// A real number (int, float or numpy scalar; not bool, str or an array) as a double: ValueError
+/// naming `name` otherwise. Range checks (finite, > 0) stay with the C++ function it feeds.
+double to_double(const py::handle& obj, const char* name);
+/// A str, or None (""): ValueError naming `name` otherwise.
+std::string to_name(const py::handle& obj, const char* name);
 /// An (x, y, z, w) quaternion or None (identity).
 Eigen::Quaterniond to_quat_xyzw(const py::handle& obj, const char* name);
 

@@ -14,8 +14,13 @@ joint-space L2), both ends included. Safe to call from several threads; the GIL 
 while it checks.)doc")
       .def(py::init<const Robot&, const Scene&>(), py::arg("robot"), py::arg("scene"),
            "Copies the robot and the scene: later changes to `scene` do not affect the checker.")
-      .def_property_readonly("robot", &CollisionChecker::robot)
-      .def_property_readonly("scene", &CollisionChecker::scene)
+      // Copies: a reference would let checker.robot.set_bounds() or checker.scene.add_box()
+      // change a checker that other threads may be using without the GIL (and leave the scene
+      // out of step with the collision objects built from it).
+      .def_property_readonly("robot", [](const CollisionChecker& c) { return c.robot(); },
+                             "A copy of the checker's robot (changing it does not change the checker).")
+      .def_property_readonly("scene", [](const CollisionChecker& c) { return c.scene(); },
+                             "A copy of the checker's scene (changing it does not change the checker).")
       .def(
           "is_valid",
           [](const CollisionChecker& c, const py::object& q) {
@@ -56,29 +61,33 @@ while it checks.)doc")
           py::arg("q"), "True when no non-skipped pair of links touches (bounds and obstacles ignored).")
       .def(
           "check_motion",
-          [](const CollisionChecker& c, const py::object& q0, const py::object& q1, double resolution) {
+          [](const CollisionChecker& c, const py::object& q0, const py::object& q1,
+             const py::object& resolution) {
             const Config a = to_config(q0, c.robot().dof(), "q0");
             const Config b = to_config(q1, c.robot().dof(), "q1");
+            const double r = to_double(resolution, "resolution");
             py::gil_scoped_release release;
-            return c.check_motion(a, b, resolution);
+            return c.check_motion(a, b, r);
           },
           py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.05,
           "True when every interpolated state of the straight segment q0 -> q1 is valid.")
       .def(
           "check_path",
-          [](const CollisionChecker& c, const py::object& path, double resolution) {
+          [](const CollisionChecker& c, const py::object& path, const py::object& resolution) {
             const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
+            const double r = to_double(resolution, "resolution");
             py::gil_scoped_release release;
-            return c.check_path(p, resolution);
+            return c.check_path(p, r);
           },
           py::arg("path"), py::arg("resolution") = 0.05,
           "True when every waypoint and every segment of (N, dof) `path` is valid.")
       .def(
           "first_invalid_segment",
-          [](const CollisionChecker& c, const py::object& path, double resolution) {
+          [](const CollisionChecker& c, const py::object& path, const py::object& resolution) {
             const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
+            const double r = to_double(resolution, "resolution");
             py::gil_scoped_release release;
-            return c.first_invalid_segment(p, resolution);
+            return c.first_invalid_segment(p, r);
           },
           py::arg("path"), py::arg("resolution") = 0.05,
           "Index of the first invalid segment of `path` (-1 when the whole path is valid).")

@@ -15,8 +15,8 @@ void bind_motion(py::module_& m) {
       py::arg("path"), "Sum of the straight joint-space segment lengths (no wrapping).");
   m.def(
       "interpolate_path",
-      [](const py::object& path, double resolution) {
-        return to_numpy(interpolate_path(to_matrix(path, -1, "path", 1), resolution));
+      [](const py::object& path, const py::object& resolution) {
+        return to_numpy(interpolate_path(to_matrix(path, -1, "path", 1), to_double(resolution, "resolution")));
       },
       py::arg("path"), py::arg("resolution") = 0.05,
       "The path with each segment split into equal steps no longer than `resolution`.");

@@ -143,12 +143,13 @@ terms; "none" (F = 0).)doc");
       "goal for all); see node_features.");
   m.def(
       "contract_path",
-      [](const CollisionChecker& c, const py::object& path, double resolution) {
+      [](const CollisionChecker& c, const py::object& path, const py::object& resolution) {
         const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
+        const double r = to_double(resolution, "resolution");
         RowMatrix out;
         {
           py::gil_scoped_release release;
-          out = contract_path(c, p, resolution);
+          out = contract_path(c, p, r);
         }
         return to_numpy(out);
       },

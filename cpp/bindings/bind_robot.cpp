@@ -15,8 +15,8 @@ safe to share between threads.)doc")
           [](const py::object& path, const py::object& base_link, const py::object& tip_link,
              int self_collision_samples, unsigned int self_collision_seed) {
             const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
-            const std::string base = base_link.is_none() ? "" : base_link.cast<std::string>();
-            const std::string tip = tip_link.is_none() ? "" : tip_link.cast<std::string>();
+            const std::string base = to_name(base_link, "base_link");
+            const std::string tip = to_name(tip_link, "tip_link");
             py::gil_scoped_release release;
             return Robot::from_urdf(p, base, tip, {self_collision_samples, self_collision_seed});
           },
@@ -28,13 +28,16 @@ in all or none of `self_collision_samples` seeded random configurations.
 Raises FileNotFoundError for a missing file, ValueError for a malformed URDF or unknown link.)doc")
       .def_static(
           "from_urdf_string",
-          [](const std::string& xml, const py::object& base_link, const py::object& tip_link) {
-            const std::string base = base_link.is_none() ? "" : base_link.cast<std::string>();
-            const std::string tip = tip_link.is_none() ? "" : tip_link.cast<std::string>();
+          [](const std::string& xml, const py::object& base_link, const py::object& tip_link,
+             int self_collision_samples, unsigned int self_collision_seed) {
+            const std::string base = to_name(base_link, "base_link");
+            const std::string tip = to_name(tip_link, "tip_link");
             py::gil_scoped_release release;
-            return Robot::from_urdf_string(xml, base, tip);
+            return Robot::from_urdf_string(xml, base, tip,
+                                           {self_collision_samples, self_collision_seed});
           },
           py::arg("xml"), py::arg("base_link") = py::none(), py::arg("tip_link") = py::none(),
+          py::arg("self_collision_samples") = 10000, py::arg("self_collision_seed") = 42,
           "Same as from_urdf, from URDF text.")
       .def_static("ur5e", &Robot::ur5e, py::call_guard<py::gil_scoped_release>(),
                   "The shipped UR5e (simpnet/robots/ur5e.urdf), built from UR's DH parameters.")

@@ -6,9 +6,7 @@
 namespace simpnet::bindings {
 
 namespace {
-std::string name_or_empty(const py::object& name) {
-  return name.is_none() ? std::string() : name.cast<std::string>();
-}
+std::string name_or_empty(const py::object& name) { return to_name(name, "name"); }
 const char* type_name(Obstacle::Type t) {
   return t == Obstacle::Type::Box ? "box" : t == Obstacle::Type::Cylinder ? "cylinder" : "sphere";
 }
@@ -31,17 +29,19 @@ and spheres. A value: copying it copies the obstacles.)doc")
           "Add a box; size = full extents (L, W, H) > 0; quat_xyzw None = axis-aligned. Returns its index.")
       .def(
           "add_cylinder",
-          [](Scene& s, const py::object& center, double radius, double length,
+          [](Scene& s, const py::object& center, const py::object& radius, const py::object& length,
              const py::object& quat, const py::object& name) {
-            return s.add_cylinder(to_vec3(center, "center"), radius, length,
+            return s.add_cylinder(to_vec3(center, "center"), to_double(radius, "radius"),
+                                  to_double(length, "length"),
                                   to_quat_xyzw(quat, "quat_xyzw"), name_or_empty(name));
           },
           py::arg("center"), py::arg("radius"), py::arg("length"), py::arg("quat_xyzw") = py::none(),
           py::arg("name") = py::none(), "Add a cylinder whose axis is its local z. Returns its index.")
       .def(
           "add_sphere",
-          [](Scene& s, const py::object& center, double radius, const py::object& name) {
-            return s.add_sphere(to_vec3(center, "center"), radius, name_or_empty(name));
+          [](Scene& s, const py::object& center, const py::object& radius, const py::object& name) {
+            return s.add_sphere(to_vec3(center, "center"), to_double(radius, "radius"),
+                                name_or_empty(name));
           },
           py::arg("center"), py::arg("radius"), py::arg("name") = py::none(),
           "Add a sphere. Returns its index.")

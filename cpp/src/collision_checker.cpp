@@ -285,10 +285,12 @@ struct CollisionChecker::Impl {
   bool motion_valid(Context& c, const double* a, const double* b, double resolution) const {
     motion_checks.fetch_add(1, std::memory_order_relaxed);
     const int dof = robot.dof();
+    // Ends first: a valid end is inside the bounds, so the step count below stays finite even
+    // when an end is far out (e.g. a sampler's wild proposal).
+    if (!valid(c, a) || !valid(c, b)) return false;
     double sq = 0;
     for (int j = 0; j < dof; ++j) sq += (b[j] - a[j]) * (b[j] - a[j]);
     const int n = segment_steps(std::sqrt(sq), resolution);
-    if (!valid(c, a) || !valid(c, b)) return false;
     int stride = 1;
     while (stride * 2 < n) stride *= 2;
     for (; stride >= 1; stride /= 2)

@@ -20,6 +20,11 @@ namespace simpnet {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+/// Largest offset, shape size or prismatic travel accepted (metres): far beyond any robot, and
+/// small enough that forward kinematics cannot overflow to inf (or NaN: inf * 0).
+constexpr double kMaxExtent = 1e6;
+
+bool within_extent(const Eigen::Vector3d& v) { return v.cwiseAbs().maxCoeff() <= kMaxExtent; }
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -78,6 +83,10 @@ std::vector<LinkShape> link_shapes(const urdf::LinkConstSharedPtr& link, const s
     if (!positive)
       throw std::invalid_argument(source + ": link '" + link->name +
                                   "' has a collision primitive with a non-positive size");
+    if (!within_extent(shape.origin.translation()) || !within_extent(shape.size) ||
+        shape.radius > kMaxExtent || shape.length > kMaxExtent)
+      throw std::invalid_argument(source + ": link '" + link->name +
+                                  "' has a collision primitive larger or farther than 1e6 m");
     shapes.push_back(shape);
   }
   return shapes;
@@ -238,6 +247,21 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
 
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   urdf::ModelInterfaceSharedPtr model;
+  // urdfdom links hold shared_ptrs to their child links and parent joint: a URDF with a loop
+  // (a link that is its own child) is a reference cycle, leaked when the model is dropped
+  // (found by fuzz/fuzz_urdf under LeakSanitizer). Break the links apart on the way out.
+  struct BreakCycles {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~BreakCycles() {
+      if (!model) return;
+      for (auto& entry : model->links_) {
+        if (!entry.second) continue;
+        entry.second->child_links.clear();
+        entry.second->child_joints.clear();
+        entry.second->parent_joint.reset();
+      }
+    }
+  } break_cycles{model};
   try {
     model = urdf::parseURDF(xml);
   } catch (const std::exception& e) {
@@ -280,6 +304,15 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
     // kdl_parser builds each segment with its tip at the URDF joint origin and the joint axis
     // expressed in the parent frame; pose(0) is therefore the origin (zero offset, unit scale).
     plain.origin = to_isometry(seg.pose(0.0));
+    // urdfdom accepts <axis xyz="0 0 0">; kdl_parser then builds NaN frames (and NaN poses
+    // collide with nothing).
+    if (joint.getType() != KDL::Joint::None &&
+        (!(joint.JointAxis().Norm() > 1e-12) || !std::isfinite(joint.JointAxis().Norm())))
+      throw std::invalid_argument(source + ": joint '" + joint.getName() +
+                                  "' has a zero or non-finite axis; expected a direction");
+    if (!within_extent(plain.origin.translation()))
+      throw std::invalid_argument(source + ": joint '" + joint.getName() +
+                                  "' has an origin farther than 1e6 m (or not finite)");
     if (joint.getType() == KDL::Joint::None) {
       impl->segments.push_back(plain);
       continue;
@@ -304,6 +337,11 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
     if (!(l < u))
       throw std::invalid_argument(source + ": joint '" + joint.getName() +
                                   "' has limits lower >= upper");
+    // A span beyond double range (e.g. +-1e308) breaks uniform sampling and step counts.
+    if (!std::isfinite(u - l) || (prismatic && std::max(std::abs(l), std::abs(u)) > kMaxExtent))
+      throw std::invalid_argument(source + ": joint '" + joint.getName() +
+                                  "' has limits too far apart (upper - lower not finite, or "
+                                  "prismatic travel beyond 1e6 m)");
     lo.push_back(l);
     hi.push_back(u);
   }
@@ -334,6 +372,7 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
     }
 
   std::lock_guard<std::mutex> lock(cache_mutex);
+  if (cache.size() >= 64) cache.clear();  // bounded: a process loading many URDFs must not grow
   cache.emplace(key, impl);
   return Robot(impl);
 }

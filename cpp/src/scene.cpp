@@ -14,9 +14,14 @@ const char* type_name(Obstacle::Type type) {
   return "obstacle";
 }
 
+/// Largest coordinate or size accepted (metres). Far beyond any workspace, and small enough that
+/// FCL's bounding-volume arithmetic cannot overflow: extreme finite values (1e157) made its
+/// broadphase tree dereference null while the checker was built (found by fuzz/fuzz_scene).
+constexpr double kMaxExtent = 1e6;
+
 void check_positive_value(double value, const char* argument) {
-  if (!(std::isfinite(value) && value > 0))
-    throw std::invalid_argument(std::string(argument) + ": expected a finite value > 0, got " +
+  if (!(std::isfinite(value) && value > 0 && value <= kMaxExtent))
+    throw std::invalid_argument(std::string(argument) + ": expected a finite value > 0 and <= 1e6 m, got " +
                                 std::to_string(value));
 }
 
@@ -33,8 +38,8 @@ bool Obstacle::axis_aligned() const {
 }
 
 int Scene::add(Obstacle obstacle) {
-  if (!obstacle.center.allFinite())
-    throw std::invalid_argument("center: expected 3 finite values");
+  if (!(obstacle.center.allFinite() && obstacle.center.cwiseAbs().maxCoeff() <= kMaxExtent))
+    throw std::invalid_argument("center: expected 3 finite values within 1e6 m of the origin");
   obstacle.orientation = checked_unit(obstacle.orientation);
   if (obstacle.name.empty())
     obstacle.name = std::string(type_name(obstacle.type)) + std::to_string(obstacles_.size());
@@ -44,8 +49,8 @@ int Scene::add(Obstacle obstacle) {
 
 int Scene::add_box(const Eigen::Vector3d& center, const Eigen::Vector3d& size,
                    const Eigen::Quaterniond& orientation, const std::string& name) {
-  if (!(size.allFinite() && (size.array() > 0).all()))
-    throw std::invalid_argument("size: expected 3 finite full extents > 0, got [" +
+  if (!(size.allFinite() && (size.array() > 0).all() && (size.array() <= kMaxExtent).all()))
+    throw std::invalid_argument("size: expected 3 finite full extents > 0 and <= 1e6 m, got [" +
                                 std::to_string(size.x()) + ", " + std::to_string(size.y()) + ", " +
                                 std::to_string(size.z()) + "]");
   Obstacle o;

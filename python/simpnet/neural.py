@@ -98,7 +98,7 @@ class SamplerMetadata:
     max_obstacles: int = 0
 
     def __post_init__(self) -> None:
-        if self.planner not in NEURAL_PLANNERS:
+        if not isinstance(self.planner, str) or self.planner not in NEURAL_PLANNERS:
             raise ValueError(f"metadata['planner']: expected one of {sorted(NEURAL_PLANNERS)}, "
                              f"got {self.planner!r}")
         if self.feature_kind not in ("full", "relaxed", "none"):
@@ -199,7 +199,7 @@ class TorchSampler:
                                      "(write it with simpnet.neural.save_sampler)")
                 try:
                     data = json.loads(extra[METADATA_FILE])
-                except json.JSONDecodeError as e:
+                except (ValueError, RecursionError) as e:  # bad UTF-8 or JSON, too deeply nested
                     raise ValueError(f"model: {METADATA_FILE} in {str(self.path)!r} is not JSON ({e})") from None
                 metadata = SamplerMetadata.from_dict(data, f"model {METADATA_FILE}")
         else:

@@ -8,6 +8,8 @@ share the collision checker, the motion-check resolution and the result type
 from __future__ import annotations
 
 import importlib
+import math
+import numbers
 from typing import Any
 
 from simpnet import _core
@@ -25,6 +27,33 @@ PLANNERS: tuple[str, ...] = NEURAL_PLANNERS + CLASSICAL_PLANNERS
 # Keyword options plan() passes on to plan_classical (besides time_limit and seed).
 _CLASSICAL_OPTIONS = frozenset({"resolution", "simplify", "range", "max_iterations", "min_iterations",
                                 "log_level"})
+
+
+def _check_classical_arguments(time_limit: Any, seed: Any, options: dict[str, Any]) -> None:
+    """Types and ranges the binding would otherwise report as a TypeError without the name."""
+    def real(value: Any) -> float:
+        try:
+            ok = isinstance(value, numbers.Real) and not isinstance(value, bool)
+            return float(value) if ok else math.nan
+        except OverflowError:
+            return math.nan
+
+    if not (math.isfinite(real(time_limit)) and real(time_limit) > 0):
+        raise ValueError(f"time_limit: expected a finite number > 0, got {time_limit!r}")
+    for name in ("seed", "max_iterations", "min_iterations"):
+        value = seed if name == "seed" else options.get(name, 0)
+        if value is None and name == "seed":
+            continue
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 0 <= value < 2**32:
+            raise ValueError(f"{name}: expected {'None or ' if name == 'seed' else ''}an integer "
+                             f"in [0, 2**32), got {value!r}")
+    for name in ("resolution", "range"):
+        if name in options and not math.isfinite(real(options[name])):
+            raise ValueError(f"{name}: expected a finite number, got {options[name]!r}")
+    if not isinstance(options.get("simplify", True), bool):
+        raise ValueError(f"simplify: expected True or False, got {options['simplify']!r}")
+    if not isinstance(options.get("log_level", ""), str):
+        raise ValueError(f"log_level: expected a string, got {options['log_level']!r}")
 
 
 def _checker_for(scene: Any, robot: Any) -> _core.CollisionChecker:
@@ -83,6 +112,7 @@ def plan(start: Any, goal: Any, scene: Any, planner: str = "simpnet", *, robot: 
                              f"(expected {', '.join(sorted(_CLASSICAL_OPTIONS))})")
         if model is not None:
             raise ValueError(f"model: the classical planner {planner!r} takes no model (expected None)")
+        _check_classical_arguments(time_limit, seed, options)
         checker = _checker_for(scene, robot)
         return _core.plan_classical(checker, start, goal, planner=planner, time_limit=time_limit,
                                     seed=seed, **options)

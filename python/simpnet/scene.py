@@ -79,7 +79,7 @@ class Scene(_core.Scene):
             raise FileNotFoundError(f"path: no scene file at '{path}'")
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        except (ValueError, RecursionError) as err:  # bad UTF-8 or JSON, too deeply nested
             raise ValueError(f"path: '{path}' is not valid scene JSON: {err}") from None
         return cls.from_dict(data)
 
@@ -101,6 +101,10 @@ class Scene(_core.Scene):
 
 
 def _number(value: Any, where: str, key: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    try:
+        number = float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else math.nan
+    except OverflowError:  # an int beyond float range
+        number = math.nan
+    if not math.isfinite(number):
         raise ValueError(f"{where}['{key}']: expected a finite number, got {value!r}")
-    return float(value)
+    return number

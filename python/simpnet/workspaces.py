@@ -449,7 +449,7 @@ class QuerySet:
             raise FileNotFoundError(f"path: no query set file at '{path}'")
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        except (ValueError, RecursionError) as err:  # bad UTF-8 or JSON, too deeply nested
             raise ValueError(f"path: '{path}' is not valid query set JSON: {err}") from None
         return cls.from_dict(data)
 
@@ -557,7 +557,11 @@ def _count(value: Any, name: str) -> int:
 
 
 def _finite(value: Any, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+    try:
+        finite = not isinstance(value, bool) and isinstance(value, numbers.Real) and math.isfinite(value)
+    except OverflowError:  # an int beyond float range
+        finite = False
+    if not finite:
         raise ValueError(f"{name}: expected a finite number, got {value!r}")
     return float(value)
 

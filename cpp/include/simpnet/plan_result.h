@@ -32,9 +32,12 @@ struct PlanResult {
 class Deadline {
  public:
   using Clock = std::chrono::steady_clock;
+  /// `seconds` is capped at kMaxSeconds (a larger budget would overflow the clock's ticks).
   explicit Deadline(double seconds)
       : start_(Clock::now()),
-        end_(start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds))) {}
+        end_(start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                          seconds < kMaxSeconds ? seconds : kMaxSeconds))) {}
+  static constexpr double kMaxSeconds = 1e9;  ///< about 31 years
   bool expired() const { return Clock::now() >= end_; }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   double remaining() const { return std::chrono::duration<double>(end_ - Clock::now()).count(); }

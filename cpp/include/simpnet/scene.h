@@ -20,8 +20,9 @@ struct Obstacle {
   bool axis_aligned() const;
 };
 
-/// A value type: copy it freely. Adding validates (finite values, positive sizes, a non-zero
-/// quaternion, normalised on the way in) and throws std::invalid_argument naming the argument.
+/// A value type: copy it freely. Adding validates (finite values, positive sizes, coordinates
+/// and sizes at most 1e6 m, a non-zero quaternion, normalised on the way in) and throws
+/// std::invalid_argument naming the argument.
 class Scene {
  public:
   /// Returns the index of the new obstacle. An empty name becomes "<type><index>".

@@ -201,16 +201,34 @@ def _die_with_parent() -> None:
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
-def _process_results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int) -> Iterable[dict[str, Any]]:
-    import multiprocessing as mp
+#: Fresh pools _process_results starts after a worker died (killed, out of memory) mid-shard.
+POOL_RESTARTS = 3
 
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                             initializer=_die_with_parent) as pool:
-        futures = {pool.submit(_worker, job) for job in jobs}
-        while futures:
-            done, futures = wait(futures, return_when=FIRST_COMPLETED)
-            for f in done:
-                yield f.result()
+
+def _process_results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int) -> Iterable[dict[str, Any]]:
+    """Shard entries as the workers finish them. A worker that dies breaks its pool: the shards
+    not yet returned are submitted again to a fresh pool (shards are written atomically and are
+    pure functions of their spec, so a rerun neither loses nor duplicates anything)."""
+    import multiprocessing as mp
+    from concurrent.futures.process import BrokenProcessPool
+
+    remaining = list(jobs)
+    for attempt in range(POOL_RESTARTS + 1):
+        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                 initializer=_die_with_parent) as pool:
+            futures = {pool.submit(_worker, job): job for job in remaining}
+            pending = set(futures)
+            try:
+                while pending:
+                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                    for f in sorted(done, key=lambda f: f.exception() is not None):  # results first
+                        entry = f.result()
+                        remaining.remove(futures[f])
+                        yield entry
+                return
+            except BrokenProcessPool:
+                if attempt == POOL_RESTARTS:
+                    raise
 
 
 def collect(config: CollectConfig, out: str | Path, *, workers: int | None = None,
@@ -232,6 +250,10 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
         if old.get("config_digest") != config.digest():
             raise ValueError(f"out: '{out}' holds a data set collected with other settings; "
                              "choose another directory or pass overwrite=True (--overwrite)")
+    # Temporary files of a run that was killed mid-write (atomic writes rename only finished
+    # files): never data, safe to drop. One collector per directory at a time.
+    for stale in [*out.glob(".*.tmp"), *(out / "shards").glob(".*.tmp")]:
+        stale.unlink(missing_ok=True)
     specs = plan_shards(config)
     entries: dict[str, dict[str, Any]] = {}
     todo = []

@@ -19,6 +19,7 @@ import hashlib
 import io
 import json
 import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
@@ -86,11 +87,19 @@ def read_shard(path: str | Path) -> Shard:
             waypoints, offsets, queries = z["waypoints"], z["offsets"], z["queries"]
             attempted, boxes = int(z["attempted"]), z["boxes"]
             scene_json, meta = str(z["scene"]), json.loads(str(z["meta"]))
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile, EOFError) as err:
+    # TypeError: a non-scalar `attempted`; zlib.error: a corrupt deflate stream; MemoryError: an
+    # array header declaring a hostile size; RecursionError: deeply nested meta JSON;
+    # NotImplementedError: an unknown zip version or compression method; RuntimeError: an
+    # encrypted member; OverflowError: sizes past C limits in the zip or .npy headers.
+    except (OSError, KeyError, ValueError, TypeError, zipfile.BadZipFile, EOFError, zlib.error,
+            MemoryError, RecursionError, NotImplementedError, RuntimeError, OverflowError) as err:
         raise ValueError(f"shard '{path}': not a readable simpnet shard ({err})") from None
+    numeric = all(a.dtype.kind in "fiu" for a in (waypoints, queries, boxes))
+    if not numeric or offsets.dtype.kind not in "iu":
+        raise ValueError(f"shard '{path}': expected numeric arrays (integer offsets)")
     if not isinstance(meta, dict) or meta.get("version") != SHARD_VERSION:
         raise ValueError(f"shard '{path}': unsupported version {meta.get('version') if isinstance(meta, dict) else meta!r}")
-    n = len(queries)
+    n = queries.shape[0] if queries.ndim else 0
     if (waypoints.ndim != 2 or offsets.shape != (n + 1,) or offsets[0] != 0
             or offsets[-1] != len(waypoints) or np.any(np.diff(offsets) < 2)
             or queries.ndim != 3 or queries.shape[1:] != (2, waypoints.shape[1])
@@ -109,7 +118,7 @@ def load_manifest(root: str | Path) -> dict[str, Any]:
         raise FileNotFoundError(f"root: no data set at '{root}' (missing {MANIFEST})")
     try:
         manifest = json.loads(path.read_text())
-    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+    except (ValueError, RecursionError) as err:  # bad UTF-8 or JSON, too deeply nested
         raise ValueError(f"root: '{path}' is not valid JSON: {err}") from None
     if not isinstance(manifest, dict) or "shards" not in manifest or "config" not in manifest:
         raise ValueError(f"root: '{path}' is not a simpnet data set manifest")

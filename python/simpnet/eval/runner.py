@@ -640,8 +640,10 @@ def _run_pool(ready: list[_Job], scenes: dict[str, Any], workers: int, finished:
             except BrokenProcessPool:
                 if attempt == POOL_RESTARTS:
                     raise
-                logger.warning("eval: a worker died; running %d unfinished job(s) in a fresh pool",
-                               len(todo))
+                import logging  # noqa: PLC0415
+
+                logging.getLogger("simpnet.eval").warning(
+                    "eval: a worker died; running %d unfinished job(s) in a fresh pool", len(todo))
             except BaseException:
                 for future in pending:
                     future.cancel()
