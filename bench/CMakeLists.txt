@@ -28,3 +28,13 @@ add_test(NAME bench_neural
          COMMAND bench_neural --benchmark_out=${CMAKE_BINARY_DIR}/bench_neural.json
                  --benchmark_out_format=json --benchmark_min_time=0.2)
 set_tests_properties(bench_neural PROPERTIES LABELS bench TIMEOUT 300)
+
+# The Python backend's sampler call (TorchSampler on the shipped models), when the build knows
+# the Python that has simpnet installed (scripts/test.sh passes the venv's).
+if(Python_EXECUTABLE)
+  add_test(NAME bench_sampler
+           COMMAND ${Python_EXECUTABLE} bench/bench_sampler.py --calls 200
+                   --out ${CMAKE_BINARY_DIR}/bench_sampler.json
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_sampler PROPERTIES LABELS bench TIMEOUT 300)
+endif()
