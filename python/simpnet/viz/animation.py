@@ -70,16 +70,33 @@ def animate_plan(scene: Any, path: Any, out_gif_or_mp4: str | os.PathLike, *, ro
     if len(trace) > 1:
         ax.plot(trace[:, 0], trace[:, 1], trace[:, 2], color=geo.TRACE_RGB, lw=1.5, zorder=10)
     collection = None
-    with writer.saving(fig, str(out), dpi=static._DPI):
-        for pose in poses:
-            if collection is not None:
-                collection.remove()
-            moving, moving_faces = static.arm_polygons(arm, pose, geo.ARM_RGB, 1.0)
-            n_arm = len(ghost) + len(moving)
-            collection = Poly3DCollection(
-                scene_polys + ghost + moving,
-                facecolors=np.concatenate([scene_faces, ghost_faces, moving_faces]),
-                edgecolors=np.concatenate([scene_edges, np.zeros((n_arm, 4))]), linewidths=0.6)
-            ax.add_collection3d(collection)
-            writer.grab_frame()
+
+    def draw(pose: np.ndarray) -> Any:
+        moving, moving_faces = static.arm_polygons(arm, pose, geo.ARM_RGB, 1.0)
+        n_arm = len(ghost) + len(moving)
+        drawn = Poly3DCollection(
+            scene_polys + ghost + moving,
+            facecolors=np.concatenate([scene_faces, ghost_faces, moving_faces]),
+            edgecolors=np.concatenate([scene_edges, np.zeros((n_arm, 4))]), linewidths=0.6)
+        ax.add_collection3d(drawn)
+        return drawn
+
+    # setup/finish by hand rather than writer.saving(): when a frame fails, saving() calls
+    # finish(), which hides the real error behind an IndexError on zero frames.
+    writer.setup(fig, str(out), dpi=static._DPI)
+    try:
+        # mplot3d's projection now and then overflows in a dot product while drawing a frame
+        # (seen intermittently on identical input); the frame still renders: no warning.
+        with np.errstate(over="ignore", invalid="ignore"):
+            for pose in poses:
+                if collection is not None:
+                    collection.remove()
+                collection = draw(pose)
+                writer.grab_frame()
+    except BaseException:
+        proc = getattr(writer, "_proc", None)  # FFMpegWriter's encoder process
+        if proc is not None:
+            proc.kill()
+        raise
+    writer.finish()
     return out
