@@ -2,6 +2,7 @@
 // zero, negative, huge), then a checker over the scene. Bad values must raise
 // std::invalid_argument; a scene that builds must be checkable (no crash, no sanitizer report).
 #include <simpnet/collision_checker.h>
+#include <simpnet/resources.h>
 #include <simpnet/robot.h>
 #include <simpnet/scene.h>
 
@@ -23,7 +24,10 @@ double next(const std::uint8_t*& data, std::size_t& size) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const simpnet::Robot robot = simpnet::Robot::ur5e();
+  // Few self-collision samples: the default 10,000 take tens of seconds under ASan, which
+  // libFuzzer would report as a timeout of the first input.
+  static const simpnet::Robot robot =
+      simpnet::Robot::from_urdf(simpnet::find_data_file("robots/ur5e.urdf"), "", "", {200, 42});
   simpnet::Scene scene;
   for (int i = 0; i < 8 && size > 0; ++i) {
     const std::uint8_t kind = *data;

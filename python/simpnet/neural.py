@@ -148,6 +148,33 @@ def _jit_quietly(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
         return fn(*args, **kwargs)
 
 
+def _check_archive(path: Path) -> None:
+    """ValueError unless ``path`` is a sound zip archive (what torch.jit.save writes).
+
+    torch.jit.load trusts the sizes in the zip directory: a few changed bytes in a 2.5 KB file
+    made it allocate 2.4 GB before failing (found by fuzz/fuzz_loaders.py model). Python's
+    zipfile checks every member's sizes and CRC first, reading in bounded chunks.
+    """
+    import zipfile  # noqa: PLC0415
+    import zlib  # noqa: PLC0415
+
+    where = f"model: {str(path)!r} is not a TorchScript file"
+    size = path.stat().st_size
+    try:
+        with zipfile.ZipFile(path) as archive:
+            for info in archive.infolist():
+                stored = info.compress_type == zipfile.ZIP_STORED
+                if info.compress_size > size or (stored and info.file_size != info.compress_size):
+                    raise ValueError(f"{where} (member {info.filename!r} declares "
+                                     f"{info.file_size} bytes in a {size}-byte file)")
+            bad = archive.testzip()
+    except (zipfile.BadZipFile, OSError, EOFError, zlib.error, NotImplementedError, RuntimeError,
+            OverflowError, UnicodeDecodeError) as err:
+        raise ValueError(f"{where} ({err})") from None
+    if bad is not None:
+        raise ValueError(f"{where} (member {bad!r} fails its CRC check)")
+
+
 def save_sampler(module: Any, path: str | os.PathLike, metadata: SamplerMetadata) -> Path:
     """Writes ``module`` (a ScriptModule, or an nn.Module that torch.jit.script accepts) as a
     sampler file: TorchScript with ``metadata`` as the ``simpnet.json`` extra file."""
@@ -187,6 +214,7 @@ class TorchSampler:
             self.path = Path(model)
             if not self.path.is_file():
                 raise FileNotFoundError(f"model: no sampler file at {str(self.path)!r}")
+            _check_archive(self.path)
             extra = {METADATA_FILE: ""}
             try:
                 module = _jit_quietly(torch.jit.load, str(self.path), map_location=self.device,

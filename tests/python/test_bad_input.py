@@ -401,6 +401,8 @@ CASES = [
      "inconsistent arrays"),
     ("shard-nan", lambda c: read_shard(c.file("l.npz", npz(**good_shard(waypoints=np.full((4, 6), NAN))))), ValueError,
      "non-finite values"),
+    ("shard-member-not-npy", lambda c: read_shard(c.file("n.npz", raw_member_npz())), ValueError,
+     "expected .npy arrays in the archive"),
     ("shard-hostile-size", lambda c: read_shard(c.file("m.npz", hostile_npz())), ValueError, "not a readable simpnet shard"),
     ("manifest-missing", lambda c: load_manifest(c.tmp / "nowhere"), FileNotFoundError, "root: no data set"),
     ("manifest-garbage", lambda c: load_manifest(manifest_dir(c, "{{")), ValueError, "root: .* is not valid JSON"),
@@ -412,6 +414,9 @@ CASES = [
     ("model-empty", lambda c: neural.TorchSampler(c.file("e.pt", b"")), ValueError, "not a TorchScript file"),
     ("model-zip-not-torch", lambda c: neural.TorchSampler(c.file("z.pt", npz(a=np.zeros(3)))), ValueError,
      "not a TorchScript file"),
+    ("model-hostile-size", lambda c: neural.TorchSampler(c.file("h.pt", hostile_model(c))), ValueError,
+     r"member .* declares 2147483648 bytes"),
+    ("model-crc", lambda c: neural.TorchSampler(c.file("crc.pt", flipped_model(c))), ValueError, "fails its CRC check"),
     ("model-missing", lambda c: neural.TorchSampler(c.tmp / "absent.pt"), FileNotFoundError, "model: no sampler file"),
     ("model-type", lambda c: neural.TorchSampler(42), ValueError, "model: expected a sampler file path or a torch module"),
     ("metadata-planner-list", lambda c: neural.SamplerMetadata.from_dict({"planner": [1], "feature_kind": "full", "dof": 6}),
@@ -432,6 +437,46 @@ def corrupt_deflate() -> bytes:
     start = data.index(b"waypoints.npy") + len("waypoints.npy")
     for i in range(start + 8, start + 40):
         data[i] ^= 0x5A
+    return bytes(data)
+
+
+def raw_member_npz() -> bytes:
+    """A shard whose `waypoints.npy` member is raw bytes, not .npy (np.load returns bytes)."""
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as z:
+        for name, array in good_shard().items():
+            item = io.BytesIO()
+            np.lib.format.write_array(item, np.asanyarray(array))
+            z.writestr(f"{name}.npy", b"\x00" * 16 if name == "waypoints" else item.getvalue())
+    return buffer.getvalue()
+
+
+def _model_bytes(c: Ctx) -> bytes:
+    import torch  # noqa: PLC0415
+
+    class Step(torch.nn.Module):
+        def forward(self, node_features, q, q_target, obstacles, obstacle_mask):
+            return q + 0.5 * (q_target - q)
+
+    path = c.tmp / "valid-model.pt"
+    if not path.is_file():
+        neural.save_sampler(Step(), path, neural.SamplerMetadata("simpnet", "full", 6, "ur5e"))
+    return path.read_bytes()
+
+
+def hostile_model(c: Ctx) -> bytes:
+    """A valid sampler file whose zip directory claims a 2 GiB member (torch.jit.load believed
+    such sizes and allocated gigabytes before failing)."""
+    data = bytearray(_model_bytes(c))
+    at = data.index(b"PK\x01\x02")  # the first central directory entry
+    data[at + 24:at + 28] = (2**31).to_bytes(4, "little")  # its uncompressed size
+    return bytes(data)
+
+
+def flipped_model(c: Ctx) -> bytes:
+    data = bytearray(_model_bytes(c))
+    at = data.index(b'"feature_kind"') + 2  # inside the stored metadata member's bytes
+    data[at] ^= 0x01
     return bytes(data)
 
 

@@ -244,7 +244,7 @@ class WorkerKiller(threading.Thread):
 def test_the_collector_survives_a_killed_worker(tmp_path):
     from simpnet.data import CollectConfig, OracleConfig, collect, load_manifest
 
-    config = CollectConfig(families=("simple",), workspace_seeds=(0,), paths_per_workspace=16,
+    config = CollectConfig(families=("simple",), workspace_seeds=(0,), paths_per_workspace=24,
                            shard_size=2, seed=5,
                            oracle=OracleConfig(planner="rrt-star", min_iterations=300,
                                                max_iterations=5000, time_limit=5.0))
@@ -274,7 +274,7 @@ def test_the_evaluator_survives_a_killed_worker(tmp_path, robot):
     from simpnet.eval.runner import EvalConfig, load_runs, run_eval
     from simpnet.eval.suites import Environment, Suite
 
-    qs = workspaces.make_query_set(robot, "simple", 0, n=24, query_seed=7)
+    qs = workspaces.make_query_set(robot, "simple", 0, n=32, query_seed=7)
     suite = Suite("faults", "a worker is killed", [Environment("simple-seen", qs, "simple")])
     suite_path = tmp_path / "faults.json"
     suite.save(suite_path)

@@ -94,6 +94,9 @@ def read_shard(path: str | Path) -> Shard:
     except (OSError, KeyError, ValueError, TypeError, zipfile.BadZipFile, EOFError, zlib.error,
             MemoryError, RecursionError, NotImplementedError, RuntimeError, OverflowError) as err:
         raise ValueError(f"shard '{path}': not a readable simpnet shard ({err})") from None
+    arrays = (waypoints, offsets, queries, boxes)
+    if not all(isinstance(a, np.ndarray) for a in arrays):  # np.load gives bytes for a non-.npy member
+        raise ValueError(f"shard '{path}': expected .npy arrays in the archive")
     numeric = all(a.dtype.kind in "fiu" for a in (waypoints, queries, boxes))
     if not numeric or offsets.dtype.kind not in "iu":
         raise ValueError(f"shard '{path}': expected numeric arrays (integer offsets)")
