@@ -27,3 +27,17 @@ def atomic_write(path: Path, write: Callable[[Path], None]) -> None:
 
 def atomic_write_text(path: Path, text: str) -> None:
     atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+
+def read_json(path: Path, kind: str, argument: str = "path") -> object:
+    """The JSON in ``path``: FileNotFoundError when it is missing, ValueError (naming
+    ``argument`` and the ``kind`` of file) for bad UTF-8, bad JSON or too deep nesting."""
+    import json
+
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{argument}: no {kind} file at '{path}'")
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, RecursionError) as err:  # bad UTF-8 or JSON, too deeply nested
+        raise ValueError(f"{argument}: '{path}' is not valid {kind} JSON: {err}") from None

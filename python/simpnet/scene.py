@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from simpnet import _core
-from simpnet._atomic import atomic_write_text
+from simpnet._atomic import atomic_write_text, read_json
 
 SCENE_FORMAT = "simpnet.scene"
 SCENE_VERSION = 1
@@ -74,14 +74,7 @@ class Scene(_core.Scene):
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "Scene":
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"path: no scene file at '{path}'")
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (ValueError, RecursionError) as err:  # bad UTF-8 or JSON, too deeply nested
-            raise ValueError(f"path: '{path}' is not valid scene JSON: {err}") from None
-        return cls.from_dict(data)
+        return cls.from_dict(read_json(Path(path), "scene", "path"))
 
     def copy(self) -> "Scene":
         return Scene.from_dict(self.to_dict())

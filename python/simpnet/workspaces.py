@@ -35,7 +35,7 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 
 from simpnet import _core
-from simpnet._atomic import atomic_write_text
+from simpnet._atomic import atomic_write_text, read_json
 from simpnet.scene import Scene
 
 __all__ = [
@@ -444,14 +444,7 @@ class QuerySet:
     @classmethod
     def load(cls, path: str | os.PathLike) -> "QuerySet":
         """Read a file written by :meth:`save`; ``ValueError`` naming the bad field."""
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"path: no query set file at '{path}'")
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (ValueError, RecursionError) as err:  # bad UTF-8 or JSON, too deeply nested
-            raise ValueError(f"path: '{path}' is not valid query set JSON: {err}") from None
-        return cls.from_dict(data)
+        return cls.from_dict(read_json(Path(path), "query set", "path"))
 
 
 def make_query_set(robot: _core.Robot, family: str, seed: int, n: int = 200, *,

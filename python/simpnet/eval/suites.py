@@ -34,7 +34,7 @@ from typing import Any, Sequence
 
 
 from simpnet import _core
-from simpnet._atomic import atomic_write_text
+from simpnet._atomic import atomic_write_text, read_json
 from simpnet.workspaces import (PAPER_UNSEEN_LAYOUT, QuerySet, SEEN_SEEDS, generate, generate_layout,
                                 hard_mask, sample_queries, unseen_seeds)
 
@@ -196,14 +196,7 @@ class Suite:
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "Suite":
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"suite: no suite file at '{path}'")
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (ValueError, RecursionError) as err:  # bad UTF-8 or JSON, too deeply nested
-            raise ValueError(f"suite: '{path}' is not valid suite JSON: {err}") from None
-        return cls.from_dict(data)
+        return cls.from_dict(read_json(Path(path), "suite", "suite"))
 
 
 # -- building ------------------------------------------------------------------------------------
