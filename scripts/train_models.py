@@ -72,7 +72,12 @@ def card(name: str, info: dict) -> str:
         "## Training",
         f"- Epochs run: {t['epochs']} (best epoch {t['best_epoch'] + 1}, early stopping patience from the config), "
         f"wall time {t['wall_time_s']:.0f} s on this machine's CPU ({t['threads']} thread(s)), "
-        f"{t['samples_per_s']:.0f} samples/s.",
+        f"{t['samples_per_s']:.0f} samples/s"
+        + (" (in " + " + ".join(f"{r['epochs']} epochs / {r['wall_time_s']:.0f} s" for r in t["runs"])
+           + ": the later run resumed the first one's checkpoint, which gives the same weights as one run)"
+           if len(t.get("runs", [])) > 1 else "") + ".",
+        "- Training curves: TensorBoard event files in `runs/" + name + "/tensorboard` "
+        "(`tensorboard --logdir runs`), the same scalars in `runs/" + name + "/metrics.jsonl`.",
         f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}.",
         f"- Parameters: {t['parameters']}; file size {info['file_bytes'] / 1e6:.2f} MB; git commit {t['commit']}.",
         "- No GPU was lent to this task: trained on CPU, sized to fit (see the config for epochs).", "",
@@ -104,10 +109,20 @@ def main(names: list[str]) -> int:
         config = tomllib.loads(config_path.read_text())
         out = ROOT / "models" / f"{name}.pt"
         print(f"+ simpnet train configs/{name}.toml --export models/{name}.pt", flush=True)
+        card_json = ROOT / "models" / f"{name}.json"
+        earlier = json.loads(card_json.read_text())["train"] if card_json.is_file() else {}
         start = time.perf_counter()
         result = train(config_path)
         export(result.best_checkpoint, out)
         wall = time.perf_counter() - start
+        # A run that resumed a checkpoint: its card counts the earlier run's epochs and time too.
+        runs = [{"epochs": result.epochs_run, "wall_time_s": wall}]
+        resumed = len(result.history) - result.epochs_run
+        if resumed:
+            before = earlier.get("runs") or [{"epochs": earlier.get("epochs"), "wall_time_s": earlier.get("wall_time_s")}]
+            if sum(r["epochs"] or 0 for r in before) != resumed or any(r["wall_time_s"] is None for r in before):
+                raise SystemExit(f"{name}: resumed {resumed} epochs that models/{name}.json does not account for")
+            runs = before + runs
         meta = read_metadata(out)
         manifest = ROOT / config["data"]["root"] / "manifest.json"
         info = {"meta": meta["simpnet"],
@@ -116,7 +131,7 @@ def main(names: list[str]) -> int:
                           "n_train": result.n_train, "n_val": result.n_val,
                           "epochs": len(result.history), "best_epoch": result.best_epoch,
                           "best_val_loss": result.best_val_loss, "stopped_early": result.stopped_early,
-                          "wall_time_s": wall, "threads": threads, "samples_per_s": result.samples_per_s,
+                          "wall_time_s": sum(r["wall_time_s"] for r in runs), "runs": runs, "threads": threads, "samples_per_s": result.samples_per_s,
                           "parameters": result.parameters, "commit": meta["training"].get("git_commit")},
                 "file_bytes": out.stat().st_size}
         info["planning"] = planning_check(out, meta["simpnet"]["planner"], config["data"]["families"])

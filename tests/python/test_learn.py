@@ -371,26 +371,35 @@ def test_parameter_counts_and_sizes():
         assert parameter_count(model) * 4 < 6 * 2**20
 
 
-def test_tensorboard_scalars_when_available(tmp_path, data_root, monkeypatch):
-    """With tensorboard installed the same scalars go to a SummaryWriter (faked here: the
-    package is optional and not a dependency)."""
-    import importlib
+def _tensorboard_scalars(log_dir):
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-    # The module, not the package's re-exported function of the same name.
-    train_module = importlib.import_module("simpnet.learn.train")
+    events = EventAccumulator(str(log_dir))
+    events.Reload()
+    return {tag: [(e.step, e.value) for e in events.Scalars(tag)] for tag in events.Tags()["scalars"]}
 
-    class Writer:
-        scalars, closed = [], False
 
-        def add_scalar(self, name, value, step):
-            self.scalars.append((name, step))
+def test_tensorboard_event_files(tmp_path, data_root):
+    """Training writes TensorBoard event files with the metrics.jsonl scalars, epoch by epoch;
+    a resumed run continues the curves, and one whose event files were deleted writes them again."""
+    import shutil
 
-        def flush(self):
-            pass
+    out = tmp_path / "run"
+    train(tiny(data_root, "simpnet", epochs=2, patience=0), out_dir=out)
+    history = [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines()]
+    scalars = _tensorboard_scalars(out / "tensorboard")
+    assert {"train_loss", "val_loss", "samples_per_s", "lr"} <= set(scalars)
+    for tag in ("train_loss", "val_loss"):
+        assert [step for step, _ in scalars[tag]] == [0, 1]
+        assert [v for _, v in scalars[tag]] == pytest.approx([h[tag] for h in history], rel=1e-6)
 
-        def close(self):
-            Writer.closed = True
+    train(tiny(data_root, "simpnet", epochs=3, patience=0), out_dir=out)  # resumes: one more epoch
+    history = [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines()]
+    assert [s for s, _ in _tensorboard_scalars(out / "tensorboard")["val_loss"]] == [0, 1, 2]
 
-    monkeypatch.setattr(train_module, "_tensorboard", lambda out: Writer())
-    train(tiny(data_root, "simpnet", epochs=2), out_dir=tmp_path / "run")
-    assert ("val_loss", 1) in Writer.scalars and ("train_loss", 0) in Writer.scalars and Writer.closed
+    shutil.rmtree(out / "tensorboard")
+    train(tiny(data_root, "simpnet", epochs=4, patience=0), out_dir=out)
+    scalars = _tensorboard_scalars(out / "tensorboard")["train_loss"]
+    history = [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines()]
+    assert [s for s, _ in scalars] == [0, 1, 2, 3]
+    assert [v for _, v in scalars] == pytest.approx([h["train_loss"] for h in history], rel=1e-6)

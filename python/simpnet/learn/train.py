@@ -13,7 +13,9 @@ Files in the output folder (each written atomically, temp file + rename):
 * ``best.pt``: the weights of the epoch with the lowest validation loss (what to export);
 * ``metrics.jsonl``: one JSON line per epoch (train_loss, val_loss, lr, samples_per_s, ...;
   val_loss is null without a validation split, and early stopping then watches train_loss);
-  the same scalars go to TensorBoard (``tensorboard/``) when the tensorboard package is installed;
+  the same scalars go to TensorBoard event files in ``tensorboard/`` (``tensorboard --logdir
+  runs``); a resumed run purges events past its checkpoint and writes the earlier epochs again
+  if the event files are gone, so the curves always match checkpoint.pt;
 * ``config.toml``: the resolved config of the run.
 
 Reproducibility: python ``random``, numpy and torch are seeded from ``train.seed``; the data
@@ -205,12 +207,32 @@ def load_checkpoint(path: str | Path) -> dict[str, Any]:
     return payload
 
 
-def _tensorboard(out: Path) -> Any:
-    try:
-        from torch.utils.tensorboard import SummaryWriter  # noqa: PLC0415 - optional dependency
-    except ImportError:
-        return None
-    return SummaryWriter(log_dir=str(out / "tensorboard"))
+TENSORBOARD = "tensorboard"
+SCALARS = ("train_loss", "val_loss", "samples_per_s", "lr")
+
+
+def _tensorboard(out: Path, history: list[dict]) -> Any:
+    """A SummaryWriter on out/tensorboard that continues after ``history`` (the resumed epochs).
+
+    Events of epochs past the checkpoint (a run killed between writing events and saving the
+    checkpoint) are purged; when the folder holds no event files (deleted, or a run from before
+    event logging) the history is written first."""
+    from torch.utils.tensorboard import SummaryWriter  # noqa: PLC0415 - only training needs it
+
+    log_dir = out / TENSORBOARD
+    replay = not any(log_dir.glob("events.out.tfevents.*"))
+    writer = SummaryWriter(log_dir=str(log_dir), purge_step=len(history) if history and not replay else None)
+    if replay:
+        for record in history:
+            _log_scalars(writer, record)
+    return writer
+
+
+def _log_scalars(writer: Any, record: dict) -> None:
+    for name in SCALARS:
+        if record.get(name) is not None:
+            writer.add_scalar(name, record[name], record["epoch"])
+    writer.flush()
 
 
 def train(config: Config | Mapping[str, Any] | str | Path, *, smoke: bool = False,
@@ -292,7 +314,7 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
     if env.is_main:
         out.mkdir(parents=True, exist_ok=True)
         atomic_write_text(out / "config.toml", config.to_toml())
-        writer = _tensorboard(out)
+        writer = _tensorboard(out, result.history)
     steps_per_epoch = math.ceil(len(sampler) / tc.batch_size)
     if tc.max_steps_per_epoch:
         steps_per_epoch = min(steps_per_epoch, tc.max_steps_per_epoch)
@@ -340,7 +362,8 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
             result.stopped_early = bool(tc.patience and epochs_since_best >= tc.patience and epoch + 1 < tc.epochs)
             record = {"epoch": epoch, "train_loss": train_loss, "val_loss": val_loss,
                       "lr": optimiser.param_groups[0]["lr"], "steps": steps_per_epoch,
-                      "samples_per_s": samples / elapsed if elapsed > 0 else 0.0, "best": improved}
+                      "samples_per_s": samples / elapsed if elapsed > 0 else 0.0,
+                      "epoch_time_s": time.perf_counter() - t0, "best": improved}
             result.history.append(record)
             result.epochs_run += 1
             if env.is_main:
@@ -359,10 +382,7 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
                 # Rewritten whole from the history each epoch, so it always matches checkpoint.pt.
                 atomic_write_text(out / METRICS, "".join(json.dumps(h) + "\n" for h in result.history))
                 if writer is not None:
-                    for name in ("train_loss", "val_loss", "samples_per_s"):
-                        if record[name] is not None:
-                            writer.add_scalar(name, record[name], epoch)
-                    writer.flush()
+                    _log_scalars(writer, record)
     finally:
         if writer is not None:
             writer.close()
