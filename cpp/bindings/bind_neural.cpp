@@ -1,5 +1,6 @@
 #include <pybind11/stl.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,13 @@ class PythonSampler : public Sampler {
                                std::to_string(dof) + "), got " + shape_string(raw));
       std::copy_n(values.data(), b * dof, out);
     } catch (py::error_already_set& e) {
+      // KeyboardInterrupt, SystemExit, ...: not a sampler failure. Kept, raised again by
+      // rethrow_interrupt() once plan_neural has unwound (the GIL is held here).
+      if (!e.matches(PyExc_Exception)) {
+        const std::string what = e.what();
+        if (!interrupt_) interrupt_ = std::make_unique<py::error_already_set>(std::move(e));
+        throw PlanInterrupted("sampler interrupted: " + what);
+      }
       // A Python exception raised by the sampler (released here, GIL held). An exception with an
       // integer `sampler_error` attribute (simpnet.neural.SamplerOutputError) names its kind.
       SamplerError::Kind kind = SamplerError::Kind::Exception;
@@ -80,10 +88,17 @@ class PythonSampler : public Sampler {
     }
   }
 
+  /// Raises the BaseException that interrupted the plan again in the caller (GIL held).
+  [[noreturn]] void rethrow_interrupt() {
+    if (interrupt_) throw py::error_already_set(std::move(*interrupt_));
+    throw std::runtime_error("plan_neural: interrupted");
+  }
+
  private:
   py::object fn_;
   FeatureKind kind_;
   int max_obstacles_;
+  std::unique_ptr<py::error_already_set> interrupt_;  // only from the first interrupted call
 };
 
 py::array_t<float> features_array(const Robot& robot, FeatureKind kind, const RowMatrix& q,
@@ -203,9 +218,11 @@ lengthens the path and never makes a valid path invalid.)doc");
         PythonSampler backend(sampler, parse_feature_kind(feature_kind), max_obstacles);
         std::string message;
         PlanResult result;
-        {
+        try {
           py::gil_scoped_release release;
           result = plan_neural(checker, s, g, backend, options, &message);
+        } catch (const PlanInterrupted&) {
+          backend.rethrow_interrupt();  // the GIL is back: release's scope has ended
         }
         return py::make_tuple(std::move(result), message);
       },
@@ -221,7 +238,8 @@ lengthens the path and never makes a valid path invalid.)doc");
 in, see docs/sampler_contract.md). Runs with the GIL released; the GIL is taken only around each
 sampler call. Returns (PlanResult, message): message is '' unless the sampler failed, in which
 case the status is "failed" and stats["sampler_error"] is 1 (it raised), 2 (non-finite output)
-or 3 (wrong shape). Use simpnet.neural.plan_neural for TorchScript files.)doc");
+or 3 (wrong shape). A sampler raising KeyboardInterrupt or SystemExit (a BaseException that is
+not an Exception) ends the call with that exception instead. Use simpnet.neural.plan_neural for TorchScript files.)doc");
 }
 
 }  // namespace simpnet::bindings

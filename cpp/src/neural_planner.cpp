@@ -113,6 +113,8 @@ class NeuralSearch {
     } catch (const SamplerError&) {
       sampler_time += deadline_.elapsed() - t0;
       throw;
+    } catch (const PlanInterrupted&) {
+      throw;
     } catch (const std::exception& e) {
       sampler_time += deadline_.elapsed() - t0;
       throw SamplerError(SamplerError::Kind::Exception, std::string("sampler raised: ") + e.what());

@@ -151,6 +151,19 @@ class ThrowingSampler : public Sampler {
   void propose(const SamplerQuery&, float*) override { throw std::runtime_error("model exploded"); }
 };
 
+/// Interrupted after `good` calls (what the Python backend does on KeyboardInterrupt).
+class InterruptingSampler : public StepTowardSampler {
+ public:
+  explicit InterruptingSampler(int good) : good_(good) {}
+  void propose(const SamplerQuery& q, float* out) override {
+    if (calls_++ >= good_) throw PlanInterrupted("interrupted by the test");
+    StepTowardSampler::propose(q, out);
+  }
+
+ private:
+  int good_, calls_ = 0;
+};
+
 /// Random garbage in [-pi, pi] (never joins anything on purpose), optionally slow.
 class GarbageSampler : public Sampler {
  public:
@@ -371,6 +384,19 @@ TEST(NeuralPlanner, ThrowingSamplerIsACleanFailure) {
   EXPECT_EQ(r.status, PlanStatus::Failed);
   EXPECT_EQ(r.stats.at("sampler_error"), 1);
   EXPECT_NE(message.find("model exploded"), std::string::npos);
+}
+
+TEST(NeuralPlanner, AnInterruptedSamplerEndsTheCallWithTheInterruption) {
+  // Not a "failed" plan: the interruption propagates (it is the caller's Ctrl-C), and the
+  // checker plans normally afterwards.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  for (int good : {0, 2}) {
+    InterruptingSampler sampler(good);
+    EXPECT_THROW(plan_neural(checker, arm(-1.0), arm(1.0), sampler, no_direct()), PlanInterrupted);
+  }
+  const CollisionChecker free_space(ur5e(), Scene());
+  StepTowardSampler sampler;
+  EXPECT_TRUE(plan_neural(free_space, arm(-1.0), arm(1.0), sampler, no_direct()).success());
 }
 
 TEST(NeuralPlanner, GarbageSamplerFailsOrSolvesValidly) {

@@ -75,7 +75,9 @@ TEST_F(OmplPlanner, EveryPlannerReturnsAValidPath) {
     SCOPED_TRACE(name);
     ClassicalPlannerOptions options;
     options.planner = name;
-    options.time_limit = name == "rrt-connect" ? 5.0 : 0.3;
+    // Ended by iterations, not the clock, so a slow build (sanitizers) plans the same.
+    options.time_limit = 120.0;
+    if (name != "rrt-connect") options.max_iterations = 1500;
     options.seed = 5;
     options.resolution = 0.01;
     const PlanResult r = plan_classical(*checker_, start_, goal_, options);

@@ -96,6 +96,23 @@ def test_a_failing_sampler_ends_the_plan_with_a_status(pillar, name, sampler, co
     assert ok.success and message == "" and pillar.check_path(ok.path)
 
 
+@pytest.mark.parametrize("interruption", [KeyboardInterrupt, SystemExit, GeneratorExit])
+@pytest.mark.parametrize("good", [0, 3])
+def test_an_interrupted_sampler_interrupts_the_caller(pillar, interruption, good):
+    """Ctrl-C inside the sampler is the caller's, not a failed plan: the same exception comes out
+    of the plan call (not swallowed as status "failed"), and the process plans on normally."""
+    def interrupt(*args):
+        raise interruption("stop")
+
+    sampler = Flaky(interrupt, good=good)
+    with pytest.raises(interruption, match="stop"):
+        _core.plan_neural(pillar, Q0, Q1, sampler, feature_kind="full", try_direct=False, seed=1,
+                          time_limit=5.0)
+    assert sampler.calls == good + 1  # ended at the interrupted call
+    ok, message = _core.plan_neural(pillar, Q0, Q1, toward, feature_kind="full", seed=1, time_limit=5.0)
+    assert ok.success and message == ""
+
+
 def test_wild_but_finite_proposals_are_only_bad_states(pillar):
     """1e30 rad is finite: the planner must treat it as an invalid state (not overflow the step
     count of a motion check, nor raise), and end with a status."""

@@ -5,8 +5,9 @@ Two parts, both seeded so CI sees the same inputs every run:
 * every target of fuzz/fuzz_loaders.py (scene dicts and files, query sets, suites, shards,
   manifests, URDF, sampler files) gets a fixed number of inputs from a small structure-aware
   mutator here, in this process (fast, no start-up cost);
-* with atheris installed, the coverage-guided fuzzer (libFuzzer) runs two targets for a fixed
-  number of iterations in a subprocess, so a native crash fails the test instead of pytest.
+* the coverage-guided fuzzer (atheris, libFuzzer underneath; in the test extras) runs two targets
+  for a fixed number of iterations in a subprocess, so a native crash fails the test instead of
+  pytest. Without atheris these two skip, except under CI (CI set), where they fail.
 
 Longer runs by hand: fuzz/README.md.
 """
@@ -107,9 +108,12 @@ def test_mutated_inputs_raise_only_value_errors(loaders, corpus, target):
     assert loaded < ITERATIONS[target]  # the mutator does produce bad inputs
 
 
-@pytest.mark.skipif(importlib.util.find_spec("atheris") is None, reason="atheris not installed")
 @pytest.mark.parametrize("target", list(ATHERIS_RUNS))
 def test_coverage_guided_fuzzing(corpus, target, tmp_path):
+    if importlib.util.find_spec("atheris") is None:
+        if os.environ.get("CI"):
+            pytest.fail("atheris is not installed (pip install '.[test]'); CI must run the fuzzer")
+        pytest.skip("atheris not installed (pip install '.[test]')")
     work = tmp_path / "corpus"
     work.mkdir()
     for seed in corpus[target].iterdir():

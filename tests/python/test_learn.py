@@ -28,19 +28,6 @@ KINDS = [("simpnet", "concat"), ("simpnet", "tokens"), ("simpnet-relaxedfk", "co
          ("kg-planner", "corners")]
 KIND_IDS = [f"{k}-{e}" for k, e in KINDS]
 
-SEVEN_DOF = """<?xml version="1.0"?>
-<robot name="seven">
-  <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
-""" + "".join(f"""
-  <joint name="j{i}" type="revolute"><parent link="{f'l{i - 1}' if i > 1 else 'base'}"/><child link="l{i}"/>
-    <origin xyz="0 0 {0.2 if i > 1 else 0.1}" rpy="{1.5708 if i % 2 else 0} 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-2.5" upper="2.5" effort="1" velocity="1"/></joint>
-  <link name="l{i}"><collision><origin xyz="0 0 0.1"/><geometry><cylinder radius="0.03" length="0.15"/></geometry></collision></link>
-""" for i in range(1, 8)) + """
-  <joint name="tip_joint" type="fixed"><parent link="l7"/><child link="tip"/><origin xyz="0 0 0.1"/></joint>
-  <link name="tip"/>
-</robot>
-"""
 
 
 @pytest.fixture(scope="module")
@@ -48,12 +35,6 @@ def data_root(tmp_path_factory):
     return make_synthetic_dataset(tmp_path_factory.mktemp("learn") / "data", families=("simple", "complex"),
                                   workspace_seeds=(0, 1), paths_per_workspace=12, shard_size=6)
 
-
-@pytest.fixture(scope="module")
-def seven_urdf(tmp_path_factory):
-    path = tmp_path_factory.mktemp("seven") / "seven.urdf"
-    path.write_text(SEVEN_DOF)
-    return path
 
 
 def tiny(data_root, kind="simpnet", encoder="", **train_options):

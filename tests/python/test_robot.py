@@ -107,34 +107,21 @@ def test_self_collision_skip_contains_adjacent(robot):
     assert (names.index("upper_arm_link"), names.index("wrist_1_link")) not in skip
 
 
-SEVEN_DOF = """<?xml version="1.0"?>
-<robot name="seven">
-  <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
-""" + "".join(f"""
-  <joint name="j{i}" type="revolute"><parent link="{f'l{i - 1}' if i > 1 else 'base'}"/><child link="l{i}"/>
-    <origin xyz="0 0 {0.2 if i > 1 else 0.1}" rpy="{1.5708 if i % 2 else 0} 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-2.5" upper="2.5" effort="1" velocity="1"/></joint>
-  <link name="l{i}"><collision><origin xyz="0 0 0.1"/><geometry><cylinder radius="0.03" length="0.15"/></geometry></collision></link>
-""" for i in range(1, 8)) + """
-  <joint name="tip_joint" type="fixed"><parent link="l7"/><child link="tip"/><origin xyz="0 0 0.1"/></joint>
-  <link name="tip"/>
-</robot>
-"""
 
 
-def test_seven_dof_urdf(tmp_path):
+def test_seven_dof_urdf(tmp_path, seven_dof_urdf):
     path = tmp_path / "seven.urdf"
-    path.write_text(SEVEN_DOF)
+    path.write_text(seven_dof_urdf)
     robot = simpnet.Robot.from_urdf(path)
     assert robot.dof == 7 and robot.tip_link == "tip"
     np.testing.assert_allclose(robot.lower, -2.5)
     assert robot.joint_positions(np.zeros(7)).shape == (7, 3)
     sub = simpnet.Robot.from_urdf(str(path), base_link="l2", tip_link="l5")
     assert sub.dof == 3 and sub.joint_names == ["j3", "j4", "j5"]
-    assert simpnet.Robot.from_urdf_string(SEVEN_DOF).urdf_path == ""
+    assert simpnet.Robot.from_urdf_string(seven_dof_urdf).urdf_path == ""
 
 
-def test_urdf_errors(tmp_path):
+def test_urdf_errors(tmp_path, seven_dof_urdf):
     with pytest.raises(FileNotFoundError, match="no such file"):
         simpnet.Robot.from_urdf(tmp_path / "missing.urdf")
     bad = tmp_path / "bad.urdf"
@@ -142,7 +129,7 @@ def test_urdf_errors(tmp_path):
     with pytest.raises(ValueError, match="malformed URDF"):
         simpnet.Robot.from_urdf(bad)
     good = tmp_path / "seven.urdf"
-    good.write_text(SEVEN_DOF)
+    good.write_text(seven_dof_urdf)
     with pytest.raises(ValueError, match="tip_link: no link named 'nope'"):
         simpnet.Robot.from_urdf(good, tip_link="nope")
     with pytest.raises(ValueError, match="base_link: no link named 'nope'"):
@@ -150,7 +137,7 @@ def test_urdf_errors(tmp_path):
     with pytest.raises(ValueError, match="is not below"):
         simpnet.Robot.from_urdf(good, base_link="l5", tip_link="l2")
     mesh = tmp_path / "mesh.urdf"
-    mesh.write_text(SEVEN_DOF.replace('<cylinder radius="0.03" length="0.15"/>',
+    mesh.write_text(seven_dof_urdf.replace('<cylinder radius="0.03" length="0.15"/>',
                                       '<mesh filename="x.stl"/>', 1))
     with pytest.raises(ValueError, match="mesh collision geometry"):
         simpnet.Robot.from_urdf(mesh)

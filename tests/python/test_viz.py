@@ -19,19 +19,6 @@ def orange_pixels(rgb):
     return int(np.count_nonzero((r > 100) & (g > 0.35 * r) & (g < 0.75 * r) & (b < 0.25 * r)))
 
 
-SEVEN_DOF = """<?xml version="1.0"?>
-<robot name="seven">
-  <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
-""" + "".join(f"""
-  <joint name="j{i}" type="revolute"><parent link="{f'l{i - 1}' if i > 1 else 'base'}"/><child link="l{i}"/>
-    <origin xyz="0 0 {0.2 if i > 1 else 0.1}" rpy="{1.5708 if i % 2 else 0} 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-2.5" upper="2.5" effort="1" velocity="1"/></joint>
-  <link name="l{i}"><collision><origin xyz="0 0 0.1"/><geometry><cylinder radius="0.03" length="0.15"/></geometry></collision></link>
-""" for i in range(1, 8)) + """
-  <joint name="tip_joint" type="fixed"><parent link="l7"/><child link="tip"/><origin xyz="0 0 0.1"/></joint>
-  <link name="tip"><collision><geometry><sphere radius="0.04"/></geometry></collision></link>
-</robot>
-"""
 
 
 @pytest.fixture(scope="module")
@@ -162,10 +149,8 @@ def test_html_screenshot_shows_the_arm(tmp_path, robot, scene, paths):
     assert 500 < count < 0.25 * image.shape[0] * image.shape[1], count
 
 
-def test_any_urdf_robot(tmp_path, scene):
-    urdf = tmp_path / "seven.urdf"
-    urdf.write_text(SEVEN_DOF)
-    seven = simpnet.Robot.from_urdf(urdf)
+def test_any_urdf_robot(tmp_path, scene, seven_urdf):
+    seven = simpnet.Robot.from_urdf(seven_urdf)
     q = np.linspace(np.zeros(7), np.full(7, 0.8), 5)
     image = read_png(viz.plot_plan(scene, q, tmp_path / "seven.png", robot=seven))
     assert orange_pixels(image) > 50

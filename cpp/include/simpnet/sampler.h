@@ -39,11 +39,20 @@ class SamplerError : public std::runtime_error {
   Kind kind_;
 };
 
+/// Thrown by a sampler to abandon the whole plan call rather than report a failed plan: the
+/// caller was interrupted (the Python backend throws it for KeyboardInterrupt, SystemExit and
+/// other BaseExceptions that are not Exceptions, so Ctrl-C is never swallowed as "failed").
+/// The planner releases what it holds and lets it propagate out of plan_neural.
+class PlanInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Proposes the next configuration for each row of a query: out holds B x dof floats, radians.
 ///
 /// Contract: propose() may be called from several planner threads at once, so implementations
 /// must be thread-safe (the Python backend serialises on the GIL and its own lock). It throws
-/// SamplerError (or any std::exception) when it cannot answer; the planner also rejects
+/// SamplerError (or any std::exception) when it cannot answer, PlanInterrupted to end the call; the planner also rejects
 /// non-finite output itself. feature_kind() and max_obstacles() are fixed for the object's life.
 class Sampler {
  public:
