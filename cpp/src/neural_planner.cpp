@@ -248,7 +248,24 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     for (int attempt = 0;; ++attempt) {
       if (checker.first_invalid_segment(to_path(path), options.resolution) < 0)
         return finish(PlanStatus::Solved, path);
-      if (attempt >= options.replan_attempts) return finish(PlanStatus::Failed);
+      if (attempt >= options.replan_attempts) {
+        if (!options.fallback) return finish(PlanStatus::Failed);
+        // Hybrid: the segments the replanning rounds left colliding (the network "joined"
+        // them through obstacles) go to the classical planner, one pair at a time.
+        path = drop_invalid_states(checker, path);
+        std::vector<Config> joined{path.front()};
+        for (std::size_t i = 1; i < path.size(); ++i) {
+          if (checker.check_motion(path[i - 1], path[i], options.resolution)) {
+            joined.push_back(path[i]);
+          } else if (!fallback(path[i - 1], path[i], options.resolution, &joined)) {
+            return finish(deadline.expired() ? PlanStatus::Timeout : PlanStatus::Failed);
+          }
+        }
+        path = contract_path(checker, joined, options.resolution);
+        if (checker.first_invalid_segment(to_path(path), options.resolution) < 0)
+          return finish(PlanStatus::Solved, path);
+        return finish(PlanStatus::Failed);
+      }
       if (deadline.expired()) return finish(PlanStatus::Timeout);
       ++replans;
       const double r = options.replan_resolutions[std::min<std::size_t>(

@@ -16,11 +16,12 @@ app = typer.Typer(add_completion=False, no_args_is_help=True,
 def demo(seed: int = typer.Option(1000, help="Workspace seed (an unseen complex workspace)."),
          out: Path = typer.Option(Path("demo_output"), help="Folder for the pictures and paths."),
          time_limit: float = typer.Option(5.0, help="Per-planner time limit (s)."),
-         pictures: bool = typer.Option(True, help="Write pictures of the plans.")) -> None:
-    """Plan a hard query in an unseen complex workspace and compare planners."""
+         pictures: bool = typer.Option(True, help="Write pictures of the plans."),
+         queries: int = typer.Option(10, min=1, help="Hard queries to plan.")) -> None:
+    """Plan hard queries in an unseen complex workspace: SIMPNet (pure and hybrid) vs RRTConnect."""
     from simpnet.demo import run_demo
 
-    raise typer.Exit(run_demo(seed=seed, out=out, time_limit=time_limit, pictures=pictures))
+    raise typer.Exit(run_demo(seed=seed, out=out, time_limit=time_limit, pictures=pictures, queries=queries))
 
 
 @app.command()

@@ -1,4 +1,5 @@
-"""``simpnet demo``: plan a hard query in an unseen complex workspace, SIMPNet vs RRTConnect."""
+"""``simpnet demo``: hard queries in an unseen complex workspace, the shipped SIMPNet (pure
+neural and with its classical fallback) against RRTConnect, on the same collision checker."""
 
 from __future__ import annotations
 
@@ -9,56 +10,103 @@ import numpy as np
 
 import simpnet
 from simpnet import workspaces
+from simpnet.neural import replan_resolutions_for
+
+#: Collision-check resolution (rad) every planner plans at and every path is re-checked at
+#: (the evaluation's: SPEC's 0.05 lets paths graze obstacle corners between the checks).
+RESOLUTION = 0.01
+_NEURAL = {"resolution": RESOLUTION, "replan_resolutions": replan_resolutions_for(RESOLUTION)}
+#: name -> (planner, options): what the demo compares.
+PLANNERS = {
+    "simpnet": ("simpnet", _NEURAL),
+    "simpnet-hybrid": ("simpnet", {**_NEURAL, "fallback": True}),
+    "rrt-connect": ("rrt-connect", {"resolution": RESOLUTION}),
+}
+#: Queries sampled to find the hard ones (their direct segment collides).
+CANDIDATES = 100
 
 
-def _row(name: str, result) -> str:
-    ok = "yes" if result.success else f"no ({result.status})"
-    cost = f"{result.cost:6.2f}" if result.success else "     -"
-    return (f"  {name:<14} {ok:<20} {result.planning_time * 1e3:9.1f} ms  cost {cost}  "
-            f"collision checks {int(result.stats.get('collision_checks', 0)):>7}")
+def _cell(result) -> str:
+    if not result.success:
+        return f"{result.status:<8} {result.planning_time * 1e3:7.1f} ms {'':>10}"
+    return f"{'solved':<8} {result.planning_time * 1e3:7.1f} ms  cost {result.cost:5.2f}"
+
+
+def _plan_record(result) -> dict:
+    return {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
+            "stats": result.stats, "path": result.path.tolist()}
 
 
 def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: float = 5.0,
-             pictures: bool = True) -> int:
+             pictures: bool = True, queries: int = 10) -> int:
+    """Plans ``queries`` hard queries of the unseen complex workspace ``seed`` with each of
+    :data:`PLANNERS` at :data:`RESOLUTION`, prints a row per query and a summary, re-checks
+    every returned path at it, and writes ``out/demo.json`` (every plan) and pictures of one query (the first
+    that SIMPNet solved). Returns 0 when some plan succeeded, 1 otherwise."""
+    if queries < 1:
+        raise ValueError(f"queries: expected an integer >= 1, got {queries}")
     robot = simpnet.Robot.ur5e()
     scene = workspaces.generate("complex", seed)
     checker = simpnet.CollisionChecker(robot, scene)
     print(f"UR5e ({robot.dof} joints) in unseen complex workspace seed {seed}: "
           f"{len(scene)} obstacles, {len(workspaces.network_boxes(scene))} seen by the network")
 
-    queries = workspaces.sample_queries(robot, scene, 20, seed=seed, checker=checker)
-    hard = workspaces.hard_mask(checker, queries)
-    start, goal = queries[int(np.argmax(hard))] if hard.any() else queries[0]
-    print(f"query: {np.round(start, 2).tolist()} -> {np.round(goal, 2).tolist()} "
-          f"(direct segment {'collides' if not checker.check_motion(start, goal) else 'is free'})")
+    candidates = workspaces.sample_queries(robot, scene, max(CANDIDATES, queries), seed=seed, checker=checker)
+    hard = workspaces.hard_mask(checker, candidates)
+    order = np.concatenate([np.flatnonzero(hard), np.flatnonzero(~hard)])[:queries]
+    print(f"{len(order)} queries ({int(hard[order].sum())} hard: the direct segment collides), "
+          f"time limit {time_limit:g} s, planned and re-checked at {RESOLUTION:g} rad")
+    print("  query  " + "".join(f"{name:<33}" for name in PLANNERS))
 
-    results = {}
-    for planner in ("simpnet", "rrt-connect"):
-        try:
-            results[planner] = simpnet.plan(start, goal, checker, planner=planner,
-                                            time_limit=time_limit, seed=0)
-        except (FileNotFoundError, NotImplementedError) as err:
-            print(f"  {planner:<14} skipped: {err}")
-    for name, result in results.items():
-        print(_row(name, result))
-        if result.success:
-            assert checker.check_path(result.path, 0.01), f"{name} returned an invalid path"
+    runs: list[dict] = []
+    for k, i in enumerate(order):
+        start, goal = candidates[i]
+        results = {}
+        for name, (planner, options) in PLANNERS.items():
+            try:
+                results[name] = simpnet.plan(start, goal, checker, planner=planner,
+                                             time_limit=time_limit, seed=k, **options)
+            except (FileNotFoundError, NotImplementedError) as err:
+                print(f"  {name} skipped: {err}")
+                return 1
+            r = results[name]
+            if r.success and not checker.check_path(r.path, RESOLUTION):
+                raise RuntimeError(f"{name} returned a path that fails check_path at {RESOLUTION} rad")
+        print(f"  {k + 1:>5}  " + "".join(f"{_cell(results[name]):<33}" for name in PLANNERS))
+        runs.append({"start": start.tolist(), "goal": goal.tolist(), "hard": bool(hard[i]),
+                     "results": results})
 
+    summary = {}
+    print("  " + "-" * (7 + 33 * len(PLANNERS)))
+    for name in PLANNERS:
+        rs = [run["results"][name] for run in runs]
+        solved = [r for r in rs if r.success]
+        summary[name] = {"solved": len(solved), "queries": len(rs),
+                         "mean_time": float(np.mean([r.planning_time for r in rs])),
+                         "mean_cost": float(np.mean([r.cost for r in solved])) if solved else None}
+    totals = [f"{s['solved']}/{s['queries']} solved, {s['mean_time'] * 1e3:.0f} ms mean" for s in summary.values()]
+    costs = ["-" if s["mean_cost"] is None else f"cost {s['mean_cost']:.2f} mean" for s in summary.values()]
+    print("  total  " + "".join(f"{t:<33}" for t in totals))
+    print("         " + "".join(f"{c:<33}" for c in costs))
+
+    shown = next((run for run in runs if run["results"]["simpnet"].success), runs[0])
     out.mkdir(parents=True, exist_ok=True)
-    record = {"seed": seed, "start": start.tolist(), "goal": goal.tolist(),
-              "plans": {k: {"status": r.status, "planning_time": r.planning_time, "cost": r.cost,
-                            "stats": r.stats, "path": r.path.tolist()} for k, r in results.items()}}
+    record = {"seed": seed, "time_limit": time_limit, "summary": summary,
+              # The shown query at the top level (what `simpnet show demo_output/demo.json` draws).
+              "start": shown["start"], "goal": shown["goal"],
+              "plans": {name: _plan_record(r) for name, r in shown["results"].items()},
+              "queries": [{"start": run["start"], "goal": run["goal"], "hard": run["hard"],
+                           "plans": {name: _plan_record(r) for name, r in run["results"].items()}}
+                          for run in runs]}
     (out / "demo.json").write_text(json.dumps(record, indent=1))
     if pictures:
-        try:
-            from simpnet import viz
-        except ImportError:
-            viz = None
-        if viz is not None:
-            for name, result in results.items():
-                if result.success:
-                    picture = out / f"{name}.png"
-                    viz.plot_plan(scene, result.path, picture, robot=robot, title=name)
-                    print(f"  picture: {picture}")
+        from simpnet import viz  # noqa: PLC0415 - matplotlib only when drawing
+
+        print(f"query {runs.index(shown) + 1} drawn:")
+        for name, result in shown["results"].items():
+            if result.success:
+                picture = out / f"{name}.png"
+                viz.plot_plan(scene, result.path, picture, robot=robot, title=name)
+                print(f"  picture: {picture}")
     print(f"results: {out / 'demo.json'}")
-    return 0 if any(r.success for r in results.values()) else 1
+    return 0 if any(s["solved"] for s in summary.values()) else 1

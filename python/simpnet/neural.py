@@ -38,6 +38,7 @@ __all__ = [
     "SamplerOutputError",
     "TorchSampler",
     "default_model_path",
+    "replan_resolutions_for",
     "load_sampler",
     "plan_neural",
     "save_sampler",
@@ -67,6 +68,15 @@ NEURAL_OPTIONS: dict[str, Any] = {
     "proposals": 1,
     "obstacles": None,
 }
+
+
+
+def replan_resolutions_for(resolution: float) -> list[float]:
+    """SPEC's replanning schedule (0.04, 0.04, 0.03, 0.02, 0.02 at resolution 0.05) scaled to
+    another collision-check ``resolution``: the plan_neural option for planning at it."""
+    base = NEURAL_OPTIONS["resolution"]
+    return [r * resolution / base for r in NEURAL_OPTIONS["replan_resolutions"]]
+
 
 # Every TorchSampler call seeds torch's global CPU generator (TorchScript dropout draws from it)
 # and restores it afterwards; one lock makes seed + forward atomic across threads and samplers.
@@ -387,8 +397,9 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     file, a TorchSampler, or None for the planner's shipped model (FileNotFoundError when there
     is none). The model's metadata must match the planner, its feature kind and the robot's dof
     (ValueError otherwise). ``options`` (defaults in NEURAL_OPTIONS): max_steps, resolution,
-    replan_attempts, replan_resolutions, try_direct, fallback (OMPL RRTConnect for a segment the
-    network cannot join), fallback_time, proposals (batch k per sampler call), obstacles ((n, 6)
+    replan_attempts, replan_resolutions, try_direct, fallback (OMPL RRTConnect for a pair the
+    network cannot join: a search out of steps, and every segment still colliding after the
+    last replanning round), fallback_time, proposals (batch k per sampler call), obstacles ((n, 6)
     boxes shown to the network; default simpnet.workspaces.network_boxes(checker.scene), every
     box but the furniture). Unknown options raise ValueError.
 

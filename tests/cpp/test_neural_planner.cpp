@@ -366,6 +366,26 @@ TEST(NeuralPlanner, FallbackJoinsWhatTheNetworkCannot) {
   EXPECT_EQ(whole.stats.at("fallback_used"), 1);
 }
 
+TEST(NeuralPlanner, FallbackRepairsWhatTheNetworkJoinsThroughObstacles) {
+  // A sampler that jumps straight to its target "joins" every pair at once, through the
+  // pillar: the search is never exhausted, the replanning rounds never repair it, so only the
+  // hybrid's last round (the classical planner on each colliding pair) can.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  StepTowardSampler teleport(1.0);
+  NeuralPlannerOptions o = no_direct();
+  const PlanResult pure = plan_neural(checker, arm(-1.0), arm(1.0), teleport, o);
+  EXPECT_EQ(pure.status, PlanStatus::Failed);
+  EXPECT_EQ(pure.stats.at("fallback_calls"), 0);
+  o.fallback = true;
+  const PlanResult hybrid = plan_neural(checker, arm(-1.0), arm(1.0), teleport, o);
+  ASSERT_EQ(hybrid.status, PlanStatus::Solved);
+  EXPECT_EQ(hybrid.stats.at("replans"), o.replan_attempts);
+  EXPECT_GE(hybrid.stats.at("fallback_used"), 1);
+  EXPECT_TRUE(checker.check_path(hybrid.path, o.resolution));
+  EXPECT_TRUE(hybrid.path.row(0).transpose() == arm(-1.0));
+  EXPECT_TRUE(hybrid.path.row(hybrid.path.rows() - 1).transpose() == arm(1.0));
+}
+
 TEST(NeuralPlanner, NonFiniteProposalIsACleanFailure) {
   const CollisionChecker checker(ur5e(), Scene());
   NanSampler sampler;

@@ -25,8 +25,9 @@ struct NeuralPlannerOptions {
   std::vector<double> replan_resolutions{0.04, 0.04, 0.03, 0.02, 0.02};
   /// Try the straight segment start -> goal before asking the network.
   bool try_direct = true;
-  /// Hybrid fallback: a segment the network cannot join during replanning is handed to OMPL
-  /// RRTConnect (plan_classical) with at most `fallback_time` seconds.
+  /// Hybrid fallback: OMPL RRTConnect (plan_classical, at most `fallback_time` seconds per
+  /// call) joins a pair the network cannot: when a bidirectional search runs out of steps,
+  /// and, after the last replanning round, every segment that still collides.
   bool fallback = false;
   double fallback_time = 1.0;
   /// Proposals per sampler call (batch k). With k > 1 the planner keeps the valid proposal

@@ -372,9 +372,13 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
     for rep in reports:
         cfg = rep["config"]
         suite = cfg["fingerprint"]["suite"] + (" (quick)" if cfg.get("quick") else "")
-        seconds = sum(i["seconds"] for i in cfg.get("invocations", [])) or cfg.get("last_run_seconds", 0)
+        invocations = cfg.get("invocations", [])
+        seconds = sum(i["seconds"] for i in invocations) or cfg.get("last_run_seconds", 0)
+        resumed = (f" over {len(invocations)} invocations (each later one planned again only the runs whose "
+                   "model file, by sha256, or time limit had changed, and reused the rest)"
+                   if len(invocations) > 1 else "")
         out += [f"## Suite {suite}", "",
-                f"{rep['runs']} runs, {seconds / 60:.1f} min of wall time on this machine "
+                f"{rep['runs']} runs, {seconds / 60:.1f} min of wall time on this machine{resumed} "
                 f"({len(cfg['environments'])} environments, variants: {', '.join(cfg['variants'])}).", ""]
         ratio = rep.get("wall_over_cpu")
         if ratio is not None:

@@ -32,6 +32,7 @@ import numpy as np
 
 from simpnet import _core
 from simpnet.eval.suites import Environment, load_suite
+from simpnet.neural import replan_resolutions_for
 
 __all__ = [
     "DEFAULT_VARIANTS",
@@ -125,7 +126,7 @@ class EvalConfig:
                 raise ValueError(f"{name}: expected an int >= {low}, got {value!r}")
 
     def replan_resolutions(self) -> list[float]:
-        return [r * self.plan_resolution / 0.05 for r in (0.04, 0.04, 0.03, 0.02, 0.02)]
+        return replan_resolutions_for(self.plan_resolution)
 
     def fingerprint(self) -> dict[str, Any]:
         """The settings a stored run must share to be reused (chunk_size is scheduling only)."""
