@@ -41,3 +41,16 @@ def read_json(path: Path, kind: str, argument: str = "path") -> object:
         return json.loads(path.read_text(encoding="utf-8"))
     except (ValueError, RecursionError) as err:  # bad UTF-8 or JSON, too deeply nested
         raise ValueError(f"{argument}: '{path}' is not valid {kind} JSON: {err}") from None
+
+
+def check_header(data: object, fmt: str, version: int) -> dict:
+    """``data`` itself once it is a dict whose "format" is ``fmt`` and "version" is ``version``
+    (the header of the project's JSON files); ValueError naming the bad key otherwise."""
+    if not isinstance(data, dict):
+        raise ValueError(f"data: expected a dict, got {type(data).__name__}")
+    if data.get("format") != fmt:
+        raise ValueError(f"data['format']: expected {fmt!r}, got {data.get('format')!r}")
+    if data.get("version") != version:
+        raise ValueError(f"data['version']: unsupported version {data.get('version')!r} "
+                         f"(expected {version})")
+    return data

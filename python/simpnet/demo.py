@@ -90,14 +90,13 @@ def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: floa
     print("         " + "".join(f"{c:<33}" for c in costs))
 
     shown = next((run for run in runs if run["results"]["simpnet"].success), runs[0])
+    records = [{"start": run["start"], "goal": run["goal"], "hard": run["hard"],
+                "plans": {name: _plan_record(r) for name, r in run["results"].items()}} for run in runs]
+    top = records[runs.index(shown)]
     out.mkdir(parents=True, exist_ok=True)
     record = {"seed": seed, "time_limit": time_limit, "summary": summary,
               # The shown query at the top level (what `simpnet show demo_output/demo.json` draws).
-              "start": shown["start"], "goal": shown["goal"],
-              "plans": {name: _plan_record(r) for name, r in shown["results"].items()},
-              "queries": [{"start": run["start"], "goal": run["goal"], "hard": run["hard"],
-                           "plans": {name: _plan_record(r) for name, r in run["results"].items()}}
-                          for run in runs]}
+              "start": top["start"], "goal": top["goal"], "plans": top["plans"], "queries": records}
     (out / "demo.json").write_text(json.dumps(record, indent=1))
     if pictures:
         from simpnet import viz  # noqa: PLC0415 - matplotlib only when drawing

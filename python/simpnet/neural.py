@@ -70,7 +70,6 @@ NEURAL_OPTIONS: dict[str, Any] = {
 }
 
 
-
 def replan_resolutions_for(resolution: float) -> list[float]:
     """SPEC's replanning schedule (0.04, 0.04, 0.03, 0.02, 0.02 at resolution 0.05) scaled to
     another collision-check ``resolution``: the plan_neural option for planning at it."""

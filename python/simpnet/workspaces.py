@@ -35,7 +35,7 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 
 from simpnet import _core
-from simpnet._atomic import atomic_write_text, read_json
+from simpnet._atomic import atomic_write_text, check_header, read_json
 from simpnet.scene import Scene
 
 __all__ = [
@@ -394,13 +394,7 @@ class QuerySet:
 
     @classmethod
     def from_dict(cls, data: Any) -> "QuerySet":
-        if not isinstance(data, dict):
-            raise ValueError(f"data: expected a dict, got {type(data).__name__}")
-        if data.get("format") != QUERY_SET_FORMAT:
-            raise ValueError(f"data['format']: expected {QUERY_SET_FORMAT!r}, got {data.get('format')!r}")
-        if data.get("version") != QUERY_SET_VERSION:
-            raise ValueError(f"data['version']: unsupported version {data.get('version')!r} "
-                             f"(expected {QUERY_SET_VERSION})")
+        data = check_header(data, QUERY_SET_FORMAT, QUERY_SET_VERSION)
         for key in ("family", "seed", "robot", "dof", "query_seed", "resolution", "scene",
                     "queries", "hard"):
             if key not in data:

@@ -34,7 +34,7 @@ from typing import Any, Sequence
 
 
 from simpnet import _core
-from simpnet._atomic import atomic_write_text, read_json
+from simpnet._atomic import atomic_write_text, check_header, read_json
 from simpnet.workspaces import (PAPER_UNSEEN_LAYOUT, QuerySet, SEEN_SEEDS, generate, generate_layout,
                                 hard_mask, sample_queries, unseen_seeds)
 
@@ -163,13 +163,7 @@ class Suite:
 
     @classmethod
     def from_dict(cls, data: Any) -> "Suite":
-        if not isinstance(data, dict):
-            raise ValueError(f"data: expected a dict, got {type(data).__name__}")
-        if data.get("format") != SUITE_FORMAT:
-            raise ValueError(f"data['format']: expected {SUITE_FORMAT!r}, got {data.get('format')!r}")
-        if data.get("version") != SUITE_VERSION:
-            raise ValueError(f"data['version']: unsupported version {data.get('version')!r} "
-                             f"(expected {SUITE_VERSION})")
+        data = check_header(data, SUITE_FORMAT, SUITE_VERSION)
         envs = data.get("environments")
         if not isinstance(envs, list) or not envs:
             raise ValueError("data['environments']: expected a non-empty list")
