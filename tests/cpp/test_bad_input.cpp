@@ -15,8 +15,12 @@
 #include <string>
 #include <vector>
 
+#include "test_support.h"
+
 namespace simpnet {
 namespace {
+
+using namespace simpnet::test;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -34,12 +38,6 @@ std::string two_joints(const std::string& joint_type = "revolute", const std::st
          "<joint name=\"j2\" type=\"revolute\"><parent link=\"l1\"/><child link=\"l2\"/>"
          "<origin xyz=\"0 0 0.2\"/><axis xyz=\"0 1 0\"/>"
          "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>";
-}
-
-Config folded(double pan) {
-  Config q(6);
-  q << pan, -1.2, 1.2, -1.57, -1.57, 0.0;
-  return q;
 }
 
 class Sampler6 : public Sampler {
@@ -79,7 +77,7 @@ CollisionChecker* BadInput::checker_ = nullptr;
 TEST_F(BadInput, EveryCaseThrowsAClearError) {
   const Robot& robot = *robot_;
   const CollisionChecker& checker = *checker_;
-  const Config q0 = folded(0.0), q1 = folded(0.5);
+  const Config q0 = arm(0.0), q1 = arm(0.5);
   Config nan_q = q0;
   nan_q[2] = kNaN;
   Path path2(2, 6);
@@ -223,15 +221,15 @@ TEST_F(BadInput, EndsInCollisionOrOutOfBoundsAreStatuses) {
   ASSERT_FALSE(checker.is_valid(into_floor));
   ClassicalPlannerOptions options;
   options.time_limit = 1.0;
-  EXPECT_EQ(plan_classical(checker, into_floor, folded(0.5), options).status, PlanStatus::InvalidStart);
-  EXPECT_EQ(plan_classical(checker, folded(0.5), into_floor, options).status, PlanStatus::InvalidGoal);
-  Config outside = folded(0.0);
+  EXPECT_EQ(plan_classical(checker, into_floor, arm(0.5), options).status, PlanStatus::InvalidStart);
+  EXPECT_EQ(plan_classical(checker, arm(0.5), into_floor, options).status, PlanStatus::InvalidGoal);
+  Config outside = arm(0.0);
   outside[5] = 10.0;
-  EXPECT_EQ(plan_classical(checker, outside, folded(0.5), options).status, PlanStatus::InvalidStart);
+  EXPECT_EQ(plan_classical(checker, outside, arm(0.5), options).status, PlanStatus::InvalidStart);
   // A huge but finite budget is not an instant timeout (it used to overflow the clock).
   options.time_limit = 1e300;
   options.seed = 1;
-  EXPECT_EQ(plan_classical(checker, folded(0.0), folded(0.5), options).status, PlanStatus::Solved);
+  EXPECT_EQ(plan_classical(checker, arm(0.0), arm(0.5), options).status, PlanStatus::Solved);
 }
 
 }  // namespace

@@ -13,23 +13,13 @@
 #include <thread>
 
 #include "complex_workspace.h"
+#include "test_support.h"
 
 namespace simpnet {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using namespace simpnet::test;
 
-const Robot& ur5e() {
-  static const Robot robot = Robot::ur5e();
-  return robot;
-}
-
-Config config(std::initializer_list<double> values) {
-  Config q(static_cast<Eigen::Index>(values.size()));
-  int j = 0;
-  for (double v : values) q[j++] = v;
-  return q;
-}
 
 Config random_config(std::mt19937& rng, const Robot& robot) {
   Config q(robot.dof());

@@ -20,9 +20,12 @@
 #include <vector>
 
 #include "complex_workspace.h"
+#include "test_support.h"
 
 namespace simpnet {
 namespace {
+
+using namespace simpnet::test;
 
 constexpr int kThreads = 8;
 
@@ -42,12 +45,6 @@ std::string ur5e_urdf() {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-Config folded(double pan) {
-  Config q(6);
-  q << pan, -1.2, 1.2, -1.57, -1.57, 0.0;
-  return q;
 }
 
 /// Steps half way to the target with noise drawn from the call's seed: deterministic per seed,
@@ -71,12 +68,12 @@ TEST(Concurrency, RobotsLoadedFromEightThreadsAreEqual) {
   run_threads([&](int t) {
     const Robot robot = Robot::from_urdf_string(xml, "", "", {200 + 100 * (t % 2), 42});
     dof[t] = robot.dof();
-    fk[t] = robot.joint_positions(folded(0.1 * t));
+    fk[t] = robot.joint_positions(arm(0.1 * t));
   });
   const Robot reference = Robot::from_urdf_string(xml, "", "", {200, 42});
   for (int t = 0; t < kThreads; ++t) {
     EXPECT_EQ(dof[t], 6);
-    EXPECT_TRUE(same_bytes(fk[t], reference.joint_positions(folded(0.1 * t)))) << "thread " << t;
+    EXPECT_TRUE(same_bytes(fk[t], reference.joint_positions(arm(0.1 * t)))) << "thread " << t;
   }
 }
 
@@ -119,7 +116,7 @@ TEST(Concurrency, SeededPlansFromEightThreadsEqualOneThread) {
   Scene pillar;
   pillar.add_box({-0.62, -0.13, 0.25}, {0.12, 0.12, 0.5});
   const CollisionChecker pillar_checker(robot, pillar);
-  const Config start = folded(-1.0), goal = folded(1.0);
+  const Config start = arm(-1.0), goal = arm(1.0);
 
   auto classical = [&](int t) {
     ClassicalPlannerOptions options;
@@ -163,8 +160,8 @@ TEST(Concurrency, PathOperationsFromEightThreadsEqualOneThread) {
   const Robot robot = Robot::ur5e();
   const CollisionChecker checker(robot, bench::complex_workspace());
   Path path(5, 6);
-  path << folded(-1.0).transpose(), folded(-0.5).transpose(), folded(0.0).transpose(),
-      folded(0.5).transpose(), folded(1.0).transpose();
+  path << arm(-1.0).transpose(), arm(-0.5).transpose(), arm(0.0).transpose(),
+      arm(0.5).transpose(), arm(1.0).transpose();
   const Path dense = interpolate_path(path, 0.2);
   const Path contracted = contract_path(checker, dense, 0.05);
   const Path kept = drop_invalid_states(checker, dense);

@@ -5,10 +5,12 @@
 
 #include <cmath>
 
+#include "test_support.h"
+
 namespace simpnet {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using namespace simpnet::test;
 
 TEST(Motion, WrapAngleIntoHalfOpenRange) {
   EXPECT_DOUBLE_EQ(wrap_angle(0.0), 0.0);

@@ -19,20 +19,12 @@
 #include <thread>
 
 #include "complex_workspace.h"
+#include "test_support.h"
 
 namespace simpnet {
 namespace {
 
-const Robot& ur5e() {
-  static const Robot robot = Robot::ur5e();
-  return robot;
-}
-
-Config arm(double pan, double lift = -1.2) {
-  Config q(6);
-  q << pan, lift, 1.2, -1.57, -1.57, 0.0;
-  return q;
-}
+using namespace simpnet::test;
 
 /// A 0.12 x 0.12 x 0.5 m pillar that the wrist hits when the arm pans from -1 to +1 through 0;
 /// lifting the shoulder by 0.1 rad clears it.

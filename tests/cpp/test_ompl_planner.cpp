@@ -12,10 +12,12 @@
 #include <thread>
 #include <vector>
 
+#include "test_support.h"
+
 namespace simpnet {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using namespace simpnet::test;
 
 /// SPEC section 2's complex family with the authors' unseen table layout.
 Scene complex_scene() {
@@ -33,12 +35,6 @@ Scene complex_scene() {
   return s;
 }
 
-Config config(std::initializer_list<double> values) {
-  Config q(static_cast<Eigen::Index>(values.size()));
-  int i = 0;
-  for (double v : values) q[i++] = v;
-  return q;
-}
 
 class OmplPlanner : public ::testing::Test {
  protected:

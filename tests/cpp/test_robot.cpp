@@ -9,10 +9,13 @@
 #include <random>
 #include <string>
 
+#include "test_support.h"
+
 namespace simpnet {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using namespace simpnet::test;
+
 constexpr std::array<double, 6> kA = {0, -0.425, -0.3922, 0, 0, 0};
 constexpr std::array<double, 6> kD = {0.1625, 0, 0, 0.1333, 0.0997, 0.0996};
 constexpr std::array<double, 6> kAlpha = {kPi / 2, 0, 0, kPi / 2, -kPi / 2, 0};
@@ -41,11 +44,6 @@ Config random_config(std::mt19937& rng, double range = 2 * kPi) {
   Config q(6);
   for (int j = 0; j < 6; ++j) q[j] = u(rng);
   return q;
-}
-
-const Robot& ur5e() {
-  static const Robot robot = Robot::ur5e();
-  return robot;
 }
 
 TEST(Robot, Ur5eBasics) {

@@ -1,0 +1,29 @@
+#pragma once
+// Helpers the C++ tests share: the UR5e loaded once, configurations from values, the folded arm.
+#include <simpnet/robot.h>
+#include <simpnet/types.h>
+
+#include <initializer_list>
+
+namespace simpnet::test {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+/// The shipped UR5e, loaded once per test binary.
+inline const Robot& ur5e() {
+  static const Robot robot = Robot::ur5e();
+  return robot;
+}
+
+/// A configuration from its joint values.
+inline Config config(std::initializer_list<double> values) {
+  Config q(static_cast<Eigen::Index>(values.size()));
+  Eigen::Index j = 0;
+  for (double v : values) q[j++] = v;
+  return q;
+}
+
+/// The UR5e folded above the table, panned to `pan` (shoulder lift `lift`).
+inline Config arm(double pan, double lift = -1.2) { return config({pan, lift, 1.2, -1.57, -1.57, 0.0}); }
+
+}  // namespace simpnet::test
