@@ -2,13 +2,11 @@
 
 namespace simpnet::bindings {
 
-namespace {
 std::string shape_of(const py::array& a) {
   std::string s = "(";
   for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
-}  // namespace
 
 py::array_t<double, py::array::c_style | py::array::forcecast> as_array(const py::handle& obj,
                                                                         const char* name) {
@@ -63,6 +61,40 @@ double to_double(const py::handle& obj, const char* name) {
     throw py::value_error(std::string(name) + ": expected a number in float range");
   }
   return value;
+}
+
+std::string type_name(const py::handle& obj) {
+  return py::str(py::type::handle_of(obj).attr("__name__"));
+}
+
+long long to_integer(const py::handle& obj, const char* name, long long lo, long long hi) {
+  const auto range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  const bool array = py::isinstance<py::array>(obj) && py::reinterpret_borrow<py::array>(obj).ndim() != 0;
+  if (obj.is_none() || PyBool_Check(obj.ptr()) || array || !PyIndex_Check(obj.ptr()) ||
+      py::isinstance(obj, py::module_::import("numpy").attr("bool_")))
+    throw py::value_error(std::string(name) + ": expected an integer in " + range + ", got " + type_name(obj));
+  py::int_ value = py::reinterpret_steal<py::int_>(PyNumber_Index(obj.ptr()));
+  if (!value) throw py::error_already_set();
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+  if (overflow != 0 || v < lo || v > hi)
+    throw py::value_error(std::string(name) + ": expected an integer in " + range + ", got " +
+                          std::string(py::str(value)));
+  return v;
+}
+
+bool to_bool(const py::handle& obj, const char* name) {
+  if (PyBool_Check(obj.ptr())) return obj.ptr() == Py_True;
+  if (py::isinstance(obj, py::module_::import("numpy").attr("bool_"))) return obj.cast<bool>();
+  throw py::value_error(std::string(name) + ": expected True or False, got " + type_name(obj));
+}
+
+std::vector<double> to_double_list(const py::handle& obj, const char* name) {
+  if (PyUnicode_Check(obj.ptr()) || PyBytes_Check(obj.ptr()) || !PySequence_Check(obj.ptr()))
+    throw py::value_error(std::string(name) + ": expected a sequence of numbers, got " + type_name(obj));
+  std::vector<double> out;
+  for (const auto& item : py::reinterpret_borrow<py::sequence>(obj)) out.push_back(to_double(item, name));
+  return out;
 }
 
 std::string to_name(const py::handle& obj, const char* name) {

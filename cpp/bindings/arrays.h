@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 
 #include <string>
+#include <vector>
 
 #include "simpnet/types.h"
 
@@ -23,6 +24,24 @@ Eigen::Vector3d to_vec3(const py::handle& obj, const char* name);
 /// A real number (int, float or numpy scalar; not bool, str or an array) as a double: ValueError
 /// naming `name` otherwise. Range checks (finite, > 0) stay with the C++ function it feeds.
 double to_double(const py::handle& obj, const char* name);
+/// An integer (int or numpy integer; not bool, float or str) in [lo, hi]: ValueError naming
+/// `name` otherwise.
+long long to_integer(const py::handle& obj, const char* name, long long lo, long long hi);
+inline int to_int(const py::handle& obj, const char* name) {
+  return static_cast<int>(to_integer(obj, name, -2147483647LL - 1, 2147483647LL));
+}
+/// An integer in [0, 2**32) (seeds, iteration counts).
+inline unsigned to_uint32(const py::handle& obj, const char* name) {
+  return static_cast<unsigned>(to_integer(obj, name, 0, 4294967295LL));
+}
+/// True or False (Python or numpy bool); ValueError naming `name` otherwise.
+bool to_bool(const py::handle& obj, const char* name);
+/// A sequence of numbers (a list, tuple or 1-D array; not a str): ValueError naming `name`.
+std::vector<double> to_double_list(const py::handle& obj, const char* name);
+/// "(2, 3)", "(4,)": an array's shape as Python writes it, for messages.
+std::string shape_of(const py::array& a);
+/// The Python type name of `obj`, for messages.
+std::string type_name(const py::handle& obj);
 /// A str, or None (""): ValueError naming `name` otherwise.
 std::string to_name(const py::handle& obj, const char* name);
 /// An (x, y, z, w) quaternion or None (identity).

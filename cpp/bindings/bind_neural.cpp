@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "arrays.h"
+#include "options.h"
 #include "simpnet/neural_planner.h"
 #include "simpnet/node_features.h"
 #include "simpnet/path_ops.h"
@@ -19,12 +20,6 @@ py::array_t<T> copy_array(const T* data, std::vector<py::ssize_t> shape) {
   py::array_t<T> out(shape);
   std::copy_n(data, out.size(), out.mutable_data());
   return out;
-}
-
-std::string shape_string(const py::array& a) {
-  std::string s = "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
-  return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
 // The Python backend: any callable
@@ -60,7 +55,7 @@ class PythonSampler : public Sampler {
       if (!values || values.ndim() != 2 || values.shape(0) != b || values.shape(1) != dof)
         throw SamplerError(SamplerError::Kind::BadShape,
                            "sampler output: expected shape (" + std::to_string(b) + ", " +
-                               std::to_string(dof) + "), got " + shape_string(raw));
+                               std::to_string(dof) + "), got " + shape_of(raw));
       std::copy_n(values.data(), b * dof, out);
     } catch (py::error_already_set& e) {
       // KeyboardInterrupt, SystemExit, ...: not a sampler failure. Kept, raised again by
@@ -71,14 +66,12 @@ class PythonSampler : public Sampler {
         throw PlanInterrupted("sampler interrupted: " + what);
       }
       // A Python exception raised by the sampler (released here, GIL held). An exception with an
-      // integer `sampler_error` attribute (simpnet.neural.SamplerOutputError) names its kind.
+      // `sampler_error` attribute, a SamplerErrorKind (simpnet.neural.SamplerOutputError), names its kind.
       SamplerError::Kind kind = SamplerError::Kind::Exception;
       const py::object value = e.value();
       if (value && py::hasattr(value, "sampler_error")) {
         try {
-          const int code = value.attr("sampler_error").cast<int>();
-          if (code == 2) kind = SamplerError::Kind::NonFinite;
-          if (code == 3) kind = SamplerError::Kind::BadShape;
+          kind = value.attr("sampler_error").cast<SamplerError::Kind>();
         } catch (const py::cast_error&) {
         }
       }
@@ -119,6 +112,38 @@ py::array_t<float> features_array(const Robot& robot, FeatureKind kind, const Ro
 }  // namespace
 
 void bind_neural(py::module_& m) {
+  py::enum_<SamplerError::Kind>(m, "SamplerErrorKind", py::arithmetic(), R"doc(
+Why a sampler call gave no usable proposal: stats["sampler_error"] of a failed neural plan holds
+its value (0 = no error).)doc")
+      .value("Exception", SamplerError::Kind::Exception, "the sampler raised")
+      .value("NonFinite", SamplerError::Kind::NonFinite, "non-finite output (NaN or inf)")
+      .value("BadShape", SamplerError::Kind::BadShape, "output of the wrong shape or type");
+
+  m.attr("MAX_SAMPLER_OBSTACLES") = kMaxSamplerObstacles;
+  m.attr("MAX_SAMPLER_DOF") = kMaxSamplerDof;
+
+  OptionsClass<NeuralPlannerOptions>(m, "NeuralPlannerOptions", R"doc(
+Settings of a neural plan call (SPEC.md section 5), as fields; defaults and ranges live in the C++
+struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
+      .field("max_steps", &NeuralPlannerOptions::max_steps, "Sampler steps per bidirectional search (>= 1).")
+      .field("resolution", &NeuralPlannerOptions::resolution,
+             "Collision resolution, rad (joint-space L2, >= 1e-4): full-path check and success.")
+      .field("replan_attempts", &NeuralPlannerOptions::replan_attempts, "Replanning rounds (>= 0).")
+      .field("replan_resolutions", &NeuralPlannerOptions::replan_resolutions,
+             "Steering resolution of each replanning round (the last repeats).")
+      .field("try_direct", &NeuralPlannerOptions::try_direct, "Try the straight segment first.")
+      .field("fallback", &NeuralPlannerOptions::fallback,
+             "Hybrid: OMPL RRTConnect joins what the network cannot.")
+      .field("fallback_time", &NeuralPlannerOptions::fallback_time, "Seconds per fallback call (> 0).")
+      .field("proposals", &NeuralPlannerOptions::proposals, "Proposals per sampler call (1..1024).")
+      .field("time_limit", &NeuralPlannerOptions::time_limit, "Wall-clock seconds of the whole call (> 0).")
+      .field("seed", &NeuralPlannerOptions::seed, "None or an integer in [0, 2**32).")
+      .field("obstacles", &NeuralPlannerOptions::obstacles,
+             "(n, 6) boxes [cx, cy, cz, L, W, H] the sampler sees; None = every box of the scene.")
+      .finish()
+      .def("validate", [](const NeuralPlannerOptions& o) { validate(o); },
+           "Raises ValueError naming the first field out of range.");
+
   m.def("feature_count", [](const std::string& kind) { return feature_count(parse_feature_kind(kind, "kind")); },
         py::arg("kind"), "Node features per joint: 16 ('full'), 6 ('relaxed') or 0 ('none').");
   m.def(
@@ -188,57 +213,34 @@ lengthens the path and never makes a valid path invalid.)doc");
   m.def(
       "plan_neural",
       [](const CollisionChecker& checker, const py::object& start, const py::object& goal,
-         const py::object& sampler, const std::string& feature_kind, int max_obstacles,
-         double time_limit, std::optional<unsigned> seed, int max_steps, double resolution,
-         int replan_attempts, std::vector<double> replan_resolutions, bool try_direct,
-         bool fallback, double fallback_time, int proposals, const py::object& obstacles) {
+         const py::object& sampler, const py::object& options, const std::string& feature_kind,
+         const py::object& max_obstacles, const py::kwargs& kwargs) {
         const int dof = checker.robot().dof();
         const Config s = to_config(start, dof, "start");
         const Config g = to_config(goal, dof, "goal");
         if (!PyCallable_Check(sampler.ptr()))
           throw py::value_error("sampler: expected a callable (node_features, q, q_target, "
                                 "obstacles, obstacle_mask, seed) -> (B, dof) array");
-        if (max_obstacles < 0)
-          throw py::value_error("max_obstacles: expected an integer >= 0 (0 = any count)");
-        NeuralPlannerOptions options;
-        options.time_limit = time_limit;
-        options.seed = seed;
-        options.max_steps = max_steps;
-        options.resolution = resolution;
-        options.replan_attempts = replan_attempts;
-        options.replan_resolutions = std::move(replan_resolutions);
-        options.try_direct = try_direct;
-        options.fallback = fallback;
-        options.fallback_time = fallback_time;
-        options.proposals = proposals;
-        if (!obstacles.is_none()) {
-          RowMatrix boxes = to_matrix(obstacles, 6, "obstacles");
-          options.obstacles = boxes.rows() > 0 ? boxes : RowMatrix(0, 6);
-        }
-        PythonSampler backend(sampler, parse_feature_kind(feature_kind), max_obstacles);
-        std::string message;
-        PlanResult result;
+        const int slots = static_cast<int>(to_integer(max_obstacles, "max_obstacles", 0, kMaxSamplerObstacles));
+        const NeuralPlannerOptions o = planner_options<NeuralPlannerOptions>(options, kwargs);
+        PythonSampler backend(sampler, parse_feature_kind(feature_kind), slots);
         try {
           py::gil_scoped_release release;
-          result = plan_neural(checker, s, g, backend, options, &message);
+          return plan_neural(checker, s, g, backend, o);
         } catch (const PlanInterrupted&) {
           backend.rethrow_interrupt();  // the GIL is back: release's scope has ended
         }
-        return py::make_tuple(std::move(result), message);
       },
-      py::arg("checker"), py::arg("start"), py::arg("goal"), py::arg("sampler"), py::kw_only(),
-      py::arg("feature_kind") = "full", py::arg("max_obstacles") = 0, py::arg("time_limit") = 5.0,
-      py::arg("seed") = py::none(), py::arg("max_steps") = 300, py::arg("resolution") = 0.05,
-      py::arg("replan_attempts") = 5,
-      py::arg("replan_resolutions") = std::vector<double>{0.04, 0.04, 0.03, 0.02, 0.02},
-      py::arg("try_direct") = true, py::arg("fallback") = false, py::arg("fallback_time") = 1.0,
-      py::arg("proposals") = 1, py::arg("obstacles") = py::none(),
+      py::arg("checker"), py::arg("start"), py::arg("goal"), py::arg("sampler"),
+      py::arg("options") = py::none(), py::kw_only(), py::arg("feature_kind") = "full",
+      py::arg("max_obstacles") = 0,
       R"doc(The bidirectional neural planner (SPEC.md section 5) with a Python sampler callable
 `sampler(node_features, q, q_target, obstacles, obstacle_mask, seed) -> (B, dof)` (float32 numpy
-in, see docs/sampler_contract.md). Runs with the GIL released; the GIL is taken only around each
-sampler call. Returns (PlanResult, message): message is '' unless the sampler failed, in which
-case the status is "failed" and stats["sampler_error"] is 1 (it raised), 2 (non-finite output)
-or 3 (wrong shape). A sampler raising KeyboardInterrupt or SystemExit (a BaseException that is
+in, see docs/sampler_contract.md). `options` is a NeuralPlannerOptions, or its fields are given
+as keywords (not both); feature_kind and max_obstacles describe the sampler (0 = any count of
+boxes). Runs with the GIL released; the GIL is taken only around each sampler call. Returns a
+PlanResult; when the sampler failed its status is "failed", stats["sampler_error"] is a
+SamplerErrorKind value and result.message says why. A sampler raising KeyboardInterrupt or SystemExit (a BaseException that is
 not an Exception) ends the call with that exception instead. Use simpnet.neural.plan_neural for TorchScript files.)doc");
 }
 

@@ -1,28 +1,28 @@
 #include <pybind11/stl.h>
 
 #include "arrays.h"
+#include "options.h"
 #include "simpnet/ompl_planner.h"
 
 namespace simpnet::bindings {
 
 void bind_ompl(py::module_& m) {
-  py::class_<ClassicalPlannerOptions>(m, "ClassicalPlannerOptions", R"doc(
-Settings of a classical (OMPL) plan call; the keyword arguments of plan_classical, as fields.
-See plan_classical for what each one means.)doc")
-      .def(py::init<>())
-      .def_readwrite("planner", &ClassicalPlannerOptions::planner)
-      .def_readwrite("time_limit", &ClassicalPlannerOptions::time_limit)
-      .def_readwrite("seed", &ClassicalPlannerOptions::seed)
-      .def_readwrite("resolution", &ClassicalPlannerOptions::resolution)
-      .def_readwrite("simplify", &ClassicalPlannerOptions::simplify)
-      .def_readwrite("range", &ClassicalPlannerOptions::range)
-      .def_readwrite("max_iterations", &ClassicalPlannerOptions::max_iterations)
-      .def_readwrite("min_iterations", &ClassicalPlannerOptions::min_iterations)
-      .def_readwrite("log_level", &ClassicalPlannerOptions::log_level)
-      .def("__repr__", [](const ClassicalPlannerOptions& o) {
-        return "<ClassicalPlannerOptions planner=" + o.planner + " time_limit=" +
-               std::to_string(o.time_limit) + ">";
-      });
+  OptionsClass<ClassicalPlannerOptions>(m, "ClassicalPlannerOptions", R"doc(
+Settings of a classical (OMPL) plan call, as fields (defaults and ranges: the C++ struct; see
+plan_classical for what each one means). ClassicalPlannerOptions(planner="rrt-star", seed=3).)doc")
+      .field("planner", &ClassicalPlannerOptions::planner, "One of classical_planner_names().")
+      .field("time_limit", &ClassicalPlannerOptions::time_limit, "Wall-clock seconds of the whole call (> 0).")
+      .field("seed", &ClassicalPlannerOptions::seed, "None or an integer in [0, 2**32).")
+      .field("resolution", &ClassicalPlannerOptions::resolution, "Motion-check step, rad (>= 1e-4).")
+      .field("simplify", &ClassicalPlannerOptions::simplify, "Shorten the solution with OMPL's PathSimplifier.")
+      .field("range", &ClassicalPlannerOptions::range, "Longest tree edge, rad (0 = OMPL's default).")
+      .field("max_iterations", &ClassicalPlannerOptions::max_iterations, "Iteration cap (0 = none).")
+      .field("min_iterations", &ClassicalPlannerOptions::min_iterations,
+             "Stop once solved after this many iterations (0 = off).")
+      .field("log_level", &ClassicalPlannerOptions::log_level, "OMPL output: none, error, warn, info, debug or ''.")
+      .finish()
+      .def("validate", [](const ClassicalPlannerOptions& o) { validate(o); },
+           "Raises ValueError naming the first field out of range.");
 
   m.def("classical_planner_names", &classical_planner_names,
         "Names plan_classical accepts: rrt-connect, rrt-star, informed-rrt-star, bit-star.");
@@ -30,30 +30,19 @@ See plan_classical for what each one means.)doc")
   m.def(
       "plan_classical",
       [](const CollisionChecker& checker, const py::object& start, const py::object& goal,
-         const std::string& planner, double time_limit, std::optional<unsigned> seed,
-         double resolution, bool simplify, double range, unsigned max_iterations,
-         unsigned min_iterations, const std::string& log_level) {
+         const py::object& options, const py::kwargs& kwargs) {
         const int dof = checker.robot().dof();
         const Config s = to_config(start, dof, "start");
         const Config g = to_config(goal, dof, "goal");
-        ClassicalPlannerOptions options;
-        options.planner = planner;
-        options.time_limit = time_limit;
-        options.seed = seed;
-        options.resolution = resolution;
-        options.simplify = simplify;
-        options.range = range;
-        options.max_iterations = max_iterations;
-        options.min_iterations = min_iterations;
-        options.log_level = log_level;
+        const ClassicalPlannerOptions o = planner_options<ClassicalPlannerOptions>(options, kwargs);
         py::gil_scoped_release release;
-        return plan_classical(checker, s, g, options);
+        return plan_classical(checker, s, g, o);
       },
-      py::arg("checker"), py::arg("start"), py::arg("goal"), py::kw_only(),
-      py::arg("planner") = "rrt-connect", py::arg("time_limit") = 5.0, py::arg("seed") = py::none(),
-      py::arg("resolution") = 0.05, py::arg("simplify") = true, py::arg("range") = 0.0,
-      py::arg("max_iterations") = 0u, py::arg("min_iterations") = 0u, py::arg("log_level") = "",
+      py::arg("checker"), py::arg("start"), py::arg("goal"), py::arg("options") = py::none(),
       R"doc(
+plan_classical(checker, start, goal, options=None, **fields): options is a
+ClassicalPlannerOptions, or its fields are given as keywords (not both).
+
 Plan from `start` to `goal` (each (dof,)) with an OMPL 1.5 planner in the robot's joint bounds,
 checking states with `checker` and edges with checker.check_motion at `resolution`. The GIL is
 released while OMPL plans, so several threads can plan at once.

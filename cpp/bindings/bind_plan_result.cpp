@@ -17,6 +17,9 @@ or "failed"; `path` is (N, dof), start first and goal last (empty unless solved)
       .def_property_readonly("path", [](const PlanResult& r) { return to_numpy(r.path); })
       .def_readonly("planning_time", &PlanResult::planning_time)
       .def_readonly("cost", &PlanResult::cost)
+      .def_readonly("message", &PlanResult::message,
+                    "Why the planner gave this status when it says more than the status (e.g. what "
+                    "the sampler did wrong); '' otherwise.")
       .def_property_readonly("stats", [](const PlanResult& r) {
         py::dict d;
         for (const auto& [k, v] : r.stats) {

@@ -345,14 +345,14 @@ std::vector<bool> CollisionChecker::is_valid_batch(const RowMatrix& qs) const {
 bool CollisionChecker::check_motion(const Config& a, const Config& b, double resolution) const {
   impl_->robot.check_config(a, "q0");
   impl_->robot.check_config(b, "q1");
-  check_positive(resolution, "resolution");
+  check_resolution(resolution, "resolution");
   Impl::Lease context(*impl_);
   return impl_->motion_valid(*context, a.data(), b.data(), resolution);
 }
 
 int CollisionChecker::first_invalid_segment(const Path& path, double resolution) const {
   check_path_shape(path, impl_->robot.dof(), "path");
-  check_positive(resolution, "resolution");
+  check_resolution(resolution, "resolution");
   Impl::Lease context(*impl_);
   if (path.rows() == 1) return impl_->valid(*context, path.row(0).data()) ? -1 : 0;
   for (Eigen::Index i = 1; i < path.rows(); ++i)

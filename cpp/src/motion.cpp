@@ -51,8 +51,14 @@ void check_positive(double value, const char* argument) {
                                 format_number(value));
 }
 
+void check_resolution(double value, const char* argument) {
+  if (!(std::isfinite(value) && value >= kMinResolution))
+    throw std::invalid_argument(std::string(argument) + ": expected a finite value >= " +
+                                format_number(kMinResolution) + " rad, got " + format_number(value));
+}
+
 int segment_steps(double length, double resolution) {
-  check_positive(resolution, "resolution");
+  check_resolution(resolution, "resolution");
   if (!(std::isfinite(length) && length >= 0))
     throw std::invalid_argument("length: expected a finite value >= 0, got " + format_number(length));
   // The cast below is undefined past INT_MAX (a tiny resolution or a huge segment): refuse it.
@@ -74,7 +80,7 @@ void check_path_shape(const Path& path, int dof, const char* argument) {
 }
 
 Path interpolate_path(const Path& path, double resolution) {
-  check_positive(resolution, "resolution");
+  check_resolution(resolution, "resolution");
   if (path.rows() < 2) return path;
   std::vector<int> steps(path.rows() - 1);
   std::int64_t total = 1;  // a sum of per-segment counts can pass INT_MAX

@@ -17,17 +17,19 @@ namespace simpnet {
 void validate(const NeuralPlannerOptions& o) {
   if (o.max_steps < 1)
     throw std::invalid_argument("max_steps: expected an integer >= 1, got " + std::to_string(o.max_steps));
-  check_positive(o.resolution, "resolution");
+  check_resolution(o.resolution, "resolution");
   if (o.replan_attempts < 0)
     throw std::invalid_argument("replan_attempts: expected an integer >= 0, got " +
                                 std::to_string(o.replan_attempts));
   if (o.replan_attempts > 0 && o.replan_resolutions.empty())
     throw std::invalid_argument("replan_resolutions: expected at least one resolution when "
                                 "replan_attempts > 0");
-  for (double r : o.replan_resolutions) check_positive(r, "replan_resolutions");
+  for (double r : o.replan_resolutions) check_resolution(r, "replan_resolutions");
   check_positive(o.fallback_time, "fallback_time");
-  if (o.proposals < 1)
-    throw std::invalid_argument("proposals: expected an integer >= 1, got " + std::to_string(o.proposals));
+  if (o.proposals < 1 || o.proposals > NeuralPlannerOptions::kMaxProposals)
+    throw std::invalid_argument("proposals: expected an integer in [1, " +
+                                std::to_string(NeuralPlannerOptions::kMaxProposals) + "], got " +
+                                std::to_string(o.proposals));
   check_positive(o.time_limit, "time_limit");
   if (o.obstacles) {
     if (o.obstacles->rows() > 0 && o.obstacles->cols() != 6)
@@ -184,7 +186,7 @@ class NeuralSearch {
 }  // namespace
 
 PlanResult plan_neural(const CollisionChecker& checker, const Config& start, const Config& goal,
-                       Sampler& sampler, const NeuralPlannerOptions& options, std::string* message) {
+                       Sampler& sampler, const NeuralPlannerOptions& options) {
   PlanCall call(checker, start, goal, options.time_limit);
   validate(options);
   const RowMatrix boxes = options.obstacles ? *options.obstacles : checker.scene().boxes();
@@ -205,7 +207,6 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     stats["fallback_calls"] = fallback_calls;
     return call.finish(status, path.empty() ? Path() : to_path(path), stats);
   };
-  if (message) message->clear();
 
   if (auto status = call.endpoint_status()) return finish(*status);
   if (options.try_direct && checker.check_motion(start, goal, options.resolution)) {
@@ -293,8 +294,9 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     }
   } catch (const SamplerError& e) {
     stats["sampler_error"] = e.code();
-    if (message) *message = e.what();
-    return finish(PlanStatus::Failed);
+    PlanResult failed = finish(PlanStatus::Failed);
+    failed.message = e.what();
+    return failed;
   }
 }
 

@@ -320,44 +320,72 @@ struct PlannerHandle {
   std::function<double()> iterations;
 };
 
-PlannerHandle make_planner(const ClassicalPlannerOptions& options, const ob::SpaceInformationPtr& si,
-                           const std::shared_ptr<SamplerShared>& shared) {
-  std::optional<std::uint_fast32_t> seed;
-  if (options.seed) seed = stream_seed(*options.seed, kPlannerStream);
-  const std::string& name = options.planner;
-  if (name == "rrt-connect") {
-    auto p = std::make_shared<SeededPlanner<og::RRTConnect>>(si);
-    if (seed) p->seed(*seed);
-    if (options.range > 0) p->setRange(options.range);
-    // One uniform sample per loop of RRTConnect: the samples drawn are its iterations.
-    return {p, [shared] { return static_cast<double>(shared->samples.load()); }};
-  }
-  if (name == "rrt-star") {
-    auto p = std::make_shared<SeededPlanner<og::RRTstar>>(si);
-    if (seed) p->seed(*seed);
-    if (options.range > 0) p->setRange(options.range);
-    og::RRTstar* raw = p.get();
-    return {p, [raw] { return static_cast<double>(raw->numIterations()); }};
-  }
-  if (name == "informed-rrt-star") {
-    auto p = std::make_shared<SeededPlanner<og::InformedRRTstar>>(si);
-    if (seed) p->seed(*seed);
-    if (options.range > 0) p->setRange(options.range);
-    og::RRTstar* raw = p.get();
-    return {p, [raw] { return static_cast<double>(raw->numIterations()); }};
-  }
-  if (name == "bit-star") {
-    if (options.range != 0)
-      throw std::invalid_argument("range: bit-star has no range parameter (expected 0)");
-    // k-nearest BIT* (OMPL 1.5 makes BITstar k-nearest by default and warns unless named so).
-    auto p = std::make_shared<og::BITstar>(si, "kBITstar");
-    og::BITstar* raw = p.get();
-    return {p, [raw] { return static_cast<double>(raw->numIterations()); }};
-  }
+using PlannerFactory = PlannerHandle (*)(const ClassicalPlannerOptions&, const ob::SpaceInformationPtr&,
+                                         const std::shared_ptr<SamplerShared>&,
+                                         std::optional<std::uint_fast32_t> seed);
+
+/// One OMPL planner by name: how to build it and what it is.
+struct PlannerEntry {
+  const char* name;
+  bool optimizing;  ///< keeps improving until the budget is spent (path-length objective)
+  bool has_range;   ///< takes ClassicalPlannerOptions::range
+  PlannerFactory make;
+};
+
+/// An RRT-family planner whose generator is seeded per call, with its range.
+template <class Planner>
+std::shared_ptr<SeededPlanner<Planner>> seeded_rrt(const ClassicalPlannerOptions& options,
+                                                   const ob::SpaceInformationPtr& si,
+                                                   std::optional<std::uint_fast32_t> seed) {
+  auto p = std::make_shared<SeededPlanner<Planner>>(si);
+  if (seed) p->seed(*seed);
+  if (options.range > 0) p->setRange(options.range);
+  return p;
+}
+
+template <class Planner>
+PlannerHandle make_rrt_star(const ClassicalPlannerOptions& options, const ob::SpaceInformationPtr& si,
+                            const std::shared_ptr<SamplerShared>&, std::optional<std::uint_fast32_t> seed) {
+  auto p = seeded_rrt<Planner>(options, si, seed);
+  og::RRTstar* raw = p.get();
+  return {p, [raw] { return static_cast<double>(raw->numIterations()); }};
+}
+
+PlannerHandle make_rrt_connect(const ClassicalPlannerOptions& options, const ob::SpaceInformationPtr& si,
+                               const std::shared_ptr<SamplerShared>& shared,
+                               std::optional<std::uint_fast32_t> seed) {
+  auto p = seeded_rrt<og::RRTConnect>(options, si, seed);
+  // One uniform sample per loop of RRTConnect: the samples drawn are its iterations.
+  return {p, [shared] { return static_cast<double>(shared->samples.load()); }};
+}
+
+PlannerHandle make_bit_star(const ClassicalPlannerOptions&, const ob::SpaceInformationPtr& si,
+                            const std::shared_ptr<SamplerShared>&, std::optional<std::uint_fast32_t>) {
+  // k-nearest BIT* (OMPL 1.5 makes BITstar k-nearest by default and warns unless named so).
+  auto p = std::make_shared<og::BITstar>(si, "kBITstar");
+  og::BITstar* raw = p.get();
+  return {p, [raw] { return static_cast<double>(raw->numIterations()); }};
+}
+
+/// The planners plan_classical knows, in classical_planner_names() order: adding one is one row.
+const std::vector<PlannerEntry>& planner_table() {
+  static const std::vector<PlannerEntry> table = {
+      {"rrt-connect", false, true, &make_rrt_connect},
+      {"rrt-star", true, true, &make_rrt_star<og::RRTstar>},
+      {"informed-rrt-star", true, true, &make_rrt_star<og::InformedRRTstar>},
+      {"bit-star", true, false, &make_bit_star},
+  };
+  return table;
+}
+
+/// The entry named `name`; std::invalid_argument listing the names otherwise.
+const PlannerEntry& planner_entry(const std::string& name) {
+  for (const auto& entry : planner_table())
+    if (name == entry.name) return entry;
   throw std::invalid_argument("planner: expected one of " + joined_names() + ", got \"" + name + "\"");
 }
 
-bool is_optimizing(const std::string& name) { return name != "rrt-connect"; }
+
 
 /// "motions INTEGER" -> "motions", "best cost REAL" -> "best_cost".
 std::string stat_key(const std::string& property) {
@@ -378,60 +406,70 @@ Path to_path(const og::PathGeometric& geometric, int dof) {
 }  // namespace
 
 const std::vector<std::string>& classical_planner_names() {
-  static const std::vector<std::string> names = {"rrt-connect", "rrt-star", "informed-rrt-star",
-                                                 "bit-star"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& entry : planner_table()) out.emplace_back(entry.name);
+    return out;
+  }();
   return names;
 }
 
-PlanResult plan_classical(const CollisionChecker& checker, const Config& start, const Config& goal,
-                          const ClassicalPlannerOptions& options) {
-  PlanCall call(checker, start, goal, options.time_limit);
-  const auto& names = classical_planner_names();
-  if (std::find(names.begin(), names.end(), options.planner) == names.end())
-    throw std::invalid_argument("planner: expected one of " + joined_names() + ", got \"" +
-                                options.planner + "\"");
-  check_positive(options.resolution, "resolution");
+void validate(const ClassicalPlannerOptions& options) {
+  const PlannerEntry& entry = planner_entry(options.planner);
+  check_positive(options.time_limit, "time_limit");
+  check_resolution(options.resolution, "resolution");
   if (!(std::isfinite(options.range) && options.range >= 0))
     throw std::invalid_argument("range: expected a finite value >= 0 (0 = OMPL's default), got " +
                                 std::to_string(options.range));
-  ompl::msg::setLogLevel(log_level_of(options.log_level));
+  if (!entry.has_range && options.range != 0)
+    throw std::invalid_argument("range: " + options.planner + " has no range parameter (expected 0)");
+  log_level_of(options.log_level);
+}
 
-  if (const auto status = call.endpoint_status()) return call.finish(*status);
+namespace {
 
-  const Robot& robot = checker.robot();
-  const int dof = robot.dof();
-  auto shared = std::make_shared<SamplerShared>();
-  shared->seed = options.seed;
-  auto space = std::make_shared<JointSpace>(robot, shared);
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker(std::make_shared<CheckerValidity>(si.get(), checker));
-  si->setMotionValidator(std::make_shared<CheckerMotion>(si.get(), checker, options.resolution));
-  si->setup();
+/// The OMPL problem of one call: the joint space with its seeded samplers, the checker as
+/// validity checker and motion validator, start and goal, and the objective.
+struct Problem {
+  std::shared_ptr<SamplerShared> shared = std::make_shared<SamplerShared>();
+  std::shared_ptr<JointSpace> space;
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+};
 
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> start_state(space), goal_state(space);
-  for (int j = 0; j < dof; ++j) {
+Problem make_problem(const CollisionChecker& checker, const Config& start, const Config& goal,
+                     const ClassicalPlannerOptions& options, bool optimizing) {
+  Problem p;
+  p.shared->seed = options.seed;
+  p.space = std::make_shared<JointSpace>(checker.robot(), p.shared);
+  p.si = std::make_shared<ob::SpaceInformation>(p.space);
+  p.si->setStateValidityChecker(std::make_shared<CheckerValidity>(p.si.get(), checker));
+  p.si->setMotionValidator(std::make_shared<CheckerMotion>(p.si.get(), checker, options.resolution));
+  p.si->setup();
+  p.pdef = std::make_shared<ob::ProblemDefinition>(p.si);
+  ob::ScopedState<> start_state(p.space), goal_state(p.space);
+  for (int j = 0; j < checker.robot().dof(); ++j) {
     start_state[j] = start[j];
     goal_state[j] = goal[j];
   }
-  pdef->setStartAndGoalStates(start_state, goal_state);
-  if (is_optimizing(options.planner))
-    pdef->setOptimizationObjective(std::make_shared<JointPathLength>(si, shared));
+  p.pdef->setStartAndGoalStates(start_state, goal_state);
+  if (optimizing) p.pdef->setOptimizationObjective(std::make_shared<JointPathLength>(p.si, p.shared));
+  return p;
+}
 
-  PlannerHandle handle = make_planner(options, si, shared);
-  handle.planner->setProblemDefinition(pdef);
-  handle.planner->setup();
-
-  // The time limit covers the whole call; an iteration limit, when set, joins it.
+/// The time limit of the whole call, joined by the iteration limits when set. Sets
+/// `*iterations_ran_out` when max_iterations ended the search.
+ob::PlannerTerminationCondition termination(const ClassicalPlannerOptions& options, const PlanCall& call,
+                                            const PlannerHandle& handle, const ob::ProblemDefinitionPtr& pdef,
+                                            bool* iterations_ran_out) {
   ob::PlannerTerminationCondition ptc =
       ob::timedPlannerTerminationCondition(std::max(0.0, call.deadline().remaining()));
-  bool iterations_ran_out = false;
+  auto iterations = handle.iterations;
   if (options.max_iterations > 0) {
     const double limit = options.max_iterations;
-    auto iterations = handle.iterations;
     ptc = ob::plannerOrTerminationCondition(
-        ptc, ob::PlannerTerminationCondition([iterations, limit, &iterations_ran_out] {
-          return iterations_ran_out = iterations_ran_out || iterations() >= limit;
+        ptc, ob::PlannerTerminationCondition([iterations, limit, iterations_ran_out] {
+          return *iterations_ran_out = *iterations_ran_out || iterations() >= limit;
         }));
   }
   if (options.min_iterations > 0) {
@@ -441,7 +479,6 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
     for (const auto& [property, read] : handle.planner->getPlannerProgressProperties())
       if (property.rfind("best cost", 0) == 0) best_cost = read;
     const double limit = options.min_iterations;
-    auto iterations = handle.iterations;
     ptc = ob::plannerOrTerminationCondition(
         ptc, ob::PlannerTerminationCondition([iterations, limit, pdef, best_cost] {
           if (iterations() < limit) return false;
@@ -454,8 +491,11 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
           }
         }));
   }
-  if (call.deadline().remaining() > 0) handle.planner->solve(ptc);
+  return ptc;
+}
 
+/// The planner's numeric progress properties, the samples drawn and the iterations.
+std::map<std::string, double> progress_stats(const PlannerHandle& handle, const SamplerShared& shared) {
   std::map<std::string, double> stats;
   for (const auto& [property, read] : handle.planner->getPlannerProgressProperties()) {
     try {
@@ -465,41 +505,71 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
       // Not a number (e.g. "inf" cost before a solution): not a statistic.
     }
   }
-  stats["samples"] = static_cast<double>(shared->samples.load());
+  stats["samples"] = static_cast<double>(shared.samples.load());
   if (!stats.count("iterations")) stats["iterations"] = handle.iterations();
   stats["simplified"] = 0;
   stats["simplify_time"] = 0;
+  return stats;
+}
 
-  if (!pdef->hasExactSolution()) {
+/// OMPL's PathSimplifier in the time left (at least one pass); the simplified path replaces
+/// `*path` only when it passes the full check. Records simplified / simplify_time.
+void simplify(const CollisionChecker& checker, const Problem& problem, const ClassicalPlannerOptions& options,
+              const PlanCall& call, og::PathGeometric& geometric, const Config& start, const Config& goal,
+              Path* path, std::map<std::string, double>* stats) {
+  const auto simplify_start = std::chrono::steady_clock::now();
+  SeededSimplifier simplifier(problem.si);
+  if (options.seed) simplifier.seed(stream_seed(*options.seed, kSimplifierStream));
+  // OMPL's own routine (shortcuts, B-spline smoothing, vertex reduction, repeated while it
+  // helps) in the time left; at least one pass even when the budget is spent.
+  simplifier.simplify(geometric,
+                      ob::timedPlannerTerminationCondition(std::max(0.0, call.deadline().remaining())),
+                      /*atLeastOnce=*/true);
+  (*stats)["simplify_time"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - simplify_start).count();
+  // Every edit was accepted by CheckerMotion; the full check is the contract's last word.
+  Path simplified = to_path(geometric, checker.robot().dof());
+  simplified.row(0) = start.transpose();
+  simplified.row(simplified.rows() - 1) = goal.transpose();
+  if (simplified.rows() >= 2 && checker.check_path(simplified, options.resolution)) {
+    *path = std::move(simplified);
+    (*stats)["simplified"] = 1;
+  }
+}
+
+}  // namespace
+
+PlanResult plan_classical(const CollisionChecker& checker, const Config& start, const Config& goal,
+                          const ClassicalPlannerOptions& options) {
+  PlanCall call(checker, start, goal, options.time_limit);
+  validate(options);
+  const PlannerEntry& entry = planner_entry(options.planner);
+  ompl::msg::setLogLevel(log_level_of(options.log_level));
+  if (const auto status = call.endpoint_status()) return call.finish(*status);
+
+  Problem problem = make_problem(checker, start, goal, options, entry.optimizing);
+  std::optional<std::uint_fast32_t> seed;
+  if (options.seed) seed = stream_seed(*options.seed, kPlannerStream);
+  PlannerHandle handle = entry.make(options, problem.si, problem.shared, seed);
+  handle.planner->setProblemDefinition(problem.pdef);
+  handle.planner->setup();
+
+  bool iterations_ran_out = false;
+  const ob::PlannerTerminationCondition ptc =
+      termination(options, call, handle, problem.pdef, &iterations_ran_out);
+  if (call.deadline().remaining() > 0) handle.planner->solve(ptc);
+  std::map<std::string, double> stats = progress_stats(handle, *problem.shared);
+
+  if (!problem.pdef->hasExactSolution()) {
     // Timeout only when the clock ended the search; the iteration limit or the planner giving
     // up on its own is a failure.
     const PlanStatus status = call.deadline().expired() && !iterations_ran_out ? PlanStatus::Timeout
                                                                                : PlanStatus::Failed;
     return call.finish(status, Path(), std::move(stats));
   }
-
-  og::PathGeometric geometric(*pdef->getSolutionPath()->as<og::PathGeometric>());
-  Path path = to_path(geometric, dof);
-  if (options.simplify) {
-    const auto simplify_start = std::chrono::steady_clock::now();
-    SeededSimplifier simplifier(si);
-    if (options.seed) simplifier.seed(stream_seed(*options.seed, kSimplifierStream));
-    // OMPL's own routine (shortcuts, B-spline smoothing, vertex reduction, repeated while it
-    // helps) in the time left; at least one pass even when the budget is spent.
-    simplifier.simplify(geometric,
-                        ob::timedPlannerTerminationCondition(std::max(0.0, call.deadline().remaining())),
-                        /*atLeastOnce=*/true);
-    stats["simplify_time"] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - simplify_start).count();
-    // Every edit was accepted by CheckerMotion; the full check is the contract's last word.
-    Path simplified = to_path(geometric, dof);
-    simplified.row(0) = start.transpose();
-    simplified.row(simplified.rows() - 1) = goal.transpose();
-    if (simplified.rows() >= 2 && checker.check_path(simplified, options.resolution)) {
-      path = std::move(simplified);
-      stats["simplified"] = 1;
-    }
-  }
+  og::PathGeometric geometric(*problem.pdef->getSolutionPath()->as<og::PathGeometric>());
+  Path path = to_path(geometric, checker.robot().dof());
+  if (options.simplify) simplify(checker, problem, options, call, geometric, start, goal, &path, &stats);
   path.row(0) = start.transpose();
   path.row(path.rows() - 1) = goal.transpose();
   if (path.rows() < 2 || (stats["simplified"] == 0 && !checker.check_path(path, options.resolution)))

@@ -27,7 +27,7 @@ std::vector<Config> to_waypoints(const Path& path) {
 
 std::vector<Config> contract_path(const CollisionChecker& checker, const std::vector<Config>& path,
                                   double resolution) {
-  check_positive(resolution, "resolution");
+  check_resolution(resolution, "resolution");
   const std::size_t n = path.size();
   if (n <= 2) return path;
   std::vector<Config> out;

@@ -104,7 +104,7 @@ SamplerFileMetadata parse_sampler_metadata(const std::string& json, const std::s
       throw std::invalid_argument(source + ": simpnet.json '" + key + "' has the wrong type");
     return it->second.substr(2);
   };
-  auto integer = [&](const std::string& key, bool required, int minimum) {
+  auto integer = [&](const std::string& key, bool required, int minimum, int maximum) {
     const auto v = get(key, required, 'v');
     if (!v) return 0;
     std::size_t used = 0;
@@ -114,9 +114,9 @@ SamplerFileMetadata parse_sampler_metadata(const std::string& json, const std::s
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != v->size() || value < minimum)
-      throw std::invalid_argument(source + ": simpnet.json '" + key + "' must be an integer >= " +
-                                  std::to_string(minimum));
+    if (used != v->size() || value < minimum || value > maximum)
+      throw std::invalid_argument(source + ": simpnet.json '" + key + "' must be an integer in [" +
+                                  std::to_string(minimum) + ", " + std::to_string(maximum) + "]");
     return value;
   };
   if (const auto format = get("format", false, 's'); format && *format != "simpnet.sampler")
@@ -124,14 +124,13 @@ SamplerFileMetadata parse_sampler_metadata(const std::string& json, const std::s
   if (const auto version = get("version", false, 'v'); version && *version != "1")
     throw std::invalid_argument(source + ": unsupported sampler version " + *version);
   SamplerFileMetadata m;
+  // The planner name is the Python registry's business (simpnet.planners); the core checks
+  // what it computes for the sampler: the feature kind, the sizes.
   m.planner = *get("planner", true, 's');
-  if (m.planner != "simpnet" && m.planner != "simpnet-relaxedfk" && m.planner != "mpnet" &&
-      m.planner != "kg-planner")
-    throw std::invalid_argument(source + ": unknown planner '" + m.planner + "'");
   m.feature_kind = parse_feature_kind(*get("feature_kind", true, 's'),
                                       (source + ": feature_kind").c_str());
-  m.dof = integer("dof", true, 1);
-  m.max_obstacles = integer("max_obstacles", false, 0);
+  m.dof = integer("dof", true, 1, kMaxSamplerDof);
+  m.max_obstacles = integer("max_obstacles", false, 0, kMaxSamplerObstacles);
   m.robot = get("robot", false, 's').value_or("");
   m.obstacle_encoder = get("obstacle_encoder", false, 's').value_or("");
   return m;

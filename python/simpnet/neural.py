@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 import os
 import threading
 import warnings
@@ -27,17 +26,15 @@ from typing import Any, Callable
 
 import numpy as np
 
-from simpnet import _core
+from simpnet import _core, planners
 
 __all__ = [
     "METADATA_FILE",
-    "NEURAL_PLANNERS",
-    "NEURAL_OPTIONS",
-    "SAMPLER_ERRORS",
     "SamplerMetadata",
     "SamplerOutputError",
     "TorchSampler",
     "default_model_path",
+    "jit_quietly",
     "replan_resolutions_for",
     "load_sampler",
     "plan_neural",
@@ -50,31 +47,13 @@ logger = logging.getLogger("simpnet.neural")
 METADATA_FILE = "simpnet.json"
 SAMPLER_FORMAT = "simpnet.sampler"
 SAMPLER_VERSION = 1
-#: Planner name -> the node features its sampler reads (simpnet._core.node_features kinds).
-NEURAL_PLANNERS = {"simpnet": "full", "simpnet-relaxedfk": "relaxed", "mpnet": "none",
-                   "kg-planner": "none"}
-#: stats["sampler_error"] codes: what went wrong with the sampler (0 = nothing).
-SAMPLER_ERRORS = {1: "the sampler raised an exception", 2: "non-finite output (NaN or inf)",
-                  3: "output of the wrong shape or type"}
-#: Options of plan_neural beyond time_limit and seed, with their defaults (SPEC.md section 5).
-NEURAL_OPTIONS: dict[str, Any] = {
-    "max_steps": 300,
-    "resolution": 0.05,
-    "replan_attempts": 5,
-    "replan_resolutions": (0.04, 0.04, 0.03, 0.02, 0.02),
-    "try_direct": True,
-    "fallback": False,
-    "fallback_time": 1.0,
-    "proposals": 1,
-    "obstacles": None,
-}
 
 
 def replan_resolutions_for(resolution: float) -> list[float]:
-    """SPEC's replanning schedule (0.04, 0.04, 0.03, 0.02, 0.02 at resolution 0.05) scaled to
-    another collision-check ``resolution``: the plan_neural option for planning at it."""
-    base = NEURAL_OPTIONS["resolution"]
-    return [r * resolution / base for r in NEURAL_OPTIONS["replan_resolutions"]]
+    """SPEC's replanning schedule (the NeuralPlannerOptions defaults, 0.04, 0.04, 0.03, 0.02,
+    0.02 at resolution 0.05) scaled to another collision-check ``resolution``."""
+    defaults = _core.NeuralPlannerOptions()
+    return [r * resolution / defaults.resolution for r in defaults.replan_resolutions]
 
 
 # Every TorchSampler call seeds torch's global CPU generator (TorchScript dropout draws from it)
@@ -83,12 +62,12 @@ _TORCH_RNG_LOCK = threading.Lock()
 
 
 class SamplerOutputError(ValueError):
-    """A sampler's output is unusable. ``sampler_error`` is the SAMPLER_ERRORS code the C++
-    planner records in stats["sampler_error"] (it reads this attribute)."""
+    """A sampler's output is unusable. ``sampler_error`` (a ``_core.SamplerErrorKind``) is what
+    the C++ planner records in stats["sampler_error"] (it reads this attribute)."""
 
-    def __init__(self, message: str, sampler_error: int):
+    def __init__(self, message: str, sampler_error: Any):
         super().__init__(message)
-        self.sampler_error = sampler_error
+        self.sampler_error = _core.SamplerErrorKind(int(sampler_error))
 
 
 @dataclass(frozen=True)
@@ -107,17 +86,17 @@ class SamplerMetadata:
     max_obstacles: int = 0
 
     def __post_init__(self) -> None:
-        if not isinstance(self.planner, str) or self.planner not in NEURAL_PLANNERS:
-            raise ValueError(f"metadata['planner']: expected one of {sorted(NEURAL_PLANNERS)}, "
-                             f"got {self.planner!r}")
+        planners.spec(self.planner, ("neural",), "metadata['planner']")
         if self.feature_kind not in ("full", "relaxed", "none"):
             raise ValueError("metadata['feature_kind']: expected 'full', 'relaxed' or 'none', "
                              f"got {self.feature_kind!r}")
-        for name in ("dof", "max_obstacles"):
+        # Sizes are bounded before anything is sized by them (a 2 KB file must not ask for GBs).
+        for name, low, high in (("dof", 1, _core.MAX_SAMPLER_DOF),
+                                ("max_obstacles", 0, _core.MAX_SAMPLER_OBSTACLES)):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < (1 if name == "dof" else 0):
-                raise ValueError(f"metadata[{name!r}]: expected an integer >= "
-                                 f"{1 if name == 'dof' else 0}, got {value!r}")
+            if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+                raise ValueError(f"metadata[{name!r}]: expected an integer in [{low}, {high}], "
+                                 f"got {value!r}")
         for name in ("robot", "obstacle_encoder"):
             if not isinstance(getattr(self, name), str):
                 raise ValueError(f"metadata[{name!r}]: expected a string")
@@ -149,7 +128,7 @@ def _torch():
     return torch
 
 
-def _jit_quietly(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+def jit_quietly(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
     """Calls a torch.jit function with torch 2.13's TorchScript DeprecationWarning filtered."""
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", category=DeprecationWarning, message=r".*TorchScript.*")
@@ -191,10 +170,10 @@ def save_sampler(module: Any, path: str | os.PathLike, metadata: SamplerMetadata
     if not isinstance(metadata, SamplerMetadata):
         raise ValueError(f"metadata: expected a SamplerMetadata, got {type(metadata).__name__}")
     if not isinstance(module, torch.jit.ScriptModule):
-        module = _jit_quietly(torch.jit.script, module)
+        module = jit_quietly(torch.jit.script, module)
     path = Path(path)
     extra = {METADATA_FILE: json.dumps(metadata.to_dict(), sort_keys=True)}
-    _jit_quietly(torch.jit.save, module, str(path), _extra_files=extra)
+    jit_quietly(torch.jit.save, module, str(path), _extra_files=extra)
     return path
 
 
@@ -226,7 +205,7 @@ class TorchSampler:
             _check_archive(self.path)
             extra = {METADATA_FILE: ""}
             try:
-                module = _jit_quietly(torch.jit.load, str(self.path), map_location=self.device,
+                module = jit_quietly(torch.jit.load, str(self.path), map_location=self.device,
                                       _extra_files=extra)
             except Exception as e:  # torch raises RuntimeError subclasses for bad archives
                 raise ValueError(f"model: {str(self.path)!r} is not a TorchScript file ({e})") from None
@@ -298,14 +277,17 @@ class TorchSampler:
                         generator.set_state(state)
         if not isinstance(out, torch.Tensor):
             raise SamplerOutputError(f"sampler output: expected a tensor of shape {want}, got "
-                                     f"{type(out).__name__}", 3)
+                                     f"{type(out).__name__}", _core.SamplerErrorKind.BadShape)
         if tuple(out.shape) != want:
-            raise SamplerOutputError(f"sampler output: expected shape {want}, got {tuple(out.shape)}", 3)
+            raise SamplerOutputError(f"sampler output: expected shape {want}, got {tuple(out.shape)}",
+                                     _core.SamplerErrorKind.BadShape)
         if not out.is_floating_point():
-            raise SamplerOutputError(f"sampler output: expected a float tensor, got {out.dtype}", 3)
+            raise SamplerOutputError(f"sampler output: expected a float tensor, got {out.dtype}",
+                                     _core.SamplerErrorKind.BadShape)
         result = out.detach().to("cpu", torch.float32).numpy()
         if not np.isfinite(result).all():
-            raise SamplerOutputError("sampler output: non-finite values (NaN or inf)", 2)
+            raise SamplerOutputError("sampler output: non-finite values (NaN or inf)",
+                                     _core.SamplerErrorKind.NonFinite)
         return result
 
     def __repr__(self) -> str:
@@ -317,26 +299,16 @@ _CACHE: dict[tuple[str, int, int, str], TorchSampler] = {}
 _CACHE_LOCK = threading.Lock()
 
 
-#: Where shipped samplers are looked for: inside the installed package (the wheel carries the
-#: repository's models/ there) and, for a source checkout, the repository's models/.
-MODEL_DIRS = (Path(__file__).resolve().parent / "models",
-              Path(__file__).resolve().parent.parent.parent / "models")
-
-
 def default_model_path(planner: str) -> Path:
-    """The shipped sampler of ``planner``: ``<planner>.pt`` (for "simpnet" the general model,
-    trained on both families), else ``<planner>-complex.pt`` (the baselines' complex-family
-    model), in :data:`MODEL_DIRS`. Raises FileNotFoundError when none is there."""
-    _check_planner(planner)
-    names = (f"{planner}.pt", f"{planner}-complex.pt")
-    for directory in MODEL_DIRS:
-        for name in names:
-            if (directory / name).is_file():
-                return directory / name
-    looked = ", ".join(str(d / n) for d in MODEL_DIRS for n in names)
-    raise FileNotFoundError(
-        f"model: no shipped model for planner {planner!r} (looked for {looked}); pass "
-        "model=<path to a sampler file> (simpnet export writes one)")
+    """The shipped sampler of neural ``planner`` (``simpnet.planners.find_model``: for
+    "simpnet" the general model). Raises FileNotFoundError when none is there."""
+    path = planners.find_model(planner)
+    if path is None:
+        looked = ", ".join(str(d) for d in planners.MODEL_DIRS)
+        raise FileNotFoundError(
+            f"model: no shipped model for planner {planner!r} (looked in {looked}); pass "
+            "model=<path to a sampler file> (simpnet export writes one)")
+    return path
 
 
 def load_sampler(model: str | os.PathLike | None, planner: str = "simpnet",
@@ -357,90 +329,64 @@ def load_sampler(model: str | os.PathLike | None, planner: str = "simpnet",
         return sampler
 
 
-def _check_planner(planner: Any) -> None:
-    if planner not in NEURAL_PLANNERS:
-        raise ValueError(f"planner: expected one of {sorted(NEURAL_PLANNERS)}, got {planner!r}")
-
-
-def _checked_options(opts: dict[str, Any]) -> dict[str, Any]:
-    """Types checked here (ValueError naming the option); ranges are checked in C++."""
-    for name in ("max_steps", "replan_attempts", "proposals"):
-        v = opts[name]
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
-            raise ValueError(f"{name}: expected an integer, got {v!r}")
-        opts[name] = int(v)
-    for name in ("resolution", "fallback_time"):
-        v = opts[name]
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
-            raise ValueError(f"{name}: expected a number, got {v!r}")
-        opts[name] = float(v)
-    for name in ("try_direct", "fallback"):
-        if not isinstance(opts[name], (bool, np.bool_)):
-            raise ValueError(f"{name}: expected True or False, got {opts[name]!r}")
-        opts[name] = bool(opts[name])
-    try:
-        opts["replan_resolutions"] = [float(r) for r in opts["replan_resolutions"]]
-    except (TypeError, ValueError):
-        raise ValueError("replan_resolutions: expected a sequence of numbers, got "
-                         f"{opts['replan_resolutions']!r}") from None
-    return opts
+def _network_boxes(scene: _core.Scene) -> np.ndarray:
+    """Every obstacle of ``scene`` as a box row for the network, which reads only axis-aligned
+    boxes: anything else is an error (never silently hidden from the network)."""
+    rows = []
+    for i, ob in enumerate(scene.obstacles):
+        quat = ob.get("quat_xyzw", [0.0, 0.0, 0.0, 1.0])
+        if ob["type"] != "box" or not np.allclose(np.abs(quat), [0.0, 0.0, 0.0, 1.0]):
+            raise ValueError(
+                f"obstacles: the network reads axis-aligned boxes, and obstacle {i} "
+                f"({ob.get('name')!r}) is a {'rotated box' if ob['type'] == 'box' else ob['type']}; "
+                "pass obstacles=(n, 6) boxes [cx, cy, cz, L, W, H] to say what it sees")
+        rows.append(list(ob["center"]) + list(ob["size"]))
+    return np.asarray(rows, dtype=np.float64).reshape(len(rows), 6)
 
 
 def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner: str = "simpnet",
                 model: str | os.PathLike | TorchSampler | None = None, time_limit: float = 5.0,
-                seed: int | None = None, **options: Any) -> _core.PlanResult:
+                seed: int | None = None, obstacles: Any = None, **options: Any) -> _core.PlanResult:
     """Plans with a neural planner: MPNet's bidirectional loop, lazy states contraction, the
     full-path check and replanning (SPEC.md section 5), in C++, asking a TorchScript sampler.
 
-    ``planner``: "simpnet", "simpnet-relaxedfk", "mpnet" or "kg-planner". ``model``: a sampler
-    file, a TorchSampler, or None for the planner's shipped model (FileNotFoundError when there
-    is none). The model's metadata must match the planner, its feature kind and the robot's dof
-    (ValueError otherwise). ``options`` (defaults in NEURAL_OPTIONS): max_steps, resolution,
-    replan_attempts, replan_resolutions, try_direct, fallback (OMPL RRTConnect for a pair the
-    network cannot join: a search out of steps, and every segment still colliding after the
-    last replanning round), fallback_time, proposals (batch k per sampler call), obstacles ((n, 6)
-    boxes shown to the network; default simpnet.workspaces.network_boxes(checker.scene), every
-    box but the furniture). Unknown options raise ValueError.
+    ``planner``: a neural name of ``simpnet.planners.REGISTRY``. ``model``: a sampler file, a
+    TorchSampler, or None for the planner's shipped model (FileNotFoundError when there is none).
+    The model's metadata must match the planner, its feature kind and the robot's dof (ValueError
+    otherwise). ``obstacles``: the (n, 6) boxes [cx, cy, cz, L, W, H] the network sees; None =
+    every obstacle of the checker's scene, which must then all be axis-aligned boxes (the
+    network reads nothing else). Collision checking always uses the whole scene. ``options``
+    are fields of ``_core.NeuralPlannerOptions`` (defaults and ranges there): max_steps,
+    resolution, replan_attempts, replan_resolutions, try_direct, fallback, fallback_time,
+    proposals. An unknown option or a bad value is a ValueError naming it.
 
     A sampler failure (exception, NaN, wrong shape) gives status "failed" with
-    stats["sampler_error"] set (SAMPLER_ERRORS) and logs the reason on the "simpnet.neural"
-    logger at WARNING level. Stats: steps, network_calls, samples, replans, direct,
-    fallback_used, fallback_calls, sampler_error, sampler_time, collision_checks, motion_checks.
+    stats["sampler_error"] set (``_core.SamplerErrorKind``), the reason in ``result.message``,
+    also logged on the "simpnet.neural" logger at WARNING level.
     """
-    _check_planner(planner)
-    unknown = sorted(set(options) - set(NEURAL_OPTIONS))
-    if unknown:
-        raise ValueError(f"options: unknown option(s) {unknown} for planner {planner!r}; "
-                         f"expected some of {sorted(NEURAL_OPTIONS)}")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
-                             or not 0 <= int(seed) < 2**32):
-        raise ValueError(f"seed: expected None or an integer in [0, 2**32), got {seed!r}")
-    if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float)) \
-            or not math.isfinite(time_limit) or time_limit <= 0:
-        raise ValueError(f"time_limit: expected a finite number > 0, got {time_limit!r}")
+    spec = planners.spec(planner, ("neural",))
     if not isinstance(checker, _core.CollisionChecker):
         raise ValueError(f"checker: expected a CollisionChecker, got {type(checker).__name__}")
+    if not (model is None or isinstance(model, (str, os.PathLike, TorchSampler))):
+        raise ValueError(f"model: expected a sampler file path, a TorchSampler or None, got "
+                         f"{type(model).__name__}")
+    config = _core.NeuralPlannerOptions(time_limit=time_limit, seed=seed, **options)
+    config.obstacles = _network_boxes(checker.scene) if obstacles is None else obstacles
     sampler = model if isinstance(model, TorchSampler) else load_sampler(model, planner)
     meta = sampler.metadata
     robot = checker.robot
     where = f"model {sampler.path}" if sampler.path else "model"
     if meta.planner != planner:
         raise ValueError(f"{where}: is a {meta.planner!r} sampler, not {planner!r}")
-    if meta.feature_kind != NEURAL_PLANNERS[planner]:
+    if meta.feature_kind != spec.feature_kind:
         raise ValueError(f"{where}: reads {meta.feature_kind!r} node features; planner {planner!r} "
-                         f"computes {NEURAL_PLANNERS[planner]!r}")
+                         f"computes {spec.feature_kind!r}")
     if meta.dof != robot.dof:
         raise ValueError(f"{where}: trained for {meta.dof} joints, the robot has {robot.dof}")
     if meta.robot and meta.robot != robot.name:
         raise ValueError(f"{where}: trained for robot {meta.robot!r}, the checker's robot is {robot.name!r}")
-    opts = _checked_options({**NEURAL_OPTIONS, **options})
-    if opts["obstacles"] is None:
-        from simpnet.workspaces import network_boxes  # noqa: PLC0415 - avoids an import cycle
-        opts["obstacles"] = network_boxes(checker.scene)
-    result, message = _core.plan_neural(
-        checker, start, goal, sampler, feature_kind=meta.feature_kind,
-        max_obstacles=meta.max_obstacles, time_limit=float(time_limit),
-        seed=None if seed is None else int(seed), **opts)
-    if message:
-        logger.warning("planner %r: %s", planner, message)
+    result = _core.plan_neural(checker, start, goal, sampler, config, feature_kind=meta.feature_kind,
+                               max_obstacles=meta.max_obstacles)
+    if result.message:
+        logger.warning("planner %r: %s", planner, result.message)
     return result

@@ -1,4 +1,5 @@
-"""Scenes with JSON persistence (the obstacles themselves live in the C++ core)."""
+"""Scenes with JSON persistence. There is one Scene type, the core's ``_core.Scene`` (what a
+CollisionChecker holds and returns): this module gives it its JSON methods and Python manners."""
 
 from __future__ import annotations
 
@@ -16,12 +17,19 @@ SCENE_VERSION = 1
 _MAX_OBSTACLES = 100_000
 
 
-class Scene(_core.Scene):
+#: The keys an obstacle of each type may have in the JSON form (anything else is an error: a
+#: typo such as "quat" must not silently give an axis-aligned box).
+_KEYS = {"box": {"type", "name", "center", "size", "quat_xyzw"},
+         "cylinder": {"type", "name", "center", "radius", "length", "quat_xyzw"},
+         "sphere": {"type", "name", "center", "radius"}}
+
+
+class _SceneJson:
     """Obstacles of a workspace: boxes, cylinders and spheres in the world frame.
 
     ``to_dict``/``from_dict`` and ``save``/``load`` give a versioned JSON form; ``save`` writes
     atomically (a temporary file, then a rename), so an interrupted save never leaves a
-    half-written scene behind.
+    half-written scene behind. (The methods of ``simpnet.Scene``; see the end of this module.)
     """
 
     def to_dict(self) -> dict[str, Any]:
@@ -41,12 +49,22 @@ class Scene(_core.Scene):
             raise ValueError("data['obstacles']: expected a list of obstacle dicts")
         if len(obstacles) > _MAX_OBSTACLES:
             raise ValueError(f"data['obstacles']: expected at most {_MAX_OBSTACLES} obstacles")
+        unknown = set(data) - {"format", "version", "obstacles"}
+        if unknown:
+            raise ValueError(f"data: unknown keys {sorted(unknown)} (expected format, version, obstacles)")
         scene = cls()
         for i, ob in enumerate(obstacles):
             where = f"data['obstacles'][{i}]"
             if not isinstance(ob, dict):
                 raise ValueError(f"{where}: expected a dict, got {type(ob).__name__}")
             kind = ob.get("type")
+            extra = set(ob) - _KEYS.get(kind, set(ob))
+            if extra:
+                raise ValueError(f"{where}: unknown keys {sorted(map(str, extra))} for a {kind} "
+                                 f"(expected {', '.join(sorted(_KEYS[kind]))})")
+            for key in ("center", "size", "quat_xyzw"):
+                if _has_bool(ob.get(key)):
+                    raise ValueError(f"{where}['{key}']: expected numbers, got {ob[key]!r}")
             name = ob.get("name")
             if name is not None and not isinstance(name, str):
                 raise ValueError(f"{where}['name']: expected a string")
@@ -77,12 +95,10 @@ class Scene(_core.Scene):
         return cls.from_dict(read_json(Path(path), "scene", "path"))
 
     def copy(self) -> "Scene":
-        return Scene.from_dict(self.to_dict())
+        return _core.Scene.from_dict(self.to_dict())
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, _core.Scene) and self.obstacles == other.obstacles
-
-    __hash__ = None  # mutable
 
     def __repr__(self) -> str:
         kinds: dict[str, int] = {}
@@ -93,6 +109,13 @@ class Scene(_core.Scene):
         return f"<simpnet.Scene {parts or 'empty'}>"
 
 
+def _has_bool(value: Any) -> bool:
+    """True for a bool anywhere in a (nested) list: JSON true must not load as 1 m."""
+    if isinstance(value, bool):
+        return True
+    return isinstance(value, (list, tuple)) and any(_has_bool(v) for v in value)
+
+
 def _number(value: Any, where: str, key: str) -> float:
     try:
         number = float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else math.nan
@@ -101,3 +124,14 @@ def _number(value: Any, where: str, key: str) -> float:
     if not math.isfinite(number):
         raise ValueError(f"{where}['{key}']: expected a finite number, got {value!r}")
     return number
+
+
+# One Scene type: the JSON methods go onto the core's class itself, so a scene read back from a
+# CollisionChecker (checker.scene) is the same type, with the same methods, as simpnet.Scene().
+for _name in ("to_dict", "save", "copy", "__eq__", "__repr__"):
+    setattr(_core.Scene, _name, _SceneJson.__dict__[_name])
+_core.Scene.from_dict = classmethod(_SceneJson.from_dict.__func__)
+_core.Scene.load = classmethod(_SceneJson.load.__func__)
+_core.Scene.__hash__ = None  # mutable
+_core.Scene.__doc__ = _SceneJson.__doc__
+Scene = _core.Scene

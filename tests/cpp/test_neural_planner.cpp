@@ -381,8 +381,8 @@ TEST(NeuralPlanner, FallbackRepairsWhatTheNetworkJoinsThroughObstacles) {
 TEST(NeuralPlanner, NonFiniteProposalIsACleanFailure) {
   const CollisionChecker checker(ur5e(), Scene());
   NanSampler sampler;
-  std::string message;
-  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, no_direct(), &message);
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, no_direct());
+  const std::string& message = r.message;
   EXPECT_EQ(r.status, PlanStatus::Failed);
   EXPECT_EQ(r.stats.at("sampler_error"), 2);
   EXPECT_NE(message.find("non-finite"), std::string::npos);
@@ -391,8 +391,8 @@ TEST(NeuralPlanner, NonFiniteProposalIsACleanFailure) {
 TEST(NeuralPlanner, ThrowingSamplerIsACleanFailure) {
   const CollisionChecker checker(ur5e(), Scene());
   ThrowingSampler sampler;
-  std::string message;
-  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, no_direct(), &message);
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, no_direct());
+  const std::string& message = r.message;
   EXPECT_EQ(r.status, PlanStatus::Failed);
   EXPECT_EQ(r.stats.at("sampler_error"), 1);
   EXPECT_NE(message.find("model exploded"), std::string::npos);

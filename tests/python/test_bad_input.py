@@ -216,29 +216,29 @@ CASES = [
     ("self-free-nan", lambda c: c.checker.is_self_collision_free(np.full(6, NAN)), ValueError, "q: expected finite"),
     ("motion-q0-short", lambda c: c.checker.check_motion(np.zeros(5), Q1), ValueError, "q0: expected shape"),
     ("motion-q1-nan", lambda c: c.checker.check_motion(Q0, np.full(6, NAN)), ValueError, "q1: expected finite"),
-    ("motion-resolution-zero", lambda c: c.checker.check_motion(Q0, Q1, 0.0), ValueError, "resolution: expected a finite value > 0"),
-    ("motion-resolution-negative", lambda c: c.checker.check_motion(Q0, Q1, -0.1), ValueError, "resolution: expected a finite value > 0"),
-    ("motion-resolution-nan", lambda c: c.checker.check_motion(Q0, Q1, NAN), ValueError, "resolution: expected a finite value > 0"),
-    ("motion-resolution-inf", lambda c: c.checker.check_motion(Q0, Q1, INF), ValueError, "resolution: expected a finite value > 0"),
-    ("motion-resolution-tiny", lambda c: c.checker.check_motion(Q0, Q1, 1e-300), ValueError, "resolution: 1e-300 needs more than"),
+    ("motion-resolution-zero", lambda c: c.checker.check_motion(Q0, Q1, 0.0), ValueError, "resolution: expected a finite value >= 0.0001 rad"),
+    ("motion-resolution-negative", lambda c: c.checker.check_motion(Q0, Q1, -0.1), ValueError, "resolution: expected a finite value >= 0.0001 rad"),
+    ("motion-resolution-nan", lambda c: c.checker.check_motion(Q0, Q1, NAN), ValueError, "resolution: expected a finite value >= 0.0001 rad"),
+    ("motion-resolution-inf", lambda c: c.checker.check_motion(Q0, Q1, INF), ValueError, "resolution: expected a finite value >= 0.0001 rad"),
+    ("motion-resolution-tiny", lambda c: c.checker.check_motion(Q0, Q1, 1e-300), ValueError, "resolution: expected a finite value >= 0.0001 rad, got 1e-300"),
     ("motion-resolution-str", lambda c: c.checker.check_motion(Q0, Q1, "fine"), ValueError, "resolution: expected a number"),
     ("path-empty", lambda c: c.checker.check_path(np.zeros((0, 6))), ValueError, r"path: expected shape \(N >= 1, 6\)"),
     ("path-1d", lambda c: c.checker.check_path(Q0), ValueError, r"path: expected shape \(N >= 1, 6\)"),
     ("path-cols", lambda c: c.checker.check_path(np.zeros((3, 5))), ValueError, r"path: expected shape"),
     ("path-nan", lambda c: c.checker.check_path(np.stack([Q0, np.full(6, NAN)])), ValueError, "path: expected finite"),
-    ("path-resolution-zero", lambda c: c.checker.check_path(np.stack([Q0, Q1]), 0), ValueError, "resolution: expected a finite value > 0"),
+    ("path-resolution-zero", lambda c: c.checker.check_path(np.stack([Q0, Q1]), 0), ValueError, "resolution: expected a finite value >= 0.0001 rad"),
     ("first-invalid-resolution", lambda c: c.checker.first_invalid_segment(np.stack([Q0, Q1]), -1), ValueError, "resolution"),
     ("checker-args", lambda c: simpnet.CollisionChecker(None, c.scene), TypeError, "robot: simpnet._core.Robot"),
     # ---- Motion helpers
     ("cost-empty", lambda c: simpnet.path_cost(np.zeros((0, 6))), ValueError, r"path: expected shape \(N >= 1, M\)"),
     ("length-nan", lambda c: simpnet.path_length(np.array([[NAN]])), ValueError, "path: expected finite"),
     ("interpolate-resolution-zero", lambda c: simpnet.interpolate_path(np.zeros((2, 6)), 0.0), ValueError,
-     "resolution: expected a finite value > 0"),
+     "resolution: expected a finite value >= 0.0001 rad"),
     ("interpolate-hostile", lambda c: simpnet.interpolate_path(np.array([[0.0], [1e6]]), 1e-6), ValueError,
-     "resolution: 1e-06 needs more than"),
+     "resolution: expected a finite value >= 0.0001 rad, got 1e-06"),
     ("segment-steps-nan", lambda c: simpnet.segment_steps(NAN, 0.05), ValueError, "length: expected a finite value >= 0"),
     ("segment-steps-negative", lambda c: simpnet.segment_steps(-1.0, 0.05), ValueError, "length: expected"),
-    ("segment-steps-resolution", lambda c: simpnet.segment_steps(1.0, 0.0), ValueError, "resolution: expected a finite value > 0"),
+    ("segment-steps-resolution", lambda c: simpnet.segment_steps(1.0, 0.0), ValueError, "resolution: expected a finite value >= 0.0001 rad"),
     ("contract-resolution", lambda c: _core.contract_path(c.checker, np.stack([Q0, Q1]), 0.0), ValueError, "resolution"),
     ("contract-shape", lambda c: _core.contract_path(c.checker, np.zeros((2, 3))), ValueError, "path: expected shape"),
     ("drop-invalid-shape", lambda c: _core.drop_invalid_states(c.checker, np.zeros((0, 6))), ValueError, "path: expected shape"),
@@ -261,17 +261,17 @@ CASES = [
     ("plan-goal-inf", lambda c: plan(c, goal=np.full(6, INF)), ValueError, "goal: expected finite"),
     ("plan-goal-out-of-bounds", lambda c: plan(c, goal=Q1 + [10, 0, 0, 0, 0, 0]), ValueError, "goal: expected a configuration inside"),
     ("plan-start-str", lambda c: plan(c, start="home"), ValueError, "start: expected an array of numbers"),
-    ("plan-time-limit-zero", lambda c: plan(c, time_limit=0), ValueError, "time_limit: expected a finite number > 0"),
-    ("plan-time-limit-negative", lambda c: plan(c, time_limit=-1.0), ValueError, "time_limit: expected a finite number > 0"),
+    ("plan-time-limit-zero", lambda c: plan(c, time_limit=0), ValueError, "time_limit: expected a finite value > 0"),
+    ("plan-time-limit-negative", lambda c: plan(c, time_limit=-1.0), ValueError, "time_limit: expected a finite value > 0"),
     ("plan-time-limit-nan", lambda c: plan(c, time_limit=NAN), ValueError, "time_limit"),
     ("plan-time-limit-inf", lambda c: plan(c, time_limit=INF), ValueError, "time_limit"),
     ("plan-time-limit-str", lambda c: plan(c, time_limit="5"), ValueError, "time_limit"),
     ("plan-time-limit-bool", lambda c: plan(c, time_limit=True), ValueError, "time_limit"),
-    ("plan-seed-negative", lambda c: plan(c, seed=-1), ValueError, r"seed: expected None or an integer in \[0, 2\*\*32\)"),
+    ("plan-seed-negative", lambda c: plan(c, seed=-1), ValueError, r"seed: expected an integer in \[0, 4294967295\]"),
     ("plan-seed-huge", lambda c: plan(c, seed=2**32), ValueError, "seed: expected"),
     ("plan-seed-float", lambda c: plan(c, seed=1.5), ValueError, "seed: expected"),
-    ("plan-resolution-zero", lambda c: plan(c, resolution=0.0), ValueError, "resolution: expected a finite value > 0"),
-    ("plan-resolution-negative", lambda c: plan(c, resolution=-0.05), ValueError, "resolution: expected a finite value > 0"),
+    ("plan-resolution-zero", lambda c: plan(c, resolution=0.0), ValueError, "resolution: expected a finite value >= 0.0001 rad"),
+    ("plan-resolution-negative", lambda c: plan(c, resolution=-0.05), ValueError, "resolution: expected a finite value >= 0.0001 rad"),
     ("plan-resolution-nan", lambda c: plan(c, resolution=NAN), ValueError, "resolution"),
     ("plan-range-negative", lambda c: plan(c, range=-1.0), ValueError, "range: expected a finite value >= 0"),
     ("plan-range-bitstar", lambda c: plan(c, planner="bit-star", range=0.5), ValueError, "range: bit-star has no range"),
@@ -315,7 +315,7 @@ CASES = [
     ("neural-unknown-planner", lambda c: neural.plan_neural(c.checker, Q0, Q1, planner="rrt-connect"), ValueError,
      "planner: expected one of"),
     ("neural-unknown-option", lambda c: neural.plan_neural(c.checker, Q0, Q1, model=c.tmp / "m.pt", steps=3),
-     ValueError, "unknown option"),
+     ValueError, "steps: not an option of NeuralPlannerOptions"),
     ("neural-missing-model", lambda c: neural.plan_neural(c.checker, Q0, Q1, model=c.tmp / "none.pt"),
      FileNotFoundError, "model: no sampler file"),
     ("neural-seed", lambda c: neural.plan_neural(c.checker, Q0, Q1, model=c.tmp / "m.pt", seed=-3), ValueError, "seed"),
@@ -512,7 +512,7 @@ def test_an_end_in_collision_or_out_of_bounds_is_a_status(ctx):
     assert plan(ctx, goal=inside_floor).status == "invalid_goal"
     out = Q0 + [0, 0, 0, 0, 0, 10.0]  # start outside the bounds: a status, not an error
     assert plan(ctx, start=out).status == "invalid_start"
-    assert not ctx.checker.is_valid(out) and not ctx.checker.check_motion(out, Q1, 1e-9)
+    assert not ctx.checker.is_valid(out) and not ctx.checker.check_motion(out, Q1, 1e-4)
 
 
 def test_empty_scenes_work(ctx):
@@ -522,9 +522,9 @@ def test_empty_scenes_work(ctx):
     assert workspaces.network_boxes(empty).shape == (0, 6)
     r = simpnet.plan(Q0, Q1, empty, "rrt-connect", time_limit=2.0, seed=1)
     assert r.success and ctx.empty.check_path(r.path)
-    r, message = _core.plan_neural(ctx.empty, Q0, Q1, lambda f, q, t, o, m, s: t, feature_kind="none",
+    r = _core.plan_neural(ctx.empty, Q0, Q1, lambda f, q, t, o, m, s: t, feature_kind="none",
                                    try_direct=False, seed=1)
-    assert r.success and message == ""
+    assert r.success and r.message == ""
 
 
 def test_huge_but_finite_time_limit_is_not_an_instant_timeout(ctx):

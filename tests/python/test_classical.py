@@ -234,9 +234,3 @@ def test_options_struct():
         "rrt-connect", 5.0, None, 0.05, True, 0.0, 0)
     options.seed = 3
     assert options.seed == 3 and "rrt-connect" in repr(options)
-
-
-def test_neural_planner_without_module(checker, monkeypatch):
-    monkeypatch.setitem(sys.modules, "simpnet.neural", None)
-    with pytest.raises(NotImplementedError, match="neural"):
-        simpnet.plan(START, GOAL, checker, "simpnet")

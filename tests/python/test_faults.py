@@ -85,15 +85,15 @@ SAMPLER_FAULTS = [
 
 @pytest.mark.parametrize("name, sampler, code, text", SAMPLER_FAULTS, ids=[f[0] for f in SAMPLER_FAULTS])
 def test_a_failing_sampler_ends_the_plan_with_a_status(pillar, name, sampler, code, text):
-    r, message = _core.plan_neural(pillar, Q0, Q1, sampler, feature_kind="full", try_direct=False,
+    r = _core.plan_neural(pillar, Q0, Q1, sampler, feature_kind="full", try_direct=False,
                                    seed=1, time_limit=5.0)
     assert r.status == "failed" and not r.success
     assert r.stats["sampler_error"] == code
-    assert text in message
+    assert text in r.message
     assert r.path.shape == (0, 6)
     # The process is healthy: the same checker plans normally right after.
-    ok, message = _core.plan_neural(pillar, Q0, Q1, toward, feature_kind="full", seed=1, time_limit=5.0)
-    assert ok.success and message == "" and pillar.check_path(ok.path)
+    ok = _core.plan_neural(pillar, Q0, Q1, toward, feature_kind="full", seed=1, time_limit=5.0)
+    assert ok.success and ok.message == "" and pillar.check_path(ok.path)
 
 
 @pytest.mark.parametrize("interruption", [KeyboardInterrupt, SystemExit, GeneratorExit])
@@ -109,27 +109,27 @@ def test_an_interrupted_sampler_interrupts_the_caller(pillar, interruption, good
         _core.plan_neural(pillar, Q0, Q1, sampler, feature_kind="full", try_direct=False, seed=1,
                           time_limit=5.0)
     assert sampler.calls == good + 1  # ended at the interrupted call
-    ok, message = _core.plan_neural(pillar, Q0, Q1, toward, feature_kind="full", seed=1, time_limit=5.0)
-    assert ok.success and message == ""
+    ok = _core.plan_neural(pillar, Q0, Q1, toward, feature_kind="full", seed=1, time_limit=5.0)
+    assert ok.success and ok.message == ""
 
 
 def test_wild_but_finite_proposals_are_only_bad_states(pillar):
     """1e30 rad is finite: the planner must treat it as an invalid state (not overflow the step
     count of a motion check, nor raise), and end with a status."""
-    r, message = _core.plan_neural(pillar, Q0, Q1, lambda f, q, *a: np.full_like(q, 1e30),
+    r = _core.plan_neural(pillar, Q0, Q1, lambda f, q, *a: np.full_like(q, 1e30),
                                    feature_kind="none", try_direct=False, max_steps=20,
                                    replan_attempts=1, seed=2, time_limit=5.0)
-    assert r.status == "failed" and message == "" and r.stats["sampler_error"] == 0
-    r, message = _core.plan_neural(pillar, Q0, Q1, lambda f, q, *a: np.full_like(q, -3e38),
+    assert r.status == "failed" and r.message == "" and r.stats["sampler_error"] == 0
+    r = _core.plan_neural(pillar, Q0, Q1, lambda f, q, *a: np.full_like(q, -3e38),
                                    feature_kind="none", try_direct=False, max_steps=20, seed=2,
                                    time_limit=5.0, fallback=True, fallback_time=2.0)
     assert r.success and pillar.check_path(r.path)  # the fallback joined what the sampler could not
 
 
 def test_a_hanging_sampler_is_cut_off_by_the_time_limit(pillar):
-    r, message = _core.plan_neural(pillar, Q0, Q1, hang, feature_kind="none", try_direct=False,
+    r = _core.plan_neural(pillar, Q0, Q1, hang, feature_kind="none", try_direct=False,
                                    seed=3, time_limit=0.2, max_steps=10**6)
-    assert r.status == "timeout" and message == ""
+    assert r.status == "timeout" and r.message == ""
     # Overrun by at most one sampler call (0.4 s), plus scheduling slack.
     assert 0.2 <= r.planning_time < 0.2 + 0.4 + 0.5
 
@@ -144,11 +144,11 @@ def test_sampler_faults_from_8_threads_leave_the_process_healthy(pillar):
 
     with ThreadPoolExecutor(8) as pool:
         results = list(pool.map(run, range(32)))
-    for i, (r, message) in enumerate(results):
+    for i, r in enumerate(results):
         if i % 4 == 3:
-            assert r.success and message == ""
+            assert r.success and r.message == ""
         else:
-            assert r.status == "failed" and r.stats["sampler_error"] == [1, 2, 3][i % 4] and message
+            assert r.status == "failed" and r.stats["sampler_error"] == [1, 2, 3][i % 4] and r.message
     assert threading.active_count() == threads_before
 
 

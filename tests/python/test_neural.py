@@ -135,7 +135,7 @@ class CountObstacles(nn.Module):
 
 def save(tmp_path, module, planner="simpnet", feature_kind=None, dof=6, name=None, **meta):
     meta_obj = neural.SamplerMetadata(planner=planner,
-                                      feature_kind=feature_kind or neural.NEURAL_PLANNERS[planner],
+                                      feature_kind=feature_kind or simpnet.planners.REGISTRY[planner].feature_kind,
                                       dof=dof, robot="ur5e", **meta)
     path = tmp_path / (name or f"{type(module).__name__}-{planner}-{meta_obj.feature_kind}-{dof}.pt")
     return neural.save_sampler(module, path, meta_obj)
@@ -253,10 +253,10 @@ def test_sampler_output_validation(tmp_path):
             np.zeros((1, 6), np.float32), np.zeros((1, 0, 6), np.float32), np.zeros((1, 0), bool))
     with pytest.raises(neural.SamplerOutputError, match="non-finite") as e:
         neural.TorchSampler(save(tmp_path, ReturnsNaN()))(*args)
-    assert e.value.sampler_error == 2
+    assert e.value.sampler_error == _core.SamplerErrorKind.NonFinite and int(e.value.sampler_error) == 2
     with pytest.raises(neural.SamplerOutputError, match="shape") as e:
         neural.TorchSampler(save(tmp_path, WrongShape()))(*args)
-    assert e.value.sampler_error == 3
+    assert e.value.sampler_error == _core.SamplerErrorKind.BadShape and int(e.value.sampler_error) == 3
 
 
 def test_seeded_calls_repeat_and_restore_the_global_generator(tmp_path):
@@ -306,14 +306,27 @@ def test_direct_segment_and_relaxed_and_mpnet_planners(tmp_path, open_checker):
         assert open_checker.check_path(r.path)
 
 
-def test_network_sees_the_non_furniture_boxes_padded(tmp_path, open_checker):
+def test_network_sees_the_obstacles_it_is_given_padded(tmp_path, open_checker):
     module = torch.jit.script(CountObstacles())
     meta = neural.SamplerMetadata(planner="mpnet", feature_kind="none", dof=6, max_obstacles=7)
     s = neural.TorchSampler(module, metadata=meta)
+    # The paper's view of its workspaces (furniture hidden) is the caller's explicit choice.
+    paper_view = simpnet.workspaces.network_boxes(open_checker.scene)
     r = neural.plan_neural(open_checker, arm(-1.0), arm(-0.8), planner="mpnet", model=s,
-                           try_direct=False)
+                           try_direct=False, obstacles=paper_view)
     assert r.success
     assert module.seen.tolist() == [4.0, 7.0]  # 4 table objects, furniture hidden, 7 slots
+    # By default the network sees every obstacle: a user box named like furniture is not hidden.
+    scene = simpnet.Scene()
+    scene.add_box([2.0, 2.0, 0.5], [0.1, 0.1, 0.1], name="wall")
+    checker = simpnet.CollisionChecker(simpnet.Robot.ur5e(), scene)
+    neural.plan_neural(checker, arm(-1.0), arm(-0.8), planner="mpnet", model=s, try_direct=False)
+    assert module.seen.tolist() == [1.0, 7.0]
+    # A shape the network cannot read is an error, not silently left out.
+    scene.add_cylinder([2.0, -2.0, 0.5], 0.1, 0.3)
+    with pytest.raises(ValueError, match="network reads axis-aligned boxes"):
+        neural.plan_neural(simpnet.CollisionChecker(simpnet.Robot.ur5e(), scene), arm(-1.0), arm(-0.8),
+                           planner="mpnet", model=s)
     r = neural.plan_neural(open_checker, arm(-1.0), arm(-0.8), planner="mpnet", model=s,
                            try_direct=False, obstacles=np.zeros((0, 6)))
     assert module.seen.tolist() == [0.0, 7.0]
@@ -341,9 +354,9 @@ def test_replanning_repairs_a_segment_through_a_box(pillar_checker):
         return step[None].astype(np.float32)
 
     assert not pillar_checker.check_motion(arm(-1.0), arm(0.6))
-    r, message = _core.plan_neural(pillar_checker, arm(-1.0), arm(1.0), sampler,
+    r = _core.plan_neural(pillar_checker, arm(-1.0), arm(1.0), sampler,
                                    feature_kind="relaxed", try_direct=False, seed=2)
-    assert message == ""
+    assert r.message == ""
     assert r.status == "solved"
     assert r.stats["replans"] >= 1
     assert pillar_checker.check_path(r.path, 0.05)
@@ -376,9 +389,9 @@ def test_python_callable_errors(open_checker):
     def wrong_type(*args):
         return "nope"
 
-    r, message = _core.plan_neural(open_checker, arm(-1.0), arm(1.0, -1.5), wrong_type,
+    r = _core.plan_neural(open_checker, arm(-1.0), arm(1.0, -1.5), wrong_type,
                                    feature_kind="none", try_direct=False)
-    assert r.status == "failed" and r.stats["sampler_error"] == 3 and "sampler output" in message
+    assert r.status == "failed" and r.stats["sampler_error"] == 3 and "sampler output" in r.message
     with pytest.raises(ValueError, match="sampler"):
         _core.plan_neural(open_checker, arm(-1.0), arm(1.0), 3, feature_kind="none")
 
@@ -410,7 +423,7 @@ def test_endpoint_statuses(tmp_path, pillar_checker):
 def test_misuse_raises(tmp_path, open_checker, monkeypatch):
     path = save(tmp_path, StepToward())
     start, goal = arm(-1.0), arm(1.0)
-    with pytest.raises(ValueError, match="unknown option"):
+    with pytest.raises(ValueError, match="not an option of NeuralPlannerOptions"):
         neural.plan_neural(open_checker, start, goal, model=path, max_step=3)
     with pytest.raises(ValueError, match="planner"):
         neural.plan_neural(open_checker, start, goal, planner="rrt-connect", model=path)
@@ -440,7 +453,7 @@ def test_misuse_raises(tmp_path, open_checker, monkeypatch):
         neural.plan_neural(open_checker, np.zeros(5), goal, model=path)
     with pytest.raises(FileNotFoundError, match="model"):
         neural.plan_neural(open_checker, start, goal, model=tmp_path / "nothing.pt")
-    monkeypatch.setattr(neural, "MODEL_DIRS", (tmp_path / "pkg" / "models",))
+    monkeypatch.setattr(simpnet.planners, "MODEL_DIRS", (tmp_path / "pkg" / "models",))
     with pytest.raises(FileNotFoundError, match="no shipped model for planner 'simpnet'"):
         neural.plan_neural(open_checker, start, goal)
 

@@ -86,13 +86,13 @@ def test_neural_paths_keep_the_contract(world, data):
     start, goal = queries[data.draw(st.integers(0, len(queries) - 1), label="query")]
     resolution = data.draw(st.sampled_from([0.03, 0.05, 0.08]), label="resolution")
     kind = data.draw(st.sampled_from(["full", "relaxed", "none"]), label="feature_kind")
-    r, message = _core.plan_neural(
+    r = _core.plan_neural(
         checker, start, goal, step_sampler(data.draw(st.floats(0.2, 0.9), label="fraction")),
         feature_kind=kind, time_limit=2.0, seed=data.draw(st.integers(0, 2**32 - 1), label="seed"),
         resolution=resolution, max_steps=60, proposals=data.draw(st.integers(1, 3), label="k"),
         try_direct=data.draw(st.booleans(), label="try_direct"),
         fallback=data.draw(st.booleans(), label="fallback"), fallback_time=0.5)
-    assert message == ""
+    assert r.message == ""
     if r.success:
         assert_path_contract(checker, r.path, start, goal, resolution)
     else:
@@ -145,9 +145,9 @@ def test_the_same_seed_gives_the_same_path(world, data):
     assert c.status == d.status
     np.testing.assert_array_equal(c.path, d.path)
     sampler = step_sampler()
-    e, _ = _core.plan_neural(checker, start, goal, sampler, feature_kind="none", seed=seed,
+    e = _core.plan_neural(checker, start, goal, sampler, feature_kind="none", seed=seed,
                              max_steps=40, try_direct=False, time_limit=30.0)
-    f, _ = _core.plan_neural(checker, start, goal, sampler, feature_kind="none", seed=seed,
+    f = _core.plan_neural(checker, start, goal, sampler, feature_kind="none", seed=seed,
                              max_steps=40, try_direct=False, time_limit=30.0)
     assert e.status == f.status
     np.testing.assert_array_equal(e.path, f.path)
@@ -188,9 +188,9 @@ def test_neural_plans_from_8_threads_equal_one_thread(world):
 
     def solve(i):
         start, goal = queries[i]
-        r, message = _core.plan_neural(checker, start, goal, sampler, feature_kind="full", seed=i,
+        r = _core.plan_neural(checker, start, goal, sampler, feature_kind="full", seed=i,
                                        max_steps=40, try_direct=False, time_limit=20.0)
-        return r.status, r.path, message
+        return r.status, r.path, r.message
 
     serial = [solve(i) for i in range(16)]
     with ThreadPoolExecutor(THREADS) as pool:

@@ -30,9 +30,12 @@ struct NeuralPlannerOptions {
   /// and, after the last replanning round, every segment that still collides.
   bool fallback = false;
   double fallback_time = 1.0;
-  /// Proposals per sampler call (batch k). With k > 1 the planner keeps the valid proposal
-  /// nearest the target (the first proposal when none is valid).
+  /// Proposals per sampler call (batch k, 1..kMaxProposals). With k > 1 the planner keeps the
+  /// valid proposal nearest the target (the first proposal when none is valid).
   int proposals = 1;
+  /// The largest batch `proposals` accepts: the sampler's input buffers grow with it (10**6
+  /// would mean about 10 GB), and past a few dozen extra proposals stop paying.
+  static constexpr int kMaxProposals = 1024;
   /// Wall-clock budget of the whole call (> 0 s); checked after every sampler call, so a slow
   /// sampler overruns it by at most one call.
   double time_limit = 5.0;
@@ -54,7 +57,7 @@ void validate(const NeuralPlannerOptions& options);
 /// options, more boxes than the sampler's max_obstacles()). Outcomes are statuses: Solved (the
 /// path passes check_path at options.resolution), InvalidStart / InvalidGoal, Timeout (the
 /// budget ran out), Failed (no valid path after every replanning round, or the sampler failed:
-/// then stats["sampler_error"] is SamplerError::code() and `message`, when given, says why).
+/// then stats["sampler_error"] is SamplerError::code() and PlanResult::message says why).
 ///
 /// Stats, besides PlanCall's collision_checks and motion_checks: "steps" (states appended to
 /// the chains), "network_calls" (sampler calls), "samples" (proposals received), "replans"
@@ -63,7 +66,6 @@ void validate(const NeuralPlannerOptions& options);
 /// the code), "sampler_time" (s spent inside the sampler).
 /// Thread-safe as far as the sampler is: the planner shares nothing else but the checker.
 PlanResult plan_neural(const CollisionChecker& checker, const Config& start, const Config& goal,
-                       Sampler& sampler, const NeuralPlannerOptions& options = {},
-                       std::string* message = nullptr);
+                       Sampler& sampler, const NeuralPlannerOptions& options = {});
 
 }  // namespace simpnet

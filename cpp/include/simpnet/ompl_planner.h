@@ -58,6 +58,11 @@ struct ClassicalPlannerOptions {
 /// The planner names plan_classical accepts, in the order listed above.
 const std::vector<std::string>& classical_planner_names();
 
+/// Throws std::invalid_argument naming the field unless every option is in range: a known
+/// planner, time_limit > 0, resolution >= kMinResolution, range finite >= 0 (0 for planners
+/// without one), a known log level. plan_classical calls it; bindings need not check again.
+void validate(const ClassicalPlannerOptions& options);
+
 /// Plans from `start` to `goal` with an OMPL planner. Misuse throws std::invalid_argument:
 /// wrong shapes or non-finite values, a goal outside the bounds, time_limit or resolution not
 /// > 0, an unknown planner (the message lists the valid names), an option the planner does not

@@ -24,6 +24,9 @@ struct PlanResult {
   /// Planner statistics. Always present: "collision_checks" (states checked),
   /// "motion_checks". Planners add their own ("samples", "network_calls", "replans", ...).
   std::map<std::string, double> stats;
+  /// Why the planner gave this status, when it has more to say than the status (e.g. what the
+  /// sampler did wrong: then stats["sampler_error"] holds the SamplerError kind); else empty.
+  std::string message;
 
   bool success() const { return status == PlanStatus::Solved; }
 };

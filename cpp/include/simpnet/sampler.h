@@ -9,6 +9,11 @@
 
 namespace simpnet {
 
+/// Bounds on the sizes a sampler file may declare (every size read from a file is checked
+/// against them before anything is allocated): box slots and joints.
+constexpr int kMaxSamplerObstacles = 4096;
+constexpr int kMaxSamplerDof = 64;
+
 /// One sampler call: a batch of `batch` rows, all float32 except the mask, row-major, owned by
 /// the caller and valid for the duration of propose().
 struct SamplerQuery {

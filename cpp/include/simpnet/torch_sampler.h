@@ -12,7 +12,7 @@ namespace simpnet {
 
 /// The simpnet.json metadata of a sampler file.
 struct SamplerFileMetadata {
-  std::string planner;           ///< simpnet | simpnet-relaxedfk | mpnet | kg-planner
+  std::string planner;           ///< the planner it was trained for (simpnet.planners)
   FeatureKind feature_kind = FeatureKind::Full;
   int dof = 0;
   std::string robot;             ///< "" = not declared
