@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 import simpnet
-from simpnet import workspaces
+from simpnet import planners, workspaces
 from simpnet.neural import replan_resolutions_for
 
 #: Collision-check resolution (rad) every planner plans at and every path is re-checked at
@@ -48,8 +48,9 @@ def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: floa
     robot = simpnet.Robot.ur5e()
     scene = workspaces.generate("complex", seed)
     checker = simpnet.CollisionChecker(robot, scene)
+    seen = workspaces.network_boxes(scene)  # the paper's view: furniture is not shown to the network
     print(f"UR5e ({robot.dof} joints) in unseen complex workspace seed {seed}: "
-          f"{len(scene)} obstacles, {len(workspaces.network_boxes(scene))} seen by the network")
+          f"{len(scene)} obstacles, {len(seen)} seen by the network")
 
     candidates = workspaces.sample_queries(robot, scene, max(CANDIDATES, queries), seed=seed, checker=checker)
     hard = workspaces.hard_mask(checker, candidates)
@@ -63,10 +64,12 @@ def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: floa
         start, goal = candidates[i]
         results = {}
         for name, (planner, options) in PLANNERS.items():
+            if planners.REGISTRY[planner].neural:
+                options = {**options, "obstacles": seen}
             try:
                 results[name] = simpnet.plan(start, goal, checker, planner=planner,
                                              time_limit=time_limit, seed=k, **options)
-            except (FileNotFoundError, NotImplementedError) as err:
+            except FileNotFoundError as err:
                 print(f"  {name} skipped: {err}")
                 return 1
             r = results[name]

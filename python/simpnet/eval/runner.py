@@ -33,6 +33,7 @@ import numpy as np
 from simpnet import _core
 from simpnet.eval.suites import Environment, load_suite
 from simpnet.neural import replan_resolutions_for
+from simpnet.workspaces import network_boxes
 
 __all__ = [
     "DEFAULT_VARIANTS",
@@ -452,6 +453,7 @@ def run_eval(suite: str | os.PathLike = "paper", *, quick: bool = False,
         options: dict[str, Any] = {"resolution": config.plan_resolution, **dict(v.options)}
         if v.neural:
             options["replan_resolutions"] = config.replan_resolutions()
+            options["obstacles"] = network_boxes(env.query_set.scene).tolist()  # the paper's view
         want = (vid, v.planner, model[1] if model else None, round(float(time_limit), 12))
         qs = env.query_set
         todo = [(i, qs.queries[i, 0].tolist(), qs.queries[i, 1].tolist(), bool(qs.hard[i]))
