@@ -52,7 +52,8 @@ def main() -> None:
             res = []
             for i, (checker, start, goal, hard) in enumerate(problems[family]):
                 r = simpnet.plan(start, goal, checker, planner=meta.planner, model=f"models/{name}.pt",
-                                 time_limit=args.time_limit, seed=i)
+                                 time_limit=args.time_limit, seed=i,
+                                 obstacles=workspaces.network_boxes(checker.scene))
                 res.append((r.success, r.success and checker.check_path(r.path, 0.01), r.planning_time, hard))
             succ = float(np.mean([x[0] for x in res]))
             hard = [x for x in res if x[3]]

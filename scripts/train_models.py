@@ -37,9 +37,10 @@ def planning_check(model: Path, planner: str, families: list[str]) -> dict:
             checker = simpnet.CollisionChecker(robot, scene)
             queries = workspaces.sample_queries(robot, scene, per, seed=seed, checker=checker)
             hard = workspaces.hard_mask(checker, queries)
+            seen = workspaces.network_boxes(scene)  # the paper's view: furniture hidden
             for i, (start, goal) in enumerate(queries):
                 r = simpnet.plan(start, goal, checker, planner=planner, model=str(model),
-                                 time_limit=5.0, seed=i)
+                                 time_limit=5.0, seed=i, obstacles=seen)
                 rows.append({"family": family, "hard": bool(hard[i]), "success": r.success,
                              "fine": bool(r.success and checker.check_path(r.path, 0.01)),
                              "time": r.planning_time, "cost": r.cost if r.success else None})

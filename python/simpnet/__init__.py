@@ -17,7 +17,7 @@ from simpnet._core import (
 )
 from simpnet.planning import PLANNERS, plan
 from simpnet.scene import Scene
-from simpnet import workspaces
+from simpnet import planners, workspaces
 
 __all__ = [
     "CollisionChecker",

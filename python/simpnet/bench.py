@@ -49,10 +49,13 @@ def run_bench(planners: Sequence[str] = ("simpnet", "rrt-connect"),
                 problems.append((checker, start, goal, workspaces.is_hard(checker, start, goal, resolution)))
         for planner in planners:
             rows = []
+            neural = simpnet.planners.spec(planner).neural
             for i, (checker, start, goal, hard) in enumerate(problems):
+                # The paper's workspaces: the network sees every box but the furniture.
+                seen = {"obstacles": workspaces.network_boxes(checker.scene)} if neural else {}
                 wall = time.perf_counter()
                 r = simpnet.plan(start, goal, checker, planner=planner, time_limit=time_limit,
-                                 seed=i, resolution=resolution)
+                                 seed=i, resolution=resolution, **seen)
                 wall = time.perf_counter() - wall
                 rows.append((r.success, r.planning_time, wall, r.cost, r.stats.get("collision_checks", 0), hard))
             ok = [row for row in rows if row[0]]

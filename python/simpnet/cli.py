@@ -1,15 +1,45 @@
-"""The ``simpnet`` command line."""
+"""The ``simpnet`` command line (typer; the one CLI framework of the package).
+
+Errors a user can fix (a bad argument, a missing file, a file that would be overwritten) print
+``error: <message>`` and exit with status 2; ``simpnet --debug ...`` shows the traceback
+instead. DDP training runs the same command under torchrun:
+``torchrun --standalone --nproc_per_node=N -m simpnet.cli train CONFIG``.
+"""
 
 from __future__ import annotations
 
 import json
+import os
+import sys
 from pathlib import Path
 from typing import List, Optional
 
 import typer
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="SIMPNet: learned and classical motion planning for robot arms.")
+_STATE = {"debug": False}
+
+
+@app.callback()
+def _options(debug: bool = typer.Option(False, "--debug", help="Show tracebacks of errors.")) -> None:
+    _STATE["debug"] = debug
+
+
+def _writable(path: Path, force: bool, option: str) -> Path:
+    """``path`` when a command may write there: its folder exists and, unless ``force``, the file
+    does not (checked before the work, so nothing is computed only to be refused)."""
+    if path.is_dir():
+        raise ValueError(f"{option}: {str(path)!r} is a folder; expected a file path")
+    if not path.parent.is_dir():
+        raise FileNotFoundError(f"{option}: the folder {str(path.parent)!r} does not exist")
+    if path.exists() and not force:
+        raise FileExistsError(f"{option}: {str(path)!r} exists; pass --force to overwrite it")
+    return path
+
+
+def _rank0() -> bool:
+    return int(os.environ.get("RANK", "0")) == 0
 
 
 @app.command()
@@ -66,12 +96,17 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
          time_limit: float = typer.Option(5.0, help="Time limit (s)."),
          plan_seed: Optional[int] = typer.Option(None, "--plan-seed", help="Planner seed."),
          output: Optional[Path] = typer.Option(None, help="Write the path: .json or .csv."),
-         picture: Optional[Path] = typer.Option(None, help="Write a picture of the plan (.png).")) -> None:
+         picture: Optional[Path] = typer.Option(None, help="Write a picture of the plan (.png)."),
+         force: bool = typer.Option(False, help="Overwrite --output / --picture if they exist.")) -> None:
     """Plan one query and print (or save) the result."""
     import numpy as np
 
     import simpnet
     from simpnet import workspaces
+
+    for target, option in ((output, "--output"), (picture, "--picture")):
+        if target is not None:
+            _writable(target, force, option)
 
     def parse(text: str, name: str) -> np.ndarray:
         try:
@@ -80,14 +115,19 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
             raise typer.BadParameter(f"expected comma-separated numbers, got {text!r}", param_hint=name)
 
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
+    # A generated workspace is the paper's: its network does not see the furniture.
+    seen = ({"obstacles": workspaces.network_boxes(world)}
+            if simpnet.planners.spec(planner).neural and not scene else {})
+    robot = simpnet.Robot.ur5e()
     result = simpnet.plan(parse(start, "--start"), parse(goal, "--goal"), world, planner=planner,
-                          model=str(model) if model else None, time_limit=time_limit, seed=plan_seed)
+                          robot=robot, model=str(model) if model else None, time_limit=time_limit,
+                          seed=plan_seed, **seen)
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}
     typer.echo(json.dumps(summary, indent=1))
     if output and result.success:
         if output.suffix == ".csv":
-            np.savetxt(output, result.path, delimiter=",", header=",".join(simpnet.Robot.ur5e().joint_names))
+            np.savetxt(output, result.path, delimiter=",", header=",".join(robot.joint_names))
         else:
             output.write_text(json.dumps(dict(summary, path=result.path.tolist()), indent=1))
     if picture and result.success:
@@ -98,32 +138,42 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
 
 
 @app.command()
-def train(config: Path = typer.Argument(..., help="TOML training config (configs/*.toml)."),
+def train(config: Optional[Path] = typer.Argument(None, help="TOML training config (configs/*.toml); "
+                                                               "optional with --smoke."),
           smoke: bool = typer.Option(False, help="A tiny run (seconds), e.g. for CI."),
           out_dir: Optional[Path] = typer.Option(None, help="Output folder (default: the config's out_dir)."),
           device: Optional[str] = typer.Option(None, help="auto | cpu | cuda | cuda:N."),
-          export_to: Optional[Path] = typer.Option(None, "--export", help="Also export the best checkpoint here.")) -> None:
-    """Train a sampler network (also runs unchanged under torchrun for DDP)."""
-    from simpnet.learn import export as export_model, train as run_train
+          export_to: Optional[Path] = typer.Option(None, "--export", help="Also export the best checkpoint here."),
+          force: bool = typer.Option(False, help="Let --export replace an existing sampler file.")) -> None:
+    """Train a sampler network; prints a JSON summary (runs unchanged under torchrun for DDP)."""
+    from simpnet.learn import Config, export as export_model, train as run_train
+    from simpnet.learn.export import check_export_target
 
-    result = run_train(config, smoke=smoke, out_dir=out_dir, device=device)
-    typer.echo(f"best epoch {result.best_epoch}: validation loss {result.best_val_loss:.5f}; "
-               f"{result.epochs_run} epochs, {result.samples_per_s:.0f} samples/s; "
-               f"checkpoint {result.best_checkpoint}")
-    if export_to is not None and result.world_size >= 1:
-        import os
-
-        if int(os.environ.get("RANK", "0")) == 0:
-            typer.echo(f"exported {export_model(result.best_checkpoint, export_to)}")
+    if config is None and not smoke:
+        raise ValueError("config: a TOML training config is required (or --smoke)")
+    if export_to is not None and _rank0():
+        # Refused before training, not after: never over a checkpoint, only over a sampler with --force.
+        check_export_target(Path(out_dir or ".") / "best.pt", export_to, overwrite=force)
+    result = run_train(config if config is not None else Config(), smoke=smoke, out_dir=out_dir, device=device)
+    if _rank0():
+        summary = {"out_dir": str(result.out_dir), "best_epoch": result.best_epoch,
+                   "best_val_loss": result.best_val_loss, "epochs_run": result.epochs_run,
+                   "stopped_early": result.stopped_early, "samples_per_s": round(result.samples_per_s, 1),
+                   "n_train": result.n_train, "n_val": result.n_val, "world_size": result.world_size,
+                   "best_checkpoint": str(result.best_checkpoint)}
+        if export_to is not None:
+            summary["exported"] = str(export_model(result.best_checkpoint, export_to, overwrite=force))
+        typer.echo(json.dumps(summary))
 
 
 @app.command()
 def export(checkpoint: Path = typer.Argument(..., help="A training checkpoint (best.pt)."),
-           out: Path = typer.Argument(..., help="The sampler file to write (.pt).")) -> None:
-    """Export a checkpoint as a TorchScript sampler (with a parity check)."""
+           out: Path = typer.Argument(..., help="The sampler file to write (.pt)."),
+           force: bool = typer.Option(False, help="Replace an existing sampler file.")) -> None:
+    """Export a checkpoint as a TorchScript sampler (parity-checked; never over a non-sampler)."""
     from simpnet.learn import export as export_model
 
-    typer.echo(f"exported {export_model(checkpoint, out)}")
+    typer.echo(f"exported {export_model(checkpoint, out, overwrite=force)}")
 
 
 @app.command()
@@ -146,14 +196,43 @@ def show(path_file: Optional[Path] = typer.Argument(None, help="A path file: pla
         typer.echo(f"wrote {written}")
 
 
-@app.command(name="eval", add_help_option=False,
-             context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
-def evaluate(ctx: typer.Context) -> None:
-    """Run the paper's evaluation protocol; write tables, JSON, OMPL logs and figures
-    (simpnet eval --help lists the options)."""
-    from simpnet.eval.__main__ import main as eval_main
+@app.command(name="eval")
+def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extended | a suite .json."),
+             quick: bool = typer.Option(False, help="5 queries per environment, few planners."),
+             planners: Optional[List[str]] = typer.Option(None, "--planner", help="Variant (repeat); default all."),
+             out: Path = typer.Option(Path("results"), help="Results root."),
+             workers: Optional[int] = typer.Option(None, help="Worker processes (default: all cores)."),
+             models: Optional[Path] = typer.Option(None, help="Folder of <planner>-<family>.pt models."),
+             resume: bool = typer.Option(True, help="Reuse the runs already in the folder."),
+             progress: bool = typer.Option(True, help="A progress bar on stderr."),
+             plan_resolution: Optional[float] = typer.Option(None, help="Planning resolution (rad)."),
+             validate_resolution: Optional[float] = typer.Option(None, help="Re-check resolution (rad)."),
+             neural_time_limit: Optional[float] = typer.Option(None, help="Neural time limit (s)."),
+             fixed_budget: Optional[float] = typer.Option(None, help="Fixed classical budget (s)."),
+             seed: Optional[int] = typer.Option(None, help="Base seed of every plan."),
+             doc: Optional[Path] = typer.Option(None, help="Also write the results document here."),
+             make_suites: Optional[Path] = typer.Option(None, metavar="DIR",
+                                                        help="Write the suite files to DIR and exit.")) -> None:
+    """Run the paper's evaluation protocol; write tables, JSON, OMPL logs and figures."""
+    from simpnet import eval as evaluation
 
-    raise typer.Exit(eval_main(list(ctx.args)))
+    if make_suites is not None:
+        for path in evaluation.make_suites(make_suites):
+            typer.echo(path)
+        return
+    given = {"plan_resolution": plan_resolution, "validate_resolution": validate_resolution,
+             "neural_time_limit": neural_time_limit, "fixed_budget": fixed_budget, "seed": seed}
+    config = evaluation.EvalConfig(**{k: v for k, v in given.items() if v is not None})
+    run_dir = evaluation.run_eval(suite, quick=quick, planners=planners or None, out_dir=out,
+                                  workers=workers, models_dir=models, resume=resume,
+                                  progress=progress, config=config)
+    if doc is not None:
+        import shlex
+
+        command = "simpnet eval " + " ".join(shlex.quote(a) for a in sys.argv[2:])
+        evaluation.write_results_doc([run_dir], doc, command=command)
+    typer.echo((run_dir / "tables.md").read_text(encoding="utf-8"))
+    typer.echo(f"results: {run_dir}")
 
 
 @app.command()
@@ -161,16 +240,25 @@ def bench(planners: List[str] = typer.Option(["simpnet", "rrt-connect"], "--plan
           families: List[str] = typer.Option(["simple", "complex"], "--family", help="Families (repeat)."),
           queries: int = typer.Option(20, help="Queries per workspace."),
           time_limit: float = typer.Option(5.0, help="Time limit per plan (s)."),
-          out: Path = typer.Option(Path("bench_planners.json"), help="JSON output.")) -> None:
+          out: Path = typer.Option(Path("bench_planners.json"), help="JSON output."),
+          force: bool = typer.Option(False, help="Overwrite --out if it exists.")) -> None:
     """End-to-end planner benchmark on seeded unseen workspaces (JSON out)."""
     from simpnet.bench import run_bench
 
+    _writable(out, force, "--out")
     report = run_bench(planners, families, queries=queries, time_limit=time_limit, out=out)
     typer.echo(f"wrote {out} (peak RSS {report['peak_rss_mib']:.0f} MiB)")
 
 
 def main() -> None:
-    app()
+    """The console script: runs the app; a user error prints one line and exits 2."""
+    try:
+        app()
+    except (ValueError, FileNotFoundError, FileExistsError) as err:
+        if _STATE["debug"]:
+            raise
+        typer.echo(f"error: {err}", err=True)
+        raise SystemExit(2) from None
 
 
 if __name__ == "__main__":

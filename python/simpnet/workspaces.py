@@ -23,19 +23,19 @@ Evaluation should run on identical problems every time: build a :class:`QuerySet
 
 from __future__ import annotations
 
-import json
 import math
-import numbers
-import os
-from dataclasses import dataclass, field
-from pathlib import Path
-from types import MappingProxyType
+from dataclasses import dataclass
 from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
 from simpnet import _core
-from simpnet._atomic import atomic_write_text, check_header, read_json
+from simpnet._validate import FAMILIES, _count, _family, _finite, _pair, _seed
+from simpnet.layout_facts import (FURNITURE, PAPER_UNSEEN_LAYOUT, RAISED_BOXES, SEEN_SEEDS,
+                                  TABLE_OBJECTS, TABLE_SLABS, WALL, _n_objects, is_seen)
+from simpnet.queries import (QUERY_REGION, QUERY_SET_FORMAT, QUERY_SET_VERSION,
+                             QuerySet, hard_mask, is_hard,
+                             query_joint_bounds, sample_queries)
 from simpnet.scene import Scene
 
 __all__ = [
@@ -63,57 +63,20 @@ __all__ = [
     "unseen_seeds",
 ]
 
-FAMILIES = ("simple", "complex")
 
-#: The ten training ("seen") workspaces of each family are the layouts of seeds 0..9.
-SEEN_SEEDS = tuple(range(10))
 
-#: Table slabs: name, centre, full extents (m).
-TABLE_SLABS = (
-    ("table_left", (0.0, 0.6, -0.075), (2.0, 1.2, 0.1)),
-    ("table_right", (0.0, -0.6, -0.075), (2.0, 1.2, 0.1)),
-)
 
-#: The four table objects, in placement order: name, full extents (L, W, H) in m.
-TABLE_OBJECTS = (
-    ("monitor", (0.30, 0.17, 0.10)),
-    ("desktop", (0.28, 0.28, 0.18)),
-    ("screwdriver_box", (0.28, 0.17, 0.24)),
-    ("container", (0.30, 0.17, 0.10)),
-)
 
-#: The complex family's fixed raised boxes, in the order ``n_objects`` adds them.
-RAISED_BOXES = (
-    ("desktop_1", (0.15, -0.45, 0.55), (0.28, 0.28, 0.18)),
-    ("desktop_2", (0.15, 0.55, 0.55), (0.28, 0.28, 0.18)),
-    ("container_2", (0.0, 0.0, 0.8), (0.30, 0.17, 0.10)),
-)
 
-WALL = ("wall", (-0.8, 0.0, 0.4), (0.5, 2.4, 1.0))
 
-#: Obstacle names that are furniture: present in every scene of the family, hidden from the network.
-FURNITURE = frozenset({"table_left", "table_right", "wall"})
 
-#: The unseen layout the authors used (table-object centres, x and y in m).
-PAPER_UNSEEN_LAYOUT: Mapping[str, tuple[float, float]] = MappingProxyType({
-    "monitor": (0.6, 0.6),
-    "desktop": (0.25, -0.7),
-    "screwdriver_box": (0.25, 0.6),
-    "container": (0.4, 0.0),
-})
 
-#: Where a query's tool point must lie: ((x_lo, x_hi), (y_lo, y_hi), (z_lo, z_hi)) in m.
-QUERY_REGION = ((0.1, 1.0), (-1.0, 1.0), (0.1, 1.0))
 
-QUERY_SET_FORMAT = "simpnet.query_set"
-QUERY_SET_VERSION = 1
 
 # Stream tags: layouts and queries of one seed draw from independent streams.
 _LAYOUT_STREAM = 0
-_QUERY_STREAM = 1
 _MAX_LAYOUT_ATTEMPTS = 1000
 _TRIES_PER_OBJECT = 200
-_QUERY_BATCH = 1024  # fixed, so sample_queries(n) is a prefix of sample_queries(m > n)
 _N_TABLE = len(TABLE_OBJECTS)
 _SIZES = dict(TABLE_OBJECTS)
 
@@ -147,9 +110,6 @@ class LayoutRules:
             object.__setattr__(self, name, value)
 
 
-def is_seen(seed: int) -> bool:
-    """True when ``seed`` is one of the ten training workspaces (:data:`SEEN_SEEDS`)."""
-    return _seed(seed) in SEEN_SEEDS
 
 
 def unseen_seeds(n: int, start: int = 1000) -> tuple[int, ...]:
@@ -239,206 +199,16 @@ def network_boxes(scene: _core.Scene) -> np.ndarray:
     return np.asarray(rows, dtype=np.float64).reshape(len(rows), 6)
 
 
-#: Where query configurations of the UR5e are drawn: its planning bounds, with shoulder_lift
-#: limited to [-pi, 0] (upper arm at or above the horizontal). With bounds of [-pi, pi], the
-#: states with shoulder_lift in (pi/2, pi] (upper arm tilted below the +x horizontal) form a
-#: C-space component of their own: reaching the rest means passing +-pi, which the bounds
-#: forbid, or swinging the upper arm down through the table. Queries with one end there have no
-#: solution at all (measured: every RRTConnect timeout on seen workspaces had shoulder_lift >
-#: 2.8), so they are not drawn.
-UR5E_QUERY_SHOULDER_LIFT = (-math.pi, 0.0)
 
 
-def query_joint_bounds(robot: _core.Robot) -> tuple[np.ndarray, np.ndarray]:
-    """(lower, upper) joint box that :func:`sample_queries` draws from by default: the robot's
-    planning bounds, and for the UR5e :data:`UR5E_QUERY_SHOULDER_LIFT` on shoulder_lift_joint."""
-    lower = np.array(robot.lower, dtype=np.float64)
-    upper = np.array(robot.upper, dtype=np.float64)
-    if robot.name == "ur5e" and "shoulder_lift_joint" in robot.joint_names:
-        j = robot.joint_names.index("shoulder_lift_joint")
-        lower[j] = max(lower[j], UR5E_QUERY_SHOULDER_LIFT[0])
-        upper[j] = min(upper[j], UR5E_QUERY_SHOULDER_LIFT[1])
-    return lower, upper
 
 
-def sample_queries(robot: _core.Robot, scene: _core.Scene, n: int, seed: int, *,
-                   checker: _core.CollisionChecker | None = None,
-                   region: Sequence[Sequence[float]] = QUERY_REGION,
-                   min_separation: float = 0.5,
-                   joint_bounds: tuple[Any, Any] | None = None,
-                   max_tries: int | None = None) -> np.ndarray:
-    """(n, 2, dof) start/goal pairs for ``robot`` in ``scene``; reproducible from ``seed``.
-
-    Each configuration is drawn uniformly in ``joint_bounds`` (default
-    :func:`query_joint_bounds`: the planning bounds, shoulder_lift <= 0 on the UR5e)
-    and kept when ``checker.is_valid`` holds and its tool point (``robot.ee_position``, the tip
-    link's origin) lies in ``region`` (default :data:`QUERY_REGION`). Consecutive kept
-    configurations form a pair (start, goal); a pair is dropped when the wrapped joint-space
-    distance between them is below ``min_separation`` (default 0.5 rad), so no query is
-    trivially short. Candidates are drawn in fixed batches, so the first k queries do not
-    depend on ``n``.
-
-    ``checker`` (default: a new ``CollisionChecker(robot, scene)``) must check ``robot`` in
-    ``scene``. ``max_tries`` bounds the candidate configurations drawn (default
-    ``20_000 + 5_000 * n``); ``RuntimeError`` when it runs out.
-    """
-    n = _count(n, "n")
-    seed = _seed(seed)
-    if checker is None:
-        checker = _core.CollisionChecker(robot, scene)
-    box = _region(region)
-    min_separation = _finite(min_separation, "min_separation")
-    if min_separation < 0:
-        raise ValueError(f"min_separation: expected >= 0, got {min_separation}")
-    if max_tries is None:
-        max_tries = 20_000 + 5_000 * n
-    max_tries = _count(max_tries, "max_tries")
-
-    lower, upper = query_joint_bounds(robot) if joint_bounds is None else joint_bounds
-    lower = np.asarray(lower, dtype=np.float64).reshape(-1)
-    upper = np.asarray(upper, dtype=np.float64).reshape(-1)
-    if lower.shape != (robot.dof,) or upper.shape != (robot.dof,):
-        raise ValueError(f"joint_bounds: expected two ({robot.dof},) arrays (lower, upper)")
-    if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper))):
-        raise ValueError("robot: expected finite planning bounds (robot.lower, robot.upper)")
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_QUERY_STREAM,)))
-    queries = np.empty((n, 2, robot.dof))
-    found = 0
-    pending = None  # a kept configuration waiting for its partner
-    drawn = 0
-    while found < n:
-        if drawn >= max_tries:
-            raise RuntimeError(f"sample_queries: found {found} of {n} queries in {drawn} "
-                               f"candidate configurations (max_tries={max_tries}); the region "
-                               "may be unreachable or blocked in this scene")
-        batch = rng.uniform(lower, upper, size=(_QUERY_BATCH, robot.dof))
-        drawn += _QUERY_BATCH
-        for q in batch[np.asarray(checker.is_valid_batch(batch), dtype=bool)]:
-            p = robot.ee_position(q)
-            if not all(lo <= v <= hi for v, (lo, hi) in zip(p, box)):
-                continue
-            if pending is None:
-                pending = q
-                continue
-            if np.linalg.norm(_wrap(q - pending)) >= min_separation:
-                queries[found, 0], queries[found, 1] = pending, q
-                found += 1
-                if found == n:
-                    break
-            pending = None
-    return queries
 
 
-def is_hard(checker: _core.CollisionChecker, start: Any, goal: Any, resolution: float = 0.05) -> bool:
-    """True when the direct segment start -> goal collides at ``resolution`` (rad)."""
-    return not checker.check_motion(start, goal, resolution)
 
 
-def hard_mask(checker: _core.CollisionChecker, queries: Any, resolution: float = 0.05) -> np.ndarray:
-    """(n,) bool: which of the (n, 2, dof) ``queries`` are hard (see :func:`is_hard`)."""
-    queries = np.asarray(queries, dtype=np.float64)
-    if queries.ndim != 3 or queries.shape[1] != 2:
-        raise ValueError(f"queries: expected shape (n, 2, dof), got {queries.shape}")
-    return np.fromiter((is_hard(checker, s, g, resolution) for s, g in queries),
-                       dtype=bool, count=len(queries))
 
 
-@dataclass(eq=False)
-class QuerySet:
-    """One evaluated workspace and its fixed queries, with a versioned JSON form.
-
-    ``queries`` is (n, 2, dof) start/goal pairs; ``hard`` is (n,) bool, True where the direct
-    segment collides at ``resolution``. ``seed`` is the workspace seed (``None`` for an
-    explicit layout), ``query_seed`` the seed of :func:`sample_queries`. ``save`` writes
-    atomically; floats survive the round trip exactly. ``meta`` holds free-form JSON values.
-    """
-
-    family: str
-    seed: int | None
-    scene: Scene
-    queries: np.ndarray
-    hard: np.ndarray
-    robot: str
-    query_seed: int
-    resolution: float = 0.05
-    n_objects: int | None = None
-    meta: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def dof(self) -> int:
-        return int(self.queries.shape[2])
-
-    @property
-    def seen(self) -> bool:
-        return self.seed is not None and is_seen(self.seed)
-
-    def __len__(self) -> int:
-        return len(self.queries)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "format": QUERY_SET_FORMAT,
-            "version": QUERY_SET_VERSION,
-            "family": self.family,
-            "seed": self.seed,
-            "n_objects": self.n_objects,
-            "robot": self.robot,
-            "dof": self.dof,
-            "query_seed": self.query_seed,
-            "resolution": self.resolution,
-            "scene": self.scene.to_dict(),
-            "queries": np.asarray(self.queries, dtype=np.float64).tolist(),
-            "hard": [bool(h) for h in self.hard],
-            "meta": self.meta,
-        }
-
-    @classmethod
-    def from_dict(cls, data: Any) -> "QuerySet":
-        data = check_header(data, QUERY_SET_FORMAT, QUERY_SET_VERSION)
-        for key in ("family", "seed", "robot", "dof", "query_seed", "resolution", "scene",
-                    "queries", "hard"):
-            if key not in data:
-                raise ValueError(f"data['{key}']: missing")
-        family = _family(data["family"], "data['family']")
-        seed = None if data["seed"] is None else _seed(data["seed"], "data['seed']")
-        n_objects = data.get("n_objects")
-        if n_objects is not None:
-            n_objects = _n_objects(family, n_objects, "data['n_objects']")
-        robot = data["robot"]
-        if not isinstance(robot, str) or not robot:
-            raise ValueError(f"data['robot']: expected a robot name, got {robot!r}")
-        dof = data["dof"]
-        if isinstance(dof, bool) or not isinstance(dof, int) or dof < 1:
-            raise ValueError(f"data['dof']: expected a positive int, got {dof!r}")
-        query_seed = _seed(data["query_seed"], "data['query_seed']")
-        resolution = _finite(data["resolution"], "data['resolution']")
-        if resolution <= 0:
-            raise ValueError(f"data['resolution']: expected > 0, got {resolution}")
-        scene = Scene.from_dict(data["scene"])
-        queries = _float_array(data["queries"], "data['queries']", (None, 2, dof))
-        hard_list = data["hard"]
-        if not isinstance(hard_list, list) or not all(isinstance(h, bool) for h in hard_list):
-            raise ValueError("data['hard']: expected a list of booleans")
-        if len(hard_list) != len(queries):
-            raise ValueError(f"data['hard']: expected {len(queries)} entries (one per query), "
-                             f"got {len(hard_list)}")
-        meta = data.get("meta", {})
-        if not isinstance(meta, dict):
-            raise ValueError(f"data['meta']: expected a dict, got {type(meta).__name__}")
-        return cls(family=family, seed=seed, scene=scene, queries=queries,
-                   hard=np.asarray(hard_list, dtype=bool).reshape(len(hard_list)),
-                   robot=robot, query_seed=query_seed, resolution=resolution,
-                   n_objects=n_objects, meta=meta)
-
-    def save(self, path: str | os.PathLike) -> None:
-        """Write the query set as JSON, atomically."""
-        text = json.dumps(self.to_dict(), allow_nan=False, separators=(",", ":")) + "\n"
-        atomic_write_text(Path(path), text)
-
-    @classmethod
-    def load(cls, path: str | os.PathLike) -> "QuerySet":
-        """Read a file written by :meth:`save`; ``ValueError`` naming the bad field."""
-        return cls.from_dict(read_json(Path(path), "query set", "path"))
 
 
 def make_query_set(robot: _core.Robot, family: str, seed: int, n: int = 200, *,
@@ -510,68 +280,20 @@ def _obstacles(scene: Any) -> list[dict[str, Any]]:
     return scene.obstacles
 
 
-def _wrap(delta: np.ndarray) -> np.ndarray:
-    return (delta + np.pi) % (2 * np.pi) - np.pi
 
 
-def _family(family: Any, name: str = "family") -> str:
-    if family not in FAMILIES or not isinstance(family, str):
-        raise ValueError(f"{name}: expected one of {FAMILIES}, got {family!r}")
-    return family
 
 
-def _n_objects(family: str, n_objects: Any, name: str = "n_objects") -> int:
-    allowed = range(_N_TABLE, _N_TABLE + (len(RAISED_BOXES) if family == "complex" else 0) + 1)
-    if n_objects is None:
-        return allowed[-1]
-    if isinstance(n_objects, bool) or not isinstance(n_objects, numbers.Integral) \
-            or int(n_objects) not in allowed:
-        raise ValueError(f"{name}: expected an int in {allowed[0]}..{allowed[-1]} for the "
-                         f"{family} family, got {n_objects!r}")
-    return int(n_objects)
 
 
-def _seed(seed: Any, name: str = "seed") -> int:
-    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
-        raise ValueError(f"{name}: expected a non-negative int, got {seed!r}")
-    return int(seed)
 
 
-def _count(value: Any, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
-        raise ValueError(f"{name}: expected a non-negative int, got {value!r}")
-    return int(value)
 
 
-def _finite(value: Any, name: str) -> float:
-    try:
-        finite = not isinstance(value, bool) and isinstance(value, numbers.Real) and math.isfinite(value)
-    except OverflowError:  # an int beyond float range
-        finite = False
-    if not finite:
-        raise ValueError(f"{name}: expected a finite number, got {value!r}")
-    return float(value)
 
 
-def _pair(value: Any, name: str) -> tuple[float, float]:
-    try:
-        lo, hi = value
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected (lo, hi), got {value!r}") from None
-    return _finite(lo, name), _finite(hi, name)
 
 
-def _region(region: Any) -> tuple[tuple[float, float], ...]:
-    try:
-        axes = list(region)
-    except TypeError:
-        raise ValueError(f"region: expected ((x_lo, x_hi), (y_lo, y_hi), (z_lo, z_hi)), got {region!r}") from None
-    if len(axes) != 3:
-        raise ValueError(f"region: expected 3 (lo, hi) ranges, got {len(axes)}")
-    out = tuple(_pair(a, "region") for a in axes)
-    if any(lo > hi for lo, hi in out):
-        raise ValueError(f"region: expected lo <= hi on every axis, got {out}")
-    return out
 
 
 def _positions(positions: Any) -> np.ndarray:
@@ -593,27 +315,5 @@ def _positions(positions: Any) -> np.ndarray:
     return xy
 
 
-def _float_array(value: Any, name: str, shape: tuple[int | None, ...]) -> np.ndarray:
-    if not isinstance(value, list):
-        raise ValueError(f"{name}: expected a nested list of numbers")
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a nested list of numbers of shape "
-                         f"{tuple('n' if s is None else s for s in shape)}") from None
-    if len(value) == 0:
-        arr = arr.reshape((0,) + tuple(s for s in shape[1:]))
-    if arr.ndim != len(shape) or any(s is not None and a != s for a, s in zip(arr.shape, shape)):
-        raise ValueError(f"{name}: expected shape {tuple('n' if s is None else s for s in shape)}, "
-                         f"got {arr.shape}")
-    if not _all_numbers(value):
-        raise ValueError(f"{name}: expected numbers, not booleans or strings")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: expected finite numbers")
-    return arr
 
 
-def _all_numbers(value: Any) -> bool:
-    if isinstance(value, list):
-        return all(_all_numbers(v) for v in value)
-    return isinstance(value, (int, float)) and not isinstance(value, bool)

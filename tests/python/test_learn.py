@@ -233,7 +233,7 @@ def test_export_file(trained, robot, name):
     meta = read_metadata(path)
     contract = meta["simpnet"]
     assert contract["planner"] == kind and contract["obstacle_encoder"] == encoder
-    assert contract["feature_kind"] == cfg.FEATURE_KIND[kind] and contract["dof"] == 6
+    assert contract["feature_kind"] == simpnet.planners.REGISTRY[kind].feature_kind and contract["dof"] == 6
     assert contract["robot"] == "ur5e"
     assert contract["max_obstacles"] == (7 if encoder == "concat" else 0)
     training = meta["training"]
@@ -334,7 +334,7 @@ def test_ddp_two_processes_gloo(tmp_path, data_root):
     env = {**os.environ, "OMP_NUM_THREADS": "1", "PYTHONWARNINGS": "ignore::DeprecationWarning"}
     proc = subprocess.run(
         [sys.executable, "-m", "torch.distributed.run", "--standalone", "--nproc_per_node=2",
-         "-m", "simpnet.learn", "--config", str(config), "--smoke", "--device", "cpu",
+         "-m", "simpnet.cli", "train", str(config), "--smoke", "--device", "cpu",
          "--out-dir", str(tmp_path / "run")],
         capture_output=True, text=True, timeout=120, env=env)
     assert proc.returncode == 0, proc.stderr[-3000:]

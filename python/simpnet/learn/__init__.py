@@ -6,18 +6,18 @@ Entry points (see each one's docstring)::
     result = train("configs/simpnet-simple.toml")          # -> TrainResult
     export(result.best_checkpoint, "models/simpnet.pt")    # -> Path of the sampler file
 
-From a shell, one process or under torchrun (use the package, ``-m simpnet.learn``)::
+From a shell, one process or under torchrun (the ``simpnet`` command, ``simpnet.cli``)::
 
-    python -m simpnet.learn --config configs/simpnet-simple.toml [--smoke] [--out-dir D] [--device cpu]
-    torchrun --standalone --nproc_per_node=N -m simpnet.learn --config configs/simpnet-simple.toml
-    python -m simpnet.learn export runs/simpnet-simple/best.pt models/simpnet.pt
+    simpnet train configs/simpnet-simple.toml [--smoke] [--out-dir D] [--device cpu]
+    torchrun --standalone --nproc_per_node=N -m simpnet.cli train configs/simpnet-simple.toml
+    simpnet export runs/simpnet-simple/best.pt models/simpnet.pt
 """
 
 from simpnet.learn.config import Config, DataConfig, ModelConfig, TrainConfig
 from simpnet.learn.dataset import load_dataset, make_synthetic_dataset
 from simpnet.learn.features import node_features_batch, reference_node_features
 from simpnet.learn.models import build_model, parameter_count
-from simpnet.learn.train import TrainResult, load_checkpoint, main, train
+from simpnet.learn.train import TrainResult, load_checkpoint, train
 from simpnet.learn.export import export, read_metadata
 
 __all__ = [
@@ -30,7 +30,6 @@ __all__ = [
     "export",
     "load_checkpoint",
     "load_dataset",
-    "main",
     "make_synthetic_dataset",
     "node_features_batch",
     "parameter_count",

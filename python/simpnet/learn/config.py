@@ -3,7 +3,7 @@
 A config file has three tables, each optional (defaults below)::
 
     [model]                      # ModelConfig
-    kind = "simpnet"             # simpnet | simpnet-relaxedfk | mpnet | kg-planner
+    kind = "simpnet"             # a neural planner of simpnet.planners.REGISTRY
     obstacle_encoder = "concat"  # concat | tokens (SIMPNet kinds); MPNet: concat; KG: corners
     [data]                       # DataConfig
     root = "data/oracle"         # a data set written by `simpnet collect`
@@ -25,17 +25,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
+from simpnet.planners import NEURAL_PLANNERS, REGISTRY, spec
+
 try:  # Python >= 3.11
     import tomllib as _toml
 except ImportError:  # pragma: no cover - Python 3.10
     import tomli as _toml  # type: ignore[no-redef]
 
-PLANNER_KINDS = ("simpnet", "simpnet-relaxedfk", "mpnet", "kg-planner")
-#: The node features (simpnet._core.node_features kinds) each planner kind reads.
-FEATURE_KIND = {"simpnet": "full", "simpnet-relaxedfk": "relaxed", "mpnet": "none", "kg-planner": "none"}
-#: Obstacle encoders each planner kind accepts (the first is the default).
-ENCODERS = {"simpnet": ("concat", "tokens"), "simpnet-relaxedfk": ("concat", "tokens"),
-            "mpnet": ("concat",), "kg-planner": ("corners",)}
+#: The planner kinds a model can be trained for: the neural planners of the registry.
+PLANNER_KINDS = NEURAL_PLANNERS
 #: MPNet's original hidden widths (before ModelConfig.mpnet_width_multiplier).
 MPNET_WIDTHS = (1280, 1024, 896, 768, 512, 384, 256, 256, 128, 64, 32)
 
@@ -72,12 +70,11 @@ class ModelConfig:
     kg_width: int = 64
 
     def __post_init__(self) -> None:
-        if self.kind not in PLANNER_KINDS:
-            raise ValueError(f"model.kind: expected one of {PLANNER_KINDS}, got {self.kind!r}")
+        encoders = spec(self.kind, ("neural",), "model.kind").obstacle_encoders
         if not self.obstacle_encoder:
-            object.__setattr__(self, "obstacle_encoder", ENCODERS[self.kind][0])
-        if self.obstacle_encoder not in ENCODERS[self.kind]:
-            raise ValueError(f"model.obstacle_encoder: {self.kind} accepts {ENCODERS[self.kind]}, "
+            object.__setattr__(self, "obstacle_encoder", encoders[0])
+        if self.obstacle_encoder not in encoders:
+            raise ValueError(f"model.obstacle_encoder: {self.kind} accepts {encoders}, "
                              f"got {self.obstacle_encoder!r}")
         for name in ("node_hidden", "concat_hidden", "token_hidden", "edge_hidden", "update_hidden",
                      "head_hidden"):
@@ -94,7 +91,7 @@ class ModelConfig:
 
     @property
     def feature_kind(self) -> str:
-        return FEATURE_KIND[self.kind]
+        return REGISTRY[self.kind].feature_kind
 
     @property
     def mpnet_widths(self) -> tuple[int, ...]:

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 import subprocess
-import warnings
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -25,17 +25,10 @@ from simpnet._atomic import atomic_write
 from simpnet.learn.config import Config
 from simpnet.learn.models import SamplerBase, build_model, parameter_count
 from simpnet.learn.train import load_checkpoint
+from simpnet.neural import METADATA_FILE, SamplerMetadata, jit_quietly as _jit
 
-METADATA_FILE = "simpnet.json"
 TRAINING_FILE = "training.json"
 PARITY_ATOL = 1e-5
-
-
-def _jit(fn: Any, *args: Any, **kwargs: Any) -> Any:
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", category=DeprecationWarning, message=r".*TorchScript.*")
-        warnings.filterwarnings("ignore", category=DeprecationWarning, message=r".*torch\.jit.*")
-        return fn(*args, **kwargs)
 
 
 def git_commit() -> str | None:
@@ -100,16 +93,43 @@ def parity_check(model: SamplerBase, scripted: torch.jit.ScriptModule, *, batch:
     return worst
 
 
-def export(checkpoint: str | Path, out_path: str | Path) -> Path:
+def is_sampler_file(path: str | Path) -> bool:
+    """True when ``path`` is a sampler file (a TorchScript archive carrying simpnet.json)."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            return any(name.endswith("/extra/" + METADATA_FILE) for name in archive.namelist())
+    except (OSError, zipfile.BadZipFile):
+        return False
+
+
+def check_export_target(checkpoint: str | Path, out_path: str | Path, overwrite: bool = False) -> Path:
+    """``out_path`` when a sampler may be written there: never over the checkpoint itself nor
+    over any file that is not a sampler (a resume checkpoint, data), and over an existing
+    sampler only with ``overwrite`` (ValueError / FileExistsError naming ``out`` otherwise)."""
+    out = Path(out_path)
+    if out.exists() and out.resolve() == Path(checkpoint).resolve():
+        raise ValueError(f"out: {str(out)!r} is the checkpoint being exported; choose another file")
+    if out.is_dir():
+        raise ValueError(f"out: {str(out)!r} is a folder; expected a sampler file path (.pt)")
+    if out.exists() and not is_sampler_file(out):
+        raise ValueError(f"out: {str(out)!r} exists and is not a sampler file (a checkpoint or other "
+                         "data?); refusing to overwrite it")
+    if out.exists() and not overwrite:
+        raise FileExistsError(f"out: {str(out)!r} exists; pass --force (overwrite=True) to replace it")
+    return out
+
+
+def export(checkpoint: str | Path, out_path: str | Path, overwrite: bool = False) -> Path:
     """Write the sampler file of a training checkpoint (best.pt or checkpoint.pt) to ``out_path``.
 
     Scripts the model (float32, CPU), checks eager == scripted (atol 1e-5, dropout off) on
     random inputs (RuntimeError otherwise), then saves it in training mode (dropout on) with the
     ``simpnet.json`` contract metadata and ``training.json`` provenance, atomically. Returns the
-    path. The planner loads it with ``simpnet.neural.TorchSampler(out_path)``.
+    path. The planner loads it with ``simpnet.neural.TorchSampler(out_path)``. Refuses to write
+    over the checkpoint, over a file that is not a sampler, and over an existing sampler unless
+    ``overwrite`` (see :func:`check_export_target`).
     """
-    from simpnet.neural import SamplerMetadata  # noqa: PLC0415 - the contract's own validator
-
+    check_export_target(checkpoint, out_path, overwrite)
     model, payload = model_from_checkpoint(checkpoint)
     config = Config.from_dict(payload["config"])
     meta = payload["meta"]
@@ -140,19 +160,3 @@ def read_metadata(path: str | Path) -> dict[str, Any]:
     _jit(torch.jit.load, str(path), map_location="cpu", _extra_files=extra)
     return {"simpnet": json.loads(extra[METADATA_FILE] or "{}"),
             "training": json.loads(extra[TRAINING_FILE] or "{}")}
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m simpnet.learn export CHECKPOINT OUT``."""
-    import argparse  # noqa: PLC0415
-
-    parser = argparse.ArgumentParser(prog="python -m simpnet.learn export", description=export.__doc__.split("\n")[0])
-    parser.add_argument("checkpoint", type=Path)
-    parser.add_argument("out", type=Path)
-    args = parser.parse_args(argv)
-    print(export(args.checkpoint, args.out))
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -22,6 +22,7 @@ import torch
 from torch import Tensor, nn
 
 from simpnet.learn.config import ModelConfig
+from simpnet.planners import REGISTRY
 from simpnet.learn.features import feature_count
 
 
@@ -263,7 +264,8 @@ class KGPlanner(SamplerBase):
         return self.head(pooled).reshape(b, dof, 2)
 
 
-MODEL_CLASSES = {"simpnet": SIMPNet, "simpnet-relaxedfk": SIMPNet, "mpnet": MPNet, "kg-planner": KGPlanner}
+#: Network classes by name: simpnet.planners.REGISTRY names each neural planner's model_class.
+MODEL_CLASSES = {cls.__name__: cls for cls in (SIMPNet, MPNet, KGPlanner)}
 
 
 def build_model(config: ModelConfig, dof: int, max_obstacles: int) -> SamplerBase:
@@ -273,7 +275,7 @@ def build_model(config: ModelConfig, dof: int, max_obstacles: int) -> SamplerBas
         raise ValueError(f"dof: expected >= 1, got {dof}")
     if config.max_obstacles:
         max_obstacles = config.max_obstacles
-    return MODEL_CLASSES[config.kind](config, dof, max_obstacles)
+    return MODEL_CLASSES[REGISTRY[config.kind].model_class](config, dof, max_obstacles)
 
 
 def parameter_count(model: nn.Module) -> int:

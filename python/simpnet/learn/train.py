@@ -25,7 +25,6 @@ order of epoch e is DistributedSampler(seed, epoch=e) and dropout is reseeded fr
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -388,33 +387,3 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
             writer.close()
     result.samples_per_s = trained_samples / trained_time if trained_time > 0 else 0.0
     return result
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m simpnet.learn``: the training entry point for one process or torchrun."""
-    parser = argparse.ArgumentParser(prog="python -m simpnet.learn", description=__doc__.split("\n")[0])
-    parser.add_argument("--config", type=Path, help="TOML training config (configs/*.toml)")
-    parser.add_argument("--smoke", action="store_true", help="a tiny run (seconds); synthetic data if no data.root")
-    parser.add_argument("--out-dir", type=Path, default=None, help="output folder (default: config out_dir)")
-    parser.add_argument("--device", default=None, help="auto | cpu | cuda | cuda:N (default: config)")
-    parser.add_argument("--export", type=Path, default=None, help="also export best.pt to this sampler file")
-    args = parser.parse_args(argv)
-    if args.config is None and not args.smoke:
-        parser.error("--config is required (or --smoke)")
-    result = train(args.config if args.config is not None else Config(), smoke=args.smoke,
-                   out_dir=args.out_dir, device=args.device)
-    if int(os.environ.get("RANK", "0")) == 0:
-        summary = {"out_dir": str(result.out_dir), "best_epoch": result.best_epoch,
-                   "best_val_loss": result.best_val_loss, "epochs_run": result.epochs_run,
-                   "stopped_early": result.stopped_early, "samples_per_s": round(result.samples_per_s, 1),
-                   "n_train": result.n_train, "n_val": result.n_val, "world_size": result.world_size}
-        if args.export is not None:
-            from simpnet.learn.export import export  # noqa: PLC0415
-
-            summary["exported"] = str(export(result.best_checkpoint, args.export))
-        print(json.dumps(summary))
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
