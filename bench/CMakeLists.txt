@@ -1,6 +1,8 @@
 # Micro-benchmarks of the per-state work (Google Benchmark); `ctest -L bench` runs them and
 # writes bench_core.json in the build directory.
 find_package(benchmark REQUIRED)
+# Fixtures shared with the tests (tests/support: the complex workspace).
+include_directories("${PROJECT_SOURCE_DIR}/tests/support")
 
 execute_process(COMMAND git rev-parse --short=12 HEAD
                 WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"

@@ -13,5 +13,4 @@ pybind11_add_module(_core MODULE
   bind_neural.cpp
 )
 target_link_libraries(_core PRIVATE simpnet::core)
-target_compile_definitions(_core PRIVATE SIMPNET_VERSION="${PROJECT_VERSION}")
 install(TARGETS _core DESTINATION simpnet)

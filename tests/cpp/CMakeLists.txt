@@ -6,8 +6,8 @@ file(GLOB SIMPNET_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/te
 add_executable(simpnet_tests ${SIMPNET_TEST_SOURCES})
 # fcl: test_collision_checker.cpp checks the checker against brute-force FCL calls.
 target_link_libraries(simpnet_tests PRIVATE simpnet::core GTest::gtest_main Threads::Threads fcl)
-# Tests may share the benchmark workspace (bench/complex_workspace.h).
-target_include_directories(simpnet_tests PRIVATE "${PROJECT_SOURCE_DIR}/bench")
+# Fixtures shared with the benchmarks (tests/support: the complex workspace).
+target_include_directories(simpnet_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
 target_compile_options(simpnet_tests PRIVATE -Wall -Wextra)
 # Discovered when ctest runs, so a new TEST() needs no re-configure.
 gtest_discover_tests(simpnet_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
