@@ -1,6 +1,7 @@
 add_library(simpnet_core
   src/robot.cpp
   src/scene.cpp
+  src/shape.cpp
   src/collision_checker.cpp
   src/motion.cpp
   src/resources.cpp

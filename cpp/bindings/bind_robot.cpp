@@ -121,14 +121,12 @@ Raises FileNotFoundError for a missing file, ValueError for a malformed URDF or 
               py::list shapes;
               for (const auto& s : link.shapes) {
                 py::dict d;
-                d["type"] = s.type == LinkShape::Type::Box        ? "box"
-                            : s.type == LinkShape::Type::Cylinder ? "cylinder"
-                                                                  : "sphere";
-                RowMatrix origin = s.origin.matrix();
+                d["type"] = type_name(s.type);
+                RowMatrix origin = s.pose().matrix();
                 d["origin"] = to_numpy(origin);
-                if (s.type == LinkShape::Type::Box) d["size"] = std::vector<double>{s.size.x(), s.size.y(), s.size.z()};
-                if (s.type != LinkShape::Type::Box) d["radius"] = s.radius;
-                if (s.type == LinkShape::Type::Cylinder) d["length"] = s.length;
+                if (s.type == Shape::Type::Box) d["size"] = std::vector<double>{s.size.x(), s.size.y(), s.size.z()};
+                if (s.type != Shape::Type::Box) d["radius"] = s.radius;
+                if (s.type == Shape::Type::Cylinder) d["length"] = s.length;
                 shapes.append(d);
               }
               out.append(shapes);

@@ -7,9 +7,6 @@ namespace simpnet::bindings {
 
 namespace {
 std::string name_or_empty(const py::object& name) { return to_name(name, "name"); }
-const char* type_name(Obstacle::Type t) {
-  return t == Obstacle::Type::Box ? "box" : t == Obstacle::Type::Cylinder ? "cylinder" : "sphere";
-}
 }  // namespace
 
 void bind_scene(py::module_& m) {

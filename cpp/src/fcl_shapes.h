@@ -1,17 +1,15 @@
 #pragma once
-// Private: FCL geometry for link primitives and obstacles, and the one narrow-phase request
-// every check uses.
+// Private: FCL geometry for shapes (link primitives and obstacles), and the one narrow-phase
+// request every check uses.
 #include <fcl/fcl.h>
 
 #include <memory>
 
-#include "simpnet/robot.h"
-#include "simpnet/scene.h"
+#include "simpnet/shape.h"
 
 namespace simpnet::detail {
 
-std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const LinkShape& shape);
-std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const Obstacle& obstacle);
+std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const Shape& shape);
 
 /// Boolean request: first contact only, the libccd-free GJK solver.
 inline fcl::CollisionRequestd boolean_request() {

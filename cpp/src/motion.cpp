@@ -9,7 +9,6 @@
 namespace simpnet {
 
 double wrap_angle(double delta) {
-  constexpr double kPi = 3.14159265358979323846;
   double w = std::fmod(delta + kPi, 2 * kPi);
   if (w < 0) w += 2 * kPi;
   return w - kPi;

@@ -19,20 +19,7 @@
 namespace simpnet {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-/// Largest offset, shape size or prismatic travel accepted (metres): far beyond any robot, and
-/// small enough that forward kinematics cannot overflow to inf (or NaN: inf * 0).
-constexpr double kMaxExtent = 1e6;
-
 bool within_extent(const Eigen::Vector3d& v) { return v.cwiseAbs().maxCoeff() <= kMaxExtent; }
-
-Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() << pose.position.x, pose.position.y, pose.position.z;
-  t.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                                  pose.rotation.z).normalized().toRotationMatrix();
-  return t;
-}
 
 Eigen::Isometry3d to_isometry(const KDL::Frame& f) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -43,30 +30,33 @@ Eigen::Isometry3d to_isometry(const KDL::Frame& f) {
   return t;
 }
 
-std::vector<LinkShape> link_shapes(const urdf::LinkConstSharedPtr& link, const std::string& source) {
-  std::vector<LinkShape> shapes;
+std::vector<Shape> link_shapes(const urdf::LinkConstSharedPtr& link, const std::string& source) {
+  std::vector<Shape> shapes;
   if (!link) return shapes;
   for (const auto& collision : link->collision_array) {
     if (!collision || !collision->geometry) continue;
-    LinkShape shape;
-    shape.origin = to_isometry(collision->origin);
+    Shape shape;
+    const urdf::Pose& origin = collision->origin;
+    shape.center << origin.position.x, origin.position.y, origin.position.z;
+    shape.orientation = Eigen::Quaterniond(origin.rotation.w, origin.rotation.x,
+                                           origin.rotation.y, origin.rotation.z).normalized();
     switch (collision->geometry->type) {
       case urdf::Geometry::BOX: {
         auto box = std::static_pointer_cast<urdf::Box>(collision->geometry);
-        shape.type = LinkShape::Type::Box;
+        shape.type = Shape::Type::Box;
         shape.size << box->dim.x, box->dim.y, box->dim.z;
         break;
       }
       case urdf::Geometry::CYLINDER: {
         auto cyl = std::static_pointer_cast<urdf::Cylinder>(collision->geometry);
-        shape.type = LinkShape::Type::Cylinder;
+        shape.type = Shape::Type::Cylinder;
         shape.radius = cyl->radius;
         shape.length = cyl->length;
         break;
       }
       case urdf::Geometry::SPHERE: {
         auto sph = std::static_pointer_cast<urdf::Sphere>(collision->geometry);
-        shape.type = LinkShape::Type::Sphere;
+        shape.type = Shape::Type::Sphere;
         shape.radius = sph->radius;
         break;
       }
@@ -75,15 +65,15 @@ std::vector<LinkShape> link_shapes(const urdf::LinkConstSharedPtr& link, const s
                                     "' has mesh collision geometry; expected box, cylinder or "
                                     "sphere primitives");
     }
-    const bool positive = shape.type == LinkShape::Type::Box
+    const bool positive = shape.type == Shape::Type::Box
                               ? (shape.size.array() > 0).all() && shape.size.allFinite()
                               : shape.radius > 0 && std::isfinite(shape.radius) &&
-                                    (shape.type != LinkShape::Type::Cylinder ||
+                                    (shape.type != Shape::Type::Cylinder ||
                                      (shape.length > 0 && std::isfinite(shape.length)));
     if (!positive)
       throw std::invalid_argument(source + ": link '" + link->name +
                                   "' has a collision primitive with a non-positive size");
-    if (!within_extent(shape.origin.translation()) || !within_extent(shape.size) ||
+    if (!within_extent(shape.center) || !within_extent(shape.size) ||
         shape.radius > kMaxExtent || shape.length > kMaxExtent)
       throw std::invalid_argument(source + ": link '" + link->name +
                                   "' has a collision primitive larger or farther than 1e6 m");
@@ -361,7 +351,7 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
 
   for (int l = 0; l < static_cast<int>(impl->links.size()); ++l)
     for (const auto& shape : impl->links[l].shapes)
-      impl->primitives.push_back({l, shape.origin, detail::make_geometry(shape)});
+      impl->primitives.push_back({l, shape.pose(), detail::make_geometry(shape)});
   impl->skip_links = compute_skip_pairs(*impl, self_collision);
   for (int a = 0; a < static_cast<int>(impl->primitives.size()); ++a)
     for (int b = a + 1; b < static_cast<int>(impl->primitives.size()); ++b) {

@@ -5,20 +5,6 @@
 namespace simpnet {
 namespace {
 
-const char* type_name(Obstacle::Type type) {
-  switch (type) {
-    case Obstacle::Type::Box: return "box";
-    case Obstacle::Type::Cylinder: return "cylinder";
-    case Obstacle::Type::Sphere: return "sphere";
-  }
-  return "obstacle";
-}
-
-/// Largest coordinate or size accepted (metres). Far beyond any workspace, and small enough that
-/// FCL's bounding-volume arithmetic cannot overflow: extreme finite values (1e157) made its
-/// broadphase tree dereference null while the checker was built (found by fuzz/fuzz_scene).
-constexpr double kMaxExtent = 1e6;
-
 void check_positive_value(double value, const char* argument) {
   if (!(std::isfinite(value) && value > 0 && value <= kMaxExtent))
     throw std::invalid_argument(std::string(argument) + ": expected a finite value > 0 and <= 1e6 m, got " +
@@ -32,10 +18,6 @@ Eigen::Quaterniond checked_unit(const Eigen::Quaterniond& q) {
 }
 
 }  // namespace
-
-bool Obstacle::axis_aligned() const {
-  return orientation.angularDistance(Eigen::Quaterniond::Identity()) < 1e-12;
-}
 
 int Scene::add(Obstacle obstacle) {
   if (!(obstacle.center.allFinite() && obstacle.center.cwiseAbs().maxCoeff() <= kMaxExtent))

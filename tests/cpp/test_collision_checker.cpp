@@ -35,8 +35,8 @@ Eigen::Isometry3d forearm_tube_pose(const Robot& robot, const Config& q) {
   for (std::size_t l = 0; l < robot.links().size(); ++l) {
     if (robot.links()[l].name != "forearm_link") continue;
     for (const auto& shape : robot.links()[l].shapes)
-      if (shape.type == LinkShape::Type::Cylinder && shape.radius == 0.055)
-        return frames[l] * shape.origin;
+      if (shape.type == Shape::Type::Cylinder && shape.radius == 0.055)
+        return frames[l] * shape.pose();
   }
   ADD_FAILURE() << "no forearm tube in the UR5e URDF";
   return Eigen::Isometry3d::Identity();
@@ -284,20 +284,11 @@ TEST(CollisionChecker, WorksForASevenDofArm) {
 // shortcuts must never change a verdict.
 namespace reference {
 
-std::shared_ptr<fcl::CollisionGeometryd> geometry(const LinkShape& s) {
+std::shared_ptr<fcl::CollisionGeometryd> geometry(const Shape& s) {
   switch (s.type) {
-    case LinkShape::Type::Box: return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
-    case LinkShape::Type::Cylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
-    case LinkShape::Type::Sphere: return std::make_shared<fcl::Sphered>(s.radius);
-  }
-  return nullptr;
-}
-
-std::shared_ptr<fcl::CollisionGeometryd> geometry(const Obstacle& o) {
-  switch (o.type) {
-    case Obstacle::Type::Box: return std::make_shared<fcl::Boxd>(o.size.x(), o.size.y(), o.size.z());
-    case Obstacle::Type::Cylinder: return std::make_shared<fcl::Cylinderd>(o.radius, o.length);
-    case Obstacle::Type::Sphere: return std::make_shared<fcl::Sphered>(o.radius);
+    case Shape::Type::Box: return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+    case Shape::Type::Cylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case Shape::Type::Sphere: return std::make_shared<fcl::Sphered>(s.radius);
   }
   return nullptr;
 }
@@ -316,7 +307,7 @@ std::pair<bool, bool> verdict(const Robot& robot, const Scene& scene, const Conf
   std::vector<std::pair<int, fcl::CollisionObjectd>> parts;  // (link, posed primitive)
   for (std::size_t l = 0; l < robot.links().size(); ++l)
     for (const auto& shape : robot.links()[l].shapes) {
-      const Eigen::Isometry3d pose = frames[l] * shape.origin;
+      const Eigen::Isometry3d pose = frames[l] * shape.pose();
       parts.emplace_back(static_cast<int>(l), fcl::CollisionObjectd(geometry(shape), pose.linear(),
                                                                      pose.translation()));
     }

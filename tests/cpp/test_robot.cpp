@@ -183,7 +183,7 @@ TEST(Robot, Ur5eCollisionGeometryIsPrimitives) {
   // The forearm tube: a cylinder of radius 0.055 and length a3 in forearm_link.
   const auto& forearm = robot.links()[3].shapes;
   ASSERT_EQ(forearm.size(), 2u);
-  EXPECT_EQ(forearm[1].type, LinkShape::Type::Cylinder);
+  EXPECT_EQ(forearm[1].type, Shape::Type::Cylinder);
   EXPECT_DOUBLE_EQ(forearm[1].radius, 0.055);
   EXPECT_DOUBLE_EQ(forearm[1].length, 0.3922);
   // Adjacent links are never checked against each other.

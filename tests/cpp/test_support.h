@@ -1,13 +1,11 @@
 #pragma once
-// Helpers the C++ tests share: the UR5e loaded once, configurations from values, the folded arm.
+// Helpers the C++ tests share (kPi comes from simpnet/types.h): the UR5e loaded once, configurations from values, the folded arm.
 #include <simpnet/robot.h>
 #include <simpnet/types.h>
 
 #include <initializer_list>
 
 namespace simpnet::test {
-
-inline constexpr double kPi = 3.14159265358979323846;
 
 /// The shipped UR5e, loaded once per test binary.
 inline const Robot& ur5e() {

@@ -6,24 +6,15 @@
 #include <utility>
 #include <vector>
 
-#include "simpnet/types.h"
+#include "simpnet/shape.h"
 
 namespace simpnet {
 
-/// One collision primitive of a link, posed in the link frame.
-struct LinkShape {
-  enum class Type { Box, Cylinder, Sphere };
-  Type type = Type::Box;
-  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full extents
-  double radius = 0.0;                             ///< cylinder, sphere
-  double length = 0.0;                             ///< cylinder, along local z
-};
-
-/// A link of the chain (the base link first) and its collision primitives.
+/// A link of the chain (the base link first) and its collision primitives, posed in the link
+/// frame.
 struct Link {
   std::string name;
-  std::vector<LinkShape> shapes;
+  std::vector<Shape> shapes;
 };
 
 /// Options for computing the self-collision pairs to skip.

@@ -3,21 +3,13 @@
 #include <string>
 #include <vector>
 
-#include "simpnet/types.h"
+#include "simpnet/shape.h"
 
 namespace simpnet {
 
-struct Obstacle {
-  enum class Type { Box, Cylinder, Sphere };
-  Type type = Type::Box;
+/// A named shape in the world frame.
+struct Obstacle : Shape {
   std::string name;
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< unit quaternion
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full extents (L, W, H)
-  double radius = 0.0;                             ///< cylinder, sphere
-  double length = 0.0;                             ///< cylinder, along local z
-
-  bool axis_aligned() const;
 };
 
 /// A value type: copy it freely. Adding validates (finite values, positive sizes, coordinates

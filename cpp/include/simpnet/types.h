@@ -14,6 +14,8 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 /// A path: waypoints as rows, start first.
 using Path = RowMatrix;
 
+inline constexpr double kPi = 3.14159265358979323846;
+
 /// Raised for a file that does not exist (Python: FileNotFoundError).
 class FileNotFoundError : public std::runtime_error {
  public:
