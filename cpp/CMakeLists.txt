@@ -11,6 +11,7 @@ add_library(simpnet_core
   src/node_features.cpp
   src/path_ops.cpp
   src/neural_planner.cpp
+  src/interrupt.cpp
 )
 add_library(simpnet::core ALIAS simpnet_core)
 set_target_properties(simpnet_core PROPERTIES

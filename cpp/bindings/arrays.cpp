@@ -111,6 +111,16 @@ Eigen::Quaterniond to_quat_xyzw(const py::handle& obj, const char* name) {
   return Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
 }
 
+bool python_signal_pending() {
+  py::gil_scoped_acquire gil;
+  return PyErr_CheckSignals() != 0;
+}
+
+void raise_interrupt() {
+  if (!PyErr_Occurred()) PyErr_SetNone(PyExc_KeyboardInterrupt);
+  throw py::error_already_set();
+}
+
 py::array_t<double> to_numpy(const Config& v) {
   py::array_t<double> out(v.size());
   std::copy(v.data(), v.data() + v.size(), out.mutable_data());

@@ -47,6 +47,14 @@ std::string to_name(const py::handle& obj, const char* name);
 /// An (x, y, z, w) quaternion or None (identity).
 Eigen::Quaterniond to_quat_xyzw(const py::handle& obj, const char* name);
 
+/// The bindings' InterruptScope check: takes the GIL and runs Python's signal handlers
+/// (PyErr_CheckSignals); true when one raised (Ctrl-C: KeyboardInterrupt, left as the pending
+/// Python error). Off the main thread Python runs no handlers: always false there.
+bool python_signal_pending();
+/// Raises the pending Python error (the one a signal handler set), else KeyboardInterrupt:
+/// what a call that ended with PlanInterrupted or a fired InterruptScope raises. GIL held.
+[[noreturn]] void raise_interrupt();
+
 py::array_t<double> to_numpy(const Config& v);
 py::array_t<double> to_numpy(const RowMatrix& m);
 

@@ -84,7 +84,7 @@ class PythonSampler : public Sampler {
   /// Raises the BaseException that interrupted the plan again in the caller (GIL held).
   [[noreturn]] void rethrow_interrupt() {
     if (interrupt_) throw py::error_already_set(std::move(*interrupt_));
-    throw std::runtime_error("plan_neural: interrupted");
+    raise_interrupt();  // an InterruptScope fired between sampler calls
   }
 
  private:
@@ -224,6 +224,7 @@ lengthens the path and never makes a valid path invalid.)doc");
         const int slots = static_cast<int>(to_integer(max_obstacles, "max_obstacles", 0, kMaxSamplerObstacles));
         const NeuralPlannerOptions o = planner_options<NeuralPlannerOptions>(options, kwargs);
         PythonSampler backend(sampler, parse_feature_kind(feature_kind), slots);
+        const InterruptScope interrupt(python_signal_pending);
         try {
           py::gil_scoped_release release;
           return plan_neural(checker, s, g, backend, o);

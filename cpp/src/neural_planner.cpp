@@ -38,6 +38,10 @@ void validate(const NeuralPlannerOptions& o) {
                                   std::to_string(o.obstacles->cols()) + ")");
     if (!o.obstacles->allFinite())
       throw std::invalid_argument("obstacles: expected finite values (NaN or inf given)");
+    for (Eigen::Index i = 0; i < o.obstacles->rows(); ++i)
+      if (!((o.obstacles->row(i).tail<3>().array() > 0).all()))
+        throw std::invalid_argument("obstacles: row " + std::to_string(i) +
+                                    " has a size (L, W, H) <= 0; expected positive full extents");
   }
 }
 
@@ -149,6 +153,7 @@ class NeuralSearch {
     std::vector<Config> grow{a}, other{b};
     bool grow_is_start = true;
     for (int step = 0; step < options_.max_steps; ++step) {
+      throw_if_interrupted();
       if (deadline_.expired()) return Outcome::Timeout;
       Config next = propose(grow.back(), other.back());
       ++steps;

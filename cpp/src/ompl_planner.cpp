@@ -30,6 +30,7 @@
 #include <memory>
 #include <vector>
 
+#include "simpnet/interrupt.h"
 #include "simpnet/motion.h"
 
 namespace simpnet {
@@ -237,6 +238,9 @@ class CheckerValidity : public ob::StateValidityChecker {
   const CollisionChecker& checker_;
 };
 
+/// States between two polls of stop_requested() in a motion loop.
+constexpr int kStopPollStates = 64;
+
 /// CollisionChecker::check_motion as OMPL's local planner: the same joint-space L2 step rule
 /// as every other planner, instead of OMPL's longest-valid-segment fraction.
 class CheckerMotion : public ob::MotionValidator {
@@ -263,7 +267,8 @@ class CheckerMotion : public ob::MotionValidator {
     for (int k = 1; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
       for (int j = 0; j < dof_; ++j) q[j] = a[j] + t * (b[j] - a[j]);
-      if (!checker_.is_valid(q.data())) {
+      // Past the deadline or interrupted: stop, and call the rest invalid (never a false valid).
+      if (!checker_.is_valid(q.data()) || (k % kStopPollStates == 0 && stop_requested())) {
         const double t_valid = static_cast<double>(k - 1) / n;
         if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, t_valid, last_valid.first);
         last_valid.second = t_valid;
@@ -462,8 +467,10 @@ Problem make_problem(const CollisionChecker& checker, const Config& start, const
 ob::PlannerTerminationCondition termination(const ClassicalPlannerOptions& options, const PlanCall& call,
                                             const PlannerHandle& handle, const ob::ProblemDefinitionPtr& pdef,
                                             bool* iterations_ran_out) {
-  ob::PlannerTerminationCondition ptc =
-      ob::timedPlannerTerminationCondition(std::max(0.0, call.deadline().remaining()));
+  // The clock, or a pending interrupt (Ctrl-C reaches a 30 s plan within kInterruptPollSeconds).
+  ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(std::max(0.0, call.deadline().remaining())),
+      ob::PlannerTerminationCondition([] { return interrupt_requested(); }));
   auto iterations = handle.iterations;
   if (options.max_iterations > 0) {
     const double limit = options.max_iterations;
@@ -558,7 +565,11 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
   const ob::PlannerTerminationCondition ptc =
       termination(options, call, handle, problem.pdef, &iterations_ran_out);
   if (call.deadline().remaining() > 0) handle.planner->solve(ptc);
+  throw_if_interrupted();
   std::map<std::string, double> stats = progress_stats(handle, *problem.shared);
+  // Simplification (its own time limit, one bounded pass at least) and the final check run
+  // to the end: the plan deadline must not turn a found path into a "collision".
+  const DeadlineScope no_deadline(nullptr);
 
   if (!problem.pdef->hasExactSolution()) {
     // Timeout only when the clock ended the search; the iteration limit or the planner giving
@@ -570,6 +581,7 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
   og::PathGeometric geometric(*problem.pdef->getSolutionPath()->as<og::PathGeometric>());
   Path path = to_path(geometric, checker.robot().dof());
   if (options.simplify) simplify(checker, problem, options, call, geometric, start, goal, &path, &stats);
+  throw_if_interrupted();
   path.row(0) = start.transpose();
   path.row(path.rows() - 1) = goal.transpose();
   if (path.rows() < 2 || (stats["simplified"] == 0 && !checker.check_path(path, options.resolution)))

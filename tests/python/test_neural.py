@@ -332,7 +332,7 @@ def test_network_sees_the_obstacles_it_is_given_padded(tmp_path, open_checker):
     assert module.seen.tolist() == [0.0, 7.0]
     with pytest.raises(ValueError, match="at most 7"):
         neural.plan_neural(open_checker, arm(-1.0), arm(-0.8), planner="mpnet", model=s,
-                           obstacles=np.zeros((8, 6)))
+                           obstacles=np.ones((8, 6)))
 
 
 def test_replanning_repairs_a_segment_through_a_box(pillar_checker):

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "simpnet/collision_checker.h"
+#include "simpnet/interrupt.h"
 #include "simpnet/types.h"
 
 namespace simpnet {
@@ -71,6 +72,7 @@ class PlanCall {
   const CollisionChecker& checker_;
   Config start_, goal_;
   Deadline deadline_;
+  DeadlineScope deadline_scope_{&deadline_};  ///< this thread's motion checks stop at deadline_
   CheckCounters before_;
 };
 

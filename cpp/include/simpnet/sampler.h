@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "simpnet/interrupt.h"
 #include "simpnet/node_features.h"
 
 namespace simpnet {
@@ -42,15 +43,6 @@ class SamplerError : public std::runtime_error {
 
  private:
   Kind kind_;
-};
-
-/// Thrown by a sampler to abandon the whole plan call rather than report a failed plan: the
-/// caller was interrupted (the Python backend throws it for KeyboardInterrupt, SystemExit and
-/// other BaseExceptions that are not Exceptions, so Ctrl-C is never swallowed as "failed").
-/// The planner releases what it holds and lets it propagate out of plan_neural.
-class PlanInterrupted : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 /// Proposes the next configuration for each row of a query: out holds B x dof floats, radians.
