@@ -8,6 +8,10 @@ find_package(urdfdom REQUIRED)             # urdfdom_INCLUDE_DIRS, urdfdom_LIBRA
 find_package(Threads REQUIRED)
 find_library(SIMPNET_KDL_PARSER_LIBRARY NAMES kdl_parser REQUIRED)
 find_path(SIMPNET_KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+# TinyXML (v1), the parser urdfdom itself uses: the loader checks a URDF's link/joint graph on
+# the raw XML before urdfdom and kdl_parser recurse over it.
+find_library(SIMPNET_TINYXML_LIBRARY NAMES tinyxml REQUIRED)
+find_path(SIMPNET_TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
 
 if(NOT TARGET simpnet_deps::ompl)
   add_library(simpnet_deps::ompl INTERFACE IMPORTED)
@@ -22,6 +26,7 @@ if(NOT TARGET simpnet_deps::ompl)
                         ${SIMPNET_OROCOS_KDL_LIBRARY})
 
   add_library(simpnet_deps::urdf INTERFACE IMPORTED)
-  target_include_directories(simpnet_deps::urdf SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
-  target_link_libraries(simpnet_deps::urdf INTERFACE ${urdfdom_LIBRARIES})
+  target_include_directories(simpnet_deps::urdf SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS}
+                             ${SIMPNET_TINYXML_INCLUDE_DIR})
+  target_link_libraries(simpnet_deps::urdf INTERFACE ${urdfdom_LIBRARIES} ${SIMPNET_TINYXML_LIBRARY})
 endif()

@@ -1,5 +1,6 @@
 add_library(simpnet_core
   src/robot.cpp
+  src/urdf_structure.cpp
   src/scene.cpp
   src/shape.cpp
   src/collision_checker.cpp

@@ -4,12 +4,29 @@
 #include "simpnet/robot.h"
 
 namespace simpnet::bindings {
+namespace {
+
+/// A shape as a dict: type, `pose_key` (4x4 in its parent frame), size (box) or radius
+/// [, length] (cylinder).
+py::dict shape_dict(const Shape& s, const char* pose_key) {
+  py::dict d;
+  d["type"] = type_name(s.type);
+  RowMatrix pose = s.pose().matrix();
+  d[pose_key] = to_numpy(pose);
+  if (s.type == Shape::Type::Box) d["size"] = std::vector<double>{s.size.x(), s.size.y(), s.size.z()};
+  if (s.type != Shape::Type::Box) d["radius"] = s.radius;
+  if (s.type == Shape::Type::Cylinder) d["length"] = s.length;
+  return d;
+}
+
+}  // namespace
 
 void bind_robot(py::module_& m) {
   py::class_<Robot>(m, "Robot", R"doc(
-A serial-chain robot loaded from a URDF: KDL kinematics, planning bounds and the collision
-primitives (box, cylinder, sphere) of every link. Immutable except for its planning bounds;
-safe to share between threads.)doc")
+A robot loaded from a URDF tree: the chain of moving joints from base_link to tip_link, every
+link on a fixed joint riding on its nearest moving ancestor (a gripper on fixed joints moves and
+is checked with the wrist), planning bounds and the collision primitives (box, cylinder, sphere)
+of every link. Immutable except for its planning bounds; safe to share between threads.)doc")
       .def_static(
           "from_urdf",
           [](const py::object& path, const py::object& base_link, const py::object& tip_link,
@@ -22,10 +39,15 @@ safe to share between threads.)doc")
           },
           py::arg("path"), py::arg("base_link") = py::none(), py::arg("tip_link") = py::none(),
           py::arg("self_collision_samples") = 10000, py::arg("self_collision_seed") = 42,
-          R"doc(Load the chain from base_link (default: the root link) to tip_link (default: the
-deepest leaf) of a URDF file. Self-collision skips adjacent links and the link pairs that touch
-in all or none of `self_collision_samples` seeded random configurations.
-Raises FileNotFoundError for a missing file, ValueError for a malformed URDF or unknown link.)doc")
+          R"doc(Load the robot below base_link (default: the root link) of a URDF file: the chain
+of revolute, continuous and prismatic joints from base_link to tip_link, links on fixed joints
+riding on their nearest moving ancestor. The default tip_link ends the one chain the moving
+joints form (below the last one, down any unbranched fixed joints). Self-collision skips
+adjacent links and the link pairs that touch in all or none of `self_collision_samples` seeded
+random configurations; shapes moving with one link are never checked against each other.
+Raises FileNotFoundError for a missing file; ValueError for a malformed URDF, an unknown link, a
+link graph that is not a tree (loops, two parents, dangling joints, duplicate names), a floating
+or planar joint, a moving joint off the chain, or an ambiguous default tip (pass tip_link).)doc")
       .def_static(
           "from_urdf_string",
           [](const std::string& xml, const py::object& base_link, const py::object& tip_link,
@@ -54,7 +76,8 @@ Raises FileNotFoundError for a missing file, ValueError for a malformed URDF or 
                                for (const auto& l : r.links()) names.push_back(l.name);
                                return names;
                              },
-                             "The chain's links, base first.")
+                             "The base and one link per moving joint, base first (links on fixed "
+                             "joints ride on these).")
       .def_property_readonly("self_collision_skip", &Robot::self_collision_skip,
                              "Link index pairs (into link_names) the self-collision check skips.")
       .def_property_readonly("lower", [](const Robot& r) { return to_numpy(r.lower()); },
@@ -67,7 +90,7 @@ Raises FileNotFoundError for a missing file, ValueError for a malformed URDF or 
             r.set_bounds(to_config(lower, r.dof(), "lower"), to_config(upper, r.dof(), "upper"));
           },
           py::arg("lower"), py::arg("upper"),
-          "Replace the planning bounds ((dof,) each, lower < upper).")
+          "Replace the planning bounds ((dof,) each, lower < upper, within +-1000 rad or m).")
       .def(
           "in_bounds",
           [](const Robot& r, const py::object& q) { return r.in_bounds(to_config(q, r.dof(), "q")); },
@@ -119,22 +142,30 @@ Raises FileNotFoundError for a missing file, ValueError for a malformed URDF or 
             py::list out;
             for (const auto& link : r.links()) {
               py::list shapes;
-              for (const auto& s : link.shapes) {
-                py::dict d;
-                d["type"] = type_name(s.type);
-                RowMatrix origin = s.pose().matrix();
-                d["origin"] = to_numpy(origin);
-                if (s.type == Shape::Type::Box) d["size"] = std::vector<double>{s.size.x(), s.size.y(), s.size.z()};
-                if (s.type != Shape::Type::Box) d["radius"] = s.radius;
-                if (s.type == Shape::Type::Cylinder) d["length"] = s.length;
-                shapes.append(d);
-              }
+              for (const auto& shape : link.shapes) shapes.append(shape_dict(shape, "origin"));
               out.append(shapes);
             }
             return out;
           },
           "Per link (link_names order), its collision primitives: dicts with type, origin (4x4 in "
-          "the link frame), size (box) or radius [, length] (cylinder, along local z).")
+          "the link frame), size (box) or radius [, length] (cylinder, along local z). A link's "
+          "list includes the shapes of the links riding on it through fixed joints.")
+      .def_property_readonly(
+          "collision_shapes",
+          [](const Robot& r) {
+            py::list out;
+            for (const auto& c : r.collision_shapes()) {
+              py::dict d = shape_dict(c.shape, "pose");
+              d["link"] = c.source_link;
+              d["frame"] = r.links()[c.link].name;
+              d["frame_index"] = c.link;
+              out.append(d);
+            }
+            return out;
+          },
+          "Every collision shape the checker tests, as dicts: link (the URDF link it belongs to), "
+          "frame and frame_index (the moving link it is posed in and moves with, a link_names "
+          "entry), type, pose (4x4 in that frame), size (box) or radius [, length] (cylinder).")
       .def("__repr__", [](const Robot& r) {
         return "<simpnet.Robot '" + r.name() + "' dof=" + std::to_string(r.dof()) + " " +
                r.base_link() + " -> " + r.tip_link() + ">";

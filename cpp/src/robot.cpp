@@ -7,13 +7,15 @@
 
 #include <cmath>
 #include <fstream>
-#include <functional>
+#include <algorithm>
 #include <map>
 #include <mutex>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "robot_impl.h"
+#include "urdf_structure.h"
 #include "simpnet/resources.h"
 
 namespace simpnet {
@@ -30,10 +32,10 @@ Eigen::Isometry3d to_isometry(const KDL::Frame& f) {
   return t;
 }
 
-std::vector<Shape> link_shapes(const urdf::LinkConstSharedPtr& link, const std::string& source) {
+/// The collision primitives of one URDF link, posed in the link frame.
+std::vector<Shape> link_shapes(const urdf::Link& link, const std::string& source) {
   std::vector<Shape> shapes;
-  if (!link) return shapes;
-  for (const auto& collision : link->collision_array) {
+  for (const auto& collision : link.collision_array) {
     if (!collision || !collision->geometry) continue;
     Shape shape;
     const urdf::Pose& origin = collision->origin;
@@ -61,7 +63,7 @@ std::vector<Shape> link_shapes(const urdf::LinkConstSharedPtr& link, const std::
         break;
       }
       default:
-        throw std::invalid_argument(source + ": link '" + link->name +
+        throw std::invalid_argument(source + ": link '" + link.name +
                                     "' has mesh collision geometry; expected box, cylinder or "
                                     "sphere primitives");
     }
@@ -71,39 +73,105 @@ std::vector<Shape> link_shapes(const urdf::LinkConstSharedPtr& link, const std::
                                     (shape.type != Shape::Type::Cylinder ||
                                      (shape.length > 0 && std::isfinite(shape.length)));
     if (!positive)
-      throw std::invalid_argument(source + ": link '" + link->name +
+      throw std::invalid_argument(source + ": link '" + link.name +
                                   "' has a collision primitive with a non-positive size");
     if (!within_extent(shape.center) || !within_extent(shape.size) ||
         shape.radius > kMaxExtent || shape.length > kMaxExtent)
-      throw std::invalid_argument(source + ": link '" + link->name +
+      throw std::invalid_argument(source + ": link '" + link.name +
                                   "' has a collision primitive larger or farther than 1e6 m");
     shapes.push_back(shape);
   }
   return shapes;
 }
 
-/// The deepest leaf below `root`; throws if two leaves tie.
-std::string deepest_leaf(const urdf::ModelInterface& model, const std::string& root,
-                         const std::string& source) {
-  std::string best;
-  int best_depth = -1;
-  bool tie = false;
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit =
-      [&](const urdf::LinkConstSharedPtr& link, int depth) {
-        if (link->child_links.empty()) {
-          if (depth > best_depth) {
-            best = link->name, best_depth = depth, tie = false;
-          } else if (depth == best_depth) {
-            tie = true;
-          }
-        }
-        for (const auto& child : link->child_links) visit(child, depth + 1);
-      };
-  visit(model.getLink(root), 0);
-  if (tie)
-    throw std::invalid_argument(source + ": the URDF has several leaf links at the same depth; "
-                                "pass tip_link to choose the chain's end");
-  return best;
+bool is_moving(const urdf::Joint& joint) {
+  return joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::CONTINUOUS ||
+         joint.type == urdf::Joint::PRISMATIC;
+}
+
+const char* joint_type_name(const urdf::Joint& joint) {
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    default: return "unknown";
+  }
+}
+
+/// Every link of the subtree below `root` (root first, parents before children). Iterative:
+/// check_urdf_structure has made the graph a tree of at most kMaxUrdfLinks links.
+std::vector<urdf::LinkConstSharedPtr> subtree(const urdf::LinkConstSharedPtr& root) {
+  std::vector<urdf::LinkConstSharedPtr> order{root};
+  for (std::size_t i = 0; i < order.size(); ++i)
+    for (const auto& child : order[i]->child_links) order.push_back(child);
+  return order;
+}
+
+/// Refuses joints the planner cannot move or hold (floating, planar, unknown) below `base`:
+/// kdl_parser would turn them into fixed joints without a word.
+void check_joint_types(const std::vector<urdf::LinkConstSharedPtr>& links, const std::string& source) {
+  for (const auto& link : links)
+    for (const auto& joint : link->child_joints)
+      if (!is_moving(*joint) && joint->type != urdf::Joint::FIXED)
+        throw std::invalid_argument(source + ": joint '" + joint->name + "' is " +
+                                    joint_type_name(*joint) +
+                                    "; expected revolute, continuous, prismatic or fixed joints");
+}
+
+/// The default tip: below the last moving joint of the one chain the moving joints form, down
+/// its fixed joints as long as they do not branch. Throws when there is no moving joint or
+/// the moving joints end in several branches (the tip is then the user's choice).
+std::string default_tip(const urdf::ModelInterface& model,
+                        const std::vector<urdf::LinkConstSharedPtr>& links,
+                        const std::string& base, const std::string& source) {
+  // A moving joint is the chain's last when no moving joint lies below it.
+  std::map<std::string, bool> moving_below;  // link -> a moving joint in its subtree
+  for (auto it = links.rbegin(); it != links.rend(); ++it) {
+    bool below = false;
+    for (const auto& joint : (*it)->child_joints)
+      below = below || is_moving(*joint) || moving_below[joint->child_link_name];
+    moving_below[(*it)->name] = below;
+  }
+  std::vector<std::string> last;  // joints that end a chain of moving joints
+  for (const auto& link : links)
+    for (const auto& joint : link->child_joints)
+      if (is_moving(*joint) && !moving_below[joint->child_link_name]) last.push_back(joint->name);
+  if (last.empty())
+    throw std::invalid_argument(
+        source + (model.joints_.empty() ? ": the URDF has no joints"
+                                        : ": no movable joint below base_link '" + base + "'") +
+        "; a robot needs at least one revolute, continuous or prismatic joint");
+  if (last.size() > 1)
+    throw std::invalid_argument(source + ": the moving joints below base_link '" + base +
+                                "' end in several branches (joints '" + last[0] + "' and '" +
+                                last[1] + "'); pass tip_link to choose the chain's end");
+  urdf::LinkConstSharedPtr tip = model.getLink(model.getJoint(last[0])->child_link_name);
+  while (tip->child_links.size() == 1) tip = tip->child_links[0];
+  return tip->name;
+}
+
+/// The links from `base` down to `tip`, base first; throws unless tip lies below base and a
+/// moving joint lies between them.
+std::vector<std::string> chain_links(const urdf::ModelInterface& model, const std::string& base,
+                                     const std::string& tip, const std::string& source) {
+  std::vector<std::string> chain;
+  bool moves = false;
+  for (auto link = model.getLink(tip); link; link = link->getParent()) {
+    chain.push_back(link->name);
+    if (link->name == base) {
+      if (!moves)
+        throw std::invalid_argument(source + ": the chain from base_link '" + base +
+                                    "' to tip_link '" + tip + "' has no movable joint");
+      std::reverse(chain.begin(), chain.end());
+      return chain;
+    }
+    moves = moves || (link->parent_joint && is_moving(*link->parent_joint));
+  }
+  throw std::invalid_argument("tip_link: '" + tip + "' is not below base_link '" + base +
+                              "' in " + source);
 }
 
 /// The joint's motion for value q, in the joint frame.
@@ -203,6 +271,189 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
+/// The urdfdom model of `xml`, its link/joint graph checked to be a tree first.
+urdf::ModelInterfaceSharedPtr parse_model(const std::string& xml, const std::string& source) {
+  detail::check_urdf_structure(xml, source);
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(source + ": malformed URDF: " + e.what());
+  }
+  if (!model || !model->getRoot())
+    throw std::invalid_argument(source + ": malformed URDF (urdfdom could not parse it)");
+  return model;
+}
+
+/// The URDF joint origin (parent link -> joint frame) of the joint above `child`, from
+/// kdl_parser's segment: kdl_parser builds each segment with its tip at the URDF joint origin and
+/// the joint axis expressed in the parent frame, so pose(0) is the origin (zero offset, unit
+/// scale). Sets `axis` to the joint axis in the joint frame (meaningless for a fixed joint).
+Eigen::Isometry3d joint_origin(const KDL::Tree& tree, const urdf::Joint& joint,
+                               Eigen::Vector3d* axis, const std::string& source) {
+  const auto it = tree.getSegments().find(joint.child_link_name);
+  if (it == tree.getSegments().end())
+    throw std::invalid_argument(source + ": kdl_parser built no segment for joint '" + joint.name + "'");
+  const KDL::Segment& seg = GetTreeElementSegment(it->second);
+  const KDL::Vector a = seg.getJoint().JointAxis();
+  // urdfdom accepts <axis xyz="0 0 0">; kdl_parser then builds NaN frames (and NaN poses
+  // collide with nothing).
+  if (is_moving(joint) && (!(a.Norm() > 1e-12) || !std::isfinite(a.Norm())))
+    throw std::invalid_argument(source + ": joint '" + joint.name +
+                                "' has a zero or non-finite axis; expected a direction");
+  const Eigen::Isometry3d origin = to_isometry(seg.pose(0.0));
+  if (!within_extent(origin.translation()))
+    throw std::invalid_argument(source + ": joint '" + joint.name +
+                                "' has an origin farther than 1e6 m (or not finite)");
+  *axis = (origin.linear().transpose() * Eigen::Vector3d(a.x(), a.y(), a.z())).normalized();
+  return origin;
+}
+
+/// The joint's hard limits ([-pi, pi] for a continuous joint or one without limits).
+std::pair<double, double> joint_limits(const urdf::Joint& joint, const std::string& source) {
+  double l = -kPi, u = kPi;
+  if (joint.type != urdf::Joint::CONTINUOUS && joint.limits) {
+    l = joint.limits->lower;
+    u = joint.limits->upper;
+  }
+  if (!(l < u))
+    throw std::invalid_argument(source + ": joint '" + joint.name + "' has limits lower >= upper");
+  // A span beyond double range (e.g. +-1e308) breaks uniform sampling and step counts.
+  if (!std::isfinite(u - l) ||
+      (joint.type == urdf::Joint::PRISMATIC && std::max(std::abs(l), std::abs(u)) > kMaxExtent))
+    throw std::invalid_argument(source + ": joint '" + joint.name +
+                                "' has limits too far apart (upper - lower not finite, or "
+                                "prismatic travel beyond 1e6 m)");
+  return {l, u};
+}
+
+/// Appends the moving joint `joint` (its origin already in the previous moving link's frame) to
+/// the chain: a segment, a link, a joint name and its bounds.
+void add_moving_joint(const urdf::Joint& joint, const Eigen::Isometry3d& origin,
+                      const Eigen::Vector3d& axis, Robot::Impl& impl, const std::string& source) {
+  using Segment = Robot::Impl::Segment;
+  Segment seg;
+  seg.motion = joint.type == urdf::Joint::PRISMATIC ? Segment::Motion::Prismatic
+                                                     : Segment::Motion::Revolute;
+  seg.joint = static_cast<int>(impl.joint_names.size());
+  seg.origin = origin;
+  seg.axis = axis;
+  impl.segments.push_back(seg);
+  impl.links.push_back({joint.child_link_name, {}, {}});
+  impl.joint_names.push_back(joint.name);
+  const auto [l, u] = joint_limits(joint, source);
+  const int dof = static_cast<int>(impl.joint_names.size());
+  impl.hard_lower.conservativeResize(dof), impl.hard_upper.conservativeResize(dof);
+  impl.default_lower.conservativeResize(dof), impl.default_upper.conservativeResize(dof);
+  impl.hard_lower[dof - 1] = l, impl.hard_upper[dof - 1] = u;
+  // Planning bounds: revolute joints clipped to one turn, prismatic ones to kMaxBound.
+  const double clip = joint.type == urdf::Joint::PRISMATIC ? kMaxBound : kPi;
+  impl.default_lower[dof - 1] = std::max(l, -clip);
+  impl.default_upper[dof - 1] = std::min(u, clip);
+}
+
+/// Walks the robot (base_link's subtree) from the base: every moving joint on the base -> tip
+/// chain starts a link of impl.links; every link on a fixed joint rides on its nearest moving
+/// ancestor, its shapes posed there by the composed fixed transforms. A moving joint off the
+/// chain is refused: the checker could not pose what it moves.
+void build_links(const urdf::ModelInterface& model, const KDL::Tree& tree,
+                 const std::vector<std::string>& chain, Robot::Impl& impl,
+                 const std::string& source) {
+  const std::set<std::string> on_chain(chain.begin(), chain.end());
+  struct Rider {
+    urdf::LinkConstSharedPtr link;
+    int owner;               ///< index into impl.links
+    Eigen::Isometry3d pose;  ///< link frame in the owner's frame
+    bool at_owner;           ///< pose is the identity (the owner itself): nothing to compose
+  };
+  impl.links = {{impl.base_link, {}, {}}};
+  std::vector<Rider> todo{{model.getLink(impl.base_link), 0, Eigen::Isometry3d::Identity(), true}};
+  while (!todo.empty()) {
+    const Rider r = todo.back();
+    todo.pop_back();
+    const std::string owner = impl.links[r.owner].name;  // (links grows below)
+    for (Shape shape : link_shapes(*r.link, source)) {
+      if (!r.at_owner) {
+        const Eigen::Isometry3d pose = r.pose * shape.pose();
+        shape.center = pose.translation();
+        shape.orientation = Eigen::Quaterniond(pose.linear()).normalized();
+        if (!within_extent(shape.center))
+          throw std::invalid_argument(source + ": link '" + r.link->name +
+                                      "' has a collision primitive farther than 1e6 m from link '" +
+                                      owner + "'");
+      }
+      impl.links[r.owner].shapes.push_back(shape);
+      impl.links[r.owner].shape_links.push_back(r.link->name);
+    }
+    if (r.link->name == impl.tip_link) impl.tip_offset = r.pose;
+    for (const auto& joint : r.link->child_joints) {
+      Eigen::Vector3d axis;
+      const Eigen::Isometry3d origin = joint_origin(tree, *joint, &axis, source);
+      const Eigen::Isometry3d pose = r.at_owner ? origin : r.pose * origin;
+      const auto child = model.getLink(joint->child_link_name);
+      if (!is_moving(*joint)) {
+        if (!within_extent(pose.translation()))
+          throw std::invalid_argument(source + ": link '" + child->name +
+                                      "' lies farther than 1e6 m from link '" + owner + "'");
+        todo.push_back({child, r.owner, pose, false});
+        continue;
+      }
+      if (!on_chain.count(child->name))
+        throw std::invalid_argument(
+            source + ": joint '" + joint->name + "' (" + joint_type_name(*joint) +
+            ") moves link '" + child->name + "' off the chain from base_link '" + impl.base_link +
+            "' to tip_link '" + impl.tip_link +
+            "'; every moving joint must lie on the chain (links on fixed joints ride on their "
+            "moving parent): choose a tip_link below it, or make it fixed");
+      if (r.owner + 1 != static_cast<int>(impl.links.size()))
+        throw std::logic_error("build_links: chain joints out of order");
+      if (!within_extent(pose.translation()))
+        throw std::invalid_argument(source + ": joint '" + joint->name +
+                                    "' lies farther than 1e6 m from link '" + owner + "'");
+      add_moving_joint(*joint, pose, axis, impl, source);
+      todo.push_back({child, static_cast<int>(impl.links.size()) - 1,
+                      Eigen::Isometry3d::Identity(), true});
+    }
+  }
+}
+
+/// The primitives of every link, the link pairs self-collision skips and the primitive pairs
+/// it checks.
+void build_self_collision(Robot::Impl& impl, const SelfCollisionOptions& options) {
+  for (int l = 0; l < static_cast<int>(impl.links.size()); ++l)
+    for (const auto& shape : impl.links[l].shapes)
+      impl.primitives.push_back({l, shape.pose(), detail::make_geometry(shape)});
+  impl.skip_links = compute_skip_pairs(impl, options);
+  for (int a = 0; a < static_cast<int>(impl.primitives.size()); ++a)
+    for (int b = a + 1; b < static_cast<int>(impl.primitives.size()); ++b) {
+      const std::pair<int, int> links(impl.primitives[a].link, impl.primitives[b].link);
+      if (links.first != links.second &&
+          !std::binary_search(impl.skip_links.begin(), impl.skip_links.end(), links))
+        impl.self_pairs.emplace_back(a, b);
+    }
+}
+
+/// Built robots by their inputs: computing the self-collision pairs samples thousands of
+/// configurations. Bounded: a process loading many URDFs must not grow.
+class RobotCache {
+ public:
+  std::shared_ptr<const Robot::Impl> find(const std::string& key) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = robots_.find(key);
+    return it == robots_.end() ? nullptr : it->second;
+  }
+  void add(const std::string& key, std::shared_ptr<const Robot::Impl> impl) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (robots_.size() >= 64) robots_.clear();
+    robots_.emplace(key, std::move(impl));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const Robot::Impl>> robots_;
+};
+
 }  // namespace
 
 Robot::Robot(std::shared_ptr<const Impl> impl)
@@ -222,148 +473,33 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
                               const std::string& source) {
   if (self_collision.samples < 0)
     throw std::invalid_argument("self_collision.samples: expected >= 0");
-  // A built robot depends only on these inputs: cache it, since computing the self-collision
-  // pairs samples thousands of configurations.
-  static std::mutex cache_mutex;
-  static std::map<std::string, std::shared_ptr<const Impl>> cache;
+  static RobotCache cache;
   const std::string key = xml + '\0' + base_link + '\0' + tip_link + '\0' +
                           std::to_string(self_collision.samples) + '\0' +
                           std::to_string(self_collision.seed);
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex);
-    auto it = cache.find(key);
-    if (it != cache.end()) return Robot(it->second);
-  }
+  if (auto cached = cache.find(key)) return Robot(cached);
 
-  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
-  urdf::ModelInterfaceSharedPtr model;
-  // urdfdom links hold shared_ptrs to their child links and parent joint: a URDF with a loop
-  // (a link that is its own child) is a reference cycle, leaked when the model is dropped
-  // (found by fuzz/fuzz_urdf under LeakSanitizer). Break the links apart on the way out.
-  struct BreakCycles {
-    const urdf::ModelInterfaceSharedPtr& model;
-    ~BreakCycles() {
-      if (!model) return;
-      for (auto& entry : model->links_) {
-        if (!entry.second) continue;
-        entry.second->child_links.clear();
-        entry.second->child_joints.clear();
-        entry.second->parent_joint.reset();
-      }
-    }
-  } break_cycles{model};
-  try {
-    model = urdf::parseURDF(xml);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(source + ": malformed URDF: " + e.what());
-  }
-  if (!model || !model->getRoot())
-    throw std::invalid_argument(source + ": malformed URDF (urdfdom could not parse it)");
-
+  const urdf::ModelInterfaceSharedPtr model = parse_model(xml, source);
   auto impl = std::make_shared<Impl>();
   impl->name = model->getName();
   impl->base_link = base_link.empty() ? model->getRoot()->name : base_link;
   if (!model->getLink(impl->base_link))
     throw std::invalid_argument("base_link: no link named '" + impl->base_link + "' in " + source);
-  impl->tip_link = tip_link.empty() ? deepest_leaf(*model, impl->base_link, source) : tip_link;
+  const auto robot_links = subtree(model->getLink(impl->base_link));
+  check_joint_types(robot_links, source);
+  impl->tip_link = tip_link.empty() ? default_tip(*model, robot_links, impl->base_link, source)
+                                    : tip_link;
   if (!model->getLink(impl->tip_link))
     throw std::invalid_argument("tip_link: no link named '" + impl->tip_link + "' in " + source);
-
-  bool below = false;
-  for (auto link = model->getLink(impl->tip_link); link; link = link->getParent())
-    if (link->name == impl->base_link) { below = true; break; }
-  if (!below)
-    throw std::invalid_argument("tip_link: '" + impl->tip_link + "' is not below base_link '" +
-                                impl->base_link + "' in " + source);
+  const std::vector<std::string> chain =
+      chain_links(*model, impl->base_link, impl->tip_link, source);
 
   KDL::Tree tree;
   if (!kdl_parser::treeFromUrdfModel(*model, tree))
     throw std::invalid_argument(source + ": kdl_parser could not build a kinematic tree");
-  if (!tree.getChain(impl->base_link, impl->tip_link, impl->chain) ||
-      impl->chain.getNrOfSegments() == 0)
-    throw std::invalid_argument("tip_link: '" + impl->tip_link + "' is not below base_link '" +
-                                impl->base_link + "' in " + source);
-
-  impl->links.push_back({impl->base_link, link_shapes(model->getLink(impl->base_link), source)});
-  std::vector<double> lo, hi;
-  for (unsigned s = 0; s < impl->chain.getNrOfSegments(); ++s) {
-    const KDL::Segment& seg = impl->chain.getSegment(s);
-    const KDL::Joint& joint = seg.getJoint();
-    impl->links.push_back({seg.getName(), link_shapes(model->getLink(seg.getName()), source)});
-    Impl::Segment plain;
-    // kdl_parser builds each segment with its tip at the URDF joint origin and the joint axis
-    // expressed in the parent frame; pose(0) is therefore the origin (zero offset, unit scale).
-    plain.origin = to_isometry(seg.pose(0.0));
-    // urdfdom accepts <axis xyz="0 0 0">; kdl_parser then builds NaN frames (and NaN poses
-    // collide with nothing).
-    if (joint.getType() != KDL::Joint::None &&
-        (!(joint.JointAxis().Norm() > 1e-12) || !std::isfinite(joint.JointAxis().Norm())))
-      throw std::invalid_argument(source + ": joint '" + joint.getName() +
-                                  "' has a zero or non-finite axis; expected a direction");
-    if (!within_extent(plain.origin.translation()))
-      throw std::invalid_argument(source + ": joint '" + joint.getName() +
-                                  "' has an origin farther than 1e6 m (or not finite)");
-    if (joint.getType() == KDL::Joint::None) {
-      impl->segments.push_back(plain);
-      continue;
-    }
-    const KDL::Vector axis = joint.JointAxis();
-    plain.axis = plain.origin.linear().transpose() * Eigen::Vector3d(axis.x(), axis.y(), axis.z());
-    plain.axis.normalize();
-    const bool prismatic = joint.getType() == KDL::Joint::TransAxis ||
-                           joint.getType() == KDL::Joint::TransX ||
-                           joint.getType() == KDL::Joint::TransY ||
-                           joint.getType() == KDL::Joint::TransZ;
-    plain.motion = prismatic ? Impl::Segment::Motion::Prismatic : Impl::Segment::Motion::Revolute;
-    plain.joint = static_cast<int>(impl->joint_names.size());
-    impl->segments.push_back(plain);
-    impl->joint_names.push_back(joint.getName());
-    auto urdf_joint = model->getJoint(joint.getName());
-    double l = -kPi, u = kPi;
-    if (urdf_joint && urdf_joint->type != urdf::Joint::CONTINUOUS && urdf_joint->limits) {
-      l = urdf_joint->limits->lower;
-      u = urdf_joint->limits->upper;
-    }
-    if (!(l < u))
-      throw std::invalid_argument(source + ": joint '" + joint.getName() +
-                                  "' has limits lower >= upper");
-    // A span beyond double range (e.g. +-1e308) breaks uniform sampling and step counts.
-    if (!std::isfinite(u - l) || (prismatic && std::max(std::abs(l), std::abs(u)) > kMaxExtent))
-      throw std::invalid_argument(source + ": joint '" + joint.getName() +
-                                  "' has limits too far apart (upper - lower not finite, or "
-                                  "prismatic travel beyond 1e6 m)");
-    lo.push_back(l);
-    hi.push_back(u);
-  }
-  const int dof = static_cast<int>(lo.size());
-  if (dof == 0) throw std::invalid_argument(source + ": the chain has no movable joint");
-  impl->hard_lower = Eigen::Map<Eigen::VectorXd>(lo.data(), dof);
-  impl->hard_upper = Eigen::Map<Eigen::VectorXd>(hi.data(), dof);
-  impl->default_lower = impl->hard_lower;
-  impl->default_upper = impl->hard_upper;
-  for (int j = 0; j < dof; ++j) {
-    const auto* urdf_joint = model->getJoint(impl->joint_names[j]).get();
-    if (urdf_joint->type != urdf::Joint::PRISMATIC) {
-      impl->default_lower[j] = std::max(impl->hard_lower[j], -kPi);
-      impl->default_upper[j] = std::min(impl->hard_upper[j], kPi);
-    }
-  }
-
-  for (int l = 0; l < static_cast<int>(impl->links.size()); ++l)
-    for (const auto& shape : impl->links[l].shapes)
-      impl->primitives.push_back({l, shape.pose(), detail::make_geometry(shape)});
-  impl->skip_links = compute_skip_pairs(*impl, self_collision);
-  for (int a = 0; a < static_cast<int>(impl->primitives.size()); ++a)
-    for (int b = a + 1; b < static_cast<int>(impl->primitives.size()); ++b) {
-      const std::pair<int, int> links(impl->primitives[a].link, impl->primitives[b].link);
-      if (links.first != links.second &&
-          !std::binary_search(impl->skip_links.begin(), impl->skip_links.end(), links))
-        impl->self_pairs.emplace_back(a, b);
-    }
-
-  std::lock_guard<std::mutex> lock(cache_mutex);
-  if (cache.size() >= 64) cache.clear();  // bounded: a process loading many URDFs must not grow
-  cache.emplace(key, impl);
+  build_links(*model, tree, chain, *impl, source);
+  build_self_collision(*impl, self_collision);
+  cache.add(key, impl);
   return Robot(impl);
 }
 
@@ -378,6 +514,16 @@ const std::string& Robot::urdf_path() const { return impl_->urdf_path; }
 const Config& Robot::lower() const { return lower_; }
 const Config& Robot::upper() const { return upper_; }
 const std::vector<Link>& Robot::links() const { return impl_->links; }
+
+std::vector<CollisionShape> Robot::collision_shapes() const {
+  std::vector<CollisionShape> out;
+  for (int l = 0; l < static_cast<int>(impl_->links.size()); ++l) {
+    const Link& link = impl_->links[l];
+    for (std::size_t k = 0; k < link.shapes.size(); ++k)
+      out.push_back({l, link.shape_links[k], link.shapes[k]});
+  }
+  return out;
+}
 const std::vector<std::pair<int, int>>& Robot::self_collision_skip() const {
   return impl_->skip_links;
 }
@@ -385,11 +531,16 @@ const std::vector<std::pair<int, int>>& Robot::self_collision_skip() const {
 void Robot::set_bounds(const Config& lower, const Config& upper) {
   check_config(lower, "lower");
   check_config(upper, "upper");
-  for (int j = 0; j < dof(); ++j)
+  for (int j = 0; j < dof(); ++j) {
+    if (std::max(std::abs(lower[j]), std::abs(upper[j])) > kMaxBound)
+      throw std::invalid_argument("lower, upper: expected bounds within +-1000 (radians or metres, "
+                                  "kMaxBound), joint " + impl_->joint_names[j] + " has [" +
+                                  std::to_string(lower[j]) + ", " + std::to_string(upper[j]) + "]");
     if (!(lower[j] < upper[j]))
       throw std::invalid_argument("lower, upper: expected lower < upper for every joint, joint " +
                                   impl_->joint_names[j] + " has " + std::to_string(lower[j]) +
                                   " >= " + std::to_string(upper[j]));
+  }
   lower_ = lower;
   upper_ = upper;
 }
@@ -431,7 +582,7 @@ Eigen::Vector3d Robot::ee_position(const Config& q) const {
   check_config(q, "q");
   std::vector<Eigen::Isometry3d> frames(impl_->links.size());
   compute_link_frames(*impl_, q.data(), frames.data());
-  return frames.back().translation();
+  return (frames.back() * impl_->tip_offset).translation();
 }
 
 void Robot::link_frames(const double* q, Eigen::Isometry3d* frames) const {

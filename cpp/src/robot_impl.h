@@ -1,7 +1,5 @@
 #pragma once
 // Private: what a Robot holds. Shared by robot.cpp and collision_checker.cpp.
-#include <kdl/chain.hpp>
-
 #include <memory>
 #include <string>
 #include <utility>
@@ -17,19 +15,22 @@ struct Robot::Impl {
   std::vector<std::string> joint_names;
   Config hard_lower, hard_upper;     ///< the URDF's joint limits
   Config default_lower, default_upper;  ///< planning bounds: the limits clipped to [-pi, pi]
-  KDL::Chain chain;
-  /// The chain's segments as plain data, read from the KDL chain at load. FK runs on these,
-  /// not on KDL::Segment::pose(): KDL::Joint caches its last pose in `mutable` members, which
-  /// is a data race when several threads evaluate the same chain.
+                                        ///< (prismatic joints: to +-kMaxBound)
+  /// The chain's moving joints as plain data (segment s moves links[s + 1]), read from
+  /// kdl_parser's tree at load with the fixed joints between them composed in. FK runs on
+  /// these, not on KDL::Segment::pose(): KDL::Joint caches its last pose in `mutable` members,
+  /// which is a data race when several threads evaluate the same chain.
   struct Segment {
     enum class Motion { Fixed, Revolute, Prismatic };
     Motion motion = Motion::Fixed;
     int joint = -1;                                            ///< joint index, -1 when fixed
-    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< parent link -> joint frame
+    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< links[s] -> joint frame
     Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit, in the joint frame
   };
   std::vector<Segment> segments;
   std::vector<Link> links;  ///< links[0] = base, links[s + 1] = chain segment s
+  /// The tip link's frame in links.back()'s (identity unless fixed joints lead to the tip).
+  Eigen::Isometry3d tip_offset = Eigen::Isometry3d::Identity();
   /// Every collision primitive of every link, flattened.
   struct Primitive {
     int link;

@@ -200,18 +200,19 @@ TEST_F(BadInput, EveryCaseThrowsAClearError) {
   EXPECT_GE(cases.size(), 70u);
 }
 
-TEST(BadInputUrdf, AJointLoopDoesNotLeak) {
-  // j2 makes l2 its own child: urdfdom's link graph is then a reference cycle, which used to leak
-  // when the model was dropped. LeakSanitizer (scripts/sanitizers.sh) fails the run if it does.
+TEST(BadInputUrdf, AJointLoopIsRefusedNamingIt) {
+  // j2 makes l2 its own child. urdfdom's link graph is then a reference cycle (it used to leak
+  // when the model was dropped); the loader now refuses the loop before urdfdom sees it.
   std::string xml = two_joints();
   const std::string edge = "<parent link=\"l1\"/><child link=\"l2\"/>";
   xml.replace(xml.find(edge), edge.size(), "<parent link=\"l2\"/><child link=\"l2\"/>");
-  const Robot robot = Robot::from_urdf_string(xml, "", "", {10, 1});
-  EXPECT_EQ(robot.tip_link(), "l1");  // l2 hangs off nothing reachable from the base
-  std::string broken = xml;
-  const std::string lower = "lower=\"-1\"";
-  broken.replace(broken.find(lower), lower.size(), "lower=\"2\"");
-  EXPECT_THROW(Robot::from_urdf_string(broken, "", "", {10, 1}), std::invalid_argument);
+  try {
+    Robot::from_urdf_string(xml, "", "", {10, 1});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("kinematic loop through links l2 -> l2 (joint 'j2'"),
+              std::string::npos) << e.what();
+  }
 }
 
 TEST_F(BadInput, EndsInCollisionOrOutOfBoundsAreStatuses) {

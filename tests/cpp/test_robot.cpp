@@ -1,12 +1,17 @@
-// Robot: UR5e kinematics against the published DH parameters, URDF loading and its errors.
+// Robot: UR5e kinematics against the published DH parameters, URDF loading (trees, fixed-joint
+// links riding on their moving ancestor) and its errors.
 #include <gtest/gtest.h>
 
+#include <simpnet/collision_checker.h>
 #include <simpnet/resources.h>
 #include <simpnet/robot.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "test_support.h"
@@ -62,11 +67,11 @@ TEST(Robot, Ur5eBasics) {
     EXPECT_DOUBLE_EQ(robot.lower()[j], -kPi);
     EXPECT_DOUBLE_EQ(robot.upper()[j], kPi);
   }
-  // base + 6 moving links + tool0.
-  ASSERT_EQ(robot.links().size(), 8u);
+  // base + 6 moving links; tool0 (on a fixed joint) rides on wrist_3_link.
+  ASSERT_EQ(robot.links().size(), 7u);
   EXPECT_EQ(robot.links()[0].name, "base_link");
   EXPECT_EQ(robot.links()[3].name, "forearm_link");
-  EXPECT_EQ(robot.links()[7].name, "tool0");
+  EXPECT_EQ(robot.links()[6].name, "wrist_3_link");
 }
 
 TEST(Robot, EePositionMatchesDhOn1000RandomConfigs) {
@@ -239,11 +244,24 @@ TEST(Robot, LoadsSevenDofUrdfString) {
     EXPECT_NEAR(std::hypot(p(i, 0), p(i, 1)), 0.0, 1e-12);
   }
   EXPECT_NEAR(robot.ee_position(Config::Zero(7)).z(), 1.5, 1e-12);
-  // A shorter chain when the tip is chosen.
-  const Robot sub = Robot::from_urdf_string(seven_dof_urdf(), "", "link4");
-  EXPECT_EQ(sub.dof(), 4);
-  const Robot mid = Robot::from_urdf_string(seven_dof_urdf(), "link2", "link5");
-  EXPECT_EQ(mid.dof(), 3);
+  // The hand (on a fixed joint) rides on link7: one link, its box posed 0.1 up link7's z.
+  ASSERT_EQ(robot.links().size(), 8u);
+  EXPECT_EQ(robot.links()[7].name, "link7");
+  ASSERT_EQ(robot.links()[7].shapes.size(), 2u);
+  EXPECT_EQ(robot.links()[7].shape_links[1], "hand");
+  EXPECT_NEAR(robot.links()[7].shapes[1].center.z(), 0.1, 1e-12);
+  // A chain that starts higher up: the links above the base are not part of the robot.
+  const Robot mid = Robot::from_urdf_string(seven_dof_urdf(), "link2", "");
+  EXPECT_EQ(mid.dof(), 5);
+  EXPECT_EQ(mid.joint_names().front(), "joint3");
+  // A tip above moving joints would leave what they move unchecked: refused, naming the first.
+  try {
+    Robot::from_urdf_string(seven_dof_urdf(), "", "link4");
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("joint 'joint5' (revolute) moves link 'link5' off the chain"),
+              std::string::npos) << e.what();
+  }
 }
 
 TEST(Robot, MissingFileIsFileNotFoundError) {
@@ -270,6 +288,223 @@ TEST(Robot, MeshGeometryIsInvalidArgument) {
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("mesh"), std::string::npos) << e.what();
+  }
+}
+
+// --- URDF trees: fixed-joint links ride on their moving ancestor --------------------------
+
+std::string test_data(const std::string& name) {
+  std::ifstream in(std::string(SIMPNET_TEST_DATA_DIR) + "/" + name);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A box of edge 0.01 touching the sphere of `robot`'s shape from URDF link `link` at q: centred
+/// 0.009 beyond it along `direction` (world), so its near face is 0.004 from the centre, inside
+/// the radius-0.006 sphere.
+Eigen::Vector3d beside_shape(const Robot& robot, const std::string& link, const Config& q,
+                             const Eigen::Vector3d& direction) {
+  std::vector<Eigen::Isometry3d> frames(robot.links().size());
+  robot.link_frames(q.data(), frames.data());
+  for (const auto& c : robot.collision_shapes())
+    if (c.source_link == link) return frames[c.link] * c.shape.center + 0.009 * direction.normalized();
+  ADD_FAILURE() << "no shape of link " << link;
+  return Eigen::Vector3d::Zero();
+}
+
+TEST(RobotTree, Ur5RobotiqGripperLoadsWithoutTipAndEveryShapeIsChecked) {
+  const std::string xml = test_data("urdf/ur5_robotiq.urdf");
+  const Robot robot = Robot::from_urdf_string(xml);
+  EXPECT_EQ(robot.dof(), 6);
+  EXPECT_EQ(robot.base_link(), "world");
+  // wrist_3_link branches (ee_link, tool0): the default tip stops there.
+  EXPECT_EQ(robot.tip_link(), "wrist_3_link");
+  ASSERT_EQ(robot.links().size(), 7u);
+  EXPECT_EQ(robot.links()[0].name, "world");  // base_link and base ride on the root
+  // Every primitive of the URDF is checked: the arm's, ee_link's and the gripper's 13.
+  const auto shapes = robot.collision_shapes();
+  EXPECT_EQ(shapes.size(), ur5e().collision_shapes().size() + 1 + 13);
+  int on_wrist = 0;
+  for (const auto& c : shapes) on_wrist += c.link == 6;
+  EXPECT_EQ(on_wrist, 1 + 1 + 13);  // wrist_3_link's own, ee_link's, the gripper's
+  // A box touching only the left finger tip (beyond it along the tool axis) is a collision.
+  const Config q = arm(0.0);
+  std::vector<Eigen::Isometry3d> frames(robot.links().size());
+  robot.link_frames(q.data(), frames.data());
+  const Eigen::Vector3d tool_z = frames[6].linear().col(2);
+  Scene touching;
+  touching.add_box(beside_shape(robot, "left_finger_tip", q, tool_z), Eigen::Vector3d::Constant(0.01));
+  EXPECT_TRUE(CollisionChecker(robot, Scene()).is_valid(q));
+  EXPECT_FALSE(CollisionChecker(robot, touching).is_valid(q));
+  // The same box with the finger tip's sphere removed from the URDF touches nothing.
+  std::string no_tip = xml;
+  const std::string tip = "<link name=\"left_finger_tip\">";
+  const auto at = no_tip.find(tip);
+  no_tip.replace(at, no_tip.find("</link>", at) + 7 - at, "<link name=\"left_finger_tip\"/>");
+  EXPECT_TRUE(CollisionChecker(Robot::from_urdf_string(no_tip), touching).is_valid(q));
+  // With tip_link="tool0" (which used to drop the gripper) the finger is still checked.
+  const Robot to_tool0 = Robot::from_urdf_string(xml, "", "tool0");
+  EXPECT_EQ(to_tool0.collision_shapes().size(), shapes.size());
+  EXPECT_FALSE(CollisionChecker(to_tool0, touching).is_valid(q));
+  EXPECT_LT((to_tool0.ee_position(q) - ur5e().ee_position(q)).norm(), 1e-12);
+}
+
+TEST(RobotTree, TwoFingerGripperOnFixedJointsIsChecked) {
+  std::string xml = seven_dof_urdf();
+  const std::string fingers =
+      "<joint name=\"palm_joint\" type=\"fixed\"><parent link=\"hand\"/><child link=\"palm\"/>"
+      "<origin xyz=\"0 0 0.02\"/></joint><link name=\"palm\"/>"
+      "<joint name=\"left_joint\" type=\"fixed\"><parent link=\"palm\"/><child link=\"left\"/>"
+      "<origin xyz=\"0 0.04 0.03\" rpy=\"0.3 0 0\"/></joint>"
+      "<link name=\"left\"><collision><origin xyz=\"0 0 0.02\"/><geometry><box size=\"0.01 0.01 0.04\"/>"
+      "</geometry></collision></link>"
+      "<joint name=\"left_tip_joint\" type=\"fixed\"><parent link=\"left\"/><child link=\"left_tip\"/>"
+      "<origin xyz=\"0 0 0.045\"/></joint>"
+      "<link name=\"left_tip\"><collision><geometry><sphere radius=\"0.006\"/></geometry></collision></link>"
+      "<joint name=\"right_joint\" type=\"fixed\"><parent link=\"palm\"/><child link=\"right\"/>"
+      "<origin xyz=\"0 -0.04 0.03\" rpy=\"-0.3 0 0\"/></joint>"
+      "<link name=\"right\"><collision><origin xyz=\"0 0 0.02\"/><geometry><box size=\"0.01 0.01 0.04\"/>"
+      "</geometry></collision></link>";
+  xml.insert(xml.rfind("</robot>"), fingers);
+  const Robot robot = Robot::from_urdf_string(xml);
+  EXPECT_EQ(robot.tip_link(), "palm");  // it branches into two fingers
+  ASSERT_EQ(robot.links().size(), 8u);
+  EXPECT_EQ(robot.links()[7].shapes.size(), 5u);  // link7, hand, left, left_tip, right
+  Config q = Config::Zero(7);
+  q[1] = 1.0;  // tipped sideways, the gripper clear of the arm
+  std::vector<Eigen::Isometry3d> frames(robot.links().size());
+  robot.link_frames(q.data(), frames.data());
+  Scene touching;
+  touching.add_box(beside_shape(robot, "left_tip", q, frames[7].linear().col(2)),
+                   Eigen::Vector3d::Constant(0.01));
+  EXPECT_TRUE(CollisionChecker(robot, Scene()).is_valid(q));
+  EXPECT_FALSE(CollisionChecker(robot, touching).is_valid(q));
+  // The finger tip is posed by the composed fixed transforms hand -> palm -> left -> left_tip.
+  const Eigen::Isometry3d expected = Eigen::Translation3d(0, 0, 0.1) * Eigen::Translation3d(0, 0, 0.02) *
+                                     Eigen::Translation3d(0, 0.04, 0.03) *
+                                     Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) *
+                                     Eigen::Translation3d(0, 0, 0.045);
+  const auto& riders = robot.links()[7].shape_links;
+  const auto k = std::find(riders.begin(), riders.end(), "left_tip") - riders.begin();
+  ASSERT_LT(k, static_cast<long>(riders.size()));
+  EXPECT_LT((robot.links()[7].shapes[k].center - expected.translation()).norm(), 1e-12);
+}
+
+TEST(RobotTree, MergedLinksAreOneLinkForSelfCollision) {
+  const Robot robot = Robot::from_urdf_string(test_data("urdf/ur5_robotiq.urdf"));
+  const int n = static_cast<int>(robot.links().size());
+  const auto& skip = robot.self_collision_skip();
+  for (const auto& [a, b] : skip) {
+    EXPECT_LT(a, b);
+    EXPECT_LT(b, n);
+  }
+  for (int l = 0; l + 1 < n; ++l)
+    EXPECT_TRUE(std::binary_search(skip.begin(), skip.end(), std::make_pair(l, l + 1))) << l;
+  // The elbow can fold the wrist (gripper included) onto the upper arm: still checked.
+  EXPECT_FALSE(std::binary_search(skip.begin(), skip.end(), std::make_pair(2, 6)));
+}
+
+TEST(RobotTree, MovingJointOffTheChainIsRefusedNamingIt) {
+  std::string xml = seven_dof_urdf();
+  for (const std::string f : {"f1", "f2"})
+    xml.insert(xml.rfind("</robot>"),
+               "<joint name=\"" + f + "_joint\" type=\"prismatic\"><parent link=\"link7\"/><child link=\"" +
+                   f + "\"/><axis xyz=\"0 1 0\"/><limit lower=\"0\" upper=\"0.04\" effort=\"1\" "
+                   "velocity=\"1\"/></joint><link name=\"" + f + "\"><collision><geometry><sphere "
+                   "radius=\"0.01\"/></geometry></collision></link>");
+  for (const std::string tip : {"", "hand", "f1"}) {
+    try {
+      Robot::from_urdf_string(xml, "", tip);
+      FAIL() << "expected std::invalid_argument for tip '" << tip << "'";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      if (tip.empty())  // two moving fingers end two chains: the default tip is ambiguous
+        EXPECT_NE(what.find("end in several branches (joints 'f1_joint' and 'f2_joint')"),
+                  std::string::npos) << what;
+      else
+        EXPECT_NE(what.find(tip == "f1" ? "joint 'f2_joint' (prismatic) moves link 'f2' off the chain"
+                                        : "joint 'f1_joint' (prismatic) moves link 'f1' off the chain"),
+                  std::string::npos) << what;
+    }
+  }
+  // One moving finger ends the one chain: it is the default tip.
+  const std::string one = xml.substr(0, xml.find("<joint name=\"f2_joint\"")) + "</robot>";
+  const Robot robot = Robot::from_urdf_string(one);
+  EXPECT_EQ(robot.dof(), 8);
+  EXPECT_EQ(robot.tip_link(), "f1");
+}
+
+// --- URDF structure: what urdfdom and kdl_parser would recurse on, refused first --------
+
+std::string structure_urdf(const std::string& joints, const std::string& links = "") {
+  std::string xml = "<robot name=\"s\"><link name=\"root\"/><link name=\"a\"/><link name=\"b\"/>"
+                    "<link name=\"c\"/>" + links;
+  return xml + joints + "</robot>";
+}
+
+std::string joint(const std::string& name, const std::string& parent, const std::string& child,
+                  const std::string& type = "revolute") {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+         "\"/><child link=\"" + child + "\"/><axis xyz=\"0 0 1\"/>"
+         "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>";
+}
+
+TEST(RobotStructure, BadGraphsAreRefusedNamingTheOffence) {
+  const std::string chain = joint("ra", "root", "a") + joint("ab", "a", "b") + joint("bc", "b", "c");
+  struct Row { std::string xml, tip, message; };
+  const std::vector<Row> rows = {
+      // root -> a -> b -> c and c -> a: a has two parents (issue 17: a segfault, or a hang with tip c).
+      {structure_urdf(chain + joint("ca", "c", "a")), "", "link 'a' is the child of two joints, 'ra' and 'ca'"},
+      {structure_urdf(chain + joint("ca", "c", "a")), "c", "link 'a' is the child of two joints"},
+      // A loop that no root reaches: a -> b -> c -> a beside root.
+      {structure_urdf(joint("ab", "a", "b") + joint("bc", "b", "c") + joint("ca", "c", "a")), "",
+       "kinematic loop through links a -> b -> c -> a (joint 'ca' closes it)"},
+      {"<robot name=\"s\"><link name=\"a\"/><joint name=\"aa\" type=\"fixed\"><parent link=\"a\"/>"
+       "<child link=\"a\"/></joint></robot>", "", "kinematic loop through links a -> a (joint 'aa'"},
+      {structure_urdf(joint("ra", "root", "a") + joint("ab", "a", "b")), "",
+       "links 'root' and 'c' both have no parent joint; a URDF has one root link"},
+      {structure_urdf(chain + joint("cd", "c", "d")), "", "joint 'cd' names child link 'd', which does not exist"},
+      {structure_urdf(joint("xa", "x", "a") + chain), "", "joint 'xa' names parent link 'x', which does not exist"},
+      {structure_urdf(chain, "<link name=\"b\"/>"), "", "two links are named 'b'"},
+      {structure_urdf(chain + joint("ab", "c", "d"), "<link name=\"d\"/>"), "", "two joints are named 'ab'"},
+      {structure_urdf(joint("ra", "root", "a", "floating") + joint("ab", "a", "b") + joint("bc", "b", "c")),
+       "", "joint 'ra' is floating; expected revolute, continuous, prismatic or fixed"},
+      {structure_urdf(joint("ra", "root", "a") + joint("ab", "a", "b", "planar") + joint("bc", "b", "c")),
+       "b", "joint 'ab' is planar"},
+      {"<robot name=\"one\"><link name=\"a\"/></robot>", "", "the URDF has no joints; a robot needs at least one"},
+      {structure_urdf(joint("ra", "root", "a", "fixed") + joint("ab", "a", "b", "fixed") +
+                      joint("bc", "b", "c", "fixed")),
+       "", "no movable joint below base_link 'root'"},
+  };
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.message);
+    try {
+      Robot::from_urdf_string(row.xml, "", row.tip, {10, 1}, "s.urdf");
+      ADD_FAILURE() << "expected std::invalid_argument";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("s.urdf: " + row.message), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(Robot::from_urdf_string(structure_urdf(chain)).tip_link(), "c");
+}
+
+TEST(RobotStructure, TooManyLinksIsRefused) {
+  std::string xml = "<robot name=\"big\">";
+  for (int i = 0; i <= 10000; ++i) xml += "<link name=\"l" + std::to_string(i) + "\"/>";
+  xml += "</robot>";
+  EXPECT_THROW(Robot::from_urdf_string(xml), std::invalid_argument);
+}
+
+TEST(Robot, PlanningBoundsAreCapped) {
+  Robot robot = ur5e();
+  robot.set_bounds(Config::Constant(6, -kMaxBound), Config::Constant(6, kMaxBound));
+  try {
+    robot.set_bounds(Config::Constant(6, -1e300), Config::Constant(6, 1e300));
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lower, upper: expected bounds within +-1000"), std::string::npos)
+        << e.what();
   }
 }
 

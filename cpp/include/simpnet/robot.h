@@ -1,6 +1,7 @@
 #pragma once
-// A serial-chain robot loaded from a URDF: kinematics (KDL), planning bounds and the collision
-// primitives of every link.
+// A serial-chain robot loaded from a URDF tree: the chain of moving joints from a base link to a
+// tip link, every link on a fixed joint riding on its nearest moving ancestor; kinematics,
+// planning bounds and the collision primitives of every link.
 #include <memory>
 #include <string>
 #include <utility>
@@ -10,11 +11,26 @@
 
 namespace simpnet {
 
-/// A link of the chain (the base link first) and its collision primitives, posed in the link
-/// frame.
+/// Largest planning bound accepted (radians or metres): beyond any real joint (UR's +-2 pi, a
+/// 10 m gantry), and small enough that a span over a motion-check resolution stays a countable
+/// number of steps and OMPL's bounds arithmetic stays finite (+-1e300 was accepted, and
+/// planning then failed).
+inline constexpr double kMaxBound = 1e3;
+
+/// A moving link of the chain (or the base) and every collision primitive checked with it, posed
+/// in its frame: its own and those of the links riding on it through fixed joints.
 struct Link {
   std::string name;
   std::vector<Shape> shapes;
+  std::vector<std::string> shape_links;  ///< the URDF link each of `shapes` belongs to
+};
+
+/// One checked collision shape: the link it moves with (links() index), the URDF link it
+/// belongs to and the shape posed in links()[link]'s frame.
+struct CollisionShape {
+  int link;
+  std::string source_link;
+  Shape shape;
 };
 
 /// Options for computing the self-collision pairs to skip.
@@ -27,8 +43,13 @@ struct SelfCollisionOptions {
 /// is safe to call from several threads at once.
 class Robot {
  public:
-  /// Loads the chain from `base_link` to `tip_link` of a URDF file. Empty names pick the root
-  /// link and the deepest leaf. Throws FileNotFoundError or std::invalid_argument.
+  /// Loads the robot below `base_link` of a URDF file: the chain of moving (revolute, continuous,
+  /// prismatic) joints from `base_link` to `tip_link`, the links on fixed joints riding on their
+  /// nearest moving ancestor. An empty base picks the root link; an empty tip the end of the
+  /// chain the moving joints form (below the last one, down any unbranched fixed joints).
+  /// Throws FileNotFoundError, or std::invalid_argument naming the offence: a graph that is not
+  /// a tree (loops, two parents, dangling joints, duplicate names), a floating or planar joint,
+  /// a moving joint off the chain, an ambiguous default tip, bad sizes or limits.
   static Robot from_urdf(const std::string& path, const std::string& base_link = "",
                          const std::string& tip_link = "",
                          const SelfCollisionOptions& self_collision = {});
@@ -48,14 +69,18 @@ class Robot {
   const std::string& urdf_path() const;  ///< empty when loaded from a string
   const Config& lower() const;           ///< planning bounds
   const Config& upper() const;
-  /// Replace the planning bounds (each lower < upper, finite).
+  /// Replace the planning bounds (each lower < upper, finite, within +-kMaxBound).
   void set_bounds(const Config& lower, const Config& upper);
   bool in_bounds(const Config& q) const;
 
-  /// The links whose frames the chain moves, base link first: links()[0] is the base.
+  /// The base and one link per moving joint, base first: links()[s + 1] is moved by joint s.
+  /// Links on fixed joints are not listed: their shapes are in their moving ancestor's.
   const std::vector<Link>& links() const;
+  /// Every checked collision shape, links() order (the same shapes as links()[i].shapes).
+  std::vector<CollisionShape> collision_shapes() const;
   /// Link index pairs (i < j) that the self-collision check skips: adjacent links, pairs that
-  /// always touch and pairs that never touched in the sampled configurations.
+  /// always touch and pairs that never touched in the sampled configurations. Shapes of one
+  /// link (fixed-joint riders included) are never checked against each other.
   const std::vector<std::pair<int, int>>& self_collision_skip() const;
 
   /// World position of every movable joint's origin, base order: (dof, 3).
@@ -63,7 +88,7 @@ class Robot {
   /// Allocation-free form: `out` must hold dof x 3 doubles, row-major.
   void joint_positions(const double* q, double* out) const;
   RowMatrix joint_positions_batch(const RowMatrix& q) const;  ///< (N, dof*3)
-  /// World position of the tip link's origin.
+  /// World position of the tip link's origin (tip_link(), not links().back()).
   Eigen::Vector3d ee_position(const Config& q) const;
   /// World frame of every link in links() order; `frames` must hold links().size() entries.
   void link_frames(const double* q, Eigen::Isometry3d* frames) const;
