@@ -157,7 +157,10 @@ def write_corpus(root: str | os.PathLike, targets: list[str] | None = None) -> d
         "query-set": [json.dumps(qs.to_dict()).encode()],
         "suite": [suites.Suite("fuzz", "seed", [env]).to_json().encode()],
         "manifest": [json.dumps({"format": "simpnet.dataset", "config": {}, "shards": []}).encode()],
-        "urdf": [TWO_JOINTS.encode(), Path(simpnet.__file__).with_name("robots").joinpath("ur5e.urdf").read_bytes()],
+        # The libFuzzer corpus too: trees, loops, two parents, dangling joints, duplicate names,
+        # floating and planar joints (fuzz/corpus/urdf/structure-*, tree-*).
+        "urdf": [TWO_JOINTS.encode(), Path(simpnet.__file__).with_name("robots").joinpath("ur5e.urdf").read_bytes()]
+        + [p.read_bytes() for p in sorted(Path(__file__).with_name("corpus").joinpath("urdf").glob("*.urdf"))],
     }
     path = _SCRATCH / "seed-shard.npz"
     shards.write_shard(path, paths=[np.zeros((2, 6)), np.ones((3, 6))], queries=np.zeros((2, 2, 6)),

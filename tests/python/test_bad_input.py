@@ -38,6 +38,19 @@ URDF = """<robot name="two">
 </robot>"""
 
 
+def structure(joints: str, links: str = "") -> str:
+    """A URDF of links root, a, b, c (+ `links`) and `joints`."""
+    return f'<robot name="s"><link name="root"/><link name="a"/><link name="b"/><link name="c"/>{links}{joints}</robot>'
+
+
+def joint(name: str, parent: str, child: str) -> str:
+    return (f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
+            '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>')
+
+
+chain = joint("ra", "root", "a") + joint("ab", "a", "b") + joint("bc", "b", "c")
+
+
 def urdf(**kw: str) -> str:
     fields = {"jt": "revolute", "axis": "0 0 1", "lo": "-1", "hi": "1",
               "geom": '<cylinder radius="0.05" length="0.2"/>'}
@@ -156,6 +169,34 @@ CASES = [
      "tip_link: no link named 'nope'"),
     ("urdf-tip-above-base", lambda c: simpnet.Robot.from_urdf_string(urdf(), base_link="l2", tip_link="base"),
      ValueError, "tip_link: 'base' is not below"),
+    # ---- URDF structure (issue 17): refused naming the offence, never a crash or a hang
+    ("urdf-two-parents", lambda c: simpnet.Robot.from_urdf_string(structure(chain + joint("ca", "c", "a"))),
+     ValueError, "link 'a' is the child of two joints, 'ra' and 'ca'"),
+    ("urdf-two-parents-tip", lambda c: simpnet.Robot.from_urdf_string(structure(chain + joint("ca", "c", "a")),
+                                                                      tip_link="c"),
+     ValueError, "link 'a' is the child of two joints"),
+    ("urdf-loop", lambda c: simpnet.Robot.from_urdf_string(structure(
+        joint("ab", "a", "b") + joint("bc", "b", "c") + joint("ca", "c", "a"))),
+     ValueError, r"kinematic loop through links a -> b -> c -> a \(joint 'ca' closes it\)"),
+    ("urdf-dangling-child", lambda c: simpnet.Robot.from_urdf_string(structure(chain + joint("cd", "c", "d"))),
+     ValueError, "joint 'cd' names child link 'd', which does not exist"),
+    ("urdf-dangling-parent", lambda c: simpnet.Robot.from_urdf_string(structure(joint("xa", "x", "a") + chain)),
+     ValueError, "joint 'xa' names parent link 'x', which does not exist"),
+    ("urdf-duplicate-link", lambda c: simpnet.Robot.from_urdf_string(structure(chain, '<link name="b"/>')),
+     ValueError, "two links are named 'b'"),
+    ("urdf-duplicate-joint", lambda c: simpnet.Robot.from_urdf_string(
+        structure(chain + joint("ab", "c", "d"), '<link name="d"/>')), ValueError, "two joints are named 'ab'"),
+    ("urdf-two-roots", lambda c: simpnet.Robot.from_urdf_string(structure(joint("ra", "root", "a"))),
+     ValueError, "both have no parent joint; a URDF has one root link"),
+    ("urdf-floating", lambda c: simpnet.Robot.from_urdf_string(urdf(jt="floating")), ValueError,
+     "joint 'j1' is floating; expected revolute, continuous, prismatic or fixed"),
+    ("urdf-planar", lambda c: simpnet.Robot.from_urdf_string(urdf(jt="planar")), ValueError, "joint 'j1' is planar"),
+    ("urdf-floating-ur5e", lambda c: simpnet.Robot.from_urdf_string(
+        Path(c.robot.urdf_path).read_text().replace('"shoulder_pan_joint" type="revolute"',
+                                                    '"shoulder_pan_joint" type="floating"')),
+     ValueError, "joint 'shoulder_pan_joint' is floating"),
+    ("urdf-no-joints", lambda c: simpnet.Robot.from_urdf_string('<robot name="one"><link name="a"/></robot>'),
+     ValueError, "the URDF has no joints; a robot needs at least one revolute, continuous or prismatic joint"),
     ("urdf-base-not-str", lambda c: simpnet.Robot.from_urdf_string(urdf(), base_link=3), ValueError,
      "base_link: expected a string"),
     ("urdf-samples-negative", lambda c: simpnet.Robot.from_urdf_string(urdf(), self_collision_samples=-1),
@@ -176,6 +217,8 @@ CASES = [
     ("ee-short", lambda c: c.robot.ee_position(np.zeros(3)), ValueError, "q: expected shape"),
     ("frames-nan", lambda c: c.robot.link_frames(np.full(6, NAN)), ValueError, "q: expected finite"),
     ("in-bounds-short", lambda c: c.robot.in_bounds(np.zeros(2)), ValueError, "q: expected shape"),
+    ("set-bounds-huge", lambda c: simpnet.Robot.ur5e().set_bounds(np.full(6, -1e300), np.full(6, 1e300)),
+     ValueError, r"lower, upper: expected bounds within \+-1000"),
     ("set-bounds-inverted", lambda c: simpnet.Robot.ur5e().set_bounds(np.ones(6), np.zeros(6)), ValueError,
      "lower, upper: expected lower < upper"),
     ("set-bounds-shape", lambda c: simpnet.Robot.ur5e().set_bounds(np.zeros(5), np.ones(6)), ValueError, "lower: expected shape"),
