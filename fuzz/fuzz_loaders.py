@@ -136,9 +136,13 @@ TWO_JOINTS = """<robot name="two">
 """
 
 
+_URDF_CORPUS = Path(__file__).with_name("corpus") / "urdf"
+
+
 def write_corpus(root: str | os.PathLike, targets: list[str] | None = None) -> dict[str, Path]:
-    """Seed inputs for each target (valid files, so mutations start from the real formats):
-    ``root/<target>/seed-*``. Returns the folders."""
+    """Seed inputs for each target: valid files, so mutations start from the real formats
+    (``root/<target>/seed-*``), and for some targets inputs that must be refused
+    (``refused-*``). Returns the folders."""
     import numpy as np  # noqa: PLC0415
     from simpnet.data import shards  # noqa: PLC0415
 
@@ -157,10 +161,8 @@ def write_corpus(root: str | os.PathLike, targets: list[str] | None = None) -> d
         "query-set": [json.dumps(qs.to_dict()).encode()],
         "suite": [suites.Suite("fuzz", "seed", [env]).to_json().encode()],
         "manifest": [json.dumps({"format": "simpnet.dataset", "config": {}, "shards": []}).encode()],
-        # The libFuzzer corpus too: trees, loops, two parents, dangling joints, duplicate names,
-        # floating and planar joints (fuzz/corpus/urdf/structure-*, tree-*).
         "urdf": [TWO_JOINTS.encode(), Path(simpnet.__file__).with_name("robots").joinpath("ur5e.urdf").read_bytes()]
-        + [p.read_bytes() for p in sorted(Path(__file__).with_name("corpus").joinpath("urdf").glob("*.urdf"))],
+        + [p.read_bytes() for p in sorted(_URDF_CORPUS.glob("tree-*.urdf"))],
     }
     path = _SCRATCH / "seed-shard.npz"
     shards.write_shard(path, paths=[np.zeros((2, 6)), np.ones((3, 6))], queries=np.zeros((2, 2, 6)),
@@ -177,6 +179,10 @@ def write_corpus(root: str | os.PathLike, targets: list[str] | None = None) -> d
         model_path = _SCRATCH / "seed-model.pt"
         neural.save_sampler(Step(), model_path, neural.SamplerMetadata("simpnet", "full", 6, "ur5e"))
         seeds["model"] = [model_path.read_bytes()]
+    # Inputs that must be refused, mutated like the rest: the libFuzzer corpus's URDF graphs
+    # (loops, two parents, two roots, dangling joints, duplicate names, floating and planar
+    # joints, no joints: fuzz/corpus/urdf/structure-*).
+    refused = {"urdf": [p.read_bytes() for p in sorted(_URDF_CORPUS.glob("structure-*.urdf"))]}
     folders = {}
     for name, items in seeds.items():
         if targets is not None and name not in targets:
@@ -185,6 +191,8 @@ def write_corpus(root: str | os.PathLike, targets: list[str] | None = None) -> d
         folder.mkdir(parents=True, exist_ok=True)
         for i, item in enumerate(items):
             (folder / f"seed-{i}").write_bytes(item)
+        for i, item in enumerate(refused.get(name, [])):
+            (folder / f"refused-{i}").write_bytes(item)
         folders[name] = folder
     return folders
 

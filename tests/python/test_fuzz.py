@@ -103,8 +103,11 @@ def test_mutated_inputs_raise_only_value_errors(loaders, corpus, target):
             pass
         except Exception as err:  # noqa: BLE001 - any other exception is the finding
             pytest.fail(f"{target}: input {k} raised {type(err).__name__}: {err}\ninput: {data[:2000]!r}")
-    for seed in seeds:  # the seeds themselves load
-        fn(seed)
+    for path in sorted(corpus[target].glob("seed-*")):  # the valid seeds load
+        fn(path.read_bytes())
+    for path in sorted(corpus[target].glob("refused-*")):  # the bad ones are refused cleanly
+        with pytest.raises(loaders.ACCEPTED):
+            fn(path.read_bytes())
     assert loaded < ITERATIONS[target]  # the mutator does produce bad inputs
 
 
