@@ -3,6 +3,10 @@ add_library(simpnet_core
   src/scene.cpp
   src/shape.cpp
   src/collision_checker.cpp
+  src/fcl_backend.cpp
+  src/sphere_model.cpp
+  src/sphere_backend.cpp
+  src/sphere_kernels.cpp
   src/motion.cpp
   src/resources.cpp
   src/fcl_shapes.cpp
@@ -30,6 +34,25 @@ target_link_libraries(simpnet_core
   PRIVATE $<BUILD_INTERFACE:simpnet_deps::ompl> $<BUILD_INTERFACE:fcl>
           $<BUILD_INTERFACE:simpnet_deps::kdl> $<BUILD_INTERFACE:simpnet_deps::urdf> ${CMAKE_DL_LIBS})
 target_compile_options(simpnet_core PRIVATE -Wall -Wextra)
+# The spheres backend's kernels: the one file built for the build machine's CPU (AVX2 where it
+# has it), as VAMP does. It uses no Eigen, so its flags cannot split Eigen's alignment across
+# files. Wheels (SKBUILD) stay portable: SSE2 kernels, same results.
+if(SKBUILD)
+  set(_simpnet_native_default OFF)
+else()
+  set(_simpnet_native_default ON)
+endif()
+option(SIMPNET_NATIVE_ARCH "Build the spheres collision kernels with -march=native" ${_simpnet_native_default})
+# -fno-math-errno: sqrtf without errno, so the cylinder loop vectorises; -O3: GCC's vectoriser.
+set(_simpnet_kernel_flags -O3 -fno-math-errno)
+if(SIMPNET_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native SIMPNET_HAS_MARCH_NATIVE)
+  if(SIMPNET_HAS_MARCH_NATIVE)
+    list(APPEND _simpnet_kernel_flags -march=native)
+  endif()
+endif()
+set_source_files_properties(src/sphere_kernels.cpp PROPERTIES COMPILE_OPTIONS "${_simpnet_kernel_flags}")
 # Where Robot::ur5e() looks for robots/*.urdf, besides SIMPNET_DATA_DIR and the paths next to
 # the loaded library: the source tree (build-tree use) and the configured install prefix.
 target_compile_definitions(simpnet_core PRIVATE

@@ -1,164 +1,27 @@
 #include "simpnet/collision_checker.h"
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
-
 #include <atomic>
 #include <cmath>
-#include <limits>
 #include <mutex>
+#include <vector>
 
-#include "fcl_shapes.h"
-#include "robot_impl.h"
+#include "collision_backend.h"
 #include "simpnet/motion.h"
 
 namespace simpnet {
 namespace {
 
-/// A capsule (the points within `radius` of the segment a-b) that contains a primitive. Testing
-/// two of them is a few dozen flops, so the exact FCL narrow phase runs only on pairs that may
-/// touch: a conservative filter, it never changes a verdict.
-struct Capsule {
-  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
-  double radius = std::numeric_limits<double>::infinity();  // unknown shape: always "may touch"
-};
-
-/// Clearance below which the filter defers to FCL (well above the rounding of the tests here,
-/// and above GJK's own tolerance, so FCL's verdict on near-touching pairs is kept).
-constexpr double kFilterMargin = 1e-5;
-
-/// The bounding capsule of a primitive in its own frame (a box: along its longest side).
-Capsule local_capsule(const fcl::CollisionGeometryd& geometry) {
-  Capsule c;
-  switch (geometry.getNodeType()) {
-    case fcl::GEOM_CYLINDER: {
-      const auto& cylinder = static_cast<const fcl::Cylinderd&>(geometry);
-      c.a = Eigen::Vector3d(0, 0, cylinder.lz / 2), c.b = -c.a;
-      c.radius = cylinder.radius;
-      break;
-    }
-    case fcl::GEOM_SPHERE:
-      c.radius = static_cast<const fcl::Sphered&>(geometry).radius;
-      break;
-    case fcl::GEOM_BOX: {
-      const Eigen::Vector3d half = static_cast<const fcl::Boxd&>(geometry).side / 2;
-      Eigen::Index k;
-      half.maxCoeff(&k);
-      c.a[k] = half[k], c.b[k] = -half[k];
-      c.radius = std::sqrt(half.squaredNorm() - half[k] * half[k]);
-      break;
-    }
-    default:
-      break;
-  }
-  return c;
-}
-
-double clamp01(double x) { return x < 0 ? 0 : (x > 1 ? 1 : x); }
-
-/// Squared distance between the segments p1-q1 and p2-q2 (Ericson, Real-Time Collision
-/// Detection, 5.1.9).
-double segment_distance_sq(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
-                           const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
-  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  constexpr double kTiny = 1e-18;
-  double s = 0, t = 0;
-  if (a <= kTiny && e <= kTiny) return r.squaredNorm();
-  if (a <= kTiny) {
-    t = clamp01(f / e);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= kTiny) {
-      s = clamp01(-c / a);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      // Near-parallel segments: any s does, the distance hardly varies along them.
-      s = denom > 1e-12 * a * e ? clamp01((b * f - c * e) / denom) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0) {
-        t = 0, s = clamp01(-c / a);
-      } else if (t > 1) {
-        t = 1, s = clamp01((b - c) / a);
-      }
-    }
-  }
-  return (p1 + s * d1 - p2 - t * d2).squaredNorm();
-}
-
-bool capsules_may_touch(const Capsule& x, const Capsule& y) {
-  const double reach = x.radius + y.radius + kFilterMargin;
-  return !(reach < std::numeric_limits<double>::infinity()) ||
-         segment_distance_sq(x.a, x.b, y.a, y.b) <= reach * reach;
-}
-
-/// What the filter knows of an obstacle: a box is tested exactly in its own frame (the capsule
-/// against the box grown by the capsule radius), the other shapes by their bounding capsule.
-struct ObstacleBound {
-  bool is_box = false;
-  Eigen::Matrix3d to_local = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d center = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
-  Capsule capsule;
-
-  /// False only when the capsule certainly misses the obstacle.
-  bool may_touch(const Capsule& c) const {
-    if (!is_box) return capsules_may_touch(capsule, c);
-    if (!std::isfinite(c.radius)) return true;
-    // Separating-axis test of a segment against an axis-aligned box (Ericson 5.3.3), in the
-    // box frame, the box grown by the capsule radius on every side.
-    const Eigen::Vector3d e = half.array() + (c.radius + kFilterMargin);
-    const Eigen::Vector3d m = to_local * ((c.a + c.b) / 2 - center);
-    const Eigen::Vector3d d = to_local * ((c.b - c.a) / 2);
-    Eigen::Vector3d ad = d.cwiseAbs();
-    if ((m.cwiseAbs().array() > (e + ad).array()).any()) return false;
-    ad.array() += 1e-12;  // near-axis-parallel segments: keep the cross-axis tests honest
-    if (std::abs(m.y() * d.z() - m.z() * d.y()) > e.y() * ad.z() + e.z() * ad.y()) return false;
-    if (std::abs(m.z() * d.x() - m.x() * d.z()) > e.x() * ad.z() + e.z() * ad.x()) return false;
-    if (std::abs(m.x() * d.y() - m.y() * d.x()) > e.x() * ad.y() + e.y() * ad.x()) return false;
-    return true;
-  }
-};
-
-ObstacleBound obstacle_bound(const Obstacle& o, const fcl::CollisionGeometryd& geometry) {
-  ObstacleBound bound;
-  const Eigen::Matrix3d rotation = o.orientation.toRotationMatrix();
-  if (o.type == Obstacle::Type::Box) {
-    bound.is_box = true;
-    bound.to_local = rotation.transpose();
-    bound.center = o.center;
-    bound.half = o.size / 2;
-  } else {
-    const Capsule local = local_capsule(geometry);
-    bound.capsule.a = rotation * local.a + o.center;
-    bound.capsule.b = rotation * local.b + o.center;
-    bound.capsule.radius = local.radius;
-  }
-  return bound;
-}
-
-/// Scratch space for one check in flight: posed robot primitives and their bounding capsules,
-/// link frames, a state buffer.
+/// Scratch space for one check in flight: the backend's and a buffer of batch states.
 struct Context {
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
-  std::vector<Capsule> capsules;
-  std::vector<Eigen::Isometry3d> frames;
-  Config state;
+  std::unique_ptr<detail::BackendScratch> backend;
+  std::vector<double> states;  ///< batch_width x dof, row-major
 };
 
-/// One robot primitive against the broadphase of obstacles (each carries its ObstacleBound as
-/// FCL user data).
-struct SceneQuery {
-  const fcl::CollisionObjectd* robot_object = nullptr;
-  const Capsule* capsule = nullptr;
-  bool hit = false;
-};
-
-bool scene_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
-  auto* query = static_cast<SceneQuery*>(data);
-  const fcl::CollisionObjectd* obstacle = a == query->robot_object ? b : a;
-  const auto* bound = static_cast<const ObstacleBound*>(obstacle->getUserData());
-  if (!query->hit && (!bound || bound->may_touch(*query->capsule)) && detail::objects_touch(*a, *b))
-    query->hit = true;
-  return query->hit;  // true stops the broadphase traversal
+std::unique_ptr<detail::CollisionBackend> make_backend(const Robot& robot, const Scene& scene,
+                                                       const std::string& name) {
+  if (name == "fcl") return detail::make_fcl_backend(robot, scene);
+  if (name == "spheres") return detail::make_sphere_backend(robot, scene);
+  throw std::invalid_argument("backend: expected 'fcl' or 'spheres', got '" + name + "'");
 }
 
 }  // namespace
@@ -166,34 +29,16 @@ bool scene_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* da
 struct CollisionChecker::Impl {
   Robot robot;
   Scene scene;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles;
-  std::vector<ObstacleBound> obstacle_bounds;  ///< user data of `obstacles`, same order
-  std::vector<Capsule> local_capsules;         ///< per robot primitive, in its link frame
-  fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::string backend_name;
+  std::unique_ptr<detail::CollisionBackend> backend;
+  int width;
   mutable std::mutex pool_mutex;
   mutable std::vector<std::unique_ptr<Context>> pool;
   mutable std::atomic<std::uint64_t> state_checks{0}, motion_checks{0};
 
-  Impl(const Robot& r, const Scene& s) : robot(r), scene(s) {
-    std::vector<fcl::CollisionObjectd*> raw;
-    obstacle_bounds.reserve(scene.obstacles().size());  // stable addresses for the user data
-    for (const auto& o : scene.obstacles()) {
-      auto object = std::make_unique<fcl::CollisionObjectd>(detail::make_geometry(o));
-      object->setTransform(o.orientation.toRotationMatrix(), o.center);
-      object->computeAABB();
-      obstacle_bounds.push_back(obstacle_bound(o, *object->collisionGeometry()));
-      object->setUserData(&obstacle_bounds.back());
-      raw.push_back(object.get());
-      obstacles.push_back(std::move(object));
-    }
-    for (const auto& prim : robot.impl().primitives) {
-      Capsule c = local_capsule(*prim.geometry);
-      c.a = prim.origin * c.a, c.b = prim.origin * c.b;
-      local_capsules.push_back(c);
-    }
-    manager.registerObjects(raw);
-    manager.setup();
-  }
+  Impl(const Robot& r, const Scene& s, const std::string& name)
+      : robot(r), scene(s), backend_name(name), backend(make_backend(robot, scene, name)),
+        width(backend->batch_width()) {}
 
   /// RAII loan of a scratch context from the pool.
   class Lease {
@@ -206,7 +51,11 @@ struct CollisionChecker::Impl {
           impl_.pool.pop_back();
         }
       }
-      if (!context_) context_ = impl_.make_context();
+      if (!context_) {
+        context_ = std::make_unique<Context>();
+        context_->backend = impl_.backend->make_scratch();
+        context_->states.resize(static_cast<std::size_t>(impl_.width) * impl_.robot.dof());
+      }
     }
     ~Lease() {
       std::lock_guard<std::mutex> lock(impl_.pool_mutex);
@@ -220,52 +69,6 @@ struct CollisionChecker::Impl {
     std::unique_ptr<Context> context_;
   };
 
-  std::unique_ptr<Context> make_context() const {
-    auto context = std::make_unique<Context>();
-    for (const auto& prim : robot.impl().primitives)
-      context->objects.push_back(std::make_unique<fcl::CollisionObjectd>(prim.geometry));
-    context->capsules.resize(local_capsules.size());
-    context->frames.resize(robot.links().size());
-    context->state.resize(robot.dof());
-    return context;
-  }
-
-  void pose_robot(Context& c, const double* q) const {
-    robot.link_frames(q, c.frames.data());
-    const auto& prims = robot.impl().primitives;
-    for (std::size_t p = 0; p < prims.size(); ++p) {
-      const Eigen::Isometry3d pose = c.frames[prims[p].link] * prims[p].origin;
-      c.objects[p]->setTransform(pose.linear(), pose.translation());
-      c.objects[p]->computeAABB();
-      const Eigen::Isometry3d& frame = c.frames[prims[p].link];
-      c.capsules[p].a = frame * local_capsules[p].a;
-      c.capsules[p].b = frame * local_capsules[p].b;
-      c.capsules[p].radius = local_capsules[p].radius;
-    }
-  }
-
-  bool scene_free(Context& c) const {
-    if (obstacles.empty()) return true;
-    for (std::size_t p = 0; p < c.objects.size(); ++p) {
-      SceneQuery query;
-      query.robot_object = c.objects[p].get();
-      query.capsule = &c.capsules[p];
-      manager.collide(c.objects[p].get(), &query, scene_callback);
-      if (query.hit) return false;
-    }
-    return true;
-  }
-
-  bool self_free(Context& c) const {
-    for (const auto& [a, b] : robot.impl().self_pairs) {
-      if (!capsules_may_touch(c.capsules[a], c.capsules[b])) continue;
-      const auto& oa = *c.objects[a];
-      const auto& ob = *c.objects[b];
-      if (oa.getAABB().overlap(ob.getAABB()) && detail::objects_touch(oa, ob)) return false;
-    }
-    return true;
-  }
-
   bool in_bounds(const double* q) const {
     const Config& lo = robot.lower();
     const Config& hi = robot.upper();
@@ -274,41 +77,89 @@ struct CollisionChecker::Impl {
     return true;
   }
 
-  bool valid(Context& c, const double* q) const {
+  /// State i of the posed batch: counted, then obstacles, then self.
+  bool posed_valid(Context& c, int i) const {
     state_checks.fetch_add(1, std::memory_order_relaxed);
-    if (!in_bounds(q)) return false;
-    pose_robot(c, q);
-    return scene_free(c) && self_free(c);
+    return backend->scene_free(*c.backend, i) && backend->self_free(*c.backend, i);
   }
 
-  /// States k = 0..n of a -> b in bisection order (both ends first), no allocation.
+  bool valid(Context& c, const double* q) const {
+    if (!in_bounds(q)) {
+      state_checks.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    backend->pose(*c.backend, q, 1);
+    return posed_valid(c, 0);
+  }
+
+  /// Interior states k (of 1..n-1, t = k / n) listed in `ks`: posed together, tested in order,
+  /// stopping at the first invalid one.
+  bool batch_valid(Context& c, const double* a, const double* b, int n, const int* ks,
+                   int count) const {
+    const int dof = robot.dof();
+    for (int i = 0; i < count; ++i) {
+      const double t = static_cast<double>(ks[i]) / n;
+      double* q = c.states.data() + static_cast<std::size_t>(i) * dof;
+      for (int j = 0; j < dof; ++j) q[j] = a[j] + t * (b[j] - a[j]);
+    }
+    backend->pose(*c.backend, c.states.data(), count);
+    for (int i = 0; i < count; ++i)
+      if (!posed_valid(c, i)) return false;
+    return true;
+  }
+
+  /// States k = 0..n of a -> b, both ends first, then the interior coarse-to-fine; no
+  /// allocation.
   bool motion_valid(Context& c, const double* a, const double* b, double resolution) const {
     motion_checks.fetch_add(1, std::memory_order_relaxed);
     const int dof = robot.dof();
     // Ends first: a valid end is inside the bounds, so the step count below stays finite even
-    // when an end is far out (e.g. a sampler's wild proposal).
+    // when an end is far out (e.g. a sampler's wild proposal). Interior states lie between two
+    // in-bounds ends, so inside the (box) bounds too.
     if (!valid(c, a) || !valid(c, b)) return false;
     double sq = 0;
     for (int j = 0; j < dof; ++j) sq += (b[j] - a[j]) * (b[j] - a[j]);
     const int n = segment_steps(std::sqrt(sq), resolution);
-    int stride = 1;
-    while (stride * 2 < n) stride *= 2;
-    for (; stride >= 1; stride /= 2)
-      for (int k = stride; k < n; k += 2 * stride) {  // odd multiples of stride: not yet seen
-        const double t = static_cast<double>(k) / n;
-        for (int j = 0; j < dof; ++j) c.state[j] = a[j] + t * (b[j] - a[j]);
-        if (!valid(c, c.state.data())) return false;
+    if (n < 2) return true;
+    constexpr int kMaxWidth = 64;
+    int ks[kMaxWidth];
+    if (width == 1) {  // bisection order: odd multiples of each stride, coarse to fine
+      int stride = 1;
+      while (stride * 2 < n) stride *= 2;
+      for (; stride >= 1; stride /= 2)
+        for (int k = stride; k < n; k += 2 * stride) {
+          ks[0] = k;
+          if (!batch_valid(c, a, b, n, ks, 1)) return false;
+        }
+      return true;
+    }
+    // Rake order: the n - 1 interior states split into `width` runs of `run` states; batch r
+    // tests the r-th state of every run, so each batch samples the whole segment.
+    const int interior = n - 1;
+    const int lanes = width < kMaxWidth ? width : kMaxWidth;
+    const int run = (interior + lanes - 1) / lanes;
+    for (int r = 0; r < run; ++r) {
+      // Within a run, middle first, then the rest: offsets r' = (r + run/2) mod run.
+      const int offset = (r + run / 2) % run;
+      int count = 0;
+      for (int lane = 0; lane < lanes; ++lane) {
+        const int k = 1 + lane * run + offset;
+        if (k < n) ks[count++] = k;
       }
+      if (count > 0 && !batch_valid(c, a, b, n, ks, count)) return false;
+    }
     return true;
   }
 };
 
-CollisionChecker::CollisionChecker(const Robot& robot, const Scene& scene)
-    : impl_(std::make_unique<Impl>(robot, scene)) {}
+CollisionChecker::CollisionChecker(const Robot& robot, const Scene& scene,
+                                   const std::string& backend)
+    : impl_(std::make_unique<Impl>(robot, scene, backend)) {}
 CollisionChecker::~CollisionChecker() = default;
 
 const Robot& CollisionChecker::robot() const { return impl_->robot; }
 const Scene& CollisionChecker::scene() const { return impl_->scene; }
+const std::string& CollisionChecker::backend() const { return impl_->backend_name; }
 
 bool CollisionChecker::is_valid(const double* q) const {
   Impl::Lease context(*impl_);
@@ -323,22 +174,44 @@ bool CollisionChecker::is_valid(const Config& q) const {
 bool CollisionChecker::is_collision_free_with_scene(const Config& q) const {
   impl_->robot.check_config(q, "q");
   Impl::Lease context(*impl_);
-  impl_->pose_robot(*context, q.data());
-  return impl_->scene_free(*context);
+  impl_->backend->pose(*context->backend, q.data(), 1);
+  return impl_->backend->scene_free(*context->backend, 0);
 }
 
 bool CollisionChecker::is_self_collision_free(const Config& q) const {
   impl_->robot.check_config(q, "q");
   Impl::Lease context(*impl_);
-  impl_->pose_robot(*context, q.data());
-  return impl_->self_free(*context);
+  impl_->backend->pose(*context->backend, q.data(), 1);
+  return impl_->backend->self_free(*context->backend, 0);
 }
 
 std::vector<bool> CollisionChecker::is_valid_batch(const RowMatrix& qs) const {
   check_path_shape(qs, impl_->robot.dof(), "q");
   Impl::Lease context(*impl_);
-  std::vector<bool> out(qs.rows());
-  for (Eigen::Index i = 0; i < qs.rows(); ++i) out[i] = impl_->valid(*context, qs.row(i).data());
+  const Impl& impl = *impl_;
+  const int dof = impl.robot.dof();
+  std::vector<bool> out(qs.rows(), false);
+  // In-bounds rows are posed batch_width at a time; out-of-bounds rows are invalid as they are.
+  std::vector<Eigen::Index> rows;
+  rows.reserve(impl.width);
+  auto flush = [&] {
+    const int count = static_cast<int>(rows.size());
+    for (int i = 0; i < count; ++i)
+      std::copy(qs.row(rows[i]).data(), qs.row(rows[i]).data() + dof,
+                context->states.data() + static_cast<std::size_t>(i) * dof);
+    if (count > 0) impl.backend->pose(*context->backend, context->states.data(), count);
+    for (int i = 0; i < count; ++i) out[rows[i]] = impl.posed_valid(*context, i);
+    rows.clear();
+  };
+  for (Eigen::Index r = 0; r < qs.rows(); ++r) {
+    if (!impl.in_bounds(qs.row(r).data())) {
+      impl.state_checks.fetch_add(1, std::memory_order_relaxed);
+      continue;
+    }
+    rows.push_back(r);
+    if (static_cast<int>(rows.size()) == impl.width) flush();
+  }
+  flush();
   return out;
 }
 

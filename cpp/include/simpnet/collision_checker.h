@@ -1,7 +1,8 @@
 #pragma once
-// Collision checking of a Robot against a Scene (and itself) with FCL.
+// Collision checking of a Robot against a Scene (and itself), with one of two backends.
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "simpnet/robot.h"
 #include "simpnet/scene.h"
@@ -17,20 +18,29 @@ struct CheckCounters {
 /// A state is valid when it is inside the robot's planning bounds, no link primitive touches
 /// an obstacle, and no pair of links outside Robot::self_collision_skip() touches.
 ///
+/// Backends: "fcl" is exact against the URDF primitives (FCL narrow phase, AABB-tree
+/// broadphase). "spheres" tests the robot's collision spheres (sphere_model.h, a conservative
+/// cover: it never calls a colliding state valid, and rejects some states that only the cover
+/// touches) against the obstacles in float32 SIMD kernels, batching the states of a motion.
+///
 /// Thread safety: every method may be called from several threads at once. Each call borrows
 /// a per-thread scratch context from a pool, so after warm-up a state check allocates nothing.
 /// Motions are checked by discrete joint-space interpolation: a segment a -> b is split into
 /// segment_steps(|b - a|, resolution) equal steps and every state, both ends included, is
-/// tested, coarse-to-fine (bisection order) so collisions are usually found early.
+/// tested, coarse-to-fine so collisions are usually found early: bisection order one state at a
+/// time (fcl), or rake order in batches (spheres: batch k tests the k-th state of each of the
+/// batch-width equal parts of the segment).
 class CollisionChecker {
  public:
-  CollisionChecker(const Robot& robot, const Scene& scene);
+  /// `backend` is "fcl" or "spheres"; anything else throws std::invalid_argument naming it.
+  CollisionChecker(const Robot& robot, const Scene& scene, const std::string& backend = "fcl");
   ~CollisionChecker();
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
 
   const Robot& robot() const;
   const Scene& scene() const;
+  const std::string& backend() const;
 
   bool is_valid(const Config& q) const;
   /// Raw form for hot loops: q holds dof doubles, assumed finite.

@@ -1,0 +1,39 @@
+#pragma once
+// Private: what a collision backend provides to CollisionChecker. The checker owns bounds,
+// counters, the scratch pool and the order in which motion states are tested; a backend poses
+// states and answers whether a posed state touches the scene or itself.
+#include <memory>
+#include <string>
+
+#include "simpnet/robot.h"
+#include "simpnet/scene.h"
+
+namespace simpnet::detail {
+
+/// Scratch space of one check in flight; each backend derives its own. Used by one thread at a
+/// time (the checker's pool hands it out).
+struct BackendScratch {
+  virtual ~BackendScratch() = default;
+};
+
+class CollisionBackend {
+ public:
+  virtual ~CollisionBackend() = default;
+  /// Most states pose() takes at once. 1: motions are tested in bisection order, one state at a
+  /// time; more: in rake order, that many states per batch.
+  virtual int batch_width() const = 0;
+  virtual std::unique_ptr<BackendScratch> make_scratch() const = 0;
+  /// Poses `count` (1..batch_width()) states, row-major, dof doubles each, finite. Allocates
+  /// nothing.
+  virtual void pose(BackendScratch& scratch, const double* states, int count) const = 0;
+  /// Whether posed state `i` touches no obstacle / no non-skipped link pair.
+  virtual bool scene_free(BackendScratch& scratch, int i) const = 0;
+  virtual bool self_free(BackendScratch& scratch, int i) const = 0;
+};
+
+/// The exact backend: FCL against the URDF primitives, with a dynamic AABB tree broadphase.
+std::unique_ptr<CollisionBackend> make_fcl_backend(const Robot& robot, const Scene& scene);
+/// The fast backend: the robot's collision spheres (sphere_model.h) in float32 SIMD kernels.
+std::unique_ptr<CollisionBackend> make_sphere_backend(const Robot& robot, const Scene& scene);
+
+}  // namespace simpnet::detail

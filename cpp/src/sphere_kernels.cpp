@@ -1,0 +1,207 @@
+// The spheres backend's kernels. Written as plain loops over lanes (batched forward kinematics:
+// the states of a batch; obstacle tests: the obstacles of one type) that GCC vectorises at -O3
+// (AVX2 with -march=native on a CPU that has it, SSE2 otherwise). Every test errs towards
+// "touching": radii and sizes carry a rounding margin (sphere_backend.cpp), so float32
+// rounding never makes a colliding state valid.
+#include "sphere_kernels.h"
+
+#include <cmath>
+
+namespace simpnet::detail::spheres {
+namespace {
+
+constexpr double kTwoOverPi = 0.63661977236758134308;
+constexpr double kPiOver2Hi = 1.57079632673412561417;  // pi/2 split for the reduction
+constexpr double kPiOver2Lo = 6.07710050650619224932e-11;
+/// Beyond this |q| the reduction below loses accuracy: the libm functions take over.
+constexpr double kFastAngleLimit = 1e4;
+
+/// sin and cos of x, |x| <= kFastAngleLimit, to about 1e-13: range reduction to
+/// [-pi/4, pi/4] and Taylor polynomials, branch-free so that a loop over lanes vectorises.
+inline void sincos_fast(double x, double& s, double& c) {
+  const double k = std::floor(x * kTwoOverPi + 0.5);
+  const double r = (x - k * kPiOver2Hi) - k * kPiOver2Lo;
+  const double r2 = r * r;
+  const double sp =
+      r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
+          r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0))))));
+  const double cp =
+      1 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
+          r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600.0))))));
+  const long long quadrant = static_cast<long long>(k) & 3;
+  const double ss = (quadrant & 1) ? cp : sp;
+  const double cc = (quadrant & 1) ? sp : cp;
+  s = (quadrant & 2) ? -ss : ss;
+  c = ((quadrant + 1) & 2) ? -cc : cc;
+}
+
+/// Frames of W lanes: rotation row-major f[0..8][lane], translation f[9..11][lane].
+template <int W>
+struct Frames {
+  double f[12][W];
+};
+
+template <int W>
+void emit(const Model& m, int link, const Frames<W>& F, int count, Posed& out) {
+  const int n_spheres = m.spheres();
+  const double* b = &m.bound_local[3 * link];
+  for (int k = 0; k < count; ++k) {
+    const auto& f = F.f;
+    const int at = k * m.links + link;
+    out.lx[at] = static_cast<float>(f[0][k] * b[0] + f[1][k] * b[1] + f[2][k] * b[2] + f[9][k]);
+    out.ly[at] = static_cast<float>(f[3][k] * b[0] + f[4][k] * b[1] + f[5][k] * b[2] + f[10][k]);
+    out.lz[at] = static_cast<float>(f[6][k] * b[0] + f[7][k] * b[1] + f[8][k] * b[2] + f[11][k]);
+  }
+  for (int s = m.first[link]; s < m.first[link + 1]; ++s) {
+    const double* c = &m.local[3 * s];
+    for (int k = 0; k < count; ++k) {
+      const auto& f = F.f;
+      const int at = k * n_spheres + s;
+      out.x[at] = static_cast<float>(f[0][k] * c[0] + f[1][k] * c[1] + f[2][k] * c[2] + f[9][k]);
+      out.y[at] = static_cast<float>(f[3][k] * c[0] + f[4][k] * c[1] + f[5][k] * c[2] + f[10][k]);
+      out.z[at] = static_cast<float>(f[6][k] * c[0] + f[7][k] * c[1] + f[8][k] * c[2] + f[11][k]);
+    }
+  }
+}
+
+template <int W>
+void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
+  Frames<W> F;
+  for (int e = 0; e < 12; ++e)
+    for (int k = 0; k < W; ++k) F.f[e][k] = (e == 0 || e == 4 || e == 8) ? 1.0 : 0.0;
+  emit(m, 0, F, count, out);
+  double q[W] = {}, s[W] = {}, c[W] = {};
+  double M[12][W];
+  for (std::size_t seg_index = 0; seg_index < m.segments.size(); ++seg_index) {
+    const Segment& seg = m.segments[seg_index];
+    if (seg.motion != Segment::kFixed) {
+      bool fast = true;
+      for (int k = 0; k < W; ++k) {
+        // Lanes past `count` repeat the last state: computed, never read.
+        q[k] = states[(k < count ? k : count - 1) * m.dof + seg.joint];
+        fast &= std::abs(q[k]) <= kFastAngleLimit;
+      }
+      if (seg.motion == Segment::kRevolute) {
+        if (fast) {
+          for (int k = 0; k < W; ++k) sincos_fast(q[k], s[k], c[k]);
+        } else {
+          for (int k = 0; k < W; ++k) s[k] = std::sin(q[k]), c[k] = std::cos(q[k]);
+        }
+      }
+    }
+    for (int e = 0; e < 9; ++e)
+      for (int k = 0; k < W; ++k)
+        M[e][k] = seg.motion == Segment::kRevolute
+                      ? c[k] * seg.p0[e] + s[k] * seg.p1[e] + (1 - c[k]) * seg.p2[e]
+                      : seg.p0[e];
+    for (int e = 0; e < 3; ++e)
+      for (int k = 0; k < W; ++k)
+        M[9 + e][k] = seg.motion == Segment::kPrismatic ? seg.t[e] + q[k] * seg.axis[e] : seg.t[e];
+    Frames<W> G;
+    for (int r = 0; r < 3; ++r) {
+      for (int col = 0; col < 3; ++col)
+        for (int k = 0; k < W; ++k)
+          G.f[3 * r + col][k] = F.f[3 * r][k] * M[col][k] + F.f[3 * r + 1][k] * M[3 + col][k] +
+                                F.f[3 * r + 2][k] * M[6 + col][k];
+      for (int k = 0; k < W; ++k)
+        G.f[9 + r][k] = F.f[3 * r][k] * M[9][k] + F.f[3 * r + 1][k] * M[10][k] +
+                        F.f[3 * r + 2][k] * M[11][k] + F.f[9 + r][k];
+    }
+    F = G;
+    emit(m, static_cast<int>(seg_index) + 1, F, count, out);
+  }
+}
+
+inline float clamp0(float v) { return v > 0.f ? v : 0.f; }
+
+/// Whether the sphere (x, y, z, r) touches any obstacle. Each loop runs over whole padded
+/// arrays with an OR reduction (no early exit inside: the loops are a few vector steps).
+bool touches_any(const Obstacles& o, float x, float y, float z, float r) {
+  int hit = 0;
+  const float r2 = r * r;
+  const int nb = o.boxes();
+  for (int i = 0; i < nb; ++i) {
+    const float dx = x - o.bx[i], dy = y - o.by[i], dz = z - o.bz[i];
+    const float ex = clamp0(std::fabs(o.r00[i] * dx + o.r01[i] * dy + o.r02[i] * dz) - o.hx[i]);
+    const float ey = clamp0(std::fabs(o.r10[i] * dx + o.r11[i] * dy + o.r12[i] * dz) - o.hy[i]);
+    const float ez = clamp0(std::fabs(o.r20[i] * dx + o.r21[i] * dy + o.r22[i] * dz) - o.hz[i]);
+    hit |= (ex * ex + ey * ey + ez * ez <= r2);
+  }
+  const int nc = o.cylinders();
+  for (int i = 0; i < nc; ++i) {
+    const float dx = x - o.cx[i], dy = y - o.cy[i], dz = z - o.cz[i];
+    const float t = o.ax[i] * dx + o.ay[i] * dy + o.az[i] * dz;
+    // The perpendicular part explicitly (not |d|^2 - t^2, which cancels badly).
+    const float px = dx - t * o.ax[i], py = dy - t * o.ay[i], pz = dz - t * o.az[i];
+    const float er = clamp0(std::sqrt(px * px + py * py + pz * pz) - o.cr[i]);
+    const float et = clamp0(std::fabs(t) - o.chl[i]);
+    hit |= (er * er + et * et <= r2);
+  }
+  const int ns = o.spheres();
+  for (int i = 0; i < ns; ++i) {
+    const float dx = x - o.sx[i], dy = y - o.sy[i], dz = z - o.sz[i];
+    const float reach = r + o.sr[i];
+    hit |= (dx * dx + dy * dy + dz * dz <= reach * reach);
+  }
+  return hit != 0;
+}
+
+inline bool spheres_touch(float ax, float ay, float az, float ar, float bx, float by, float bz,
+                          float br) {
+  const float dx = ax - bx, dy = ay - by, dz = az - bz, reach = ar + br;
+  return dx * dx + dy * dy + dz * dz <= reach * reach;
+}
+
+}  // namespace
+
+void Posed::resize(const Model& m) {
+  const std::size_t n = static_cast<std::size_t>(kBatch) * m.spheres();
+  const std::size_t l = static_cast<std::size_t>(kBatch) * m.links;
+  x.assign(n, 0.f), y.assign(n, 0.f), z.assign(n, 0.f);
+  lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
+}
+
+void pose(const Model& m, const double* states, int count, Posed& out) {
+  if (count == 1)
+    pose_lanes<1>(m, states, 1, out);
+  else
+    pose_lanes<kBatch>(m, states, count, out);
+}
+
+bool scene_free(const Model& m, const Obstacles& o, const Posed& p, int i) {
+  if (m.static_scene_hit) return false;
+  const int S = m.spheres(), L = m.links;
+  for (int l = 0; l < L; ++l) {
+    if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
+    const int at = i * L + l;
+    if (!touches_any(o, p.lx[at], p.ly[at], p.lz[at], m.bound_radius[l])) continue;
+    for (int s = m.first[l]; s < m.first[l + 1]; ++s) {
+      const int k = i * S + s;
+      if (touches_any(o, p.x[k], p.y[k], p.z[k], m.radius[s])) return false;
+    }
+  }
+  return true;
+}
+
+bool self_free(const Model& m, const Posed& p, int i) {
+  const int S = m.spheres(), L = m.links;
+  for (std::size_t pair = 0; pair < m.pair_a.size(); ++pair) {
+    const int a = m.pair_a[pair], b = m.pair_b[pair];
+    const int la = i * L + a, lb = i * L + b;
+    if (!spheres_touch(p.lx[la], p.ly[la], p.lz[la], m.bound_radius[a], p.lx[lb], p.ly[lb],
+                       p.lz[lb], m.bound_radius[b]))
+      continue;
+    for (int sa = m.first[a]; sa < m.first[a + 1]; ++sa) {
+      const int ka = i * S + sa;
+      for (int sb = m.first[b]; sb < m.first[b + 1]; ++sb) {
+        const int kb = i * S + sb;
+        if (spheres_touch(p.x[ka], p.y[ka], p.z[ka], m.radius[sa], p.x[kb], p.y[kb], p.z[kb],
+                          m.radius[sb]))
+          return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace simpnet::detail::spheres

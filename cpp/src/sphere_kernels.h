@@ -1,0 +1,74 @@
+#pragma once
+// Private: the spheres backend's data, structure-of-arrays, and its kernels (batched forward
+// kinematics of sphere centres, float32 sphere-vs-obstacle and sphere-vs-sphere tests). Plain
+// arrays only, no Eigen: sphere_kernels.cpp alone may be built with -march=native
+// (SIMPNET_NATIVE_ARCH), and Eigen's alignment must agree across the library's other files.
+#include <vector>
+
+namespace simpnet::detail::spheres {
+
+/// Most states posed at once (the motion check's batch).
+inline constexpr int kBatch = 8;
+/// Obstacle arrays are padded to a multiple of this with entries far away.
+inline constexpr int kLanes = 8;
+
+/// One chain segment: frame(link s+1) = frame(link s) * M(q), M's rotation
+/// c * p0 + s * p1 + (1 - c) * p2 (revolute: Rodrigues with p0 = O, p1 = O [a]x, p2 = O a a^T for
+/// the origin rotation O and unit axis a; fixed and prismatic: p0 = O), its translation t (plus
+/// q * axis for a prismatic joint, axis = O a). Matrices row-major.
+struct Segment {
+  enum Motion { kFixed, kRevolute, kPrismatic };
+  int motion = kFixed;
+  int joint = -1;
+  double p0[9] = {}, p1[9] = {}, p2[9] = {}, t[3] = {}, axis[3] = {};
+};
+
+/// The robot: kinematics, spheres grouped by link (link l owns [first[l], first[l + 1])), radii
+/// already grown by the rounding margin, and the link pairs checked for self-collision.
+struct Model {
+  int dof = 0;
+  int links = 0;
+  std::vector<Segment> segments;  ///< links - 1 of them
+  std::vector<int> first;         ///< links + 1
+  std::vector<double> local;      ///< 3 per sphere, link frame
+  std::vector<float> radius;      ///< per sphere
+  std::vector<double> bound_local;  ///< 3 per link
+  std::vector<float> bound_radius;  ///< per link; < 0: the link has no spheres
+  std::vector<int> pair_a, pair_b;  ///< link pairs tested for self-collision
+  /// Per link: 0 for the links no joint moves (the base and what is fixed to it). Their contact
+  /// with the scene is the same in every state, so it is decided once, exactly, at build time
+  /// (static_scene_hit): their cover is not tested against obstacles, only for self-collision.
+  std::vector<char> moves;
+  bool static_scene_hit = false;
+  int spheres() const { return first.empty() ? 0 : first.back(); }
+};
+
+/// Obstacles by type, one float array per field, each padded to a multiple of kLanes; sizes
+/// already grown by their rounding margin.
+struct Obstacles {
+  // boxes: centre, world->box rotation rows, half extents
+  std::vector<float> bx, by, bz, r00, r01, r02, r10, r11, r12, r20, r21, r22, hx, hy, hz;
+  // cylinders: centre, unit axis, half length, radius
+  std::vector<float> cx, cy, cz, ax, ay, az, chl, cr;
+  // spheres: centre, radius
+  std::vector<float> sx, sy, sz, sr;
+  int boxes() const { return static_cast<int>(bx.size()); }
+  int cylinders() const { return static_cast<int>(cx.size()); }
+  int spheres() const { return static_cast<int>(sx.size()); }
+};
+
+/// Sphere and link-bound centres of a posed batch, world frame: x[i * spheres + s] for state i.
+struct Posed {
+  std::vector<float> x, y, z;     ///< kBatch x spheres
+  std::vector<float> lx, ly, lz;  ///< kBatch x links (the link bounds)
+  void resize(const Model& m);
+};
+
+/// Poses `count` (1..kBatch) states, row-major, dof each. Allocation-free.
+void pose(const Model& m, const double* states, int count, Posed& out);
+/// Whether posed state i touches no obstacle: each link's bound first, then its spheres.
+bool scene_free(const Model& m, const Obstacles& o, const Posed& p, int i);
+/// Whether posed state i has no touching sphere pair on the checked link pairs.
+bool self_free(const Model& m, const Posed& p, int i);
+
+}  // namespace simpnet::detail::spheres

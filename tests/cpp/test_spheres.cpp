@@ -1,0 +1,304 @@
+// The spheres backend: the cover contains every primitive, the backend never calls a state valid
+// that FCL finds colliding, counters and motions behave as with FCL, concurrent use agrees.
+#include <gtest/gtest.h>
+
+#include <simpnet/collision_checker.h>
+#include <simpnet/motion.h>
+#include <simpnet/ompl_planner.h>
+#include <simpnet/sphere_model.h>
+
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "complex_workspace.h"
+#include "test_support.h"
+
+namespace simpnet {
+namespace {
+
+using namespace simpnet::test;
+
+Config random_config(std::mt19937& rng, const Robot& robot) {
+  Config q(robot.dof());
+  for (int j = 0; j < robot.dof(); ++j)
+    q[j] = std::uniform_real_distribution<double>(robot.lower()[j], robot.upper()[j])(rng);
+  return q;
+}
+
+/// A uniform random point inside `shape`, in its link frame.
+Eigen::Vector3d point_in(const LinkShape& shape, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  switch (shape.type) {
+    case LinkShape::Type::Box:
+      p = Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(shape.size / 2);
+      break;
+    case LinkShape::Type::Cylinder:
+      do p = Eigen::Vector3d(u(rng), u(rng), 0); while (p.squaredNorm() > 1);
+      p = p * shape.radius + Eigen::Vector3d(0, 0, u(rng) * shape.length / 2);
+      break;
+    case LinkShape::Type::Sphere:
+      do p = Eigen::Vector3d(u(rng), u(rng), u(rng)); while (p.squaredNorm() > 1);
+      p *= shape.radius;
+      break;
+  }
+  return shape.origin * p;
+}
+
+bool covered(const std::vector<Sphere>& spheres, const Eigen::Vector3d& p) {
+  for (const auto& s : spheres)
+    if ((p - s.center).norm() <= s.radius) return true;
+  return false;
+}
+
+std::vector<LinkShape> sample_shapes() {
+  std::vector<LinkShape> shapes;
+  LinkShape box;
+  box.type = LinkShape::Type::Box;
+  box.origin = Eigen::Translation3d(0.1, -0.2, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  for (const Eigen::Vector3d& size : {Eigen::Vector3d(0.3, 0.1, 0.02), Eigen::Vector3d(0.1, 0.1, 0.1),
+                                     Eigen::Vector3d(0.01, 0.5, 0.2), Eigen::Vector3d(2.0, 3.0, 0.005)}) {
+    box.size = size;
+    shapes.push_back(box);
+  }
+  LinkShape cylinder;
+  cylinder.type = LinkShape::Type::Cylinder;
+  cylinder.origin = box.origin;
+  for (const auto& [r, l] : {std::pair{0.06, 0.425}, std::pair{0.2, 0.02}, std::pair{0.01, 1.0}}) {
+    cylinder.radius = r, cylinder.length = l;
+    shapes.push_back(cylinder);
+  }
+  LinkShape sphere;
+  sphere.type = LinkShape::Type::Sphere;
+  sphere.origin = box.origin;
+  sphere.radius = 0.05;
+  shapes.push_back(sphere);
+  return shapes;
+}
+
+TEST(SphereCover, RandomPointsOfEveryPrimitiveLieInsideSomeSphere) {
+  std::mt19937 rng(5);
+  for (const auto& shape : sample_shapes()) {
+    for (double overshoot : {0.002, 0.01, 0.05}) {
+      const auto cover = sphere_cover(shape, overshoot);
+      ASSERT_FALSE(cover.empty());
+      ASSERT_LE(cover.size(), 1024u);
+      for (int i = 0; i < 2000; ++i) {
+        const Eigen::Vector3d p = point_in(shape, rng);
+        ASSERT_TRUE(covered(cover, p)) << "type " << static_cast<int>(shape.type) << " overshoot "
+                                       << overshoot << " point " << p.transpose();
+      }
+      // The corners (worst case for a box, rim points for a cylinder) too.
+      if (shape.type == LinkShape::Type::Box)
+        for (int c = 0; c < 8; ++c) {
+          const Eigen::Vector3d corner((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
+          EXPECT_TRUE(covered(cover, shape.origin * corner.cwiseProduct(shape.size / 2)));
+        }
+    }
+  }
+}
+
+TEST(SphereCover, ASphereIsItselfAndCylinderSidesOvershootAtMostTheParameter) {
+  LinkShape sphere;
+  sphere.type = LinkShape::Type::Sphere;
+  sphere.radius = 0.05;
+  sphere.origin.translation() << 1, 2, 3;
+  const auto one = sphere_cover(sphere);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_NEAR(one[0].radius, 0.05, 1e-9);
+  EXPECT_TRUE(one[0].center.isApprox(Eigen::Vector3d(1, 2, 3)));
+
+  LinkShape cylinder;
+  cylinder.type = LinkShape::Type::Cylinder;
+  cylinder.radius = 0.06, cylinder.length = 0.425;
+  for (const auto& s : sphere_cover(cylinder, 0.01)) {
+    EXPECT_LE(s.radius, 0.06 + 0.01 + 1e-9);  // radial overshoot bounded by the parameter
+    EXPECT_NEAR(s.center.head<2>().norm(), 0, 1e-12);
+  }
+  // A finer overshoot needs more spheres.
+  EXPECT_GT(sphere_cover(cylinder, 0.002).size(), sphere_cover(cylinder, 0.01).size());
+}
+
+TEST(SphereCover, BadOvershootIsRejectedByName) {
+  LinkShape box;
+  box.size << 0.1, 0.1, 0.1;
+  for (double bad : {0.0, -0.01, std::nan(""), HUGE_VAL}) {
+    try {
+      sphere_cover(box, bad);
+      ADD_FAILURE() << "accepted overshoot " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("overshoot"), std::string::npos);
+    }
+    EXPECT_THROW(collision_spheres(ur5e(), bad), std::invalid_argument);
+  }
+}
+
+TEST(SphereCover, TheRobotsSpheresAreCachedAndBoundEachLink) {
+  const auto a = collision_spheres(ur5e());
+  const auto b = collision_spheres(Robot::ur5e());
+  EXPECT_EQ(a.get(), b.get());  // same geometry: one cover
+  ASSERT_EQ(a->size(), ur5e().links().size());
+  std::mt19937 rng(3);
+  for (std::size_t l = 0; l < a->size(); ++l) {
+    const auto& link = (*a)[l];
+    EXPECT_EQ(link.spheres.empty(), ur5e().links()[l].shapes.empty());
+    for (const auto& s : link.spheres)
+      EXPECT_LE((s.center - link.bound.center).norm() + s.radius, link.bound.radius + 1e-12);
+    for (const auto& shape : ur5e().links()[l].shapes)
+      for (int i = 0; i < 500; ++i) ASSERT_TRUE(covered(link.spheres, point_in(shape, rng)));
+  }
+}
+
+/// Random scenes of oriented boxes, cylinders and spheres around the arm.
+Scene random_scene(std::mt19937& rng, int obstacles) {
+  std::uniform_real_distribution<double> pos(-0.9, 0.9), height(-0.2, 1.0), size(0.03, 0.4),
+      angle(-3.2, 3.2);
+  Scene scene;
+  for (int i = 0; i < obstacles; ++i) {
+    const Eigen::Vector3d c(pos(rng), pos(rng), height(rng));
+    const Eigen::Quaterniond o(Eigen::AngleAxisd(angle(rng), Eigen::Vector3d(pos(rng), pos(rng), 1).normalized()));
+    switch (i % 3) {
+      case 0: scene.add_box(c, {size(rng), size(rng), size(rng)}, o); break;
+      case 1: scene.add_cylinder(c, size(rng) / 3, size(rng), o); break;
+      default: scene.add_sphere(c, size(rng) / 3); break;
+    }
+  }
+  return scene;
+}
+
+/// No state the spheres call valid collides under FCL; returns the share of FCL-valid states
+/// the spheres reject.
+double expect_no_false_valid(const Scene& scene, int states, unsigned seed) {
+  const CollisionChecker fcl(ur5e(), scene, "fcl"), spheres(ur5e(), scene, "spheres");
+  std::mt19937 rng(seed);
+  int fcl_valid = 0, rejected = 0;
+  for (int i = 0; i < states; ++i) {
+    const Config q = random_config(rng, ur5e());
+    const bool exact = fcl.is_valid(q), fast = spheres.is_valid(q);
+    EXPECT_FALSE(fast && !exact) << "spheres call a colliding state valid: " << q.transpose();
+    EXPECT_FALSE(spheres.is_collision_free_with_scene(q) && !fcl.is_collision_free_with_scene(q));
+    EXPECT_FALSE(spheres.is_self_collision_free(q) && !fcl.is_self_collision_free(q));
+    fcl_valid += exact;
+    rejected += exact && !fast;
+  }
+  return fcl_valid ? static_cast<double>(rejected) / fcl_valid : 0.0;
+}
+
+TEST(SphereBackend, NeverCallsAStateValidThatFclFindsColliding) {
+  std::mt19937 rng(11);
+  for (int s = 0; s < 4; ++s) expect_no_false_valid(random_scene(rng, 15), 1000, 100 + s);
+  const double rejected = expect_no_false_valid(bench::complex_workspace(), 3000, 7);
+  EXPECT_LT(rejected, 0.5);  // conservative, but not uselessly so
+  expect_no_false_valid(Scene(), 1000, 8);  // self-collision alone
+}
+
+TEST(SphereBackend, KnownStatesAndNearMisses) {
+  // The table under a folded arm: valid; a sphere at the elbow: not; far away: valid.
+  const Config q = arm(0.3);
+  Scene table;
+  table.add_box({0, 0, -0.075}, {2, 2, 0.1});
+  EXPECT_TRUE(CollisionChecker(ur5e(), table, "spheres").is_valid(q));
+  const Eigen::MatrixXd nodes = ur5e().joint_positions(q);
+  Scene at_elbow;
+  at_elbow.add_sphere(nodes.row(2).transpose(), 0.01);
+  EXPECT_FALSE(CollisionChecker(ur5e(), at_elbow, "spheres").is_valid(q));
+  Scene far;
+  far.add_box({50, 50, 50}, {1, 1, 1});
+  far.add_cylinder({-50, 0, 0}, 1, 1);
+  EXPECT_TRUE(CollisionChecker(ur5e(), far, "spheres").is_valid(q));
+  // Out of bounds is invalid whatever the backend.
+  Config out = q;
+  out[0] = 10;
+  EXPECT_FALSE(CollisionChecker(ur5e(), Scene(), "spheres").is_valid(out));
+}
+
+TEST(SphereBackend, MotionsAgreeWithFclWhereFclSaysColliding) {
+  std::mt19937 rng(21);
+  const Scene scene = bench::complex_workspace();
+  const CollisionChecker fcl(ur5e(), scene, "fcl"), spheres(ur5e(), scene, "spheres");
+  int free_both = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Config a = random_config(rng, ur5e()), b = random_config(rng, ur5e());
+    const Config c = a + 0.1 * (b - a);
+    const bool fast = spheres.check_motion(a, c, 0.01), exact = fcl.check_motion(a, c, 0.01);
+    EXPECT_FALSE(fast && !exact) << a.transpose() << " -> " << c.transpose();
+    free_both += fast && exact;
+  }
+  EXPECT_GT(free_both, 10);
+}
+
+TEST(SphereBackend, CountersMatchTheStatesOfAFreeMotion) {
+  const CollisionChecker c(ur5e(), Scene(), "spheres");
+  const Config a = arm(0.0), b = arm(1.0);
+  ASSERT_TRUE(c.check_motion(a, b, 0.01));
+  const int n = segment_steps(1.0, 0.01);
+  EXPECT_EQ(c.counters().motion_checks, 1u);
+  EXPECT_EQ(c.counters().state_checks, static_cast<std::uint64_t>(n + 1));
+  c.is_valid(a);
+  RowMatrix batch(11, 6);
+  for (int i = 0; i < 11; ++i) batch.row(i) = arm(0.1 * i).transpose();
+  batch(3, 0) = 10;  // out of bounds: invalid, still counted
+  const auto valid = c.is_valid_batch(batch);
+  for (int i = 0; i < 11; ++i) EXPECT_EQ(valid[i], i != 3) << i;
+  EXPECT_EQ(c.counters().state_checks, static_cast<std::uint64_t>(n + 1 + 1 + 11));
+  const_cast<CollisionChecker&>(c).reset_counters();
+  EXPECT_EQ(c.counters().state_checks, 0u);
+}
+
+TEST(SphereBackend, BatchAgreesWithSingleStates) {
+  std::mt19937 rng(31);
+  const CollisionChecker c(ur5e(), bench::complex_workspace(), "spheres");
+  RowMatrix qs(37, 6);
+  for (int i = 0; i < qs.rows(); ++i) qs.row(i) = random_config(rng, ur5e()).transpose();
+  const auto batch = c.is_valid_batch(qs);
+  for (int i = 0; i < qs.rows(); ++i) EXPECT_EQ(batch[i], c.is_valid(Config(qs.row(i).transpose()))) << i;
+}
+
+TEST(SphereBackend, ConcurrentChecksAgreeWithOneThread) {
+  std::mt19937 rng(41);
+  const CollisionChecker c(ur5e(), bench::complex_workspace(), "spheres");
+  std::vector<Config> qs;
+  for (int i = 0; i < 400; ++i) qs.push_back(random_config(rng, ur5e()));
+  std::vector<char> expected;
+  for (const auto& q : qs) expected.push_back(c.is_valid(q) && c.check_motion(q, arm(0.0), 0.05));
+  std::vector<std::thread> threads;
+  std::vector<int> mismatches(8, 0);
+  for (int t = 0; t < 8; ++t)
+    threads.emplace_back([&, t] {
+      for (std::size_t i = 0; i < qs.size(); ++i)
+        if ((c.is_valid(qs[i]) && c.check_motion(qs[i], arm(0.0), 0.05)) != static_cast<bool>(expected[i]))
+          ++mismatches[t];
+    });
+  for (auto& t : threads) t.join();
+  for (int t = 0; t < 8; ++t) EXPECT_EQ(mismatches[t], 0) << "thread " << t;
+}
+
+TEST(SphereBackend, UnknownBackendIsRejectedByName) {
+  try {
+    CollisionChecker(ur5e(), Scene(), "bullet");
+    ADD_FAILURE() << "accepted backend 'bullet'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("backend"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("bullet"), std::string::npos);
+  }
+  EXPECT_EQ(CollisionChecker(ur5e(), Scene()).backend(), "fcl");
+  EXPECT_EQ(CollisionChecker(ur5e(), Scene(), "spheres").backend(), "spheres");
+}
+
+TEST(SphereBackend, RrtConnectPlansAValidPathOnIt) {
+  const Scene scene = bench::complex_workspace();
+  const CollisionChecker spheres(ur5e(), scene, "spheres"), fcl(ur5e(), scene, "fcl");
+  ClassicalPlannerOptions options;
+  options.time_limit = 5.0;
+  options.seed = 3;
+  const Config start = arm(-1.0), goal = arm(1.2);
+  ASSERT_TRUE(spheres.is_valid(start) && spheres.is_valid(goal));
+  const PlanResult result = plan_classical(spheres, start, goal, options);
+  ASSERT_TRUE(result.success());
+  EXPECT_TRUE(spheres.check_path(result.path, 0.01));
+  EXPECT_TRUE(fcl.check_path(result.path, 0.01));  // conservative: valid under FCL too
+}
+
+}  // namespace
+}  // namespace simpnet
