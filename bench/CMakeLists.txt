@@ -40,3 +40,20 @@ if(Python_EXECUTABLE)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(bench_sampler PROPERTIES LABELS bench TIMEOUT 300)
 endif()
+
+# The two collision backends side by side (bench_spheres.json) and RRTConnect on each
+# (bench_spheres_planners.json: complex workspace and MotionBenchMaker-like scenes).
+add_executable(bench_spheres bench_spheres.cpp)
+target_link_libraries(bench_spheres PRIVATE simpnet::core benchmark::benchmark)
+target_compile_options(bench_spheres PRIVATE -Wall -Wextra)
+add_test(NAME bench_spheres
+         COMMAND bench_spheres --benchmark_out=${CMAKE_BINARY_DIR}/bench_spheres.json
+                 --benchmark_out_format=json --benchmark_min_time=0.2)
+set_tests_properties(bench_spheres PROPERTIES LABELS bench TIMEOUT 300)
+
+add_executable(bench_spheres_planners bench_spheres_planners.cpp)
+target_link_libraries(bench_spheres_planners PRIVATE simpnet::core)
+target_compile_options(bench_spheres_planners PRIVATE -Wall -Wextra)
+add_test(NAME bench_spheres_planners
+         COMMAND bench_spheres_planners --queries 40 --out ${CMAKE_BINARY_DIR}/bench_spheres_planners.json)
+set_tests_properties(bench_spheres_planners PROPERTIES LABELS bench TIMEOUT 600)

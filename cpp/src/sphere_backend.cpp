@@ -168,7 +168,7 @@ class SphereBackend final : public CollisionBackend {
 
   std::unique_ptr<BackendScratch> make_scratch() const override {
     auto scratch = std::make_unique<SphereScratch>();
-    scratch->posed.resize(model_);
+    scratch->posed.resize(model_, obstacles_);
     return scratch;
   }
 

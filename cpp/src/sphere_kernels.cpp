@@ -5,6 +5,7 @@
 // rounding never makes a colliding state valid.
 #include "sphere_kernels.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace simpnet::detail::spheres {
@@ -114,36 +115,51 @@ void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
 
 inline float clamp0(float v) { return v > 0.f ? v : 0.f; }
 
-/// Whether the sphere (x, y, z, r) touches any obstacle. Each loop runs over whole padded
-/// arrays with an OR reduction (no early exit inside: the loops are a few vector steps).
-bool touches_any(const Obstacles& o, float x, float y, float z, float r) {
-  int hit = 0;
-  const float r2 = r * r;
-  const int nb = o.boxes();
-  for (int i = 0; i < nb; ++i) {
-    const float dx = x - o.bx[i], dy = y - o.by[i], dz = z - o.bz[i];
-    const float ex = clamp0(std::fabs(o.r00[i] * dx + o.r01[i] * dy + o.r02[i] * dz) - o.hx[i]);
-    const float ey = clamp0(std::fabs(o.r10[i] * dx + o.r11[i] * dy + o.r12[i] * dz) - o.hy[i]);
-    const float ez = clamp0(std::fabs(o.r20[i] * dx + o.r21[i] * dy + o.r22[i] * dz) - o.hz[i]);
-    hit |= (ex * ex + ey * ey + ez * ez <= r2);
+inline bool box_touch(const Obstacles& o, int i, float x, float y, float z, float r2) {
+  const float dx = x - o.bx[i], dy = y - o.by[i], dz = z - o.bz[i];
+  const float ex = clamp0(std::fabs(o.r00[i] * dx + o.r01[i] * dy + o.r02[i] * dz) - o.hx[i]);
+  const float ey = clamp0(std::fabs(o.r10[i] * dx + o.r11[i] * dy + o.r12[i] * dz) - o.hy[i]);
+  const float ez = clamp0(std::fabs(o.r20[i] * dx + o.r21[i] * dy + o.r22[i] * dz) - o.hz[i]);
+  return ex * ex + ey * ey + ez * ez <= r2;
+}
+
+inline bool cylinder_touch(const Obstacles& o, int i, float x, float y, float z, float r2) {
+  const float dx = x - o.cx[i], dy = y - o.cy[i], dz = z - o.cz[i];
+  const float t = o.ax[i] * dx + o.ay[i] * dy + o.az[i] * dz;
+  // The perpendicular part explicitly (not |d|^2 - t^2, which cancels badly).
+  const float px = dx - t * o.ax[i], py = dy - t * o.ay[i], pz = dz - t * o.az[i];
+  const float er = clamp0(std::sqrt(px * px + py * py + pz * pz) - o.cr[i]);
+  const float et = clamp0(std::fabs(t) - o.chl[i]);
+  return er * er + et * et <= r2;
+}
+
+inline bool ball_touch(const Obstacles& o, int i, float x, float y, float z, float r) {
+  const float dx = x - o.sx[i], dy = y - o.sy[i], dz = z - o.sz[i];
+  const float reach = r + o.sr[i];
+  return dx * dx + dy * dy + dz * dz <= reach * reach;
+}
+
+/// Link l's spheres against the obstacles of one type: the bound against all of them in one
+/// vectorised pass (no early exit: a few vector steps), then each sphere against only those the
+/// bound touched.
+template <typename Touch>
+bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vector<int>& hits,
+                  float r_bound, Touch touch) {
+  const int at = i * m.links + l;
+  const float bx = p.lx[at], by = p.ly[at], bz = p.lz[at];
+  int any = 0;
+  for (int k = 0; k < n; ++k) {
+    hits[k] = touch(k, bx, by, bz, r_bound);
+    any |= hits[k];
   }
-  const int nc = o.cylinders();
-  for (int i = 0; i < nc; ++i) {
-    const float dx = x - o.cx[i], dy = y - o.cy[i], dz = z - o.cz[i];
-    const float t = o.ax[i] * dx + o.ay[i] * dy + o.az[i] * dz;
-    // The perpendicular part explicitly (not |d|^2 - t^2, which cancels badly).
-    const float px = dx - t * o.ax[i], py = dy - t * o.ay[i], pz = dz - t * o.az[i];
-    const float er = clamp0(std::sqrt(px * px + py * py + pz * pz) - o.cr[i]);
-    const float et = clamp0(std::fabs(t) - o.chl[i]);
-    hit |= (er * er + et * et <= r2);
+  if (!any) return false;
+  const int S = m.spheres();
+  for (int k = 0; k < n; ++k) {
+    if (!hits[k]) continue;
+    for (int s = m.first[l]; s < m.first[l + 1]; ++s)
+      if (touch(k, p.x[i * S + s], p.y[i * S + s], p.z[i * S + s], m.radius[s])) return true;
   }
-  const int ns = o.spheres();
-  for (int i = 0; i < ns; ++i) {
-    const float dx = x - o.sx[i], dy = y - o.sy[i], dz = z - o.sz[i];
-    const float reach = r + o.sr[i];
-    hit |= (dx * dx + dy * dy + dz * dz <= reach * reach);
-  }
-  return hit != 0;
+  return false;
 }
 
 inline bool spheres_touch(float ax, float ay, float az, float ar, float bx, float by, float bz,
@@ -154,11 +170,12 @@ inline bool spheres_touch(float ax, float ay, float az, float ar, float bx, floa
 
 }  // namespace
 
-void Posed::resize(const Model& m) {
+void Posed::resize(const Model& m, const Obstacles& o) {
   const std::size_t n = static_cast<std::size_t>(kBatch) * m.spheres();
   const std::size_t l = static_cast<std::size_t>(kBatch) * m.links;
   x.assign(n, 0.f), y.assign(n, 0.f), z.assign(n, 0.f);
   lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
+  hits.assign(std::max({o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
 }
 
 void pose(const Model& m, const double* states, int count, Posed& out) {
@@ -168,17 +185,18 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
     pose_lanes<kBatch>(m, states, count, out);
 }
 
-bool scene_free(const Model& m, const Obstacles& o, const Posed& p, int i) {
+bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i) {
   if (m.static_scene_hit) return false;
-  const int S = m.spheres(), L = m.links;
-  for (int l = 0; l < L; ++l) {
+  const auto box = [&o](int k, float x, float y, float z, float r) { return box_touch(o, k, x, y, z, r * r); };
+  const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_touch(o, k, x, y, z, r * r); };
+  const auto ball = [&o](int k, float x, float y, float z, float r) { return ball_touch(o, k, x, y, z, r); };
+  for (int l = 0; l < m.links; ++l) {
     if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
-    const int at = i * L + l;
-    if (!touches_any(o, p.lx[at], p.ly[at], p.lz[at], m.bound_radius[l])) continue;
-    for (int s = m.first[l]; s < m.first[l + 1]; ++s) {
-      const int k = i * S + s;
-      if (touches_any(o, p.x[k], p.y[k], p.z[k], m.radius[s])) return false;
-    }
+    const float rb = m.bound_radius[l];
+    if ((o.boxes() && link_touches(m, p, i, l, o.boxes(), p.hits, rb, box)) ||
+        (o.cylinders() && link_touches(m, p, i, l, o.cylinders(), p.hits, rb, cylinder)) ||
+        (o.spheres() && link_touches(m, p, i, l, o.spheres(), p.hits, rb, ball)))
+      return false;
   }
   return true;
 }

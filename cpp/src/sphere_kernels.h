@@ -61,13 +61,14 @@ struct Obstacles {
 struct Posed {
   std::vector<float> x, y, z;     ///< kBatch x spheres
   std::vector<float> lx, ly, lz;  ///< kBatch x links (the link bounds)
-  void resize(const Model& m);
+  std::vector<int> hits;          ///< per obstacle of one type: touched by the link bound
+  void resize(const Model& m, const Obstacles& o);
 };
 
 /// Poses `count` (1..kBatch) states, row-major, dof each. Allocation-free.
 void pose(const Model& m, const double* states, int count, Posed& out);
 /// Whether posed state i touches no obstacle: each link's bound first, then its spheres.
-bool scene_free(const Model& m, const Obstacles& o, const Posed& p, int i);
+bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i);
 /// Whether posed state i has no touching sphere pair on the checked link pairs.
 bool self_free(const Model& m, const Posed& p, int i);
 
