@@ -57,3 +57,13 @@ target_compile_options(bench_spheres_planners PRIVATE -Wall -Wextra)
 add_test(NAME bench_spheres_planners
          COMMAND bench_spheres_planners --queries 40 --out ${CMAKE_BINARY_DIR}/bench_spheres_planners.json)
 set_tests_properties(bench_spheres_planners PROPERTIES LABELS bench TIMEOUT 600)
+
+# The spheres backend's safety sweep against FCL, small in CI (the full 1,000,000 states:
+# python bench/bench_spheres_safety.py --states 1000000).
+if(Python_EXECUTABLE)
+  add_test(NAME bench_spheres_safety
+           COMMAND ${Python_EXECUTABLE} bench/bench_spheres_safety.py --states 30000
+                   --out ${CMAKE_BINARY_DIR}/bench_spheres_safety.json
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_spheres_safety PROPERTIES LABELS bench TIMEOUT 600)
+endif()

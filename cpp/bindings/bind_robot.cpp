@@ -2,6 +2,7 @@
 
 #include "arrays.h"
 #include "simpnet/robot.h"
+#include "simpnet/sphere_model.h"
 
 namespace simpnet::bindings {
 
@@ -55,6 +56,34 @@ Raises FileNotFoundError for a missing file, ValueError for a malformed URDF or 
                                return names;
                              },
                              "The chain's links, base first.")
+      .def_property_readonly(
+          "collision_spheres",
+          [](const Robot& r) {
+            const auto model = collision_spheres(r);
+            py::list out;
+            for (std::size_t l = 0; l < model->size(); ++l) {
+              const auto& link = (*model)[l];
+              RowMatrix centers(static_cast<Eigen::Index>(link.spheres.size()), 3);
+              Config radii(static_cast<Eigen::Index>(link.spheres.size()));
+              for (std::size_t s = 0; s < link.spheres.size(); ++s) {
+                centers.row(static_cast<Eigen::Index>(s)) = link.spheres[s].center.transpose();
+                radii[static_cast<Eigen::Index>(s)] = link.spheres[s].radius;
+              }
+              py::dict d;
+              d["link"] = r.links()[l].name;
+              d["centers"] = to_numpy(centers);
+              d["radii"] = to_numpy(radii);
+              d["bound_center"] = to_numpy(Config(link.bound.center));
+              d["bound_radius"] = link.bound.radius;
+              out.append(d);
+            }
+            return out;
+          },
+          "The spheres backend's robot model, one dict per link (link_names order): 'link', "
+          "'centers' (n, 3) in the link frame, 'radii' (n,), and the link's bounding sphere "
+          "'bound_center', 'bound_radius'. Sphere primitives as they are; boxes and cylinders get "
+          "a conservative cover (the union contains the primitive, about 1 cm overshoot on the "
+          "sides), built once per distinct link geometry.")
       .def_property_readonly("self_collision_skip", &Robot::self_collision_skip,
                              "Link index pairs (into link_names) the self-collision check skips.")
       .def_property_readonly("lower", [](const Robot& r) { return to_numpy(r.lower()); },
