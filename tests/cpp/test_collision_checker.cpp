@@ -21,12 +21,6 @@ namespace {
 using namespace simpnet::test;
 
 
-Config random_config(std::mt19937& rng, const Robot& robot) {
-  Config q(robot.dof());
-  for (int j = 0; j < robot.dof(); ++j)
-    q[j] = std::uniform_real_distribution<double>(robot.lower()[j], robot.upper()[j])(rng);
-  return q;
-}
 
 /// World pose of the forearm tube (forearm_link's radius-0.055 cylinder, axis = local z).
 Eigen::Isometry3d forearm_tube_pose(const Robot& robot, const Config& q) {

@@ -19,12 +19,6 @@ namespace {
 
 using namespace simpnet::test;
 
-Config random_config(std::mt19937& rng, const Robot& robot) {
-  Config q(robot.dof());
-  for (int j = 0; j < robot.dof(); ++j)
-    q[j] = std::uniform_real_distribution<double>(robot.lower()[j], robot.upper()[j])(rng);
-  return q;
-}
 
 /// A uniform random point inside `shape`, in its link frame.
 Eigen::Vector3d point_in(const LinkShape& shape, std::mt19937& rng) {

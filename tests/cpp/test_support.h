@@ -4,6 +4,7 @@
 #include <simpnet/types.h>
 
 #include <initializer_list>
+#include <random>
 
 namespace simpnet::test {
 
@@ -18,6 +19,14 @@ inline Config config(std::initializer_list<double> values) {
   Config q(static_cast<Eigen::Index>(values.size()));
   Eigen::Index j = 0;
   for (double v : values) q[j++] = v;
+  return q;
+}
+
+/// A uniform random configuration inside the robot's planning bounds.
+inline Config random_config(std::mt19937& rng, const Robot& robot) {
+  Config q(robot.dof());
+  for (int j = 0; j < robot.dof(); ++j)
+    q[j] = std::uniform_real_distribution<double>(robot.lower()[j], robot.upper()[j])(rng);
   return q;
 }
 
