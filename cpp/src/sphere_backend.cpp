@@ -28,7 +28,7 @@ void store_matrix(const Eigen::Matrix3d& m, double* out) {
 bool static_link_touches(const Link& link, const Eigen::Isometry3d& frame, const Scene& scene) {
   for (const auto& shape : link.shapes) {
     fcl::CollisionObjectd part(make_geometry(shape));
-    const Eigen::Isometry3d pose = frame * shape.origin;
+    const Eigen::Isometry3d pose = frame * shape.pose();
     part.setTransform(pose.linear(), pose.translation());
     part.computeAABB();
     for (const auto& o : scene.obstacles()) {
@@ -122,7 +122,7 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
     const double margin = kRelativeMargin * (1 + ob.center.cwiseAbs().maxCoeff() + extent);
     const auto f = [](double v) { return static_cast<float>(v); };
     switch (ob.type) {
-      case Obstacle::Type::Box: {
+      case Shape::Type::Box: {
         o.bx.push_back(f(ob.center.x())), o.by.push_back(f(ob.center.y())), o.bz.push_back(f(ob.center.z()));
         const Eigen::Matrix3d to_box = rotation.transpose();
         std::vector<float>* rows[9] = {&o.r00, &o.r01, &o.r02, &o.r10, &o.r11, &o.r12, &o.r20, &o.r21, &o.r22};
@@ -133,7 +133,7 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
         o.hz.push_back(f(ob.size.z() / 2 + margin));
         break;
       }
-      case Obstacle::Type::Cylinder: {
+      case Shape::Type::Cylinder: {
         const Eigen::Vector3d axis = rotation.col(2);
         o.cx.push_back(f(ob.center.x())), o.cy.push_back(f(ob.center.y())), o.cz.push_back(f(ob.center.z()));
         o.ax.push_back(f(axis.x())), o.ay.push_back(f(axis.y())), o.az.push_back(f(axis.z()));
@@ -141,7 +141,7 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
         o.cr.push_back(f(ob.radius + margin));
         break;
       }
-      case Obstacle::Type::Sphere:
+      case Shape::Type::Sphere:
         o.sx.push_back(f(ob.center.x())), o.sy.push_back(f(ob.center.y())), o.sz.push_back(f(ob.center.z()));
         o.sr.push_back(f(ob.radius + margin));
         break;

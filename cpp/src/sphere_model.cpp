@@ -58,19 +58,19 @@ void append_bytes(std::string& key, const T& value) {
 
 }  // namespace
 
-std::vector<Sphere> sphere_cover(const LinkShape& shape, double overshoot) {
+std::vector<Sphere> sphere_cover(const Shape& shape, double overshoot) {
   if (!(overshoot > 0) || !std::isfinite(overshoot))
     throw std::invalid_argument("overshoot: expected a finite value > 0 (metres), got " +
                                 std::to_string(overshoot));
   std::vector<Sphere> local;
   switch (shape.type) {
-    case LinkShape::Type::Sphere:
+    case Shape::Type::Sphere:
       local.push_back({Eigen::Vector3d::Zero(), shape.radius});
       break;
-    case LinkShape::Type::Cylinder:
+    case Shape::Type::Cylinder:
       local = cylinder_cover(shape.radius, shape.length, overshoot);
       break;
-    case LinkShape::Type::Box: {
+    case Shape::Type::Box: {
       // Cover in a frame whose z is the box's thinnest side, then rotate back.
       const Eigen::Vector3d half = shape.size / 2;
       int order[3] = {0, 1, 2};
@@ -85,7 +85,7 @@ std::vector<Sphere> sphere_cover(const LinkShape& shape, double overshoot) {
     }
   }
   grow(local);
-  for (auto& s : local) s.center = shape.origin * s.center;
+  for (auto& s : local) s.center = shape.pose() * s.center;
   return local;
 }
 
@@ -116,7 +116,8 @@ std::shared_ptr<const std::vector<LinkSpheres>> collision_spheres(const Robot& r
     append_bytes(key, link.shapes.size());
     for (const auto& s : link.shapes) {
       append_bytes(key, s.type);
-      append_bytes(key, s.origin.matrix());
+      append_bytes(key, s.center);
+      append_bytes(key, s.orientation.coeffs());
       append_bytes(key, s.size);
       append_bytes(key, s.radius);
       append_bytes(key, s.length);

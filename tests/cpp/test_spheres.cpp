@@ -21,23 +21,23 @@ using namespace simpnet::test;
 
 
 /// A uniform random point inside `shape`, in its link frame.
-Eigen::Vector3d point_in(const LinkShape& shape, std::mt19937& rng) {
+Eigen::Vector3d point_in(const Shape& shape, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1, 1);
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   switch (shape.type) {
-    case LinkShape::Type::Box:
+    case Shape::Type::Box:
       p = Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(shape.size / 2);
       break;
-    case LinkShape::Type::Cylinder:
+    case Shape::Type::Cylinder:
       do p = Eigen::Vector3d(u(rng), u(rng), 0); while (p.squaredNorm() > 1);
       p = p * shape.radius + Eigen::Vector3d(0, 0, u(rng) * shape.length / 2);
       break;
-    case LinkShape::Type::Sphere:
+    case Shape::Type::Sphere:
       do p = Eigen::Vector3d(u(rng), u(rng), u(rng)); while (p.squaredNorm() > 1);
       p *= shape.radius;
       break;
   }
-  return shape.origin * p;
+  return shape.pose() * p;
 }
 
 bool covered(const std::vector<Sphere>& spheres, const Eigen::Vector3d& p) {
@@ -46,26 +46,27 @@ bool covered(const std::vector<Sphere>& spheres, const Eigen::Vector3d& p) {
   return false;
 }
 
-std::vector<LinkShape> sample_shapes() {
-  std::vector<LinkShape> shapes;
-  LinkShape box;
-  box.type = LinkShape::Type::Box;
-  box.origin = Eigen::Translation3d(0.1, -0.2, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+std::vector<Shape> sample_shapes() {
+  std::vector<Shape> shapes;
+  Shape box;
+  box.type = Shape::Type::Box;
+  box.center << 0.1, -0.2, 0.3;
+  box.orientation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
   for (const Eigen::Vector3d& size : {Eigen::Vector3d(0.3, 0.1, 0.02), Eigen::Vector3d(0.1, 0.1, 0.1),
                                      Eigen::Vector3d(0.01, 0.5, 0.2), Eigen::Vector3d(2.0, 3.0, 0.005)}) {
     box.size = size;
     shapes.push_back(box);
   }
-  LinkShape cylinder;
-  cylinder.type = LinkShape::Type::Cylinder;
-  cylinder.origin = box.origin;
+  Shape cylinder;
+  cylinder.type = Shape::Type::Cylinder;
+  cylinder.center = box.center, cylinder.orientation = box.orientation;
   for (const auto& [r, l] : {std::pair{0.06, 0.425}, std::pair{0.2, 0.02}, std::pair{0.01, 1.0}}) {
     cylinder.radius = r, cylinder.length = l;
     shapes.push_back(cylinder);
   }
-  LinkShape sphere;
-  sphere.type = LinkShape::Type::Sphere;
-  sphere.origin = box.origin;
+  Shape sphere;
+  sphere.type = Shape::Type::Sphere;
+  sphere.center = box.center, sphere.orientation = box.orientation;
   sphere.radius = 0.05;
   shapes.push_back(sphere);
   return shapes;
@@ -84,27 +85,27 @@ TEST(SphereCover, RandomPointsOfEveryPrimitiveLieInsideSomeSphere) {
                                        << overshoot << " point " << p.transpose();
       }
       // The corners (worst case for a box, rim points for a cylinder) too.
-      if (shape.type == LinkShape::Type::Box)
+      if (shape.type == Shape::Type::Box)
         for (int c = 0; c < 8; ++c) {
           const Eigen::Vector3d corner((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
-          EXPECT_TRUE(covered(cover, shape.origin * corner.cwiseProduct(shape.size / 2)));
+          EXPECT_TRUE(covered(cover, shape.pose() * corner.cwiseProduct(shape.size / 2)));
         }
     }
   }
 }
 
 TEST(SphereCover, ASphereIsItselfAndCylinderSidesOvershootAtMostTheParameter) {
-  LinkShape sphere;
-  sphere.type = LinkShape::Type::Sphere;
+  Shape sphere;
+  sphere.type = Shape::Type::Sphere;
   sphere.radius = 0.05;
-  sphere.origin.translation() << 1, 2, 3;
+  sphere.center << 1, 2, 3;
   const auto one = sphere_cover(sphere);
   ASSERT_EQ(one.size(), 1u);
   EXPECT_NEAR(one[0].radius, 0.05, 1e-9);
   EXPECT_TRUE(one[0].center.isApprox(Eigen::Vector3d(1, 2, 3)));
 
-  LinkShape cylinder;
-  cylinder.type = LinkShape::Type::Cylinder;
+  Shape cylinder;
+  cylinder.type = Shape::Type::Cylinder;
   cylinder.radius = 0.06, cylinder.length = 0.425;
   for (const auto& s : sphere_cover(cylinder, 0.01)) {
     EXPECT_LE(s.radius, 0.06 + 0.01 + 1e-9);  // radial overshoot bounded by the parameter
@@ -115,7 +116,7 @@ TEST(SphereCover, ASphereIsItselfAndCylinderSidesOvershootAtMostTheParameter) {
 }
 
 TEST(SphereCover, BadOvershootIsRejectedByName) {
-  LinkShape box;
+  Shape box;
   box.size << 0.1, 0.1, 0.1;
   for (double bad : {0.0, -0.01, std::nan(""), HUGE_VAL}) {
     try {

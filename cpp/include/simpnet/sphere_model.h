@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "simpnet/robot.h"
+#include "simpnet/shape.h"
 
 namespace simpnet {
 
@@ -29,7 +30,7 @@ inline constexpr double kDefaultSphereOvershoot = 0.01;
 /// side, spaced so that each sphere reaches at most `overshoot` beyond the side faces (the caps
 /// and edges overshoot more: a single row cannot follow a corner). Throws std::invalid_argument
 /// naming `overshoot` unless it is finite and > 0.
-std::vector<Sphere> sphere_cover(const LinkShape& shape, double overshoot = kDefaultSphereOvershoot);
+std::vector<Sphere> sphere_cover(const Shape& shape, double overshoot = kDefaultSphereOvershoot);
 
 /// The smallest-effort bounding sphere of `spheres` (centre of their bounding box, radius to the
 /// farthest sphere's surface): contains every sphere.
