@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "simpnet/interrupt.h"
 #include "simpnet/types.h"
 
 namespace simpnet::bindings {
@@ -54,6 +55,24 @@ bool python_signal_pending();
 /// Raises the pending Python error (the one a signal handler set), else KeyboardInterrupt:
 /// what a call that ended with PlanInterrupted or a fired InterruptScope raises. GIL held.
 [[noreturn]] void raise_interrupt();
+
+/// Runs `work` with the GIL released under an InterruptScope asking python_signal_pending: a
+/// Ctrl-C ends it within kInterruptPollSeconds and raises KeyboardInterrupt here (whether the
+/// work stopped with PlanInterrupted or returned early, as a stopped motion check does).
+template <class Work>
+auto interruptible(Work&& work) -> decltype(work()) {
+  const InterruptScope scope(python_signal_pending);
+  try {
+    auto result = [&] {
+      py::gil_scoped_release release;
+      return work();
+    }();
+    if (scope.fired()) raise_interrupt();
+    return result;
+  } catch (const PlanInterrupted&) {
+    raise_interrupt();  // the GIL is back: release's scope has ended
+  }
+}
 
 py::array_t<double> to_numpy(const Config& v);
 py::array_t<double> to_numpy(const RowMatrix& m);

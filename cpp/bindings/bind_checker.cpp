@@ -77,8 +77,7 @@ threads; the GIL is released while it checks.)doc")
             const Config a = to_config(q0, c.robot().dof(), "q0");
             const Config b = to_config(q1, c.robot().dof(), "q1");
             const double r = to_double(resolution, "resolution");
-            py::gil_scoped_release release;
-            return c.check_motion(a, b, r);
+            return interruptible([&] { return c.check_motion(a, b, r); });
           },
           py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.05,
           "True when every interpolated state of the straight segment q0 -> q1 is valid.")
@@ -87,8 +86,7 @@ threads; the GIL is released while it checks.)doc")
           [](const CollisionChecker& c, const py::object& path, const py::object& resolution) {
             const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
             const double r = to_double(resolution, "resolution");
-            py::gil_scoped_release release;
-            return c.check_path(p, r);
+            return interruptible([&] { return c.check_path(p, r); });
           },
           py::arg("path"), py::arg("resolution") = 0.05,
           "True when every waypoint and every segment of (N, dof) `path` is valid.")
@@ -97,8 +95,7 @@ threads; the GIL is released while it checks.)doc")
           [](const CollisionChecker& c, const py::object& path, const py::object& resolution) {
             const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
             const double r = to_double(resolution, "resolution");
-            py::gil_scoped_release release;
-            return c.first_invalid_segment(p, r);
+            return interruptible([&] { return c.first_invalid_segment(p, r); });
           },
           py::arg("path"), py::arg("resolution") = 0.05,
           "Index of the first invalid segment of `path` (-1 when the whole path is valid).")

@@ -2,7 +2,6 @@
 
 #include "arrays.h"
 #include "options.h"
-#include "simpnet/interrupt.h"
 #include "simpnet/ompl_planner.h"
 
 namespace simpnet::bindings {
@@ -36,13 +35,7 @@ plan_classical for what each one means). ClassicalPlannerOptions(planner="rrt-st
         const Config s = to_config(start, dof, "start");
         const Config g = to_config(goal, dof, "goal");
         const ClassicalPlannerOptions o = planner_options<ClassicalPlannerOptions>(options, kwargs);
-        const InterruptScope interrupt(python_signal_pending);  // Ctrl-C ends the plan promptly
-        try {
-          py::gil_scoped_release release;
-          return plan_classical(checker, s, g, o);
-        } catch (const PlanInterrupted&) {
-          raise_interrupt();  // the GIL is back: release's scope has ended
-        }
+        return interruptible([&] { return plan_classical(checker, s, g, o); });
       },
       py::arg("checker"), py::arg("start"), py::arg("goal"), py::arg("options") = py::none(),
       R"doc(

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "collision_backend.h"
+#include "simpnet/interrupt.h"
 #include "simpnet/motion.h"
 
 namespace simpnet {
@@ -109,7 +110,8 @@ struct CollisionChecker::Impl {
   }
 
   /// States k = 0..n of a -> b, both ends first, then the interior coarse-to-fine; no
-  /// allocation.
+  /// allocation. Every kStopPollStates states (batches) it asks stop_requested(): past the plan
+  /// deadline or on an interrupt the motion is reported not valid, never falsely valid.
   bool motion_valid(Context& c, const double* a, const double* b, double resolution) const {
     motion_checks.fetch_add(1, std::memory_order_relaxed);
     const int dof = robot.dof();
@@ -126,10 +128,12 @@ struct CollisionChecker::Impl {
     if (width == 1) {  // bisection order: odd multiples of each stride, coarse to fine
       int stride = 1;
       while (stride * 2 < n) stride *= 2;
+      int tested = 0;
       for (; stride >= 1; stride /= 2)
         for (int k = stride; k < n; k += 2 * stride) {
           ks[0] = k;
           if (!batch_valid(c, a, b, n, ks, 1)) return false;
+          if (++tested % kStopPollStates == 0 && stop_requested()) return false;
         }
       return true;
     }
@@ -147,6 +151,7 @@ struct CollisionChecker::Impl {
         if (k < n) ks[count++] = k;
       }
       if (count > 0 && !batch_valid(c, a, b, n, ks, count)) return false;
+      if ((r + 1) % kStopPollStates == 0 && stop_requested()) return false;
     }
     return true;
   }

@@ -238,9 +238,6 @@ class CheckerValidity : public ob::StateValidityChecker {
   const CollisionChecker& checker_;
 };
 
-/// States between two polls of stop_requested() in a motion loop.
-constexpr int kStopPollStates = 64;
-
 /// CollisionChecker::check_motion as OMPL's local planner: the same joint-space L2 step rule
 /// as every other planner, instead of OMPL's longest-valid-segment fraction.
 class CheckerMotion : public ob::MotionValidator {

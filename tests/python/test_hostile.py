@@ -187,7 +187,7 @@ def test_cli_errors_are_one_line_unless_debug(tmp_path):
 _LONG_CALLS = {
     "rrt-star": "simpnet.plan(Q0, Q1, checker, 'rrt-star', time_limit=30)",
     "neural": "_core.plan_neural(checker, Q0, Q1, lambda f, q, t, *a: q, feature_kind='none', "
-              "try_direct=False, max_steps=10**9, time_limit=30)",
+              "try_direct=False, max_steps=10**9, time_limit=30, resolution=1e-4)",
     "check-motion": "checker.check_motion(Q0, Q1, 1e-4)",
 }
 
@@ -203,7 +203,8 @@ def test_ctrl_c_ends_a_long_call_promptly(tmp_path, call):
         "robot = simpnet.Robot.ur5e()\n"
         "robot.set_bounds(np.full(6, -1000.0), np.full(6, 1000.0))\n"
         "checker = simpnet.CollisionChecker(robot, simpnet.Scene())\n"
-        "Q0 = np.zeros(6); Q1 = np.full(6, 400.0)\n"
+        "Q0 = np.array([0.0, -1.2, 1.0, -1.4, -1.5, 0.0]); Q1 = Q0 + [900, 0, 0, 0, 0, 0]\n"
+        "assert checker.is_valid(Q0) and checker.is_valid(Q1)\n"
         "print('ready', flush=True)\n"
         "try:\n"
         f"    {_LONG_CALLS[call]}\n"

@@ -63,6 +63,9 @@ class DeadlineScope {
   const Deadline* previous_;
 };
 
+/// States (or batches of states) a motion loop tests between two polls of stop_requested().
+constexpr int kStopPollStates = 64;
+
 /// True when the current plan's deadline has passed or an interrupt was requested: long loops
 /// stop then. A motion check that stops this way reports the motion as not valid (never a false
 /// "valid"), and the planner ends with Timeout or throws PlanInterrupted.
