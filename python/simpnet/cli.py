@@ -51,7 +51,8 @@ def demo(seed: int = typer.Option(1000, help="Workspace seed (an unseen complex 
     """Plan hard queries in an unseen complex workspace: SIMPNet (pure and hybrid) vs RRTConnect."""
     from simpnet.demo import run_demo
 
-    raise typer.Exit(run_demo(seed=seed, out=out, time_limit=time_limit, pictures=pictures, queries=queries))
+    raise typer.Exit(run_demo(seed=seed, out=out, time_limit=time_limit, pictures=pictures, queries=queries,
+                              echo=typer.echo))
 
 
 @app.command()

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -38,26 +39,27 @@ def _plan_record(result) -> dict:
 
 
 def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: float = 5.0,
-             pictures: bool = True, queries: int = 10) -> int:
+             pictures: bool = True, queries: int = 10, echo: Callable[[str], None] = lambda line: None) -> int:
     """Plans ``queries`` hard queries of the unseen complex workspace ``seed`` with each of
     :data:`PLANNERS` at :data:`RESOLUTION`, prints a row per query and a summary, re-checks
     every returned path at it, and writes ``out/demo.json`` (every plan) and pictures of one query (the first
-    that SIMPNet solved). Returns 0 when some plan succeeded, 1 otherwise."""
+    that SIMPNet solved). ``echo`` receives the report line by line (the CLI prints it; the
+    library itself prints nothing). Returns 0 when some plan succeeded, 1 otherwise."""
     if queries < 1:
         raise ValueError(f"queries: expected an integer >= 1, got {queries}")
     robot = simpnet.Robot.ur5e()
     scene = workspaces.generate("complex", seed)
     checker = simpnet.CollisionChecker(robot, scene)
     seen = workspaces.network_boxes(scene)  # the paper's view: furniture is not shown to the network
-    print(f"UR5e ({robot.dof} joints) in unseen complex workspace seed {seed}: "
+    echo(f"UR5e ({robot.dof} joints) in unseen complex workspace seed {seed}: "
           f"{len(scene)} obstacles, {len(seen)} seen by the network")
 
     candidates = workspaces.sample_queries(robot, scene, max(CANDIDATES, queries), seed=seed, checker=checker)
     hard = workspaces.hard_mask(checker, candidates)
     order = np.concatenate([np.flatnonzero(hard), np.flatnonzero(~hard)])[:queries]
-    print(f"{len(order)} queries ({int(hard[order].sum())} hard: the direct segment collides), "
+    echo(f"{len(order)} queries ({int(hard[order].sum())} hard: the direct segment collides), "
           f"time limit {time_limit:g} s, planned and re-checked at {RESOLUTION:g} rad")
-    print("  query  " + "".join(f"{name:<33}" for name in PLANNERS))
+    echo("  query  " + "".join(f"{name:<33}" for name in PLANNERS))
 
     runs: list[dict] = []
     for k, i in enumerate(order):
@@ -70,17 +72,17 @@ def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: floa
                 results[name] = simpnet.plan(start, goal, checker, planner=planner,
                                              time_limit=time_limit, seed=k, **options)
             except FileNotFoundError as err:
-                print(f"  {name} skipped: {err}")
+                echo(f"  {name} skipped: {err}")
                 return 1
             r = results[name]
             if r.success and not checker.check_path(r.path, RESOLUTION):
                 raise RuntimeError(f"{name} returned a path that fails check_path at {RESOLUTION} rad")
-        print(f"  {k + 1:>5}  " + "".join(f"{_cell(results[name]):<33}" for name in PLANNERS))
+        echo(f"  {k + 1:>5}  " + "".join(f"{_cell(results[name]):<33}" for name in PLANNERS))
         runs.append({"start": start.tolist(), "goal": goal.tolist(), "hard": bool(hard[i]),
                      "results": results})
 
     summary = {}
-    print("  " + "-" * (7 + 33 * len(PLANNERS)))
+    echo("  " + "-" * (7 + 33 * len(PLANNERS)))
     for name in PLANNERS:
         rs = [run["results"][name] for run in runs]
         solved = [r for r in rs if r.success]
@@ -89,8 +91,8 @@ def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: floa
                          "mean_cost": float(np.mean([r.cost for r in solved])) if solved else None}
     totals = [f"{s['solved']}/{s['queries']} solved, {s['mean_time'] * 1e3:.0f} ms mean" for s in summary.values()]
     costs = ["-" if s["mean_cost"] is None else f"cost {s['mean_cost']:.2f} mean" for s in summary.values()]
-    print("  total  " + "".join(f"{t:<33}" for t in totals))
-    print("         " + "".join(f"{c:<33}" for c in costs))
+    echo("  total  " + "".join(f"{t:<33}" for t in totals))
+    echo("         " + "".join(f"{c:<33}" for c in costs))
 
     shown = next((run for run in runs if run["results"]["simpnet"].success), runs[0])
     records = [{"start": run["start"], "goal": run["goal"], "hard": run["hard"],
@@ -104,11 +106,11 @@ def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: floa
     if pictures:
         from simpnet import viz  # noqa: PLC0415 - matplotlib only when drawing
 
-        print(f"query {runs.index(shown) + 1} drawn:")
+        echo(f"query {runs.index(shown) + 1} drawn:")
         for name, result in shown["results"].items():
             if result.success:
                 picture = out / f"{name}.png"
                 viz.plot_plan(scene, result.path, picture, robot=robot, title=name)
-                print(f"  picture: {picture}")
-    print(f"results: {out / 'demo.json'}")
+                echo(f"  picture: {picture}")
+    echo(f"results: {out / 'demo.json'}")
     return 0 if any(s["solved"] for s in summary.values()) else 1

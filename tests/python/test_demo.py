@@ -14,9 +14,11 @@ from simpnet.cli import app
 
 
 def test_demo_plans_hard_queries_and_writes_what_it_shows(tmp_path, capsys):
-    assert demo.run_demo(out=tmp_path, queries=2) == 0
-    printed = capsys.readouterr().out
+    lines = []
+    assert demo.run_demo(out=tmp_path, queries=2, echo=lines.append) == 0
+    printed = "\n".join(lines)
     assert "total" in printed and "simpnet-hybrid" in printed
+    assert capsys.readouterr().out == ""  # the library prints nothing itself
     record = json.loads((tmp_path / "demo.json").read_text())
     assert len(record["queries"]) == 2 and all(q["hard"] for q in record["queries"])
     assert set(record["plans"]) == set(demo.PLANNERS) == set(record["summary"])
