@@ -11,6 +11,7 @@ pybind11_add_module(_core MODULE
   bind_plan_result.cpp
   bind_ompl.cpp
   bind_neural.cpp
+  bind_native.cpp
 )
 target_link_libraries(_core PRIVATE simpnet::core)
 install(TARGETS _core DESTINATION simpnet)

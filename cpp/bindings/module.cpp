@@ -13,6 +13,7 @@ void bind_motion(py::module_& m);
 void bind_plan_result(py::module_& m);
 void bind_ompl(py::module_& m);
 void bind_neural(py::module_& m);
+void bind_native(py::module_& m);
 }  // namespace simpnet::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -32,6 +33,7 @@ PYBIND11_MODULE(_core, m) {
   simpnet::bindings::bind_plan_result(m);
   simpnet::bindings::bind_ompl(m);
   simpnet::bindings::bind_neural(m);
+  simpnet::bindings::bind_native(m);
   m.def("data_dirs", &simpnet::data_dirs, "Directories searched for shipped data (robots/*.urdf).");
   m.attr("__version__") = simpnet::version();
 }

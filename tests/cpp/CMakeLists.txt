@@ -10,6 +10,7 @@ target_link_libraries(simpnet_tests PRIVATE simpnet::core GTest::gtest_main Thre
 target_include_directories(simpnet_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
 target_compile_options(simpnet_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(simpnet_tests PRIVATE SIMPNET_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_compile_definitions(simpnet_tests PRIVATE SIMPNET_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 # Discovered when ctest runs, so a new TEST() needs no re-configure.
 gtest_discover_tests(simpnet_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 

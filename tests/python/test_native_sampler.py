@@ -1,0 +1,233 @@
+"""The native sampler engine (simpnet._core.NativeSampler) against TorchScript: every shipped
+model to 1e-5 on 10,000 seeded inputs with dropout off and the same output distribution with
+dropout on (two-sample Kolmogorov-Smirnov); every architecture (both SIMPNet obstacle encoders,
+deeper message MLPs) from randomly initialised models; the file checks; the converter."""
+
+from __future__ import annotations
+
+import math
+import struct
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+
+from simpnet import _core  # noqa: E402
+from simpnet.learn import native  # noqa: E402
+from simpnet.learn.config import ModelConfig  # noqa: E402
+from simpnet.learn.export import _jit, random_inputs  # noqa: E402
+from simpnet.learn.models import build_model  # noqa: E402
+from simpnet.neural import SamplerMetadata, TorchSampler  # noqa: E402
+
+MODELS = Path(__file__).resolve().parents[2] / "models"
+SHIPPED = sorted(p.stem for p in MODELS.glob("*.pt"))
+PARITY_INPUTS = 10_000
+PARITY_ATOL = 1e-5
+
+
+def planner_inputs(meta, robot, batch: int, seed: int) -> list[np.ndarray]:
+    """Inputs as the planner builds them: states from the query box, node features computed by
+    the core, the network boxes of a seeded workspace of the model's family, zero padding."""
+    from simpnet import workspaces  # noqa: PLC0415
+
+    rng = np.random.default_rng(seed)
+    lower, upper = workspaces.query_joint_bounds(robot)
+    q = rng.uniform(lower, upper, (batch, robot.dof))
+    target = rng.uniform(lower, upper, (batch, robot.dof))
+    family = "simple" if meta.max_obstacles == 4 else "complex"
+    boxes = workspaces.network_boxes(workspaces.generate(family, 1000 + seed % 50))
+    slots = meta.max_obstacles or len(boxes)
+    obstacles = np.zeros((batch, slots, 6), np.float32)
+    obstacles[:, :len(boxes)] = boxes
+    mask = np.zeros((batch, slots), bool)
+    mask[:, :len(boxes)] = True
+    features = _core.node_features_batch(robot, q, target, meta.feature_kind)
+    return [features, q.astype(np.float32), target.astype(np.float32), obstacles, mask]
+
+
+def angle_error(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """|a - b| on the circle (atan2 near +-pi may land on either side)."""
+    d = np.abs(a - b)
+    return np.minimum(d, 2 * math.pi - d)
+
+
+def inputs(module, batch: int, n_obs: int, seed: int) -> list[np.ndarray]:
+    return [t.numpy() for t in random_inputs(module, batch, n_obs, torch.Generator().manual_seed(seed))]
+
+
+def torch_out(module, args: list[np.ndarray]) -> np.ndarray:
+    with torch.no_grad():
+        return module(*[torch.from_numpy(a) for a in args]).numpy()
+
+
+def assert_head_parity(angles: np.ndarray, module, args: list[np.ndarray]) -> None:
+    """The engine's angles are atan2 of a (sin, cos) head within 1e-5 of the module's: the angle
+    error times the head's length (the distance moved on its circle) is below 1e-5."""
+    with torch.no_grad():
+        head = module.sincos(*[torch.from_numpy(a) for a in args]).numpy()
+    error = angle_error(angles, np.arctan2(head[..., 0], head[..., 1]))
+    np.testing.assert_array_less(error * np.hypot(head[..., 0], head[..., 1]), PARITY_ATOL)
+
+
+def ks_statistic(a: np.ndarray, b: np.ndarray) -> float:
+    """Two-sample Kolmogorov-Smirnov statistic sup |F_a - F_b|."""
+    grid = np.sort(np.concatenate([a, b]))
+    fa = np.searchsorted(np.sort(a), grid, side="right") / len(a)
+    fb = np.searchsorted(np.sort(b), grid, side="right") / len(b)
+    return float(np.abs(fa - fb).max())
+
+
+def test_every_shipped_model_has_a_current_native_file():
+    assert SHIPPED, "no shipped models"
+    for name in SHIPPED:
+        committed = (MODELS / f"{name}.simpnet").read_bytes()
+        pt = MODELS / f"{name}.pt"
+        module = _jit(torch.jit.load, str(pt), map_location="cpu")
+        meta = native.read_native(MODELS / f"{name}.simpnet")
+        for key, value in module.state_dict().items():
+            np.testing.assert_array_equal(meta["tensors"][key], value.numpy(), err_msg=f"{name}: {key}")
+        assert len(meta["tensors"]) == len(module.state_dict())
+        assert committed[:8] == native.MAGIC
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_model_matches_torchscript_without_dropout(name, robot):
+    """10,000 planner inputs: angles to 1e-5. Also 2,000 off-distribution inputs (features drawn
+    around the normalisation statistics), where the (sin, cos) head can be short and atan2
+    magnifies float rounding by 1 / ||(sin, cos)||: there the head itself agrees to 1e-5."""
+    ts = TorchSampler(MODELS / f"{name}.pt", dropout=False)
+    engine = _core.NativeSampler(str(MODELS / f"{name}.simpnet"), dropout=False)
+    assert (engine.planner, engine.feature_kind, engine.dof, engine.max_obstacles) == (
+        ts.metadata.planner, ts.metadata.feature_kind, ts.metadata.dof, ts.metadata.max_obstacles)
+    worst = 0.0
+    for chunk in range(PARITY_INPUTS // 1000):
+        args = planner_inputs(ts.metadata, robot, 1000, seed=chunk)
+        worst = max(worst, float(angle_error(engine(*args, seed=chunk), torch_out(ts.module, args)).max()))
+    assert worst <= PARITY_ATOL, f"{name}: native and TorchScript angles differ by {worst:.3g}"
+    for chunk in range(2):
+        args = inputs(ts.module, 1000, ts.max_obstacles or 7, seed=chunk)
+        assert_head_parity(engine(*args), ts.module, args)
+
+
+@pytest.mark.parametrize("name", ["simpnet", "simpnet-relaxedfk-complex", "mpnet-simple", "kg-planner-complex"])
+def test_shipped_model_has_torchscripts_output_distribution_with_dropout(name):
+    ts = TorchSampler(MODELS / f"{name}.pt", dropout=True)
+    engine = _core.NativeSampler(str(MODELS / f"{name}.simpnet"), dropout=True)
+    draws = 4000
+    # Bonferroni over 3 inputs x 6 outputs at a family-wise 1e-3: per test alpha 5.6e-5,
+    # critical D = sqrt(-ln(alpha / 2) / 2) * sqrt(2 / draws) = 0.051.
+    critical = math.sqrt(-math.log(1e-3 / 18 / 2) / 2) * math.sqrt(2 / draws)
+    for k in range(3):
+        one = inputs(ts.module, 1, ts.max_obstacles or 5, seed=100 + k)
+        args = [np.repeat(a, draws, axis=0) for a in one]
+        torch.manual_seed(k)
+        expected = torch_out(ts.module, args)
+        got = engine(*args, seed=k)
+        assert np.unique(got[:, 0]).size > 50  # dropout really samples
+        for j in range(engine.dof):
+            d = ks_statistic(got[:, j], expected[:, j])
+            assert d < critical, f"{name} input {k} joint {j}: KS D = {d:.3f} >= {critical:.3f}"
+
+
+ARCHITECTURES = [
+    ModelConfig(kind="simpnet", obstacle_encoder="tokens"),
+    ModelConfig(kind="simpnet-relaxedfk", obstacle_encoder="tokens", edge_hidden=(48, 32), node_hidden=(32, 40)),
+    ModelConfig(kind="simpnet", obstacle_encoder="concat", edge_hidden=(), head_hidden=(16,), d_node=24,
+                concat_hidden=(40,), max_obstacles=3),
+    ModelConfig(kind="mpnet", mpnet_width_multiplier=0.05, d_node=8, max_obstacles=2),
+    ModelConfig(kind="kg-planner", kg_layers=3, kg_width=20),
+]
+
+
+def randomised(config: ModelConfig, dof: int = 6):
+    torch.manual_seed(0)
+    model = build_model(config, dof, config.max_obstacles or 4).float()
+    g = torch.Generator().manual_seed(1)
+    stats = {name: getattr(model, name) for name in ("node_mean", "node_std", "box_mean", "box_std",
+                                                     "corner_mean", "corner_std")}
+    model.set_normalisation({k: (v + torch.rand(v.shape, generator=g) * (0.5 if "mean" in k else 1.0))
+                             for k, v in stats.items()})
+    for module in model.modules():
+        if isinstance(module, torch.nn.PReLU):
+            module.weight.data.uniform_(-0.3, 0.6)
+        if isinstance(module, torch.nn.LayerNorm):
+            module.weight.data.uniform_(0.5, 1.5)
+            module.bias.data.uniform_(-0.2, 0.2)
+    return model
+
+
+@pytest.mark.parametrize("config", ARCHITECTURES, ids=lambda c: f"{c.kind}-{c.obstacle_encoder}")
+def test_every_architecture_matches_torch(config, tmp_path):
+    model = randomised(config).eval()
+    meta = SamplerMetadata(planner=config.kind, feature_kind=config.feature_kind, dof=6, robot="ur5e",
+                           obstacle_encoder=config.obstacle_encoder, max_obstacles=int(model.max_obstacles))
+    path = native.write_native(tmp_path / "m.simpnet", model.state_dict(), meta.to_dict(), config.dropout)
+    engine = _core.NativeSampler(str(path), dropout=False)
+    counts = [model.max_obstacles, max(1, model.max_obstacles - 1)] if model.max_obstacles else [0, 1, 4, 9]
+    for n_obs in counts:
+        args = inputs(model, 64, n_obs, seed=n_obs)
+        if n_obs:
+            args[4][:3] = False  # rows with no real box at all
+            args[3][:3] = 0.0
+        assert_head_parity(engine(*args, seed=0), model, args)
+
+
+def test_seeded_calls_are_reproducible_and_dropout_off_ignores_the_seed():
+    engine = _core.NativeSampler(str(MODELS / "simpnet.simpnet"))
+    off = _core.NativeSampler(str(MODELS / "simpnet.simpnet"), dropout=False)
+    args = inputs(TorchSampler(MODELS / "simpnet.pt").module, 8, 7, seed=3)
+    np.testing.assert_array_equal(engine(*args, seed=5), engine(*args, seed=5))
+    assert not np.array_equal(engine(*args, seed=5), engine(*args, seed=6))
+    assert not np.array_equal(engine(*args), engine(*args))  # no seed: a random one
+    np.testing.assert_array_equal(off(*args, seed=5), off(*args, seed=6))
+    assert engine.dropout and not off.dropout and engine.dropout_probability == pytest.approx(0.5)
+    assert engine.parameters > 200_000 and engine.obstacle_encoder == "concat" and engine.robot == "ur5e"
+    assert "simpnet" in repr(engine)
+
+
+def test_call_rejects_inputs_that_do_not_fit_the_model():
+    engine = _core.NativeSampler(str(MODELS / "simpnet-simple.simpnet"))
+    args = inputs(TorchSampler(MODELS / "simpnet-simple.pt").module, 2, 4, seed=0)
+    with pytest.raises(ValueError, match="q_target"):
+        engine(args[0], args[1], args[2][:1], *args[3:])
+    with pytest.raises(ValueError, match="node_features"):
+        engine(args[0][:, :, :6], *args[1:])
+    with pytest.raises(ValueError, match="obstacle_mask"):
+        engine(*args[:4], args[4][:, :2])
+    more = [args[0], args[1], args[2], np.concatenate([args[3], args[3]], 1), np.concatenate([args[4], args[4]], 1)]
+    with pytest.raises(ValueError, match="at most 4 boxes"):
+        engine(*more)
+    with pytest.raises(ValueError, match="q"):
+        engine(args[0][:0], args[1][:0], args[2][:0], args[3][:0], args[4][:0])
+
+
+def test_loading_bad_files_is_a_clear_error(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        _core.NativeSampler(str(tmp_path / "missing.simpnet"))
+    good = (MODELS / "kg-planner-simple.simpnet").read_bytes()
+    cases = {"magic": b"PK\x03\x04" + good[4:], "checksum": good[:-100] + good[-4:],
+             "truncated": good[:11]}
+    body = bytearray(good[:-4])
+    body[8:12] = struct.pack("<I", 9)
+    cases["version 9"] = bytes(body) + struct.pack("<I", zlib.crc32(bytes(body)))
+    for words, data in cases.items():
+        path = tmp_path / "bad.simpnet"
+        path.write_bytes(data)
+        with pytest.raises(ValueError, match=words):
+            _core.NativeSampler(str(path))
+        with pytest.raises(ValueError):
+            native.read_native(path)
+
+
+def test_convert_writes_the_file_beside_the_model(tmp_path):
+    pt = tmp_path / "kg.pt"
+    pt.write_bytes((MODELS / "kg-planner-simple.pt").read_bytes())
+    out = native.convert(pt)
+    assert out == native.native_path(pt) == tmp_path / "kg.simpnet"
+    assert out.read_bytes() == (MODELS / "kg-planner-simple.simpnet").read_bytes()
+    assert native.main([str(pt)]) == 0
+    with pytest.raises(ValueError, match="no native engine"):
+        native.encode({}, {"planner": "mpnet", "obstacle_encoder": "tokens", "feature_kind": "none", "dof": 6}, 0.5)
