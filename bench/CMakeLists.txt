@@ -31,6 +31,15 @@ add_test(NAME bench_neural
                  --benchmark_out_format=json --benchmark_min_time=0.2)
 set_tests_properties(bench_neural PROPERTIES LABELS bench TIMEOUT 300)
 
+add_executable(bench_native bench_native.cpp)
+target_link_libraries(bench_native PRIVATE simpnet::core benchmark::benchmark)
+target_compile_definitions(bench_native PRIVATE SIMPNET_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_options(bench_native PRIVATE -Wall -Wextra)
+add_test(NAME bench_native
+         COMMAND bench_native --benchmark_out=${CMAKE_BINARY_DIR}/bench_native.json
+                 --benchmark_out_format=json --benchmark_min_time=0.2)
+set_tests_properties(bench_native PROPERTIES LABELS bench TIMEOUT 300)
+
 # The Python backend's sampler call (TorchSampler on the shipped models), when the build knows
 # the Python that has simpnet installed (scripts/test.sh passes the venv's).
 if(Python_EXECUTABLE)
