@@ -10,9 +10,12 @@ namespace {
 // dimension streams through. 4 x 32 floats = 8 AVX-512 or 16 AVX2 registers.
 constexpr int kRows = 4;
 constexpr int kCols = 32;
+// One row alone: 128 outputs (8 AVX-512 accumulators) so the multiply-add chains overlap.
+constexpr int kWideCols = 128;
 
-template <int R>
-inline void block(int in, int out, const float* x, int ldx, const float* weight_t, const float* bias,
+// always_inline: inlined into each target clone of linear(), so compiled for its instruction set.
+template <int R, int kCols>
+__attribute__((always_inline)) inline void block(int in, int out, const float* x, int ldx, const float* weight_t, const float* bias,
                   float* y, int ldy, int o, int cols) {
   float acc[R][kCols];
   for (int r = 0; r < R; ++r)
@@ -45,51 +48,61 @@ void linear(int rows, int in, int out, const float* x, int ldx, const float* wei
   int r = 0;
   for (; r + kRows <= rows; r += kRows)
     for (int o = 0; o < out; o += kCols)
-      block<kRows>(in, out, x + static_cast<long>(r) * ldx, ldx, weight_t, bias,
+      block<kRows, kCols>(in, out, x + static_cast<long>(r) * ldx, ldx, weight_t, bias,
                    y + static_cast<long>(r) * ldy, ldy, o, out - o < kCols ? out - o : kCols);
   for (; r < rows; ++r)
-    for (int o = 0; o < out; o += kCols)
-      block<1>(in, out, x + static_cast<long>(r) * ldx, ldx, weight_t, bias,
-               y + static_cast<long>(r) * ldy, ldy, o, out - o < kCols ? out - o : kCols);
+    for (int o = 0; o < out; o += kWideCols)
+      block<1, kWideCols>(in, out, x + static_cast<long>(r) * ldx, ldx, weight_t, bias,
+                          y + static_cast<long>(r) * ldy, ldy, o, out - o < kWideCols ? out - o : kWideCols);
 }
 
 DropoutRng::DropoutRng(std::uint64_t seed) {
-  auto splitmix = [&seed]() {
-    std::uint64_t z = (seed += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  };
-  s0_ = splitmix();
-  s1_ = splitmix();
-  if ((s0_ | s1_) == 0) s1_ = 1;
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  key_lo_ = static_cast<std::uint32_t>(z);
+  key_hi_ = static_cast<std::uint32_t>(z >> 32);
 }
 
-// xorshift128+ (Vigna): the upper 32 bits of each 64-bit output.
-std::uint32_t DropoutRng::next() {
-  std::uint64_t a = s0_;
-  const std::uint64_t b = s1_;
-  s0_ = b;
-  a ^= a << 23;
-  s1_ = a ^ b ^ (a >> 17) ^ (b >> 26);
-  return static_cast<std::uint32_t>((s1_ + b) >> 32);
+namespace {
+// murmur3's 32-bit finaliser: a bijective avalanche mix.
+__attribute__((always_inline)) inline std::uint32_t mix(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x85ebca6bu;
+  x ^= x >> 13;
+  x *= 0xc2b2ae35u;
+  x ^= x >> 16;
+  return x;
 }
+}  // namespace
 
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void activate(int rows, int cols, float* v, int ld, const float* alpha, int alpha_count,
               DropoutRng* rng, float keep) {
   const float scale = 1.0f / keep;
-  // keep as a 32-bit threshold: P(u < threshold) = keep for u uniform in [0, 2^32).
-  const double t = static_cast<double>(keep) * 4294967296.0;
-  const std::uint64_t threshold = t >= 4294967296.0 ? 4294967296ULL : static_cast<std::uint64_t>(t);
+  // keep as a 24-bit threshold: P(u < threshold) = keep (to 2^-24) for u uniform in [0, 2^24).
+  const std::uint32_t threshold = static_cast<std::uint32_t>(static_cast<double>(keep) * 16777216.0);
   for (int r = 0; r < rows; ++r) {
     float* row = v + static_cast<long>(r) * ld;
-    for (int c = 0; c < cols; ++c) {
-      const float a = alpha == nullptr ? 0.0f : alpha[alpha_count == 1 ? 0 : c];
-      const float x = row[c];
-      row[c] = x >= 0.0f ? x : a * x;
+    if (alpha == nullptr) {
+      for (int c = 0; c < cols; ++c) row[c] = row[c] >= 0.0f ? row[c] : 0.0f;
+    } else if (alpha_count == 1) {
+      const float a = alpha[0];
+      for (int c = 0; c < cols; ++c) row[c] = row[c] >= 0.0f ? row[c] : a * row[c];
+    } else {
+      for (int c = 0; c < cols; ++c) row[c] = row[c] >= 0.0f ? row[c] : alpha[c] * row[c];
     }
-    if (rng != nullptr)
-      for (int c = 0; c < cols; ++c) row[c] = rng->next() < threshold ? row[c] * scale : 0.0f;
+    if (rng != nullptr) {
+      // Counter-based: element k of the call's stream is kept when hash(key, k) < threshold, so
+      // the loop has no serial dependency and vectorises.
+      const std::uint32_t base = rng->counter_, lo = rng->key_lo_, hi = rng->key_hi_;
+      for (int c = 0; c < cols; ++c) {
+        const std::uint32_t u = mix(mix((base + static_cast<std::uint32_t>(c)) * 0x9E3779B9u ^ lo) ^ hi) >> 8;
+        row[c] = u < threshold ? row[c] * scale : 0.0f;
+      }
+      rng->counter_ += static_cast<std::uint32_t>(cols);
+    }
   }
 }
 

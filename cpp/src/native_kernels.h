@@ -15,14 +15,12 @@ namespace simpnet::native {
 void linear(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
             const float* bias, float* y, int ldy);
 
-/// Counter-free generator for dropout masks: xoshiro128+ style, seeded by splitmix64.
-class DropoutRng {
- public:
+/// The dropout masks of one sampler call: a counter-based stream (element k is a hash of the
+/// seed-derived key and k), so masks are drawn 8-16 at a time; the same seed gives the same
+/// masks whatever the instruction set.
+struct DropoutRng {
   explicit DropoutRng(std::uint64_t seed);
-  std::uint32_t next();
-
- private:
-  std::uint64_t s0_, s1_;
+  std::uint32_t key_lo_ = 0, key_hi_ = 0, counter_ = 0;
 };
 
 /// In place over rows x cols (stride ld): v = max(v, 0) + alpha * min(v, 0) (PReLU: alpha has
