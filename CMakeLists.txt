@@ -63,5 +63,5 @@ endif()
 
 if(SKBUILD)
   # The shipped samplers and their cards travel inside the package: simpnet/models/.
-  install(DIRECTORY models/ DESTINATION simpnet/models FILES_MATCHING PATTERN "*.pt" PATTERN "*.md")
+  install(DIRECTORY models/ DESTINATION simpnet/models FILES_MATCHING PATTERN "*.pt" PATTERN "*.simpnet" PATTERN "*.md")
 endif()

@@ -6,6 +6,7 @@
 
 #include "arrays.h"
 #include "options.h"
+#include "simpnet/native_sampler.h"
 #include "simpnet/neural_planner.h"
 #include "simpnet/node_features.h"
 #include "simpnet/path_ops.h"
@@ -218,6 +219,13 @@ lengthens the path and never makes a valid path invalid.)doc");
         const int dof = checker.robot().dof();
         const Config s = to_config(start, dof, "start");
         const Config g = to_config(goal, dof, "goal");
+        if (py::isinstance<NativeSampler>(sampler)) {
+          // The native backend: the whole plan runs without the GIL.
+          NativeSampler& native = sampler.cast<NativeSampler&>();
+          const NeuralPlannerOptions o = planner_options<NeuralPlannerOptions>(options, kwargs);
+          py::gil_scoped_release release;
+          return plan_neural(checker, s, g, native, o);
+        }
         if (!PyCallable_Check(sampler.ptr()))
           throw py::value_error("sampler: expected a callable (node_features, q, q_target, "
                                 "obstacles, obstacle_mask, seed) -> (B, dof) array");
@@ -235,7 +243,8 @@ lengthens the path and never makes a valid path invalid.)doc");
       py::arg("checker"), py::arg("start"), py::arg("goal"), py::arg("sampler"),
       py::arg("options") = py::none(), py::kw_only(), py::arg("feature_kind") = "full",
       py::arg("max_obstacles") = 0,
-      R"doc(The bidirectional neural planner (SPEC.md section 5) with a Python sampler callable
+      R"doc(The bidirectional neural planner (SPEC.md section 5) with a NativeSampler (the whole
+call then runs without the GIL; feature_kind and max_obstacles come from the model) or a Python sampler callable
 `sampler(node_features, q, q_target, obstacles, obstacle_mask, seed) -> (B, dof)` (float32 numpy
 in, see docs/sampler_contract.md). `options` is a NeuralPlannerOptions, or its fields are given
 as keywords (not both); feature_kind and max_obstacles describe the sampler (0 = any count of

@@ -269,7 +269,7 @@ class Arena {
 };
 
 // The shape a forward pass sees.
-struct Shape {
+struct PassShape {
   int batch, dof, obstacles;
 };
 
@@ -277,7 +277,7 @@ struct Shape {
 class Network {
  public:
   virtual ~Network() = default;
-  virtual std::size_t workspace_floats(const Shape& s) const = 0;
+  virtual std::size_t workspace_floats(const PassShape& s) const = 0;
   virtual void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, float* out) const = 0;
 };
 
@@ -357,8 +357,8 @@ class SimpNetNetwork : public Network {
     for (const Mlp* m : {&node_mlp_, &encoder_, &phi_e_, &phi_v_, &head_}) max_width_ = std::max(max_width_, m->max_width());
   }
 
-  int tokens(const Shape& s) const { return tokens_encoder_ ? s.obstacles : dof_; }
-  int box_slots(const Shape& s) const { return tokens_encoder_ ? s.obstacles : slots_; }
+  int tokens(const PassShape& s) const { return tokens_encoder_ ? s.obstacles : dof_; }
+  int box_slots(const PassShape& s) const { return tokens_encoder_ ? s.obstacles : slots_; }
 
   // The forward pass's buffers, taken in one place for both sizing and running.
   struct Buffers {
@@ -366,7 +366,7 @@ class SimpNetNetwork : public Network {
         *sincos, *scratch;
   };
   template <class Take>
-  Buffers layout(const Shape& s, Take take) const {
+  Buffers layout(const PassShape& s, Take take) const {
     const std::size_t b = s.batch, n = dof_, d = d_, t = tokens(s), m = box_slots(s), bn = b * n;
     const std::size_t h = pair_width(), hw = hidden_width();
     const std::size_t rows = std::max({bn * 3, b * t, b * m, b});
@@ -386,7 +386,7 @@ class SimpNetNetwork : public Network {
     return phi_e_.layers.size() > 1 ? phi_e_.layers[phi_e_.layers.size() - 2].out : 2 * d_;
   }
 
-  std::size_t workspace_floats(const Shape& s) const override {
+  std::size_t workspace_floats(const PassShape& s) const override {
     std::size_t total = 0;
     layout(s, [&total](std::size_t floats) -> float* {
       total += Arena::rounded(floats);
@@ -396,7 +396,7 @@ class SimpNetNetwork : public Network {
   }
 
   void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, float* out) const override {
-    const Shape s{q.batch, dof_, q.obstacles};
+    const PassShape s{q.batch, dof_, q.obstacles};
     const int b = q.batch, n = dof_, d = d_, t = tokens(s), m = box_slots(s), rows_bn = b * n;
     const Buffers u = layout(s, [&arena](std::size_t floats) { return arena.take(floats); });
     float *x = u.x, *f = u.f, *boxes = u.boxes, *tok = u.tok, *qry = u.qry, *key = u.key, *val = u.val,
@@ -559,7 +559,7 @@ class MpNetNetwork : public Network {
     net_ = Mlp::take(t, "net", encoder_.out() + 4 * dof_, 2 * dof_);
     max_width_ = std::max(encoder_.max_width(), net_.max_width());
   }
-  std::size_t workspace_floats(const Shape& s) const override {
+  std::size_t workspace_floats(const PassShape& s) const override {
     const std::size_t b = s.batch;
     return Arena::rounded(b * slots_ * 6) + Arena::rounded(b * net_.in()) + Arena::rounded(b * 2 * dof_) +
            Arena::rounded(2 * b * max_width_);
@@ -614,7 +614,7 @@ class KgNetwork : public Network {
     corner_offsets_ = Eigen::Map<const RowMatrixF>(c.data.data(), 4, 3);
   }
   static int nodes(int dof, int obstacles) { return 2 * dof + 4 * obstacles; }
-  std::size_t workspace_floats(const Shape& s) const override {
+  std::size_t workspace_floats(const PassShape& s) const override {
     const std::size_t b = s.batch, nn = nodes(dof_, s.obstacles);
     return 2 * Arena::rounded(b * nn * width_) + Arena::rounded(b * nn * nn) + Arena::rounded(b * nn) +
            Arena::rounded(b * width_) + Arena::rounded(b * 2 * dof_);
@@ -892,7 +892,7 @@ void NativeSampler::propose(const SamplerQuery& q, float* out) {
     std::unique_ptr<Impl::Workspace>& ws;
     ~Return() { impl.release(std::move(ws)); }
   } give_back{*impl_, ws};
-  ws->arena.reserve(impl_->network->workspace_floats(Shape{q.batch, info.dof, q.obstacles}));
+  ws->arena.reserve(impl_->network->workspace_floats(PassShape{q.batch, info.dof, q.obstacles}));
   DropoutRng rng(q.seed);
   Dropout dropout;
   if (impl_->dropout && info.dropout > 0.0f) {

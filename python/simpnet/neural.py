@@ -37,6 +37,9 @@ __all__ = [
     "jit_quietly",
     "replan_resolutions_for",
     "load_sampler",
+    "load_native",
+    "native_path",
+    "BACKENDS",
     "plan_neural",
     "save_sampler",
 ]
@@ -344,9 +347,59 @@ def _network_boxes(scene: _core.Scene) -> np.ndarray:
     return np.asarray(rows, dtype=np.float64).reshape(len(rows), 6)
 
 
+#: Suffix of the native engine's file beside a TorchScript sampler file (docs/native_format.md).
+NATIVE_SUFFIX = ".simpnet"
+
+
+def native_path(path: str | os.PathLike) -> Path:
+    """The native file that goes with sampler file ``path`` (``x.pt`` -> ``x.simpnet``)."""
+    return Path(path).with_suffix(NATIVE_SUFFIX)
+
+
+#: Sampler backends of plan_neural: the core's native engine (the .simpnet file beside the
+#: TorchScript file; no Python, no GIL) and the TorchScript module called back from C++.
+BACKENDS = ("native", "torchscript")
+_NATIVE_CACHE: dict[tuple[str, int, int], _core.NativeSampler] = {}
+
+
+def load_native(model: str | os.PathLike | None, planner: str = "simpnet") -> _core.NativeSampler:
+    """The native sampler that goes with sampler file ``model`` (None: the planner's shipped
+    model): ``<model>.simpnet`` beside it, loaded once and cached (a changed file is reloaded).
+    FileNotFoundError when there is none."""
+    path = native_path(default_model_path(planner) if model is None else Path(model))
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise FileNotFoundError(f"model: no native sampler file at {str(path)!r} "
+                                "(python -m simpnet.learn.native MODEL.pt writes it)") from None
+    key = (str(path.resolve()), st.st_mtime_ns, st.st_size)
+    with _CACHE_LOCK:
+        sampler = _NATIVE_CACHE.get(key)
+        if sampler is None:
+            sampler = _NATIVE_CACHE[key] = _core.NativeSampler(str(path))
+        return sampler
+
+
+def _backend_for(model: Any, planner: str, backend: str | None) -> str:
+    if backend is not None and backend not in BACKENDS:
+        raise ValueError(f"backend: expected one of {BACKENDS} or None, got {backend!r}")
+    if isinstance(model, TorchSampler):
+        if backend == "native":
+            raise ValueError("backend: 'native' needs a sampler file, not a TorchSampler")
+        return "torchscript"
+    if backend is not None:
+        return backend
+    try:
+        path = default_model_path(planner) if model is None else Path(model)
+    except FileNotFoundError:
+        return "torchscript"  # let load_sampler report the missing model
+    return "native" if native_path(path).is_file() else "torchscript"
+
+
 def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner: str = "simpnet",
                 model: str | os.PathLike | TorchSampler | None = None, time_limit: float = 5.0,
-                seed: int | None = None, obstacles: Any = None, **options: Any) -> _core.PlanResult:
+                seed: int | None = None, obstacles: Any = None, backend: str | None = None,
+                **options: Any) -> _core.PlanResult:
     """Plans with a neural planner: MPNet's bidirectional loop, lazy states contraction, the
     full-path check and replanning (SPEC.md section 5), in C++, asking a TorchScript sampler.
 
@@ -355,7 +408,10 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     The model's metadata must match the planner, its feature kind and the robot's dof (ValueError
     otherwise). ``obstacles``: the (n, 6) boxes [cx, cy, cz, L, W, H] the network sees; None =
     every obstacle of the checker's scene, which must then all be axis-aligned boxes (the
-    network reads nothing else). Collision checking always uses the whole scene. ``options``
+    network reads nothing else). Collision checking always uses the whole scene. ``backend``:
+    "native" (the core's engine on the ``.simpnet`` file beside the model; the whole plan runs
+    without the GIL), "torchscript" (the TorchScript module called back from C++), or None:
+    native when that file exists, else torchscript. ``options``
     are fields of ``_core.NeuralPlannerOptions`` (defaults and ranges there): max_steps,
     resolution, replan_attempts, replan_resolutions, try_direct, fallback, fallback_time,
     proposals. An unknown option or a bad value is a ValueError naming it.
@@ -372,10 +428,18 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
                          f"{type(model).__name__}")
     config = _core.NeuralPlannerOptions(time_limit=time_limit, seed=seed, **options)
     config.obstacles = _network_boxes(checker.scene) if obstacles is None else obstacles
-    sampler = model if isinstance(model, TorchSampler) else load_sampler(model, planner)
-    meta = sampler.metadata
+    if _backend_for(model, planner, backend) == "native":
+        native = load_native(model, planner)
+        meta = SamplerMetadata(planner=native.planner, feature_kind=native.feature_kind, dof=native.dof,
+                               robot=native.robot, obstacle_encoder=native.obstacle_encoder,
+                               max_obstacles=native.max_obstacles)
+        sampler: Any = native
+        where = f"model {model}" if model is not None else "model"
+    else:
+        sampler = model if isinstance(model, TorchSampler) else load_sampler(model, planner)
+        meta = sampler.metadata
+        where = f"model {sampler.path}" if sampler.path else "model"
     robot = checker.robot
-    where = f"model {sampler.path}" if sampler.path else "model"
     if meta.planner != planner:
         raise ValueError(f"{where}: is a {meta.planner!r} sampler, not {planner!r}")
     if meta.feature_kind != spec.feature_kind:

@@ -33,7 +33,7 @@ def _checker_for(scene: Any, robot: Any) -> _core.CollisionChecker:
 
 def plan(start: Any, goal: Any, scene: Any, planner: str = "simpnet", *, robot: Any = None,
          model: Any = None, time_limit: float = 5.0, seed: int | None = None,
-         **options: Any) -> _core.PlanResult:
+         backend: str | None = None, **options: Any) -> _core.PlanResult:
     """Plan a collision-free joint-space path from ``start`` to ``goal``.
 
     Args:
@@ -44,6 +44,8 @@ def plan(start: Any, goal: Any, scene: Any, planner: str = "simpnet", *, robot: 
         robot: the robot (default ``Robot.ur5e()``); must be None when ``scene`` is a checker.
         model: the learned sampler for the neural planners; must be None for classical ones.
         time_limit: wall-clock seconds for the whole call (> 0).
+        backend: neural planners' sampler backend, "native" or "torchscript" (None: native when
+            the model's .simpnet file exists; see ``simpnet.neural.plan_neural``).
         seed: makes the run reproducible where the planner allows it (see
             ``simpnet._core.plan_classical`` for the classical planners).
         **options: planner options: the fields of ``_core.ClassicalPlannerOptions``
@@ -63,14 +65,14 @@ def plan(start: Any, goal: Any, scene: Any, planner: str = "simpnet", *, robot: 
     spec = planners.spec(planner)
     checker = _checker_for(scene, robot)
     if not spec.neural:
-        if model is not None:
-            raise ValueError(f"model: the classical planner {planner!r} takes no model (expected None)")
+        if model is not None or backend is not None:
+            raise ValueError(f"model, backend: the classical planner {planner!r} takes no model (expected None)")
         config = _core.ClassicalPlannerOptions(planner=planner, time_limit=time_limit, seed=seed, **options)
         return _core.plan_classical(checker, start, goal, config)
     from simpnet import neural  # noqa: PLC0415 - neural imports torch only when a model loads
 
     return neural.plan_neural(checker, start, goal, planner=planner, model=model,
-                              time_limit=time_limit, seed=seed, **options)
+                              time_limit=time_limit, seed=seed, backend=backend, **options)
 
 
 __all__ = ["CLASSICAL_PLANNERS", "NEURAL_PLANNERS", "PLANNERS", "plan"]

@@ -24,6 +24,7 @@ import torch
 from simpnet._atomic import atomic_write
 from simpnet.learn.config import Config
 from simpnet.learn.models import SamplerBase, build_model, parameter_count
+from simpnet.learn.native import native_path, write_native
 from simpnet.learn.train import load_checkpoint
 from simpnet.neural import METADATA_FILE, SamplerMetadata, jit_quietly as _jit
 
@@ -124,8 +125,8 @@ def export(checkpoint: str | Path, out_path: str | Path, overwrite: bool = False
 
     Scripts the model (float32, CPU), checks eager == scripted (atol 1e-5, dropout off) on
     random inputs (RuntimeError otherwise), then saves it in training mode (dropout on) with the
-    ``simpnet.json`` contract metadata and ``training.json`` provenance, atomically. Returns the
-    path. The planner loads it with ``simpnet.neural.TorchSampler(out_path)``. Refuses to write
+    ``simpnet.json`` contract metadata and ``training.json`` provenance, atomically, and the
+    native engine's file beside it (suffix ``.simpnet``). Returns the .pt path. The planner loads it with ``simpnet.neural.TorchSampler(out_path)``. Refuses to write
     over the checkpoint, over a file that is not a sampler, and over an existing sampler unless
     ``overwrite`` (see :func:`check_export_target`).
     """
@@ -151,6 +152,8 @@ def export(checkpoint: str | Path, out_path: str | Path, overwrite: bool = False
              TRAINING_FILE: json.dumps(training, sort_keys=True)}
     out_path = Path(out_path)
     atomic_write(out_path, lambda tmp: _jit(torch.jit.save, scripted, str(tmp), _extra_files=extra))
+    # The native engine's file beside it (simpnet.learn.native, docs/native_format.md).
+    write_native(native_path(out_path), model.state_dict(), contract.to_dict(), config.model.dropout)
     return out_path
 
 

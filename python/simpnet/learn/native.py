@@ -3,8 +3,8 @@ core's own float32 engine (``simpnet._core.NativeSampler``, C++ ``simpnet::Nativ
 which needs neither Python nor libtorch to plan. The format is in ``docs/native_format.md``.
 
 ``simpnet export`` writes it beside the TorchScript file (same name, suffix ``.simpnet``);
-:func:`convert` makes it from an existing TorchScript sampler file (``python -m simpnet.learn
-native models/*.pt``).
+:func:`convert` makes it from an existing TorchScript sampler file (``python -m simpnet.learn.native
+models/*.pt``).
 """
 
 from __future__ import annotations
@@ -18,18 +18,13 @@ from typing import Any, Mapping
 import numpy as np
 
 from simpnet._atomic import atomic_write
+from simpnet.neural import native_path
 
 MAGIC = b"SIMPNAT\0"
 VERSION = 1
-SUFFIX = ".simpnet"
 #: The architectures the engine runs (planner -> obstacle encoders).
 ARCHITECTURES = {"simpnet": ("concat", "tokens"), "simpnet-relaxedfk": ("concat", "tokens"),
                  "mpnet": ("concat",), "kg-planner": ("corners",)}
-
-
-def native_path(path: str | Path) -> Path:
-    """The native file that goes with sampler file ``path`` (``x.pt`` -> ``x.simpnet``)."""
-    return Path(path).with_suffix(SUFFIX)
 
 
 def _string(value: str) -> bytes:
@@ -77,7 +72,7 @@ def convert(model: str | Path, out: str | Path | None = None) -> Path:
     from its training.json (files written by ``simpnet export``). Returns the path."""
     import torch  # noqa: PLC0415 - lazy, heavy
 
-    from simpnet.learn.export import METADATA_FILE, TRAINING_FILE, _jit  # noqa: PLC0415
+    from simpnet.learn.export import METADATA_FILE, TRAINING_FILE, _jit  # noqa: PLC0415 - cycle
 
     model = Path(model)
     extra = {METADATA_FILE: "", TRAINING_FILE: ""}
@@ -142,12 +137,16 @@ def read_native(path: str | Path) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m simpnet.learn native MODEL.pt [MODEL.pt ...]``: the native file beside each."""
+    """``python -m simpnet.learn.native MODEL.pt [MODEL.pt ...]``: the native file beside each."""
     import argparse  # noqa: PLC0415
 
-    parser = argparse.ArgumentParser(prog="python -m simpnet.learn native", description=convert.__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m simpnet.learn.native", description=convert.__doc__.split("\n")[0])
     parser.add_argument("models", type=Path, nargs="+")
     args = parser.parse_args(argv)
     for model in args.models:
         print(convert(model))
     return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
