@@ -223,8 +223,7 @@ lengthens the path and never makes a valid path invalid.)doc");
           // The native backend: the whole plan runs without the GIL.
           NativeSampler& native = sampler.cast<NativeSampler&>();
           const NeuralPlannerOptions o = planner_options<NeuralPlannerOptions>(options, kwargs);
-          py::gil_scoped_release release;
-          return plan_neural(checker, s, g, native, o);
+          return interruptible([&] { return plan_neural(checker, s, g, native, o); });
         }
         if (!PyCallable_Check(sampler.ptr()))
           throw py::value_error("sampler: expected a callable (node_features, q, q_target, "

@@ -65,8 +65,10 @@ def plan(start: Any, goal: Any, scene: Any, planner: str = "simpnet", *, robot: 
     spec = planners.spec(planner)
     checker = _checker_for(scene, robot)
     if not spec.neural:
-        if model is not None or backend is not None:
-            raise ValueError(f"model, backend: the classical planner {planner!r} takes no model (expected None)")
+        if model is not None:
+            raise ValueError(f"model: the classical planner {planner!r} takes no model (expected None)")
+        if backend is not None:
+            raise ValueError(f"backend: the classical planner {planner!r} has no sampler backend (expected None)")
         config = _core.ClassicalPlannerOptions(planner=planner, time_limit=time_limit, seed=seed, **options)
         return _core.plan_classical(checker, start, goal, config)
     from simpnet import neural  # noqa: PLC0415 - neural imports torch only when a model loads

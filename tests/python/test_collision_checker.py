@@ -116,7 +116,7 @@ def test_checker_copies_the_scene(robot):
     (lambda c: c.is_valid([np.nan] * 6), "q: expected finite"),
     (lambda c: c.is_valid_batch(np.zeros(6)), r"q: expected shape \(N, 6\)"),
     (lambda c: c.check_motion(np.zeros(6), np.zeros(7)), r"q1: expected shape \(6,\)"),
-    (lambda c: c.check_motion(np.zeros(6), np.zeros(6), resolution=0.0), "resolution: expected a finite value > 0"),
+    (lambda c: c.check_motion(np.zeros(6), np.zeros(6), resolution=0.0), "resolution: expected a finite value >= 0.0001 rad"),
     (lambda c: c.check_motion(np.zeros(6), np.zeros(6), resolution=-1), "resolution"),
     (lambda c: c.check_path(np.zeros((0, 6))), r"path: expected shape \(N >= 1, 6\)"),
     (lambda c: c.check_path(np.zeros((3, 5))), r"path: expected shape"),
