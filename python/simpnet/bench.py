@@ -9,9 +9,9 @@ run count, the machine and the git commit.
 from __future__ import annotations
 
 import json
+import logging
 import platform
 import resource
-import subprocess
 import time
 from pathlib import Path
 from typing import Sequence
@@ -20,23 +20,25 @@ import numpy as np
 
 import simpnet
 from simpnet import workspaces
+from simpnet._provenance import cpu_name, git_commit
 
-
-def _commit() -> str | None:
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                              check=True, cwd=Path(__file__).parent).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return None
+_log = logging.getLogger("simpnet.bench")
 
 
 def run_bench(planners: Sequence[str] = ("simpnet", "rrt-connect"),
               families: Sequence[str] = ("simple", "complex"), queries: int = 20,
               workspace_seeds: Sequence[int] = (1000, 1001), time_limit: float = 5.0,
               resolution: float = 0.05, out: str | Path | None = "bench_planners.json") -> dict:
+    """Plan ``queries`` seeded queries in each of ``workspace_seeds`` per family with every
+    planner; returns the report (written to ``out`` as JSON unless None). Each planner's
+    figures are logged (logger "simpnet.bench") as they are done."""
+    if isinstance(queries, bool) or not isinstance(queries, int) or queries < 1:
+        raise ValueError(f"queries: expected an int >= 1 (queries per workspace), got {queries!r}")
+    if not planners or not families or not workspace_seeds:
+        raise ValueError("planners, families, workspace_seeds: expected at least one of each")
     robot = simpnet.Robot.ur5e()
-    report = {"format": "simpnet.bench", "version": 1, "commit": _commit(),
-              "machine": platform.machine(), "processor": platform.processor(),
+    report = {"format": "simpnet.bench", "version": 1, "commit": git_commit(),
+              "machine": platform.machine(), "processor": platform.processor(), "cpu": cpu_name(),
               "python": platform.python_version(), "simpnet": simpnet.__version__,
               "queries_per_workspace": queries, "workspace_seeds": list(workspace_seeds),
               "time_limit": time_limit, "resolution": resolution, "results": []}
@@ -70,7 +72,7 @@ def run_bench(planners: Sequence[str] = ("simpnet", "rrt-connect"),
                 "call_overhead_mean": float(np.mean([row[2] - row[1] for row in rows])),
                 "cost_mean": float(np.mean([row[3] for row in ok])) if ok else None,
                 "collision_checks_mean": float(np.mean([row[4] for row in rows]))})
-            print(json.dumps(report["results"][-1]), flush=True)
+            _log.info("%s", json.dumps(report["results"][-1]))
     report["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     if out is not None:
         Path(out).parent.mkdir(parents=True, exist_ok=True)

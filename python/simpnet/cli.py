@@ -12,7 +12,7 @@ import json
 import os
 import sys
 from pathlib import Path
-from typing import List, Optional
+from typing import Any, Callable, List, Optional
 
 import typer
 
@@ -42,6 +42,17 @@ def _rank0() -> bool:
     return int(os.environ.get("RANK", "0")) == 0
 
 
+def _resumable(run: Callable[[], Any], what: str) -> Any:
+    """``run()``; Ctrl-C (the library has stopped its workers and kept what was finished) ends
+    the command with status 130 and one line saying so."""
+    try:
+        return run()
+    except KeyboardInterrupt:
+        typer.echo(f"interrupted: the finished {what} are kept; rerun the same command to continue",
+                   err=True)
+        raise typer.Exit(130) from None
+
+
 @app.command()
 def demo(seed: int = typer.Option(1000, help="Workspace seed (an unseen complex workspace)."),
          out: Path = typer.Option(Path("demo_output"), help="Folder for the pictures and paths."),
@@ -58,7 +69,7 @@ def demo(seed: int = typer.Option(1000, help="Workspace seed (an unseen complex 
 @app.command()
 def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder."),
             families: List[str] = typer.Option(["simple", "complex"], "--family", help="Families (repeat)."),
-            workspaces_: int = typer.Option(10, "--workspaces", help="Seen workspaces per family (seeds 0..n-1)."),
+            workspaces_: int = typer.Option(10, "--workspaces", help="Seen workspaces per family (seeds 0..n-1, n <= 10)."),
             paths: int = typer.Option(1000, help="Paths per workspace."),
             shard_size: int = typer.Option(50, help="Paths per shard file."),
             planner: str = typer.Option("rrt-star", help="Oracle planner."),
@@ -81,7 +92,8 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
                           simplify=simplify)
     config = CollectConfig(families=tuple(families), workspace_seeds=tuple(range(workspaces_)),
                            paths_per_workspace=paths, shard_size=shard_size, seed=seed, oracle=oracle)
-    manifest = run_collect(config, out, workers=workers, backend=backend, overwrite=overwrite)
+    manifest = _resumable(lambda: run_collect(config, out, workers=workers, backend=backend,
+                                              overwrite=overwrite), "shards")
     typer.echo(f"{manifest['paths']} paths in {len(manifest['shards'])} shards at {out} "
                f"({manifest['last_run_seconds']:.1f} s this run)")
 
@@ -203,6 +215,7 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
              planners: Optional[List[str]] = typer.Option(None, "--planner", help="Variant (repeat); default all."),
              out: Path = typer.Option(Path("results"), help="Results root."),
              workers: Optional[int] = typer.Option(None, help="Worker processes (default: all cores)."),
+             backend: str = typer.Option("process", help="process | ray (RAY_ADDRESS joins a cluster)."),
              models: Optional[Path] = typer.Option(None, help="Folder of <planner>-<family>.pt models."),
              resume: bool = typer.Option(True, help="Reuse the runs already in the folder."),
              progress: bool = typer.Option(True, help="A progress bar on stderr."),
@@ -224,9 +237,9 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
     given = {"plan_resolution": plan_resolution, "validate_resolution": validate_resolution,
              "neural_time_limit": neural_time_limit, "fixed_budget": fixed_budget, "seed": seed}
     config = evaluation.EvalConfig(**{k: v for k, v in given.items() if v is not None})
-    run_dir = evaluation.run_eval(suite, quick=quick, planners=planners or None, out_dir=out,
-                                  workers=workers, models_dir=models, resume=resume,
-                                  progress=progress, config=config)
+    run_dir = _resumable(lambda: evaluation.run_eval(
+        suite, quick=quick, planners=planners or None, out_dir=out, workers=workers, models_dir=models,
+        resume=resume, progress=progress, config=config, backend=backend), "runs")
     if doc is not None:
         import shlex
 
@@ -244,9 +257,12 @@ def bench(planners: List[str] = typer.Option(["simpnet", "rrt-connect"], "--plan
           out: Path = typer.Option(Path("bench_planners.json"), help="JSON output."),
           force: bool = typer.Option(False, help="Overwrite --out if it exists.")) -> None:
     """End-to-end planner benchmark on seeded unseen workspaces (JSON out)."""
+    import logging
+
     from simpnet.bench import run_bench
 
     _writable(out, force, "--out")
+    logging.basicConfig(level=logging.INFO, format="%(message)s")  # each planner's figures as done
     report = run_bench(planners, families, queries=queries, time_limit=time_limit, out=out)
     typer.echo(f"wrote {out} (peak RSS {report['peak_rss_mib']:.0f} MiB)")
 

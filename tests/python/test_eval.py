@@ -17,7 +17,7 @@ import pytest
 import simpnet
 from simpnet import eval as ev
 from simpnet.eval import paper, suites
-from simpnet.eval.runner import current_runs
+from simpnet.eval.records import current_runs
 
 REPO = Path(__file__).resolve().parents[2]
 OMPL_STATS = shutil.which("ompl_benchmark_statistics") or "/usr/bin/ompl_benchmark_statistics"

@@ -288,7 +288,7 @@ def test_the_collector_survives_a_killed_worker(tmp_path):
 
 
 def test_the_evaluator_survives_a_killed_worker(tmp_path, robot):
-    from simpnet.eval.runner import EvalConfig, load_runs, run_eval
+    from simpnet.eval import EvalConfig, load_runs, run_eval
     from simpnet.eval.suites import Environment, Suite
 
     qs = workspaces.make_query_set(robot, "simple", 0, n=32, query_seed=7)

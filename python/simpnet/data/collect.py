@@ -15,14 +15,14 @@ import hashlib
 import json
 import os
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
 import numpy as np
 
-from simpnet import _core, workspaces
+from simpnet import _core, _pool, workspaces
+from simpnet._provenance import seed_hash, sha256_file
 from simpnet.data import shards as shard_io
 
 FORMAT = "simpnet.dataset"
@@ -58,6 +58,11 @@ class CollectConfig:
                 raise ValueError(f"families: expected names from {workspaces.FAMILIES}, got {fam!r}")
         if not self.families or not self.workspace_seeds:
             raise ValueError("families, workspace_seeds: expected at least one of each")
+        unseen = [s for s in self.workspace_seeds if not workspaces.is_seen(s)]
+        if unseen:
+            raise ValueError(f"workspace_seeds: expected seen (training) workspaces, seeds "
+                             f"{min(workspaces.SEEN_SEEDS)}..{max(workspaces.SEEN_SEEDS)}; {unseen} "
+                             "would be unseen test workspaces")
         if self.paths_per_workspace < 1 or self.shard_size < 1:
             raise ValueError("paths_per_workspace, shard_size: expected >= 1")
         if self.oracle.planner not in ("rrt-connect", "rrt-star", "informed-rrt-star", "bit-star"):
@@ -105,8 +110,7 @@ def plan_shards(config: CollectConfig) -> list[ShardSpec]:
 
 
 def _query_seed(config: CollectConfig, spec: ShardSpec) -> int:
-    text = f"{config.seed}/{spec.family}/{spec.workspace_seed}/{spec.index}"
-    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:4], "little")
+    return seed_hash(config.seed, spec.family, spec.workspace_seed, spec.index)
 
 
 def run_shard(config: CollectConfig, spec: ShardSpec, out: Path,
@@ -161,11 +165,9 @@ def _existing_entry(config: CollectConfig, spec: ShardSpec, out: Path) -> dict[s
         return None
     if shard.meta.get("config_digest") != config.digest() or len(shard.paths) != spec.n_paths:
         return None
-    data = path.read_bytes()
     return {"file": spec.file, "family": spec.family, "workspace_seed": spec.workspace_seed,
             "index": spec.index, "paths": len(shard.paths), "attempted": shard.attempted,
-            "waypoints": int(sum(len(p) for p in shard.paths)),
-            "sha256": hashlib.sha256(data).hexdigest()}
+            "waypoints": int(sum(len(p) for p in shard.paths)), "sha256": sha256_file(path)}
 
 
 def _worker(args: tuple[dict[str, Any], ShardSpec, str]) -> dict[str, Any]:
@@ -173,62 +175,21 @@ def _worker(args: tuple[dict[str, Any], ShardSpec, str]) -> dict[str, Any]:
     return run_shard(CollectConfig.from_dict(config_dict), spec, Path(out))
 
 
-def _ray_results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int | None) -> Iterable[dict[str, Any]]:
-    try:
-        import ray
-    except ImportError:
-        raise RuntimeError("backend 'ray' needs Ray: pip install 'ray[default]'") from None
-    if not ray.is_initialized():
-        # RAY_ADDRESS (if set) joins an existing cluster; otherwise a local one starts.
-        ray.init(address=os.environ.get("RAY_ADDRESS"), num_cpus=None if os.environ.get("RAY_ADDRESS") else workers,
-                 log_to_driver=False, include_dashboard=False)
-    remote = ray.remote(num_cpus=1)(_worker)
-    pending = [remote.remote(job) for job in jobs]
-    while pending:
-        done, pending = ray.wait(pending, num_returns=1)
-        yield ray.get(done[0])
+def _results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int,
+             backend: str) -> Iterable[dict[str, Any]]:
+    """Shard entries as Ray tasks or worker processes finish them (a dead worker's shards run
+    again in a fresh pool: shards are written atomically and are pure functions of their spec,
+    so a rerun neither loses nor duplicates anything)."""
+    run = _pool.ray_jobs if backend == "ray" else _pool.run_jobs
+    for _, entry in run(_worker, jobs, workers):
+        yield entry
 
 
-def _die_with_parent() -> None:
-    """Pool initializer: a worker gets SIGTERM when the collector dies (Linux), so killing an
-    interrupted run leaves no orphan still writing shards."""
-    import ctypes
-    import signal
-    import sys
-
-    if sys.platform.startswith("linux"):
-        PR_SET_PDEATHSIG = 1
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
-
-
-#: Fresh pools _process_results starts after a worker died (killed, out of memory) mid-shard.
-POOL_RESTARTS = 3
-
-
-def _process_results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int) -> Iterable[dict[str, Any]]:
-    """Shard entries as the workers finish them. A worker that dies breaks its pool: the shards
-    not yet returned are submitted again to a fresh pool (shards are written atomically and are
-    pure functions of their spec, so a rerun neither loses nor duplicates anything)."""
-    import multiprocessing as mp
-    from concurrent.futures.process import BrokenProcessPool
-
-    remaining = list(jobs)
-    for attempt in range(POOL_RESTARTS + 1):
-        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                 initializer=_die_with_parent) as pool:
-            futures = {pool.submit(_worker, job): job for job in remaining}
-            pending = set(futures)
-            try:
-                while pending:
-                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                    for f in sorted(done, key=lambda f: f.exception() is not None):  # results first
-                        entry = f.result()
-                        remaining.remove(futures[f])
-                        yield entry
-                return
-            except BrokenProcessPool:
-                if attempt == POOL_RESTARTS:
-                    raise
+def _drop_temporary_files(out: Path) -> None:
+    """Temporary files of shards cut off mid-write (atomic writes rename only finished files):
+    never data, safe to drop while no collector writes here (one per directory at a time)."""
+    for stale in [*out.glob(".*.tmp"), *(out / "shards").glob(".*.tmp")]:
+        stale.unlink(missing_ok=True)
 
 
 def collect(config: CollectConfig, out: str | Path, *, workers: int | None = None,
@@ -237,6 +198,11 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
 
     ``backend``: "process" (a local process pool, ``workers`` processes, default all cores),
     "serial" (in this process) or "ray" (Ray tasks; ``RAY_ADDRESS`` joins a cluster).
+
+    Interrupted (KeyboardInterrupt, e.g. Ctrl-C): no shard is started after it, the shards in
+    flight are dropped (their workers are ended; an unfinished shard never reaches its file
+    name), the manifest is written listing every finished shard, and the exception goes on to
+    the caller. Rerunning the same call continues to the bytes of an uninterrupted run.
     """
     out = Path(out)
     if backend not in ("process", "serial", "ray"):
@@ -250,10 +216,7 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
         if old.get("config_digest") != config.digest():
             raise ValueError(f"out: '{out}' holds a data set collected with other settings; "
                              "choose another directory or pass overwrite=True (--overwrite)")
-    # Temporary files of a run that was killed mid-write (atomic writes rename only finished
-    # files): never data, safe to drop. One collector per directory at a time.
-    for stale in [*out.glob(".*.tmp"), *(out / "shards").glob(".*.tmp")]:
-        stale.unlink(missing_ok=True)
+    _drop_temporary_files(out)
     specs = plan_shards(config)
     entries: dict[str, dict[str, Any]] = {}
     todo = []
@@ -288,11 +251,14 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
                 write_manifest(False, time.perf_counter() - start)
         else:
             jobs = [(config.to_dict(), spec, str(out)) for spec in todo]
-            results = _ray_results(jobs, workers) if backend == "ray" else _process_results(jobs, workers)
-            for entry in results:
+            for entry in _results(jobs, workers, backend):
                 entries[entry["file"]] = entry
                 bar.update(entry["paths"])
                 write_manifest(False, time.perf_counter() - start)
+    except BaseException:
+        _drop_temporary_files(out)  # the workers are gone: what they were writing is no data
+        write_manifest(False, time.perf_counter() - start)  # every shard finished so far
+        raise
     finally:
         bar.close()
     return write_manifest(True, time.perf_counter() - start)

@@ -27,6 +27,7 @@ from typing import Any, Iterator
 import numpy as np
 
 from simpnet._atomic import atomic_write, atomic_write_text
+from simpnet._paths import inside
 
 SHARD_VERSION = 1
 MANIFEST = "manifest.json"
@@ -145,9 +146,9 @@ def iter_paths(root: str | Path, families: tuple[str, ...] | None = None) -> Ite
     """Yield every shard's paths, in manifest order (deterministic), one shard at a time."""
     root = Path(root)
     manifest = load_manifest(root)
-    for entry in manifest["shards"]:
+    for i, entry in enumerate(manifest["shards"]):
         if families is not None and entry["family"] not in families:
             continue
-        shard = read_shard(root / "shards" / entry["file"])
+        shard = read_shard(inside(root / "shards", entry["file"], f"manifest['shards'][{i}]['file']"))
         yield DatasetPaths(shard.meta["family"], int(shard.meta["workspace_seed"]), shard.boxes,
                            shard.paths)

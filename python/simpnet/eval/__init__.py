@@ -7,13 +7,16 @@
 * :func:`write_report` rewrites a run folder's outputs from its runs, and
   :func:`write_results_doc` writes ``docs/results.md`` from run folders.
 
-Modules: ``suites`` (problems), ``runner`` (planning), ``metrics``, ``paper`` (the paper's
+Modules: ``suites`` (problems), ``variants`` (planner settings, :class:`EvalConfig`),
+``runner`` (scheduling), ``jobs`` (planning one job), ``records`` (the run folder's files),
+``metrics``, ``paper`` (the paper's
 figures), ``report`` (tables, results document), ``ompl_log``, ``figures``.
 """
 
+from simpnet.eval.records import current_runs, load_runs
 from simpnet.eval.report import load_report, write_report, write_results_doc
-from simpnet.eval.runner import (DEFAULT_VARIANTS, QUICK_VARIANTS, VARIANTS, EvalConfig, Variant,
-                                 find_model, load_runs, run_eval)
+from simpnet.eval.runner import run_eval
+from simpnet.eval.variants import DEFAULT_VARIANTS, QUICK_VARIANTS, VARIANTS, EvalConfig, Variant
 from simpnet.eval.suites import SUITE_NAMES, Environment, Suite, build_suite, load_suite, make_suites
 
 __all__ = [
@@ -26,7 +29,7 @@ __all__ = [
     "Suite",
     "Variant",
     "build_suite",
-    "find_model",
+    "current_runs",
     "load_report",
     "load_runs",
     "load_suite",

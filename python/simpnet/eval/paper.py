@@ -9,8 +9,13 @@ from __future__ import annotations
 
 from typing import Mapping, NamedTuple
 
-__all__ = ["PAPER_ENVIRONMENTS", "PAPER_TABLE1", "PAPER_TABLE2_S", "PAPER_TABLE3_S", "PaperFigure",
+__all__ = ["PAPER_ENVIRONMENTS", "PAPER_PLANNER", "PAPER_TABLE1", "PAPER_TABLE2_PAIR", "PAPER_TABLE2_S", "PAPER_TABLE3_S", "PaperFigure",
            "paper_figure"]
+
+#: The paper's planner (our variant id): Table III and the time ratio are about it.
+PAPER_PLANNER = "simpnet"
+#: Table II compares these two variants.
+PAPER_TABLE2_PAIR = (PAPER_PLANNER, "simpnet-relaxedfk")
 
 #: Table I/II environments in the paper's column order.
 PAPER_ENVIRONMENTS = ("simple-seen", "simple-unseen", "complex-seen", "complex-unseen")

@@ -11,15 +11,17 @@ import csv
 import io
 import json
 import os
-import subprocess
 from pathlib import Path
 from typing import Any, Sequence
 
 from simpnet._atomic import atomic_write_text
+from simpnet._paths import inside
+from simpnet._provenance import git_commit
 from simpnet.eval import figures, ompl_log
 from simpnet.eval.metrics import SUBSETS, summarize
-from simpnet.eval.paper import PAPER_TABLE2_S, PAPER_TABLE3_S, paper_figure
-from simpnet.eval.runner import CONFIG_FILE, VARIANTS, current_runs
+from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S, PAPER_TABLE3_S, paper_figure
+from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
+from simpnet.eval.variants import VARIANTS
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
 
@@ -142,7 +144,7 @@ def _table1(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[
 
 def _table2(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[dict[str, Any]]]:
     envs = [e for e in config["environments"] if "II" in e["tables"]]
-    pair = ("simpnet", "simpnet-relaxedfk")
+    pair = PAPER_TABLE2_PAIR
     md = ["## Table II: SIMPNet vs RelaxedFK-SIMPNet", "",
           "| Subset | Environment | SIMPNet T (s) | SIMPNet S (%) | RelaxedFK T (s) | RelaxedFK S (%) "
           "| Paper SIMPNet S | Paper RelaxedFK S |", "|" + "---|" * 8]
@@ -161,7 +163,7 @@ def _table2(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[
                     cells += [_pm(stats["T_mean"], stats["T_std"], _time), _num(stats["S"], 1)]
                     row.update({f"{key}_T_mean": stats["T_mean"], f"{key}_T_std": stats["T_std"],
                                 f"{key}_S": stats["S"], f"{key}_n": stats["n"]})
-            p1 = paper_figure("simpnet", env["name"]) if subset == "all" else None
+            p1 = paper_figure(PAPER_PLANNER, env["name"]) if subset == "all" else None
             p2 = PAPER_TABLE2_S.get(env["name"]) if subset == "all" else None
             cells += [_num(p1.S, 0) if p1 else "", _num(p2, 0) if p2 is not None else ""]
             row.update(paper_simpnet_S=p1.S if p1 else None, paper_relaxedfk_S=p2)
@@ -181,10 +183,10 @@ def _table3(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[
           "|" + "---|" * 7]
     rows = []
     for env in envs:
-        stats = summary.get(env["name"], {}).get("simpnet")
+        stats = summary.get(env["name"], {}).get(PAPER_PLANNER)
         paper = PAPER_TABLE3_S.get(env["n_objects"])
         if stats is None or stats["all"]["n"] == 0:
-            note = _skipped(config, env, "simpnet") or "not run"
+            note = _skipped(config, env, PAPER_PLANNER) or "not run"
             md.append(f"| {env['n_objects']} | {env['name']} | {note} | | | {env['n_queries']} "
                       f"({env['n_hard']}) | {_num(paper, 0)} |")
             rows.append({"n_objects": env["n_objects"], "environment": env["name"], "note": note,
@@ -219,10 +221,7 @@ def write_report(run_dir: str | os.PathLike, suite: Any = None) -> dict[str, Any
     ``suite`` is unused (kept for callers holding one); everything comes from the folder.
     """
     run_dir = Path(run_dir)
-    config_path = run_dir / CONFIG_FILE
-    if not config_path.is_file():
-        raise FileNotFoundError(f"run_dir: no {CONFIG_FILE} in '{run_dir}' (not an evaluation folder)")
-    config = json.loads(config_path.read_text(encoding="utf-8"))
+    config = read_header(run_dir)
     env_names = [e["name"] for e in config["environments"]]
     records = [r for r in current_runs(run_dir) if r["environment"] in env_names
                and r["variant"] in VARIANTS]
@@ -238,7 +237,7 @@ def write_report(run_dir: str | os.PathLike, suite: Any = None) -> dict[str, Any
         wanted = {"table1": "I", "table2": "II", "table3": "III"}[key]
         if not any(wanted in e["tables"] for e in config["environments"]):
             continue
-        if key == "table2" and not {"simpnet", "simpnet-relaxedfk"} & set(config["variants"]):
+        if key == "table2" and not set(PAPER_TABLE2_PAIR) & set(config["variants"]):
             continue
         md, rows = build(config, summary)
         table_rows[key] = rows
@@ -263,11 +262,12 @@ def write_report(run_dir: str | os.PathLike, suite: Any = None) -> dict[str, Any
                   total_time=float(sum(i["seconds"] for i in config.get("invocations", [])) or
                                    config.get("last_run_seconds", 0.0)))
     suite_name = config["fingerprint"]["suite"]
-    ompl_log.write_log(run_dir / f"{suite_name}.ompl.log", suite_name, records, **common)
-    files["ompl_log"] = f"{suite_name}.ompl.log"
+    suite_log = inside(run_dir, f"{suite_name}.ompl.log", f"{CONFIG_FILE}: fingerprint['suite']")
+    ompl_log.write_log(suite_log, suite_name, records, **common)
+    files["ompl_log"] = suite_log.name
     for env in env_names:
-        ompl_log.write_log(run_dir / "ompl" / f"{env}.log", f"{suite_name}/{env}",
-                           [r for r in records if r["environment"] == env], **common)
+        ompl_log.write_log(inside(run_dir / "ompl", f"{env}.log", f"{CONFIG_FILE}: environments' name"),
+                           f"{suite_name}/{env}", [r for r in records if r["environment"] == env], **common)
 
     # Figures.
     fig_dir = run_dir / "figures"
@@ -296,17 +296,6 @@ def write_report(run_dir: str | os.PathLike, suite: Any = None) -> dict[str, Any
 
 # -- docs/results.md -----------------------------------------------------------------------------
 
-def _git_commit(where: Path) -> str | None:
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=where, capture_output=True,
-                                text=True, timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=where,
-                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return commit + ("+dirty" if dirty else "") if commit else None
-
-
 def default_command(config: dict[str, Any]) -> str:
     """The ``simpnet eval`` command line that reproduces the run of ``config``."""
     c = config["config"]
@@ -334,7 +323,7 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
     commands = [command] if isinstance(command, str) else list(command or [])
     if not commands:
         commands = [default_command(r["config"]) for r in reports]
-    commit = _git_commit(Path(__file__).resolve().parent)
+    commit = git_commit(short=True)
     out = [f"# {title}", "",
            "Produced by (from the repository root, with the shipped models in `models/`):", "", "```"]
     out += commands + ["```", ""]
@@ -399,7 +388,7 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
                 out += [text.replace("## ", "### ", 1).replace("\n### ", "\n#### "), ""]
         if run_dir is not None:
             rel = Path(os.path.relpath(run_dir, path.parent))
-            out += [f"Files: [all runs]({rel / 'runs.jsonl'}), [OMPL benchmark log]"
+            out += [f"Files: [all runs]({rel / RUNS_FILE}), [OMPL benchmark log]"
                     f"({rel / rep['files'].get('ompl_log', '')}) (`ompl_benchmark_statistics "
                     f"{rep['files'].get('ompl_log', '')} -d benchmark.db`, then Planner Arena), "
                     f"[CSV tables]({rel}).", ""]
@@ -415,8 +404,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
 def _simpnet_ratio(rep: dict[str, Any]) -> list[str]:
     lines = []
     for env in rep["config"]["environments"]:
-        stats = rep["summary"].get(env["name"], {}).get("simpnet", {}).get("all")
-        paper = paper_figure("simpnet", env["name"])
+        stats = rep["summary"].get(env["name"], {}).get(PAPER_PLANNER, {}).get("all")
+        paper = paper_figure(PAPER_PLANNER, env["name"])
         if stats and paper and stats["T_mean"] is not None:
             lines.append(f"| {env['name']} | {_time(stats['T_mean'])} | {_num(paper.T)} | "
                          f"{stats['T_mean'] / paper.T:.3f} | {_num(stats['S'], 1)} | {_num(paper.S, 0)} |")

@@ -35,6 +35,8 @@ from typing import Any, Sequence
 
 from simpnet import _core
 from simpnet._atomic import atomic_write_text, check_header, read_json
+from simpnet._paths import file_name
+from simpnet._provenance import seed_hash
 from simpnet.workspaces import (PAPER_UNSEEN_LAYOUT, QuerySet, SEEN_SEEDS, generate, generate_layout,
                                 hard_mask, sample_queries, unseen_seeds)
 
@@ -104,10 +106,10 @@ class Environment:
         for key in ("name", "model_family", "query_set"):
             if key not in data:
                 raise ValueError(f"{where}['{key}']: missing")
-        name = data["name"]
-        if not isinstance(name, str) or not name or any(c in name for c in " /\\|;"):
-            raise ValueError(f"{where}['name']: expected a name without spaces, '/', '|' or ';', "
-                             f"got {name!r}")
+        name = file_name(data["name"], f"{where}['name']")
+        if any(c in name for c in " |;"):
+            raise ValueError(f"{where}['name']: expected a name without spaces, '|' or ';', got {name!r}")
+        file_name(data["model_family"], f"{where}['model_family']")
         planners = data.get("planners")
         if planners is not None and (not isinstance(planners, list)
                                      or not all(isinstance(p, str) for p in planners)):
@@ -167,9 +169,7 @@ class Suite:
         envs = data.get("environments")
         if not isinstance(envs, list) or not envs:
             raise ValueError("data['environments']: expected a non-empty list")
-        name = data.get("name")
-        if not isinstance(name, str) or not name:
-            raise ValueError(f"data['name']: expected a suite name, got {name!r}")
+        name = file_name(data.get("name"), "data['name']")  # names the run folder
         return cls(name=name, description=str(data.get("description", "")),
                    environments=[Environment.from_dict(e, f"data['environments'][{i}]")
                                  for i, e in enumerate(envs)],
@@ -196,8 +196,7 @@ class Suite:
 # -- building ------------------------------------------------------------------------------------
 
 def _query_seed(suite: str, env: str) -> int:
-    digest = hashlib.sha256(f"simpnet.eval/{suite}/{env}".encode()).digest()
-    return int.from_bytes(digest[:4], "little")
+    return seed_hash("simpnet.eval", suite, env)
 
 
 def _query_set(robot: _core.Robot, family: str, seed: int | None, n: int, query_seed: int,

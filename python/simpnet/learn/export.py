@@ -14,7 +14,6 @@ with two extra files in the archive:
 from __future__ import annotations
 
 import json
-import subprocess
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -22,6 +21,7 @@ from typing import Any
 import torch
 
 from simpnet._atomic import atomic_write
+from simpnet._provenance import git_commit
 from simpnet.learn.config import Config
 from simpnet.learn.models import SamplerBase, build_model, parameter_count
 from simpnet.learn.native import native_path, write_native
@@ -30,20 +30,6 @@ from simpnet.neural import METADATA_FILE, SamplerMetadata, jit_quietly as _jit
 
 TRAINING_FILE = "training.json"
 PARITY_ATOL = 1e-5
-
-
-def git_commit() -> str | None:
-    """HEAD of the repository this file lives in, "+dirty" appended for local changes; None
-    when git or the repository is absent."""
-    here = Path(__file__).resolve().parent
-    try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True,
-                                timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
-                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return commit + ("+dirty" if dirty else "") if commit else None
 
 
 def model_from_checkpoint(checkpoint: str | Path | dict[str, Any]) -> tuple[SamplerBase, dict[str, Any]]:

@@ -1,0 +1,125 @@
+"""The planner variants of the evaluation and its settings (SPEC.md section 6).
+
+A variant is one planner setting the evaluation runs: every neural planner of the registry
+(:data:`simpnet.planners.REGISTRY`), SIMPNet with the hybrid fallback, and the paper's two
+classical baselines under the budget rule plus their fixed-budget "-1s" twins.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any, Sequence
+
+from simpnet.eval.paper import PAPER_PLANNER
+from simpnet.neural import replan_resolutions_for
+from simpnet.planners import NEURAL_PLANNERS, REGISTRY
+
+__all__ = ["DEFAULT_VARIANTS", "QUICK_QUERIES", "QUICK_VARIANTS", "VARIANTS", "EvalConfig", "Variant",
+           "select_variants"]
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One planner setting of the evaluation.
+
+    ``budget``: "neural" (``EvalConfig.neural_time_limit``), "simpnet-mean" (the paper's rule:
+    SIMPNet's mean planning time in the environment) or "fixed" (``EvalConfig.fixed_budget``).
+    ``options`` are extra keyword options of ``simpnet.plan``.
+    """
+
+    id: str
+    label: str
+    planner: str
+    budget: str
+    options: tuple[tuple[str, Any], ...] = ()
+
+    @property
+    def neural(self) -> bool:
+        return self.budget == "neural"
+
+
+#: The planner whose mean time sets the budget rule, and the classical planners it budgets.
+BUDGET_PLANNER = PAPER_PLANNER
+PAPER_CLASSICAL = ("rrt-connect", "informed-rrt-star")
+FIXED_SUFFIX = "-1s"
+
+
+def _variants() -> dict[str, Variant]:
+    label = {name: REGISTRY[name].label for name in (*NEURAL_PLANNERS, *PAPER_CLASSICAL)}
+    budget = BUDGET_PLANNER
+    variants = [Variant(name, label[name], name, "neural") for name in NEURAL_PLANNERS]
+    variants.append(Variant(f"{budget}-hybrid", f"{label[budget]} hybrid", budget, "neural",
+                            (("fallback", True),)))
+    variants += [Variant(name, label[name], name, "simpnet-mean") for name in PAPER_CLASSICAL]
+    variants += [Variant(name + FIXED_SUFFIX, f"{label[name]} (fixed)", name, "fixed")
+                 for name in PAPER_CLASSICAL]
+    return {v.id: v for v in variants}
+
+
+VARIANTS: dict[str, Variant] = _variants()
+"""Every variant id ``run_eval(planners=...)`` accepts, in table order."""
+
+DEFAULT_VARIANTS = tuple(VARIANTS)
+#: ``quick=True`` runs these unless ``planners`` says otherwise.
+QUICK_VARIANTS = (BUDGET_PLANNER, *PAPER_CLASSICAL)
+#: Queries per environment in quick mode.
+QUICK_QUERIES = 5
+
+
+def select_variants(planners: Sequence[str] | None, quick: bool) -> list[str]:
+    """The variant ids to run, in table order, without duplicates; ValueError naming
+    ``planners`` for an unknown id or none at all."""
+    chosen = list(QUICK_VARIANTS if quick else DEFAULT_VARIANTS) if planners is None else list(planners)
+    unknown = [p for p in chosen if p not in VARIANTS]
+    if unknown or not chosen:
+        raise ValueError(f"planners: expected some of {', '.join(VARIANTS)}, got {chosen!r}")
+    return [v for v in VARIANTS if v in chosen]
+
+
+@dataclass(frozen=True)
+class EvalConfig:
+    """Settings of one evaluation; runs made with other settings are not reused on resume.
+
+    ``plan_resolution``: motion-check step (rad) every planner plans with (classical
+    ``resolution``, neural ``resolution``; the neural replanning resolutions are SPEC's
+    (0.04, 0.04, 0.03, 0.02, 0.02) scaled by plan_resolution / 0.05). ``validate_resolution``:
+    the step at which every returned path is re-checked by the evaluator before it counts as a
+    success. ``neural_time_limit``: wall-clock cap (s) of a neural plan. ``fixed_budget``: the
+    "-1s" classical variants' time limit (s). ``min_budget``: floor (s) of the budget rule's
+    time limit. ``seed``: base of every plan's seed. ``chunk_size``: queries per job.
+    """
+
+    plan_resolution: float = 0.01
+    validate_resolution: float = 0.002
+    neural_time_limit: float = 5.0
+    fixed_budget: float = 1.0
+    min_budget: float = 0.001
+    seed: int = 0
+    chunk_size: int = 5
+
+    def __post_init__(self) -> None:
+        for name in ("plan_resolution", "validate_resolution", "neural_time_limit", "fixed_budget",
+                     "min_budget"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+                    or value <= 0:
+                raise ValueError(f"{name}: expected a finite number > 0, got {value!r}")
+            object.__setattr__(self, name, float(value))
+        for name, low in (("seed", 0), ("chunk_size", 1)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise ValueError(f"{name}: expected an int >= {low}, got {value!r}")
+
+    def replan_resolutions(self) -> list[float]:
+        return replan_resolutions_for(self.plan_resolution)
+
+    def time_limit(self, variant: Variant) -> float:
+        """The time limit of a variant not under the budget rule."""
+        return self.neural_time_limit if variant.neural else self.fixed_budget
+
+    def fingerprint(self) -> dict[str, Any]:
+        """The settings a stored run must share to be reused (chunk_size is scheduling only)."""
+        d = asdict(self)
+        d.pop("chunk_size")
+        return d
