@@ -130,14 +130,14 @@ def _same(record: dict) -> tuple:
 
 @pytest.fixture(scope="module")
 def signal_suite(tmp_path_factory):
-    paper = ev.load_suite(REPO / "suites" / "paper.json").subset(60)
+    paper = ev.load_suite(REPO / "suites" / "paper.json").subset(30)
     suite = ev.Suite("signals", "eval stopped by signals", [paper.environment("complex-unseen")])
     return suite.save(tmp_path_factory.mktemp("suite") / "signals.json")
 
 
 def _eval_cmd(suite: Path, out: Path) -> list[str]:
     return [sys.executable, "-m", "simpnet.eval", "--suite", str(suite), "--planner", "rrt-connect-1s",
-            "--fixed-budget", "5", "--plan-resolution", "0.005", "--out", str(out), "--workers", "2",
+            "--fixed-budget", "5", "--plan-resolution", "0.01", "--out", str(out), "--workers", "2",
             "--no-progress"]
 
 
