@@ -28,21 +28,24 @@ POOL_RESTARTS = 3
 _log = logging.getLogger("simpnet.pool")
 
 
-def die_with_parent() -> None:
-    """In a child process: get SIGTERM when the parent dies (Linux ``PR_SET_PDEATHSIG``), so a
-    killed parent leaves no worker (nor, once the workers are gone, multiprocessing's resource
-    tracker) behind; and ignore SIGINT, so Ctrl-C in a terminal, which reaches the whole process
-    group, is handled by the parent alone."""
+def die_with_parent(parent: int) -> None:
+    """In a child process of ``parent`` (its pid): get SIGTERM when the parent dies (Linux
+    ``PR_SET_PDEATHSIG``), so a killed parent leaves no worker (nor, once the workers are gone,
+    multiprocessing's resource tracker) behind; and ignore SIGINT, so Ctrl-C in a terminal,
+    which reaches the whole process group, is handled by the parent alone. A parent that died
+    before this call (while the child was still starting) ends the child at once."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if sys.platform.startswith("linux"):
         import ctypes  # noqa: PLC0415 - Linux only
 
         pr_set_pdeathsig = 1
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(pr_set_pdeathsig, signal.SIGTERM)
+    if os.getppid() != parent:
+        os._exit(1)
 
 
-def _init_worker(initializer: Callable[..., None] | None, initargs: tuple[Any, ...]) -> None:
-    die_with_parent()
+def _init_worker(parent: int, initializer: Callable[..., None] | None, initargs: tuple[Any, ...]) -> None:
+    die_with_parent(parent)
     if initializer is not None:
         initializer(*initargs)
 
@@ -80,7 +83,7 @@ def run_jobs(fn: Callable[[Job], Any], jobs: Iterable[Job], workers: int, *,
     context = multiprocessing.get_context("spawn")
     for attempt in range(restarts + 1):
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_init_worker,
-                                   initargs=(initializer, initargs))
+                                   initargs=(os.getpid(), initializer, initargs))
         try:
             futures: dict[Future, int] = {pool.submit(fn, job): key for key, job in todo.items()}
             while True:

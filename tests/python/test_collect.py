@@ -120,3 +120,27 @@ def test_bad_settings(kwargs, message):
 def test_bad_backend(tmp_path):
     with pytest.raises(ValueError, match="backend"):
         collect(SMALL, tmp_path, backend="threads")
+
+
+def test_unseen_workspace_seeds_are_refused():
+    """Seeds 0..9 are the training workspaces; collecting on seed 10 (``--workspaces 11``) would
+    train on an unseen test workspace."""
+    with pytest.raises(ValueError, match=r"workspace_seeds: .*\[10\]"):
+        CollectConfig(workspace_seeds=tuple(range(11)))
+    with pytest.raises(ValueError, match="workspace_seeds"):
+        CollectConfig(workspace_seeds=(1000,))
+    cmd = [sys.executable, "-m", "simpnet.cli", "collect", "--workspaces", "11", "--out", "unused"]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    assert result.returncode == 2 and "workspace_seeds" in result.stderr
+
+
+@pytest.mark.parametrize("name", ["../../evil.npz", "/tmp/evil.npz", ".."])
+def test_a_manifest_naming_a_file_outside_the_data_set_is_refused(reference, tmp_path, name):
+    root, _ = reference
+    copy = tmp_path / "data"
+    (copy / "shards").mkdir(parents=True)
+    manifest = json.loads((root / "manifest.json").read_text())
+    manifest["shards"][0]["file"] = name
+    (copy / "manifest.json").write_text(json.dumps(manifest))
+    with pytest.raises(ValueError, match=r"manifest\['shards'\]\[0\]\['file'\]"):
+        list(iter_paths(copy))

@@ -316,3 +316,77 @@ def test_results_doc(quick_run, tmp_path):
     # rewriting the report from the folder alone gives the same summary
     again = ev.write_report(run_dir)
     assert again["summary"] == ev.load_report(run_dir)["summary"]
+
+
+# ------------------------------------------------------------------ names from files (issue 17, item 1)
+
+@pytest.mark.parametrize("name", ["/tmp/evil", "../../evil", "..", "a/b", "a\\b", "", "x\ny"])
+def test_a_suite_name_that_is_no_file_name_is_refused(tiny_suite, tmp_path, name):
+    """The suite's name becomes the run folder: a file naming it "/tmp/x" or "../../x" must not
+    make the evaluation write outside --out."""
+    data = json.loads(Path(tiny_suite).read_text())
+    data["name"] = name
+    path = tmp_path / "evil.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match=r"data\['name'\]"):
+        ev.load_suite(path)
+    # A suite built in code is checked where its name becomes a path.
+    suite = ev.load_suite(tiny_suite)
+    suite.name = name
+    out = tmp_path / "out"
+    with pytest.raises(ValueError, match=r"suite\['name'\]"):
+        ev.run_eval(suite, planners=["rrt-connect-1s"], out_dir=out, workers=0, progress=False)
+    assert not (tmp_path / "evil").exists() and not list(out.glob("**/runs.jsonl"))
+
+
+@pytest.mark.parametrize("key, value", [("name", "../../evil"), ("name", ".."), ("model_family", "../../evil"),
+                                        ("model_family", "/tmp/evil")])
+def test_an_environment_or_model_family_that_is_no_file_name_is_refused(tiny_suite, tmp_path, key, value):
+    """Environment names name the OMPL logs (ompl/<env>.log), model families the model files
+    (<planner>-<family>.pt)."""
+    data = json.loads(Path(tiny_suite).read_text())
+    data["environments"][0][key] = value
+    path = tmp_path / "evil.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match=rf"\['environments'\]\[0\]\['{key}'\]"):
+        ev.load_suite(path)
+
+
+def test_a_report_refuses_a_config_whose_suite_name_leaves_the_folder(tiny_suite, tmp_path):
+    run_dir = ev.run_eval(tiny_suite, planners=["rrt-connect-1s"], out_dir=tmp_path, workers=0,
+                          progress=False, report=False, config=ev.EvalConfig(fixed_budget=0.3))
+    header = json.loads((run_dir / "config.json").read_text())
+    header["fingerprint"]["suite"] = "../../evil"
+    (run_dir / "config.json").write_text(json.dumps(header))
+    with pytest.raises(ValueError, match="fingerprint"):
+        ev.write_report(run_dir)
+    assert not list(tmp_path.parent.glob("evil*"))
+
+
+def test_variants_come_from_the_registry():
+    from simpnet.planners import NEURAL_PLANNERS, REGISTRY
+
+    neural = [v for v in ev.VARIANTS.values() if v.neural and not v.options]
+    assert [v.id for v in neural] == list(NEURAL_PLANNERS)
+    for v in ev.VARIANTS.values():
+        assert v.label.startswith(REGISTRY[v.planner].label)
+    assert [v for v in ev.VARIANTS if v.endswith("-1s")] == ["rrt-connect-1s", "informed-rrt-star-1s"]
+    assert dict(ev.VARIANTS["simpnet-hybrid"].options) == {"fallback": True}
+
+
+def test_ray_backend_gives_the_same_runs(tiny_suite, tmp_path):
+    ray = pytest.importorskip("ray")
+    kwargs = dict(planners=["rrt-connect-1s"], progress=False, config=ev.EvalConfig(fixed_budget=5.0),
+                  report=False)
+    serial = current_runs(ev.run_eval(tiny_suite, out_dir=tmp_path / "serial", workers=0, **kwargs))
+    try:
+        on_ray = current_runs(ev.run_eval(tiny_suite, out_dir=tmp_path / "ray", workers=2, backend="ray",
+                                          **kwargs))
+    finally:
+        ray.shutdown()
+    key = lambda r: (r["environment"], r["query"])  # noqa: E731
+    assert len(on_ray) == len(serial) == 6
+    for a, b in zip(sorted(serial, key=key), sorted(on_ray, key=key)):
+        assert (a["seed"], a["status"], a["path"]) == (b["seed"], b["status"], b["path"])
+    with pytest.raises(ValueError, match="backend"):
+        ev.run_eval(tiny_suite, out_dir=tmp_path / "x", backend="threads", **kwargs)

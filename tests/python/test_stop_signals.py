@@ -136,7 +136,7 @@ def signal_suite(tmp_path_factory):
 
 
 def _eval_cmd(suite: Path, out: Path) -> list[str]:
-    return [sys.executable, "-m", "simpnet.eval", "--suite", str(suite), "--planner", "rrt-connect-1s",
+    return [sys.executable, "-m", "simpnet.cli", "eval", "--suite", str(suite), "--planner", "rrt-connect-1s",
             "--fixed-budget", "5", "--plan-resolution", "0.01", "--out", str(out), "--workers", "2",
             "--no-progress"]
 

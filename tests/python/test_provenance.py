@@ -1,0 +1,49 @@
+"""simpnet._provenance and simpnet._paths: seeds, digests, commit, CPU; names that become paths."""
+
+from __future__ import annotations
+
+import hashlib
+
+import pytest
+
+from simpnet import _paths, _provenance
+
+
+def test_seed_hash_is_the_documented_function():
+    # Collect, eval and the suites derive their seeds from it: changing it changes every result.
+    text = "0/paper/simple-seen/3/simpnet"
+    assert _provenance.seed_hash(0, "paper", "simple-seen", 3, "simpnet") == int.from_bytes(
+        hashlib.sha256(text.encode()).digest()[:4], "little")
+    assert _provenance.seed_hash(1, 2) != _provenance.seed_hash(2, 1)
+    assert 0 <= _provenance.seed_hash("x") < 2**32
+
+
+def test_sha256_file_and_machine(tmp_path):
+    path = tmp_path / "f.bin"
+    data = bytes(range(256)) * 5000  # more than one read block
+    path.write_bytes(data)
+    assert _provenance.sha256_file(path) == hashlib.sha256(data).hexdigest()
+    assert isinstance(_provenance.cpu_name(), str) and _provenance.cpu_name()
+    commit = _provenance.git_commit()
+    assert commit is None or len(commit.split("+")[0]) == 40
+    short = _provenance.git_commit(short=True)
+    assert short is None or len(short.split("+")[0]) < 40
+
+
+@pytest.mark.parametrize("name", ["ok", "complex-unseen", "a.b", "..x", "x.."])
+def test_plain_names_pass(tmp_path, name):
+    assert _paths.file_name(name, "field") == name
+    assert _paths.inside(tmp_path, name, "field") == tmp_path / name
+
+
+@pytest.mark.parametrize("name", ["", ".", "..", "/abs", "../up", "a/b", "a\\b", "nul\0", "new\nline", None, 3])
+def test_names_that_would_leave_the_folder_are_refused(tmp_path, name):
+    with pytest.raises(ValueError, match="^field: "):
+        _paths.inside(tmp_path, name, "field")
+
+
+def test_a_link_out_of_the_folder_is_refused(tmp_path):
+    (tmp_path / "root").mkdir()
+    (tmp_path / "root" / "link").symlink_to(tmp_path)
+    with pytest.raises(ValueError, match="leads outside"):
+        _paths.inside(tmp_path / "root", "link", "field")
