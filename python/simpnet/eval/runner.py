@@ -58,8 +58,8 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
     """Run the evaluation protocol (SPEC.md section 6) on a suite and write its results.
 
     Args:
-        suite: a suite name ("paper", "obstacles", "extended"; see ``simpnet.eval.suites``) or
-            a suite .json file.
+        suite: a suite name ("paper", "obstacles", "extended"; see ``simpnet.eval.suites``),
+            a suite .json file, or a :class:`Suite`.
         quick: the first ``quick_queries`` (default 5) queries of every environment, and by
             default only the variants in ``QUICK_VARIANTS``; results go to a folder of
             their own (``<suite>-quick``).
