@@ -190,6 +190,15 @@ def export(checkpoint: Path = typer.Argument(..., help="A training checkpoint (b
 
 
 @app.command()
+def native(models: List[Path] = typer.Argument(..., help="TorchScript sampler files (.pt) written by simpnet export.")) -> None:
+    """Write the native engine's file (.simpnet) beside each sampler file."""
+    from simpnet.learn.native import convert
+
+    for model in models:
+        typer.echo(convert(model))
+
+
+@app.command()
 def show(path_file: Optional[Path] = typer.Argument(None, help="A path file: plan --output JSON/CSV or demo.json."),
          output: Optional[Path] = typer.Option(None, help=".png, .gif, .mp4 or .html; none = the 3D viewer."),
          scene: Optional[Path] = typer.Option(None, help="Scene JSON (else --family/--seed)."),

@@ -48,6 +48,8 @@ logger = logging.getLogger("simpnet.neural")
 
 #: Name of the metadata entry in the TorchScript archive (``_extra_files``).
 METADATA_FILE = "simpnet.json"
+#: Name of the provenance entry ``simpnet export`` adds beside it (simpnet.learn.export).
+TRAINING_FILE = "training.json"
 SAMPLER_FORMAT = "simpnet.sampler"
 SAMPLER_VERSION = 1
 
@@ -371,7 +373,7 @@ def load_native(model: str | os.PathLike | None, planner: str = "simpnet") -> _c
         st = path.stat()
     except FileNotFoundError:
         raise FileNotFoundError(f"model: no native sampler file at {str(path)!r} "
-                                "(python -m simpnet.learn.native MODEL.pt writes it)") from None
+                                "(simpnet native MODEL.pt writes it)") from None
     key = (str(path.resolve()), st.st_mtime_ns, st.st_size)
     with _CACHE_LOCK:
         sampler = _NATIVE_CACHE.get(key)

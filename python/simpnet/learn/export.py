@@ -26,9 +26,8 @@ from simpnet.learn.config import Config
 from simpnet.learn.models import SamplerBase, build_model, parameter_count
 from simpnet.learn.native import native_path, write_native
 from simpnet.learn.train import load_checkpoint
-from simpnet.neural import METADATA_FILE, SamplerMetadata, jit_quietly as _jit
+from simpnet.neural import METADATA_FILE, TRAINING_FILE, SamplerMetadata, jit_quietly as _jit
 
-TRAINING_FILE = "training.json"
 PARITY_ATOL = 1e-5
 
 

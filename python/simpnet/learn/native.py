@@ -3,8 +3,7 @@ core's own float32 engine (``simpnet._core.NativeSampler``, C++ ``simpnet::Nativ
 which needs neither Python nor libtorch to plan. The format is in ``docs/native_format.md``.
 
 ``simpnet export`` writes it beside the TorchScript file (same name, suffix ``.simpnet``);
-:func:`convert` makes it from an existing TorchScript sampler file (``python -m simpnet.learn.native
-models/*.pt``).
+:func:`convert` makes it from an existing TorchScript sampler file (``simpnet native models/*.pt``).
 """
 
 from __future__ import annotations
@@ -18,13 +17,14 @@ from typing import Any, Mapping
 import numpy as np
 
 from simpnet._atomic import atomic_write
-from simpnet.neural import native_path
+from simpnet.neural import METADATA_FILE, TRAINING_FILE, jit_quietly, native_path
+from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
 MAGIC = b"SIMPNAT\0"
 VERSION = 1
-#: The architectures the engine runs (planner -> obstacle encoders).
-ARCHITECTURES = {"simpnet": ("concat", "tokens"), "simpnet-relaxedfk": ("concat", "tokens"),
-                 "mpnet": ("concat",), "kg-planner": ("corners",)}
+#: The architectures the engine runs (planner -> obstacle encoders): every neural planner of
+#: the registry.
+ARCHITECTURES = {name: REGISTRY[name].obstacle_encoders for name in NEURAL_PLANNERS}
 
 
 def _string(value: str) -> bytes:
@@ -72,11 +72,9 @@ def convert(model: str | Path, out: str | Path | None = None) -> Path:
     from its training.json (files written by ``simpnet export``). Returns the path."""
     import torch  # noqa: PLC0415 - lazy, heavy
 
-    from simpnet.learn.export import METADATA_FILE, TRAINING_FILE, _jit  # noqa: PLC0415 - cycle
-
     model = Path(model)
     extra = {METADATA_FILE: "", TRAINING_FILE: ""}
-    module = _jit(torch.jit.load, str(model), map_location="cpu", _extra_files=extra)
+    module = jit_quietly(torch.jit.load, str(model), map_location="cpu", _extra_files=extra)
     if not extra[METADATA_FILE]:
         raise ValueError(f"model: {str(model)!r} has no {METADATA_FILE} metadata")
     metadata = json.loads(extra[METADATA_FILE])
@@ -134,19 +132,3 @@ def read_native(path: str | Path) -> dict[str, Any]:
     if pos != len(data) - 4:
         raise ValueError(f"{where}: {len(data) - 4 - pos} unread bytes before the checksum")
     return {**header, "tensors": tensors}
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m simpnet.learn.native MODEL.pt [MODEL.pt ...]``: the native file beside each."""
-    import argparse  # noqa: PLC0415
-
-    parser = argparse.ArgumentParser(prog="python -m simpnet.learn.native", description=convert.__doc__.split("\n")[0])
-    parser.add_argument("models", type=Path, nargs="+")
-    args = parser.parse_args(argv)
-    for model in args.models:
-        print(convert(model))
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
