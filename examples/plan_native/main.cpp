@@ -1,6 +1,5 @@
-// Plans a query around a box with a shipped SIMPNet model on the native engine (no Python, no
-// libtorch): the UR5e on the paper's table, the four table objects of the paper's unseen
-// layout, and a start and goal on either side of the screwdriver box.
+// Plans a hard query with a shipped SIMPNet model on the native engine (no Python, no libtorch):
+// the UR5e on the paper's table among the four table objects of the paper's unseen layout.
 //   plan_native MODEL.simpnet
 #include <simpnet/native_sampler.h>
 #include <simpnet/simpnet.h>
@@ -33,9 +32,11 @@ int main(int argc, char** argv) {
                     options.obstacles->row(i).tail<3>().transpose());
     const simpnet::CollisionChecker checker(robot, scene);
 
+    // A hard query: the straight segment between them collides, so the network has to plan.
     simpnet::Config start(6), goal(6);
-    start << 0.2, -1.3, 2.2, -2.4, -1.57, 0.0;   // tool point low, in front of the container
-    goal << 1.9, -1.3, 2.2, -2.4, -1.57, 0.0;    // swung round to the screwdriver box's side
+    start << 0.268, -1.276, -1.425, 0.529, 2.226, -1.623;
+    goal << -2.431, -1.284, 2.074, -1.044, -2.129, -1.526;
+    if (checker.check_motion(start, goal, options.resolution)) return 1;
     const simpnet::PlanResult r = simpnet::plan_neural(checker, start, goal, *sampler, options);
     std::cout << "native " << sampler->info().planner << " model: " << simpnet::to_string(r.status)
               << " in " << r.planning_time * 1e3 << " ms, " << r.path.rows() << " waypoints, cost "

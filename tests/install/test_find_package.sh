@@ -32,4 +32,14 @@ case "$urdf" in
 esac
 
 env -u SIMPNET_DATA_DIR "$work/example/check_motion"
-echo "OK: installed to $prefix, example built and run, URDF from $urdf"
+
+# examples/plan_native: plans with a shipped model on the native engine, no libtorch anywhere.
+source_dir=$(cd "$example/../.." && pwd)
+"$cmake" -S "$example/../plan_native" -B "$work/plan" "${gen_args[@]}" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+"$cmake" --build "$work/plan" >/dev/null
+if ldd "$work/plan/plan_native" | grep -q libtorch; then
+  echo "FAIL: plan_native links libtorch" >&2; exit 1
+fi
+env -u SIMPNET_DATA_DIR "$work/plan/plan_native" "$source_dir/models/simpnet.simpnet"
+echo "OK: installed to $prefix, examples built and run, URDF from $urdf"
