@@ -239,7 +239,12 @@ def test_convert_writes_the_file_beside_the_model(tmp_path):
     out = native.convert(pt)
     assert out == native.native_path(pt) == tmp_path / "kg.simpnet"
     assert out.read_bytes() == (MODELS / "kg-planner-simple.simpnet").read_bytes()
-    assert native.main([str(pt)]) == 0
+    from typer.testing import CliRunner  # noqa: PLC0415
+
+    from simpnet.cli import app  # noqa: PLC0415
+
+    result = CliRunner().invoke(app, ["native", str(pt)])
+    assert result.exit_code == 0 and str(out) in result.output
     with pytest.raises(ValueError, match="no native engine"):
         native.encode({}, {"planner": "mpnet", "obstacle_encoder": "tokens", "feature_kind": "none", "dof": 6}, 0.5)
 
