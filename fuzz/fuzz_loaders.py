@@ -3,7 +3,7 @@
     python fuzz/fuzz_loaders.py --corpus DIR          seed inputs, DIR/<target>/seed-*
     python fuzz/fuzz_loaders.py TARGET [libFuzzer flags] [CORPUS_DIR ...]
 
-TARGET is one of TARGETS (scene, scene-file, query-set, suite, shard, manifest, urdf, model).
+TARGET is one of TARGETS (scene, scene-file, query-set, suite, shard, manifest, urdf, model, native).
 Each target feeds the bytes to one loader; the loader must either return or raise ValueError
 (FileNotFoundError cannot happen: the file always exists). Any other exception is a finding
 and atheris stops with its traceback; a crash or hang of the native code (urdfdom, KDL, FCL,
@@ -118,10 +118,30 @@ def model(data: bytes) -> None:
     assert sampler.metadata.dof >= 1
 
 
+def native(data: bytes) -> None:
+    sampler = simpnet._core.NativeSampler(str(_as_file(data, "model.simpnet")))
+    assert 1 <= sampler.dof <= simpnet._core.MAX_SAMPLER_DOF
+
+
 TARGETS: dict[str, Callable[[bytes], None]] = {
     "scene": scene, "scene-file": scene_file, "query-set": query_set, "suite": suite,
-    "shard": shard, "manifest": manifest, "urdf": urdf, "model": model,
+    "shard": shard, "manifest": manifest, "urdf": urdf, "model": model, "native": native,
 }
+
+
+def _with_metadata(archive: bytes, **changes: object) -> bytes:
+    """A sampler archive whose simpnet.json has ``changes`` applied (sizes a file may declare)."""
+    import io  # noqa: PLC0415
+    import zipfile  # noqa: PLC0415
+
+    out = io.BytesIO()
+    with zipfile.ZipFile(io.BytesIO(archive)) as src, zipfile.ZipFile(out, "w") as dst:
+        for info in src.infolist():
+            data = src.read(info)
+            if info.filename.endswith("extra/" + neural.METADATA_FILE):
+                data = json.dumps({**json.loads(data), **changes}).encode()
+            dst.writestr(info, data)
+    return out.getvalue()
 
 
 TWO_JOINTS = """<robot name="two">
@@ -179,10 +199,21 @@ def write_corpus(root: str | os.PathLike, targets: list[str] | None = None) -> d
         model_path = _SCRATCH / "seed-model.pt"
         neural.save_sampler(Step(), model_path, neural.SamplerMetadata("simpnet", "full", 6, "ur5e"))
         seeds["model"] = [model_path.read_bytes()]
+    small_native = Path(__file__).resolve().parent.parent / "models" / "kg-planner-simple.simpnet"
+    if small_native.is_file():
+        seeds["native"] = [small_native.read_bytes()]
     # Inputs that must be refused, mutated like the rest: the libFuzzer corpus's URDF graphs
     # (loops, two parents, two roots, dangling joints, duplicate names, floating and planar
     # joints, no joints: fuzz/corpus/urdf/structure-*).
     refused = {"urdf": [p.read_bytes() for p in sorted(_URDF_CORPUS.glob("structure-*.urdf"))]}
+    # Sizes from a file that must be refused before anything is allocated: a 2 KB model asking
+    # for a billion box slots or 2**40 joints; a truncated native file.
+    if "model" in seeds:
+        refused["model"] = [_with_metadata(seeds["model"][0], max_obstacles=10**9),
+                            _with_metadata(seeds["model"][0], max_obstacles=2**31),
+                            _with_metadata(seeds["model"][0], dof=2**40)]
+    if "native" in seeds:
+        refused["native"] = [seeds["native"][0][: len(seeds["native"][0]) // 2]]
     folders = {}
     for name, items in seeds.items():
         if targets is not None and name not in targets:

@@ -30,7 +30,7 @@ if not (FUZZ_DIR / "fuzz_loaders.py").is_file():
 
 # Inputs per target for the in-process run (the file targets pay for a write per input).
 ITERATIONS = {"scene": 3000, "urdf": 2000, "scene-file": 1500, "manifest": 1500,
-              "query-set": 800, "shard": 800, "suite": 400, "model": 300}
+              "query-set": 800, "shard": 800, "suite": 400, "model": 300, "native": 300}
 ATHERIS_RUNS = {"scene": 3000, "urdf": 2000}
 SEED = 8
 
