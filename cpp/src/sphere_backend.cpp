@@ -1,6 +1,8 @@
 // The spheres collision backend: builds the kernels' structure-of-arrays data from a Robot (its
 // collision spheres, sphere_model.h) and a Scene, with the rounding margins that keep float32
-// conservative, and serves CollisionChecker through the CollisionBackend interface.
+// conservative, and serves CollisionChecker through the CollisionBackend interface. Its
+// verdicts are FCL's: a sphere contact counts only when an inner sphere makes it certain or FCL
+// confirms it on the exact primitives.
 #include <algorithm>
 #include <cmath>
 
@@ -41,7 +43,33 @@ bool static_link_touches(const Link& link, const Eigen::Isometry3d& frame, const
   return false;
 }
 
-spheres::Model build_model(const Robot& robot, const Scene& scene) {
+/// Spheres inside `shape` (its link frame): a row along a cylinder's axis or a box's longest
+/// side, radius the inscribed one; a sphere is itself. Few and coarse: they only spare exact
+/// confirmations of deep contacts.
+std::vector<Sphere> inner_spheres(const Shape& shape) {
+  std::vector<Sphere> out;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double radius = shape.radius, half = 0;
+  if (shape.type == Shape::Type::Cylinder) {
+    radius = std::min(shape.radius, shape.length / 2);
+    half = shape.length / 2 - radius;
+  } else if (shape.type == Shape::Type::Box) {
+    Eigen::Index k;
+    const Eigen::Vector3d h = shape.size / 2;
+    half = h.maxCoeff(&k);
+    axis = Eigen::Vector3d::Unit(k);
+    radius = h.minCoeff();
+    half -= radius;
+  }
+  const int n = std::min(16, 1 + static_cast<int>(std::ceil(2 * half / std::max(radius, 1e-9))));
+  for (int i = 0; i < n; ++i) {
+    const double t = n == 1 ? 0.0 : -half + 2 * half * i / (n - 1);
+    out.push_back({shape.pose() * (t * axis), radius});
+  }
+  return out;
+}
+
+spheres::Model build_model(const Robot& robot, const Scene& scene, double obstacle_margin) {
   const auto& impl = robot.impl();
   const auto cover = collision_spheres(robot);
   spheres::Model m;
@@ -86,6 +114,18 @@ spheres::Model build_model(const Robot& robot, const Scene& scene) {
     m.bound_radius.push_back(link.spheres.empty() ? -1.f
                                                   : static_cast<float>(link.bound.radius + margin));
   }
+  // Inner spheres, shrunk by every rounding margin (the obstacles' too): certain contacts.
+  m.inner_first.push_back(0);
+  for (const auto& link : robot.links()) {
+    for (const auto& shape : link.shapes)
+      for (const auto& s : inner_spheres(shape)) {
+        const double r = s.radius - 3 * (margin + obstacle_margin);
+        if (r <= 0) continue;
+        for (int e = 0; e < 3; ++e) m.inner_local.push_back(s.center[e]);
+        m.inner_radius.push_back(static_cast<float>(r));
+      }
+    m.inner_first.push_back(static_cast<int>(m.inner_radius.size()));
+  }
   // Static links: the base and the links fixed to it before the first joint.
   m.moves.assign(m.links, 1);
   m.moves[0] = 0;
@@ -114,12 +154,24 @@ void pad(const std::vector<std::vector<float>*>& fields, const std::vector<float
     for (std::size_t f = 0; f < fields.size(); ++f) fields[f]->push_back(fill[f]);
 }
 
+/// The rounding margin of obstacle `ob` (its sizes grow by it in the kernels' arrays).
+double obstacle_margin(const Obstacle& ob) {
+  const double extent = std::max({ob.size.maxCoeff(), ob.radius, ob.length});
+  return kRelativeMargin * (1 + ob.center.cwiseAbs().maxCoeff() + extent);
+}
+
+double max_obstacle_margin(const Scene& scene) {
+  double m = 0;
+  for (const auto& ob : scene.obstacles()) m = std::max(m, obstacle_margin(ob));
+  return m;
+}
+
 spheres::Obstacles build_obstacles(const Scene& scene) {
   spheres::Obstacles o;
-  for (const auto& ob : scene.obstacles()) {
+  for (std::size_t index = 0; index < scene.obstacles().size(); ++index) {
+    const auto& ob = scene.obstacles()[index];
     const Eigen::Matrix3d rotation = ob.orientation.toRotationMatrix();
-    const double extent = std::max({ob.size.maxCoeff(), ob.radius, ob.length});
-    const double margin = kRelativeMargin * (1 + ob.center.cwiseAbs().maxCoeff() + extent);
+    const double margin = obstacle_margin(ob);
     const auto f = [](double v) { return static_cast<float>(v); };
     switch (ob.type) {
       case Shape::Type::Box: {
@@ -131,6 +183,7 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
         o.hx.push_back(f(ob.size.x() / 2 + margin));
         o.hy.push_back(f(ob.size.y() / 2 + margin));
         o.hz.push_back(f(ob.size.z() / 2 + margin));
+        o.box_index.push_back(static_cast<int>(index));
         break;
       }
       case Shape::Type::Cylinder: {
@@ -139,11 +192,13 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
         o.ax.push_back(f(axis.x())), o.ay.push_back(f(axis.y())), o.az.push_back(f(axis.z()));
         o.chl.push_back(f(ob.length / 2 + margin));
         o.cr.push_back(f(ob.radius + margin));
+        o.cylinder_index.push_back(static_cast<int>(index));
         break;
       }
       case Shape::Type::Sphere:
         o.sx.push_back(f(ob.center.x())), o.sy.push_back(f(ob.center.y())), o.sz.push_back(f(ob.center.z()));
         o.sr.push_back(f(ob.radius + margin));
+        o.sphere_index.push_back(static_cast<int>(index));
         break;
     }
   }
@@ -152,41 +207,121 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
       {kFar, kFar, kFar, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
   pad({&o.cx, &o.cy, &o.cz, &o.ax, &o.ay, &o.az, &o.chl, &o.cr}, {kFar, kFar, kFar, 0, 0, 1, 0, 0});
   pad({&o.sx, &o.sy, &o.sz, &o.sr}, {kFar, kFar, kFar, 0});
+  for (auto* index : {&o.box_index, &o.cylinder_index, &o.sphere_index})
+    while (index->size() % spheres::kLanes != 0) index->push_back(-1);
   return o;
 }
 
+/// Scratch of one check: the posed spheres, the batch's states and, for the exact
+/// confirmations, the link frames of one state and the robot's FCL primitives.
 struct SphereScratch : BackendScratch {
   spheres::Posed posed;
+  std::vector<double> states;  ///< kBatch x dof, as posed
+  std::vector<Eigen::Isometry3d> frames;
+  int frames_of = -1;  ///< the state `frames` hold, -1: none
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> parts;  ///< per robot primitive
 };
 
+/// The sphere cover decides every free state and pair; a contact it reports is confirmed by
+/// FCL on the exact primitives (link vs obstacle, link vs link), so the backend answers as FCL
+/// does while FCL runs only where the spheres touch.
 class SphereBackend final : public CollisionBackend {
  public:
   SphereBackend(const Robot& robot, const Scene& scene)
-      : model_(build_model(robot, scene)), obstacles_(build_obstacles(scene)) {}
+      : robot_(robot), model_(build_model(robot, scene, max_obstacle_margin(scene))), obstacles_(build_obstacles(scene)) {
+    for (const auto& o : scene.obstacles()) {
+      auto object = std::make_unique<fcl::CollisionObjectd>(make_geometry(o));
+      object->setTransform(o.orientation.toRotationMatrix(), o.center);
+      object->computeAABB();
+      scene_objects_.push_back(std::move(object));
+    }
+    const auto& prims = robot_.impl().primitives;
+    link_parts_.resize(model_.links);
+    for (std::size_t p = 0; p < prims.size(); ++p) link_parts_[prims[p].link].push_back(static_cast<int>(p));
+  }
 
   int batch_width() const override { return spheres::kBatch; }
 
   std::unique_ptr<BackendScratch> make_scratch() const override {
     auto scratch = std::make_unique<SphereScratch>();
     scratch->posed.resize(model_, obstacles_);
+    scratch->states.resize(static_cast<std::size_t>(spheres::kBatch) * model_.dof);
+    scratch->frames.resize(model_.links);
+    for (const auto& prim : robot_.impl().primitives)
+      scratch->parts.push_back(std::make_unique<fcl::CollisionObjectd>(prim.geometry));
     return scratch;
   }
 
   void pose(BackendScratch& scratch, const double* states, int count) const override {
-    spheres::pose(model_, states, count, static_cast<SphereScratch&>(scratch).posed);
+    auto& c = static_cast<SphereScratch&>(scratch);
+    std::copy(states, states + static_cast<std::size_t>(count) * model_.dof, c.states.begin());
+    c.frames_of = -1;
+    spheres::pose(model_, states, count, c.posed);
   }
 
   bool scene_free(BackendScratch& scratch, int i) const override {
-    return spheres::scene_free(model_, obstacles_, static_cast<SphereScratch&>(scratch).posed, i);
+    auto& c = static_cast<SphereScratch&>(scratch);
+    Query query{this, &c};
+    return spheres::scene_free(model_, obstacles_, c.posed, i, query.confirm());
   }
 
   bool self_free(BackendScratch& scratch, int i) const override {
-    return spheres::self_free(model_, static_cast<SphereScratch&>(scratch).posed, i);
+    auto& c = static_cast<SphereScratch&>(scratch);
+    Query query{this, &c};
+    return spheres::self_free(model_, c.posed, i, query.confirm());
   }
 
  private:
+  /// What the kernels' confirmation callbacks see.
+  struct Query {
+    const SphereBackend* backend;
+    SphereScratch* scratch;
+    spheres::Confirm confirm() {
+      spheres::Confirm out;
+      out.scene = &scene_contact;
+      out.self = &self_contact;
+      out.context = this;
+      return out;
+    }
+  };
+
+  /// Poses link l's FCL primitives for state i (the state's link frames computed once).
+  void pose_parts(SphereScratch& c, int i, int l) const {
+    if (c.frames_of != i) {
+      robot_.link_frames(c.states.data() + static_cast<std::size_t>(i) * model_.dof, c.frames.data());
+      c.frames_of = i;
+    }
+    const auto& prims = robot_.impl().primitives;
+    for (int p : link_parts_[l]) {
+      const Eigen::Isometry3d pose = c.frames[l] * prims[p].origin;
+      c.parts[p]->setTransform(pose.linear(), pose.translation());
+      c.parts[p]->computeAABB();
+    }
+  }
+
+  static bool scene_contact(void* context, int i, int l, int obstacle) {
+    auto& q = *static_cast<Query*>(context);
+    q.backend->pose_parts(*q.scratch, i, l);
+    for (int p : q.backend->link_parts_[l])
+      if (objects_touch(*q.scratch->parts[p], *q.backend->scene_objects_[obstacle])) return true;
+    return false;
+  }
+
+  static bool self_contact(void* context, int i, int a, int b) {
+    auto& q = *static_cast<Query*>(context);
+    q.backend->pose_parts(*q.scratch, i, a);
+    q.backend->pose_parts(*q.scratch, i, b);
+    for (int pa : q.backend->link_parts_[a])
+      for (int pb : q.backend->link_parts_[b])
+        if (objects_touch(*q.scratch->parts[pa], *q.scratch->parts[pb])) return true;
+    return false;
+  }
+
+  Robot robot_;
   spheres::Model model_;
   spheres::Obstacles obstacles_;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> scene_objects_;  ///< scene order
+  std::vector<std::vector<int>> link_parts_;  ///< per link: its robot primitives
 };
 
 }  // namespace

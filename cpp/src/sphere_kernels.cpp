@@ -63,6 +63,17 @@ void emit(const Model& m, int link, const Frames<W>& F, int count, Posed& out) {
       out.z[at] = static_cast<float>(f[6][k] * c[0] + f[7][k] * c[1] + f[8][k] * c[2] + f[11][k]);
     }
   }
+  const int n_inner = m.inner();
+  for (int s = m.inner_first[link]; s < m.inner_first[link + 1]; ++s) {
+    const double* c = &m.inner_local[3 * s];
+    for (int k = 0; k < count; ++k) {
+      const auto& f = F.f;
+      const int at = k * n_inner + s;
+      out.ix[at] = static_cast<float>(f[0][k] * c[0] + f[1][k] * c[1] + f[2][k] * c[2] + f[9][k]);
+      out.iy[at] = static_cast<float>(f[3][k] * c[0] + f[4][k] * c[1] + f[5][k] * c[2] + f[10][k]);
+      out.iz[at] = static_cast<float>(f[6][k] * c[0] + f[7][k] * c[1] + f[8][k] * c[2] + f[11][k]);
+    }
+  }
 }
 
 template <int W>
@@ -141,10 +152,11 @@ inline bool ball_touch(const Obstacles& o, int i, float x, float y, float z, flo
 
 /// Link l's spheres against the obstacles of one type: the bound against all of them in one
 /// vectorised pass (no early exit: a few vector steps), then each sphere against only those the
-/// bound touched.
+/// bound touched; a sphere contact with obstacle k counts once `confirm` (if any) confirms it.
 template <typename Touch>
 bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vector<int>& hits,
-                  float r_bound, Touch touch) {
+                  float r_bound, const std::vector<int>& index, const Confirm& confirm,
+                  Touch touch) {
   const int at = i * m.links + l;
   const float bx = p.lx[at], by = p.ly[at], bz = p.lz[at];
   int any = 0;
@@ -157,7 +169,15 @@ bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vect
   for (int k = 0; k < n; ++k) {
     if (!hits[k]) continue;
     for (int s = m.first[l]; s < m.first[l + 1]; ++s)
-      if (touch(k, p.x[i * S + s], p.y[i * S + s], p.z[i * S + s], m.radius[s])) return true;
+      if (touch(k, p.x[i * S + s], p.y[i * S + s], p.z[i * S + s], m.radius[s])) {
+        if (!confirm.scene) return true;
+        const int I = m.inner();
+        for (int t = m.inner_first[l]; t < m.inner_first[l + 1]; ++t)
+          if (touch(k, p.ix[i * I + t], p.iy[i * I + t], p.iz[i * I + t], m.inner_radius[t]))
+            return true;  // certain
+        if (confirm.scene(confirm.context, i, l, index[k])) return true;
+        break;  // denied: the next obstacle
+      }
   }
   return false;
 }
@@ -175,6 +195,8 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   const std::size_t l = static_cast<std::size_t>(kBatch) * m.links;
   x.assign(n, 0.f), y.assign(n, 0.f), z.assign(n, 0.f);
   lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
+  const std::size_t in = static_cast<std::size_t>(kBatch) * m.inner();
+  ix.assign(in, 0.f), iy.assign(in, 0.f), iz.assign(in, 0.f);
   hits.assign(std::max({o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
 }
 
@@ -185,7 +207,7 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
     pose_lanes<kBatch>(m, states, count, out);
 }
 
-bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i) {
+bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm) {
   if (m.static_scene_hit) return false;
   const auto box = [&o](int k, float x, float y, float z, float r) { return box_touch(o, k, x, y, z, r * r); };
   const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_touch(o, k, x, y, z, r * r); };
@@ -193,15 +215,16 @@ bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i) {
   for (int l = 0; l < m.links; ++l) {
     if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
     const float rb = m.bound_radius[l];
-    if ((o.boxes() && link_touches(m, p, i, l, o.boxes(), p.hits, rb, box)) ||
-        (o.cylinders() && link_touches(m, p, i, l, o.cylinders(), p.hits, rb, cylinder)) ||
-        (o.spheres() && link_touches(m, p, i, l, o.spheres(), p.hits, rb, ball)))
+    if ((o.boxes() && link_touches(m, p, i, l, o.boxes(), p.hits, rb, o.box_index, confirm, box)) ||
+        (o.cylinders() &&
+         link_touches(m, p, i, l, o.cylinders(), p.hits, rb, o.cylinder_index, confirm, cylinder)) ||
+        (o.spheres() && link_touches(m, p, i, l, o.spheres(), p.hits, rb, o.sphere_index, confirm, ball)))
       return false;
   }
   return true;
 }
 
-bool self_free(const Model& m, const Posed& p, int i) {
+bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm) {
   const int S = m.spheres(), L = m.links;
   for (std::size_t pair = 0; pair < m.pair_a.size(); ++pair) {
     const int a = m.pair_a[pair], b = m.pair_b[pair];
@@ -209,15 +232,26 @@ bool self_free(const Model& m, const Posed& p, int i) {
     if (!spheres_touch(p.lx[la], p.ly[la], p.lz[la], m.bound_radius[a], p.lx[lb], p.ly[lb],
                        p.lz[lb], m.bound_radius[b]))
       continue;
-    for (int sa = m.first[a]; sa < m.first[a + 1]; ++sa) {
+    bool touch = false;
+    for (int sa = m.first[a]; sa < m.first[a + 1] && !touch; ++sa) {
       const int ka = i * S + sa;
-      for (int sb = m.first[b]; sb < m.first[b + 1]; ++sb) {
+      for (int sb = m.first[b]; sb < m.first[b + 1] && !touch; ++sb) {
         const int kb = i * S + sb;
-        if (spheres_touch(p.x[ka], p.y[ka], p.z[ka], m.radius[sa], p.x[kb], p.y[kb], p.z[kb],
-                          m.radius[sb]))
-          return false;
+        touch = spheres_touch(p.x[ka], p.y[ka], p.z[ka], m.radius[sa], p.x[kb], p.y[kb], p.z[kb],
+                              m.radius[sb]);
       }
     }
+    if (!touch) continue;
+    if (!confirm.self) return false;
+    const int I = m.inner();
+    for (int ta = m.inner_first[a]; ta < m.inner_first[a + 1]; ++ta)
+      for (int tb = m.inner_first[b]; tb < m.inner_first[b + 1]; ++tb) {
+        const int ka = i * I + ta, kb = i * I + tb;
+        if (spheres_touch(p.ix[ka], p.iy[ka], p.iz[ka], m.inner_radius[ta], p.ix[kb], p.iy[kb],
+                          p.iz[kb], m.inner_radius[tb]))
+          return false;  // certain
+      }
+    if (confirm.self(confirm.context, i, a, b)) return false;
   }
   return true;
 }

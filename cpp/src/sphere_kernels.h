@@ -35,12 +35,19 @@ struct Model {
   std::vector<double> bound_local;  ///< 3 per link
   std::vector<float> bound_radius;  ///< per link; < 0: the link has no spheres
   std::vector<int> pair_a, pair_b;  ///< link pairs tested for self-collision
+  /// Inner spheres, grouped by link as the cover (inner_first): contained in the link's
+  /// primitives, radii shrunk by the rounding margin, so a contact of one of them is certain
+  /// and needs no exact confirmation.
+  std::vector<int> inner_first;
+  std::vector<double> inner_local;
+  std::vector<float> inner_radius;
   /// Per link: 0 for the links no joint moves (the base and what is fixed to it). Their contact
   /// with the scene is the same in every state, so it is decided once, exactly, at build time
   /// (static_scene_hit): their cover is not tested against obstacles, only for self-collision.
   std::vector<char> moves;
   bool static_scene_hit = false;
   int spheres() const { return first.empty() ? 0 : first.back(); }
+  int inner() const { return inner_first.empty() ? 0 : inner_first.back(); }
 };
 
 /// Obstacles by type, one float array per field, each padded to a multiple of kLanes; sizes
@@ -52,6 +59,8 @@ struct Obstacles {
   std::vector<float> cx, cy, cz, ax, ay, az, chl, cr;
   // spheres: centre, radius
   std::vector<float> sx, sy, sz, sr;
+  /// The scene index of each entry, per type (padding: -1).
+  std::vector<int> box_index, cylinder_index, sphere_index;
   int boxes() const { return static_cast<int>(bx.size()); }
   int cylinders() const { return static_cast<int>(cx.size()); }
   int spheres() const { return static_cast<int>(sx.size()); }
@@ -61,15 +70,26 @@ struct Obstacles {
 struct Posed {
   std::vector<float> x, y, z;     ///< kBatch x spheres
   std::vector<float> lx, ly, lz;  ///< kBatch x links (the link bounds)
+  std::vector<float> ix, iy, iz;  ///< kBatch x inner spheres
   std::vector<int> hits;          ///< per obstacle of one type: touched by the link bound
   void resize(const Model& m, const Obstacles& o);
+};
+
+/// Exact confirmation of the contacts the spheres report (both nullptr: every sphere contact
+/// counts). `scene`: whether link `link` of posed state `state` really touches scene obstacle
+/// `obstacle`; `self`: whether links a and b really touch. A contact they deny is skipped and
+/// the search goes on, so a state is invalid only if some contact is confirmed.
+struct Confirm {
+  bool (*scene)(void* context, int state, int link, int obstacle) = nullptr;
+  bool (*self)(void* context, int state, int a, int b) = nullptr;
+  void* context = nullptr;
 };
 
 /// Poses `count` (1..kBatch) states, row-major, dof each. Allocation-free.
 void pose(const Model& m, const double* states, int count, Posed& out);
 /// Whether posed state i touches no obstacle: each link's bound first, then its spheres.
-bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i);
+bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm);
 /// Whether posed state i has no touching sphere pair on the checked link pairs.
-bool self_free(const Model& m, const Posed& p, int i);
+bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm);
 
 }  // namespace simpnet::detail::spheres

@@ -184,8 +184,8 @@ TEST(SphereBackend, NeverCallsAStateValidThatFclFindsColliding) {
   std::mt19937 rng(11);
   for (int s = 0; s < 4; ++s) expect_no_false_valid(random_scene(rng, 15), 1000, 100 + s);
   const double rejected = expect_no_false_valid(bench::complex_workspace(), 3000, 7);
-  EXPECT_LT(rejected, 0.5);  // conservative, but not uselessly so
-  expect_no_false_valid(Scene(), 1000, 8);  // self-collision alone
+  EXPECT_LE(rejected, 0.001);  // contacts are confirmed exactly: the verdicts are FCL's
+  EXPECT_LE(expect_no_false_valid(Scene(), 1000, 8), 0.001);  // self-collision alone
 }
 
 TEST(SphereBackend, KnownStatesAndNearMisses) {
