@@ -28,9 +28,10 @@ _log = logging.getLogger("simpnet.bench")
 def run_bench(planners: Sequence[str] = ("simpnet", "rrt-connect"),
               families: Sequence[str] = ("simple", "complex"), queries: int = 20,
               workspace_seeds: Sequence[int] = (1000, 1001), time_limit: float = 5.0,
-              resolution: float = 0.05, out: str | Path | None = "bench_planners.json") -> dict:
+              resolution: float = 0.05, out: str | Path | None = "bench_planners.json",
+              checker: str = "spheres") -> dict:
     """Plan ``queries`` seeded queries in each of ``workspace_seeds`` per family with every
-    planner; returns the report (written to ``out`` as JSON unless None). Each planner's
+    planner, collision checking on backend ``checker`` ("fcl" or "spheres"); returns the report (written to ``out`` as JSON unless None). Each planner's
     figures are logged (logger "simpnet.bench") as they are done."""
     if isinstance(queries, bool) or not isinstance(queries, int) or queries < 1:
         raise ValueError(f"queries: expected an int >= 1 (queries per workspace), got {queries!r}")
@@ -41,14 +42,14 @@ def run_bench(planners: Sequence[str] = ("simpnet", "rrt-connect"),
               "machine": platform.machine(), "processor": platform.processor(), "cpu": cpu_name(),
               "python": platform.python_version(), "simpnet": simpnet.__version__,
               "queries_per_workspace": queries, "workspace_seeds": list(workspace_seeds),
-              "time_limit": time_limit, "resolution": resolution, "results": []}
+              "time_limit": time_limit, "resolution": resolution, "checker": checker, "results": []}
     for family in families:
         problems = []
         for seed in workspace_seeds:
             scene = workspaces.generate(family, seed)
-            checker = simpnet.CollisionChecker(robot, scene)
-            for start, goal in workspaces.sample_queries(robot, scene, queries, seed=seed, checker=checker):
-                problems.append((checker, start, goal, workspaces.is_hard(checker, start, goal, resolution)))
+            checking = simpnet.CollisionChecker(robot, scene, backend=checker)
+            for start, goal in workspaces.sample_queries(robot, scene, queries, seed=seed, checker=checking):
+                problems.append((checking, start, goal, workspaces.is_hard(checking, start, goal, resolution)))
         for planner in planners:
             rows = []
             neural = simpnet.planners.spec(planner).neural

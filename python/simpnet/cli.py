@@ -58,12 +58,13 @@ def demo(seed: int = typer.Option(1000, help="Workspace seed (an unseen complex 
          out: Path = typer.Option(Path("demo_output"), help="Folder for the pictures and paths."),
          time_limit: float = typer.Option(5.0, help="Per-planner time limit (s)."),
          pictures: bool = typer.Option(True, help="Write pictures of the plans."),
-         queries: int = typer.Option(10, min=1, help="Hard queries to plan.")) -> None:
+         queries: int = typer.Option(10, min=1, help="Hard queries to plan."),
+         checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl.")) -> None:
     """Plan hard queries in an unseen complex workspace: SIMPNet (pure and hybrid) vs RRTConnect."""
     from simpnet.demo import run_demo
 
     raise typer.Exit(run_demo(seed=seed, out=out, time_limit=time_limit, pictures=pictures, queries=queries,
-                              echo=typer.echo))
+                              echo=typer.echo, checker=checker))
 
 
 @app.command()
@@ -110,7 +111,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
          plan_seed: Optional[int] = typer.Option(None, "--plan-seed", help="Planner seed."),
          output: Optional[Path] = typer.Option(None, help="Write the path: .json or .csv."),
          picture: Optional[Path] = typer.Option(None, help="Write a picture of the plan (.png)."),
-         force: bool = typer.Option(False, help="Overwrite --output / --picture if they exist.")) -> None:
+         force: bool = typer.Option(False, help="Overwrite --output / --picture if they exist."),
+         checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl.")) -> None:
     """Plan one query and print (or save) the result."""
     import numpy as np
 
@@ -132,8 +134,9 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
     seen = ({"obstacles": workspaces.network_boxes(world)}
             if simpnet.planners.spec(planner).neural and not scene else {})
     robot = simpnet.Robot.ur5e()
-    result = simpnet.plan(parse(start, "--start"), parse(goal, "--goal"), world, planner=planner,
-                          robot=robot, model=str(model) if model else None, time_limit=time_limit,
+    checking = simpnet.CollisionChecker(robot, world, backend=checker)
+    result = simpnet.plan(parse(start, "--start"), parse(goal, "--goal"), checking, planner=planner,
+                          model=str(model) if model else None, time_limit=time_limit,
                           seed=plan_seed, **seen)
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}
@@ -264,7 +267,8 @@ def bench(planners: List[str] = typer.Option(["simpnet", "rrt-connect"], "--plan
           queries: int = typer.Option(20, help="Queries per workspace."),
           time_limit: float = typer.Option(5.0, help="Time limit per plan (s)."),
           out: Path = typer.Option(Path("bench_planners.json"), help="JSON output."),
-          force: bool = typer.Option(False, help="Overwrite --out if it exists.")) -> None:
+          force: bool = typer.Option(False, help="Overwrite --out if it exists."),
+          checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl.")) -> None:
     """End-to-end planner benchmark on seeded unseen workspaces (JSON out)."""
     import logging
 
@@ -272,7 +276,8 @@ def bench(planners: List[str] = typer.Option(["simpnet", "rrt-connect"], "--plan
 
     _writable(out, force, "--out")
     logging.basicConfig(level=logging.INFO, format="%(message)s")  # each planner's figures as done
-    report = run_bench(planners, families, queries=queries, time_limit=time_limit, out=out)
+    report = run_bench(planners, families, queries=queries, time_limit=time_limit, out=out,
+                       checker=checker)
     typer.echo(f"wrote {out} (peak RSS {report['peak_rss_mib']:.0f} MiB)")
 
 

@@ -39,7 +39,8 @@ def _plan_record(result) -> dict:
 
 
 def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: float = 5.0,
-             pictures: bool = True, queries: int = 10, echo: Callable[[str], None] = lambda line: None) -> int:
+             pictures: bool = True, queries: int = 10, echo: Callable[[str], None] = lambda line: None,
+             checker: str = "spheres") -> int:
     """Plans ``queries`` hard queries of the unseen complex workspace ``seed`` with each of
     :data:`PLANNERS` at :data:`RESOLUTION`, prints a row per query and a summary, re-checks
     every returned path at it, and writes ``out/demo.json`` (every plan) and pictures of one query (the first
@@ -49,7 +50,7 @@ def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: floa
         raise ValueError(f"queries: expected an integer >= 1, got {queries}")
     robot = simpnet.Robot.ur5e()
     scene = workspaces.generate("complex", seed)
-    checker = simpnet.CollisionChecker(robot, scene)
+    checker = simpnet.CollisionChecker(robot, scene, backend=checker)  # "fcl" | "spheres"
     seen = workspaces.network_boxes(scene)  # the paper's view: furniture is not shown to the network
     echo(f"UR5e ({robot.dof} joints) in unseen complex workspace seed {seed}: "
           f"{len(scene)} obstacles, {len(seen)} seen by the network")

@@ -23,7 +23,8 @@ def test_spheres_never_call_a_colliding_state_valid(robot, family):
         qs = random_states(robot, 2000, seed)
         exact, fast = fcl.is_valid_batch(qs), spheres.is_valid_batch(qs)
         assert not np.any(fast & ~exact)
-        assert fast.sum() > 0  # not rejecting everything
+        # Contacts are confirmed exactly: (almost) no FCL-valid state is rejected.
+        assert (exact & ~fast).sum() <= 0.001 * exact.sum()
         # Single-state calls agree with the batch.
         assert [spheres.is_valid(q) for q in qs[:200]] == list(fast[:200])
 
@@ -98,3 +99,20 @@ def test_concurrent_checks_agree(robot):
 def test_unknown_backend_is_a_value_error_naming_backend(robot, bad):
     with pytest.raises(ValueError, match="backend"):
         simpnet.CollisionChecker(robot, simpnet.Scene(), backend=bad)
+
+
+def test_cli_checker_option_picks_the_backend():
+    from typer.testing import CliRunner
+
+    from simpnet.cli import app
+
+    runner = CliRunner()
+    args = ["plan", "--start", "0,-1.5,1.5,0,0,0", "--goal", "1,-1.5,1.5,0,0,0", "--family", "simple",
+            "--time-limit", "2"]
+    for name in ("spheres", "fcl"):
+        result = runner.invoke(app, args + ["--checker", name])
+        assert result.exit_code in (0, 1), result.output
+        assert '"status"' in result.output
+    result = runner.invoke(app, args + ["--checker", "bullet"])
+    assert result.exit_code != 0
+    assert "backend" in str(result.exception) or "backend" in result.output
