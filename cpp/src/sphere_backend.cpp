@@ -302,8 +302,11 @@ class SphereBackend final : public CollisionBackend {
   static bool scene_contact(void* context, int i, int l, int obstacle) {
     auto& q = *static_cast<Query*>(context);
     q.backend->pose_parts(*q.scratch, i, l);
+    const auto& o = *q.backend->scene_objects_[obstacle];
+    // Both argument orders: GJK may differ on a grazing contact (< 1 um deep) with the order,
+    // and the FCL backend's broadphase passes either; a contact either order sees counts.
     for (int p : q.backend->link_parts_[l])
-      if (objects_touch(*q.scratch->parts[p], *q.backend->scene_objects_[obstacle])) return true;
+      if (objects_touch(*q.scratch->parts[p], o) || objects_touch(o, *q.scratch->parts[p])) return true;
     return false;
   }
 
@@ -313,7 +316,9 @@ class SphereBackend final : public CollisionBackend {
     q.backend->pose_parts(*q.scratch, i, b);
     for (int pa : q.backend->link_parts_[a])
       for (int pb : q.backend->link_parts_[b])
-        if (objects_touch(*q.scratch->parts[pa], *q.scratch->parts[pb])) return true;
+        if (objects_touch(*q.scratch->parts[pa], *q.scratch->parts[pb]) ||
+            objects_touch(*q.scratch->parts[pb], *q.scratch->parts[pa]))
+          return true;
     return false;
   }
 
