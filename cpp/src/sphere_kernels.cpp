@@ -42,9 +42,25 @@ struct Frames {
   double f[12][W];
 };
 
+/// Points [first, last) of `local` (3 per point, link frame) in the world frame of each lane:
+/// point s of lane k at x[k * n + s].
+template <int W>
+void place(const Frames<W>& F, int count, const std::vector<double>& local, int first, int last,
+           int n, std::vector<float>& x, std::vector<float>& y, std::vector<float>& z) {
+  const auto& f = F.f;
+  for (int s = first; s < last; ++s) {
+    const double* c = &local[3 * s];
+    for (int k = 0; k < count; ++k) {
+      const int at = k * n + s;
+      x[at] = static_cast<float>(f[0][k] * c[0] + f[1][k] * c[1] + f[2][k] * c[2] + f[9][k]);
+      y[at] = static_cast<float>(f[3][k] * c[0] + f[4][k] * c[1] + f[5][k] * c[2] + f[10][k]);
+      z[at] = static_cast<float>(f[6][k] * c[0] + f[7][k] * c[1] + f[8][k] * c[2] + f[11][k]);
+    }
+  }
+}
+
 template <int W>
 void emit(const Model& m, int link, const Frames<W>& F, int count, Posed& out) {
-  const int n_spheres = m.spheres();
   const double* b = &m.bound_local[3 * link];
   for (int k = 0; k < count; ++k) {
     const auto& f = F.f;
@@ -53,27 +69,9 @@ void emit(const Model& m, int link, const Frames<W>& F, int count, Posed& out) {
     out.ly[at] = static_cast<float>(f[3][k] * b[0] + f[4][k] * b[1] + f[5][k] * b[2] + f[10][k]);
     out.lz[at] = static_cast<float>(f[6][k] * b[0] + f[7][k] * b[1] + f[8][k] * b[2] + f[11][k]);
   }
-  for (int s = m.first[link]; s < m.first[link + 1]; ++s) {
-    const double* c = &m.local[3 * s];
-    for (int k = 0; k < count; ++k) {
-      const auto& f = F.f;
-      const int at = k * n_spheres + s;
-      out.x[at] = static_cast<float>(f[0][k] * c[0] + f[1][k] * c[1] + f[2][k] * c[2] + f[9][k]);
-      out.y[at] = static_cast<float>(f[3][k] * c[0] + f[4][k] * c[1] + f[5][k] * c[2] + f[10][k]);
-      out.z[at] = static_cast<float>(f[6][k] * c[0] + f[7][k] * c[1] + f[8][k] * c[2] + f[11][k]);
-    }
-  }
-  const int n_inner = m.inner();
-  for (int s = m.inner_first[link]; s < m.inner_first[link + 1]; ++s) {
-    const double* c = &m.inner_local[3 * s];
-    for (int k = 0; k < count; ++k) {
-      const auto& f = F.f;
-      const int at = k * n_inner + s;
-      out.ix[at] = static_cast<float>(f[0][k] * c[0] + f[1][k] * c[1] + f[2][k] * c[2] + f[9][k]);
-      out.iy[at] = static_cast<float>(f[3][k] * c[0] + f[4][k] * c[1] + f[5][k] * c[2] + f[10][k]);
-      out.iz[at] = static_cast<float>(f[6][k] * c[0] + f[7][k] * c[1] + f[8][k] * c[2] + f[11][k]);
-    }
-  }
+  place(F, count, m.local, m.first[link], m.first[link + 1], m.spheres(), out.x, out.y, out.z);
+  place(F, count, m.inner_local, m.inner_first[link], m.inner_first[link + 1], m.inner(), out.ix,
+        out.iy, out.iz);
 }
 
 template <int W>
