@@ -12,33 +12,24 @@ if(NOT _simpnet_git_result EQUAL 0 OR SIMPNET_GIT_COMMIT STREQUAL "")
   set(SIMPNET_GIT_COMMIT "unknown")
 endif()
 
-add_executable(bench_core bench_core.cpp)
-target_link_libraries(bench_core PRIVATE simpnet::core benchmark::benchmark)
-target_compile_definitions(bench_core PRIVATE SIMPNET_GIT_COMMIT="${SIMPNET_GIT_COMMIT}")
-target_compile_options(bench_core PRIVATE -Wall -Wextra)
+# A Google Benchmark program bench/<name>.cpp, run by `ctest -L bench`, writing <name>.json
+# in the build directory. libbenchmark 1.7.1 reads --benchmark_min_time as plain seconds (the
+# "0.2s" form is 1.8+).
+function(simpnet_add_benchmark name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE simpnet::core benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE SIMPNET_GIT_COMMIT="${SIMPNET_GIT_COMMIT}"
+                                             SIMPNET_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  add_test(NAME ${name}
+           COMMAND ${name} --benchmark_out=${CMAKE_BINARY_DIR}/${name}.json
+                   --benchmark_out_format=json --benchmark_min_time=0.2)
+  set_tests_properties(${name} PROPERTIES LABELS bench TIMEOUT 300)
+endfunction()
 
-# libbenchmark 1.7.1 reads --benchmark_min_time as plain seconds (the "0.2s" form is 1.8+).
-add_test(NAME bench_core
-         COMMAND bench_core --benchmark_out=${CMAKE_BINARY_DIR}/bench_core.json
-                 --benchmark_out_format=json --benchmark_min_time=0.2)
-set_tests_properties(bench_core PROPERTIES LABELS bench TIMEOUT 300)
-
-add_executable(bench_neural bench_neural.cpp)
-target_link_libraries(bench_neural PRIVATE simpnet::core benchmark::benchmark)
-target_compile_options(bench_neural PRIVATE -Wall -Wextra)
-add_test(NAME bench_neural
-         COMMAND bench_neural --benchmark_out=${CMAKE_BINARY_DIR}/bench_neural.json
-                 --benchmark_out_format=json --benchmark_min_time=0.2)
-set_tests_properties(bench_neural PROPERTIES LABELS bench TIMEOUT 300)
-
-add_executable(bench_native bench_native.cpp)
-target_link_libraries(bench_native PRIVATE simpnet::core benchmark::benchmark)
-target_compile_definitions(bench_native PRIVATE SIMPNET_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-target_compile_options(bench_native PRIVATE -Wall -Wextra)
-add_test(NAME bench_native
-         COMMAND bench_native --benchmark_out=${CMAKE_BINARY_DIR}/bench_native.json
-                 --benchmark_out_format=json --benchmark_min_time=0.2)
-set_tests_properties(bench_native PROPERTIES LABELS bench TIMEOUT 300)
+simpnet_add_benchmark(bench_core)
+simpnet_add_benchmark(bench_neural)
+simpnet_add_benchmark(bench_native)
 
 # The Python backend's sampler call (TorchSampler on the shipped models), when the build knows
 # the Python that has simpnet installed (scripts/test.sh passes the venv's).
@@ -52,13 +43,7 @@ endif()
 
 # The two collision backends side by side (bench_spheres.json) and RRTConnect on each
 # (bench_spheres_planners.json: complex workspace and MotionBenchMaker-like scenes).
-add_executable(bench_spheres bench_spheres.cpp)
-target_link_libraries(bench_spheres PRIVATE simpnet::core benchmark::benchmark)
-target_compile_options(bench_spheres PRIVATE -Wall -Wextra)
-add_test(NAME bench_spheres
-         COMMAND bench_spheres --benchmark_out=${CMAKE_BINARY_DIR}/bench_spheres.json
-                 --benchmark_out_format=json --benchmark_min_time=0.2)
-set_tests_properties(bench_spheres PROPERTIES LABELS bench TIMEOUT 300)
+simpnet_add_benchmark(bench_spheres)
 
 add_executable(bench_spheres_planners bench_spheres_planners.cpp)
 target_link_libraries(bench_spheres_planners PRIVATE simpnet::core)
