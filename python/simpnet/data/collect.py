@@ -261,4 +261,7 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
         raise
     finally:
         bar.close()
+    # A worker killed mid-write (the pool reran its shard) leaves its temporary file behind; every
+    # worker is gone now, so what remains is no data.
+    _drop_temporary_files(out)
     return write_manifest(True, time.perf_counter() - start)
