@@ -1,6 +1,9 @@
 add_library(simpnet_core
   src/robot.cpp
   src/urdf_structure.cpp
+  src/srdf.cpp
+  src/skip_cache.cpp
+  src/ik.cpp
   src/scene.cpp
   src/shape.cpp
   src/collision_checker.cpp

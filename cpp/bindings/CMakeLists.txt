@@ -12,6 +12,7 @@ pybind11_add_module(_core MODULE
   bind_ompl.cpp
   bind_neural.cpp
   bind_native.cpp
+  bind_ik.cpp
 )
 target_link_libraries(_core PRIVATE simpnet::core)
 install(TARGETS _core DESTINATION simpnet)

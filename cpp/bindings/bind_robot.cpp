@@ -20,6 +20,17 @@ py::dict shape_dict(const Shape& s, const char* pose_key) {
   return d;
 }
 
+/// The srdf argument: None (""), a path (str or os.PathLike) or SRDF text (a str starting
+/// with '<'); the core tells text from a path.
+std::string to_srdf(const py::object& srdf) {
+  if (srdf.is_none()) return "";
+  if (!py::isinstance<py::str>(srdf) && !py::hasattr(srdf, "__fspath__"))
+    throw std::invalid_argument("srdf: expected None, a path or SRDF text, got " + type_name(srdf));
+  const std::string s = py::str(py::module_::import("os").attr("fspath")(srdf));
+  if (s.empty()) throw std::invalid_argument("srdf: expected a path or SRDF text, got ''");
+  return s;
+}
+
 }  // namespace
 
 void bind_robot(py::module_& m) {
@@ -31,36 +42,48 @@ of every link. Immutable except for its planning bounds; safe to share between t
       .def_static(
           "from_urdf",
           [](const py::object& path, const py::object& base_link, const py::object& tip_link,
-             int self_collision_samples, unsigned int self_collision_seed) {
+             const py::object& srdf, int self_collision_samples, unsigned int self_collision_seed) {
             const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
             const std::string base = to_name(base_link, "base_link");
             const std::string tip = to_name(tip_link, "tip_link");
+            const std::string srdf_arg = to_srdf(srdf);
             py::gil_scoped_release release;
-            return Robot::from_urdf(p, base, tip, {self_collision_samples, self_collision_seed});
+            return Robot::from_urdf(p, base, tip, {self_collision_samples, self_collision_seed},
+                                    srdf_arg);
           },
           py::arg("path"), py::arg("base_link") = py::none(), py::arg("tip_link") = py::none(),
-          py::arg("self_collision_samples") = 10000, py::arg("self_collision_seed") = 42,
+          py::arg("srdf") = py::none(), py::arg("self_collision_samples") = 10000,
+          py::arg("self_collision_seed") = 42,
           R"doc(Load the robot below base_link (default: the root link) of a URDF file: the chain
 of revolute, continuous and prismatic joints from base_link to tip_link, links on fixed joints
 riding on their nearest moving ancestor. The default tip_link ends the one chain the moving
 joints form (below the last one, down any unbranched fixed joints). Self-collision skips
-adjacent links and the link pairs that touch in all or none of `self_collision_samples` seeded
-random configurations; shapes moving with one link are never checked against each other.
+exactly the pairs a MoveIt SRDF disables when `srdf` is given (a path, or SRDF text starting
+with '<': disable_collisions, disable_default_collisions, less enable_collisions; links merged
+onto a moving link count as it; a link the URDF lacks is a ValueError naming it). Without one it
+skips adjacent links and the link pairs that touch in all or none of `self_collision_samples`
+seeded random configurations, and caches them on disk by a hash of the URDF text and these
+options ($SIMPNET_CACHE_DIR, else $XDG_CACHE_HOME/simpnet, else ~/.cache/simpnet; written
+atomically; a file that does not check out is recomputed and rewritten). Shapes moving with one
+link are never checked against each other.
 Raises FileNotFoundError for a missing file; ValueError for a malformed URDF, an unknown link, a
 link graph that is not a tree (loops, two parents, dangling joints, duplicate names), a floating
 or planar joint, a moving joint off the chain, or an ambiguous default tip (pass tip_link).)doc")
       .def_static(
           "from_urdf_string",
           [](const std::string& xml, const py::object& base_link, const py::object& tip_link,
-             int self_collision_samples, unsigned int self_collision_seed) {
+             const py::object& srdf, int self_collision_samples, unsigned int self_collision_seed) {
             const std::string base = to_name(base_link, "base_link");
             const std::string tip = to_name(tip_link, "tip_link");
+            const std::string srdf_arg = to_srdf(srdf);
             py::gil_scoped_release release;
             return Robot::from_urdf_string(xml, base, tip,
-                                           {self_collision_samples, self_collision_seed});
+                                           {self_collision_samples, self_collision_seed},
+                                           "<string>", srdf_arg);
           },
           py::arg("xml"), py::arg("base_link") = py::none(), py::arg("tip_link") = py::none(),
-          py::arg("self_collision_samples") = 10000, py::arg("self_collision_seed") = 42,
+          py::arg("srdf") = py::none(), py::arg("self_collision_samples") = 10000,
+          py::arg("self_collision_seed") = 42,
           "Same as from_urdf, from URDF text.")
       .def_static("ur5e", &Robot::ur5e, py::call_guard<py::gil_scoped_release>(),
                   "The shipped UR5e (simpnet/robots/ur5e.urdf), built from UR's DH parameters.")
@@ -109,10 +132,16 @@ or planar joint, a moving joint off the chain, or an ambiguous default tip (pass
           "sides), built once per distinct link geometry.")
       .def_property_readonly("self_collision_skip", &Robot::self_collision_skip,
                              "Link index pairs (into link_names) the self-collision check skips.")
+      .def_property_readonly("self_collision_source", &Robot::self_collision_source,
+                             "Where self_collision_skip came from: 'srdf', 'computed' (sampled "
+                             "at this load) or 'cache' (read from the disk cache).")
       .def_property_readonly("lower", [](const Robot& r) { return to_numpy(r.lower()); },
                              "(dof,) lower planning bounds.")
       .def_property_readonly("upper", [](const Robot& r) { return to_numpy(r.upper()); },
                              "(dof,) upper planning bounds.")
+      .def_property_readonly("max_velocity", [](const Robot& r) { return to_numpy(r.max_velocity()); },
+                             "(dof,) the URDF's joint velocity limits (rad/s or m/s), NaN where "
+                             "it gives none.")
       .def(
           "set_bounds",
           [](Robot& r, const py::object& lower, const py::object& upper) {
@@ -151,6 +180,17 @@ or planar joint, a moving joint off the chain, or an ambiguous default tip (pass
             return to_numpy(Config(r.ee_position(to_config(q, r.dof(), "q"))));
           },
           py::arg("q"), "(3,) world position of the tip link's origin.")
+      .def(
+          "ee_pose",
+          [](const Robot& r, const py::object& q) {
+            const Eigen::Isometry3d pose = r.ee_pose(to_config(q, r.dof(), "q"));
+            const Eigen::Quaterniond quat(pose.linear());
+            return py::make_tuple(to_numpy(Config(pose.translation())),
+                                  to_numpy(Config(Eigen::Vector4d(quat.x(), quat.y(), quat.z(), quat.w()))));
+          },
+          py::arg("q"),
+          "(position (3,), quat_xyzw (4,)): the tip link's world frame, as simpnet.ik and "
+          "simpnet.Pose take it.")
       .def(
           "link_frames",
           [](const Robot& r, const py::object& q) {

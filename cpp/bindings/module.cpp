@@ -14,6 +14,7 @@ void bind_plan_result(py::module_& m);
 void bind_ompl(py::module_& m);
 void bind_neural(py::module_& m);
 void bind_native(py::module_& m);
+void bind_ik(py::module_& m);
 }  // namespace simpnet::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -34,6 +35,7 @@ PYBIND11_MODULE(_core, m) {
   simpnet::bindings::bind_ompl(m);
   simpnet::bindings::bind_neural(m);
   simpnet::bindings::bind_native(m);
+  simpnet::bindings::bind_ik(m);
   m.def("data_dirs", &simpnet::data_dirs, "Directories searched for shipped data (robots/*.urdf).");
   m.attr("__version__") = simpnet::version();
 }

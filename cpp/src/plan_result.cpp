@@ -59,6 +59,7 @@ PlanResult PlanCall::finish(PlanStatus status, Path path, std::map<std::string, 
   result.stats = std::move(stats);
   result.stats["collision_checks"] = static_cast<double>(now.state_checks - before_.state_checks);
   result.stats["motion_checks"] = static_cast<double>(now.motion_checks - before_.motion_checks);
+  result.max_velocity = checker_.robot().max_velocity();
   result.planning_time = deadline_.elapsed();
   return result;
 }

@@ -8,13 +8,17 @@
 #include <cmath>
 #include <fstream>
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
 
 #include "robot_impl.h"
+#include "skip_cache.h"
+#include "srdf.h"
 #include "urdf_structure.h"
 #include "simpnet/resources.h"
 
@@ -347,6 +351,11 @@ void add_moving_joint(const urdf::Joint& joint, const Eigen::Isometry3d& origin,
   impl.hard_lower.conservativeResize(dof), impl.hard_upper.conservativeResize(dof);
   impl.default_lower.conservativeResize(dof), impl.default_upper.conservativeResize(dof);
   impl.hard_lower[dof - 1] = l, impl.hard_upper[dof - 1] = u;
+  impl.max_velocity.conservativeResize(dof);
+  impl.max_velocity[dof - 1] =
+      joint.limits && joint.limits->velocity > 0 && std::isfinite(joint.limits->velocity)
+          ? joint.limits->velocity
+          : std::numeric_limits<double>::quiet_NaN();
   // Planning bounds: revolute joints clipped to one turn, prismatic ones to kMaxBound.
   const double clip = joint.type == urdf::Joint::PRISMATIC ? kMaxBound : kPi;
   impl.default_lower[dof - 1] = std::max(l, -clip);
@@ -373,6 +382,7 @@ void build_links(const urdf::ModelInterface& model, const KDL::Tree& tree,
     const Rider r = todo.back();
     todo.pop_back();
     const std::string owner = impl.links[r.owner].name;  // (links grows below)
+    impl.link_index[r.link->name] = r.owner;
     for (Shape shape : link_shapes(*r.link, source)) {
       if (!r.at_owner) {
         const Eigen::Isometry3d pose = r.pose * shape.pose();
@@ -418,13 +428,88 @@ void build_links(const urdf::ModelInterface& model, const KDL::Tree& tree,
   }
 }
 
-/// The primitives of every link, the link pairs self-collision skips and the primitive pairs
-/// it checks.
-void build_self_collision(Robot::Impl& impl, const SelfCollisionOptions& options) {
+/// The link pairs an SRDF disables, as links indices (sorted, a < b). Links above base_link
+/// are not part of the robot: their pairs are dropped; a name the URDF lacks is refused.
+std::vector<std::pair<int, int>> srdf_skip_pairs(const Robot::Impl& impl,
+                                                 const urdf::ModelInterface& model,
+                                                 const detail::SrdfCollisions& srdf,
+                                                 const std::string& source) {
+  // -1: in the URDF, not in the robot.
+  auto index = [&](const std::string& name) {
+    if (!model.getLink(name))
+      throw std::invalid_argument("srdf: names link '" + name + "', which " + source +
+                                  " does not have");
+    const auto it = impl.link_index.find(name);
+    return it == impl.link_index.end() ? -1 : it->second;
+  };
+  auto ordered = [](int a, int b) { return std::make_pair(std::min(a, b), std::max(a, b)); };
+  const int n_links = static_cast<int>(impl.links.size());
+  std::set<std::pair<int, int>> skip;
+  for (const auto& [a, b] : srdf.disabled) {
+    const int ia = index(a), ib = index(b);
+    if (ia >= 0 && ib >= 0 && ia != ib) skip.insert(ordered(ia, ib));
+  }
+  for (const auto& name : srdf.disabled_default) {
+    const int i = index(name);
+    if (i < 0) continue;
+    for (int j = 0; j < n_links; ++j)
+      if (j != i) skip.insert(ordered(i, j));
+  }
+  // enable_collisions wins: for links merged onto one moving link it turns the merged pair
+  // back on (checking more is the safe side).
+  for (const auto& [a, b] : srdf.enabled) {
+    const int ia = index(a), ib = index(b);
+    if (ia >= 0 && ib >= 0) skip.erase(ordered(ia, ib));
+  }
+  return {skip.begin(), skip.end()};
+}
+
+/// Adds the pairs where one side has no shapes (nothing to check): kept in the skip list so
+/// that it reads the same whichever way it was made.
+void add_empty_pairs(const Robot::Impl& impl, std::vector<std::pair<int, int>>& skip) {
+  const int n_links = static_cast<int>(impl.links.size());
+  for (int a = 0; a < n_links; ++a)
+    for (int b = a + 1; b < n_links; ++b)
+      if (impl.links[a].shapes.empty() || impl.links[b].shapes.empty()) skip.emplace_back(a, b);
+  std::sort(skip.begin(), skip.end());
+  skip.erase(std::unique(skip.begin(), skip.end()), skip.end());
+}
+
+/// The skip pairs without an SRDF: from the disk cache under `cache_key`, else computed and
+/// stored there.
+std::vector<std::pair<int, int>> computed_skip_pairs(Robot::Impl& impl,
+                                                     const SelfCollisionOptions& options,
+                                                     const std::string& cache_key) {
+  // Bump the version when compute_skip_pairs changes what it returns.
+  const std::uint64_t key = detail::fnv1a64("skip-pairs v1\0" + cache_key);
+  std::vector<std::string> names;
+  for (const auto& link : impl.links) names.push_back(link.name);
+  const std::string dir = detail::skip_cache_dir();
+  if (auto cached = detail::load_skip_cache(dir, key, names)) {
+    impl.skip_source = "cache";
+    return *cached;
+  }
+  auto skip = compute_skip_pairs(impl, options);
+  impl.skip_source = "computed";
+  detail::store_skip_cache(dir, key, names, skip);
+  return skip;
+}
+
+/// The primitives of every link, the link pairs self-collision skips (from the SRDF when one
+/// is given, else computed or cached) and the primitive pairs it checks.
+void build_self_collision(Robot::Impl& impl, const SelfCollisionOptions& options,
+                          const urdf::ModelInterface& model, const detail::SrdfCollisions* srdf,
+                          const std::string& cache_key, const std::string& source) {
   for (int l = 0; l < static_cast<int>(impl.links.size()); ++l)
     for (const auto& shape : impl.links[l].shapes)
       impl.primitives.push_back({l, shape.pose(), detail::make_geometry(shape)});
-  impl.skip_links = compute_skip_pairs(impl, options);
+  if (srdf) {
+    impl.skip_links = srdf_skip_pairs(impl, model, *srdf, source);
+    impl.skip_source = "srdf";
+  } else {
+    impl.skip_links = computed_skip_pairs(impl, options, cache_key);
+  }
+  add_empty_pairs(impl, impl.skip_links);
   for (int a = 0; a < static_cast<int>(impl.primitives.size()); ++a)
     for (int b = a + 1; b < static_cast<int>(impl.primitives.size()); ++b) {
       const std::pair<int, int> links(impl.primitives[a].link, impl.primitives[b].link);
@@ -460,8 +545,9 @@ Robot::Robot(std::shared_ptr<const Impl> impl)
     : impl_(std::move(impl)), lower_(impl_->default_lower), upper_(impl_->default_upper) {}
 
 Robot Robot::from_urdf(const std::string& path, const std::string& base_link,
-                       const std::string& tip_link, const SelfCollisionOptions& self_collision) {
-  Robot robot = from_urdf_string(read_file(path), base_link, tip_link, self_collision, path);
+                       const std::string& tip_link, const SelfCollisionOptions& self_collision,
+                       const std::string& srdf) {
+  Robot robot = from_urdf_string(read_file(path), base_link, tip_link, self_collision, path, srdf);
   auto impl = std::make_shared<Impl>(*robot.impl_);
   impl->urdf_path = path;
   return Robot(std::move(impl));
@@ -470,13 +556,18 @@ Robot Robot::from_urdf(const std::string& path, const std::string& base_link,
 Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_link,
                               const std::string& tip_link,
                               const SelfCollisionOptions& self_collision,
-                              const std::string& source) {
+                              const std::string& source, const std::string& srdf) {
   if (self_collision.samples < 0)
     throw std::invalid_argument("self_collision.samples: expected >= 0");
+  std::string srdf_text;
+  std::optional<detail::SrdfCollisions> srdf_collisions;
+  if (!srdf.empty()) srdf_collisions = detail::read_srdf_collisions(srdf, &srdf_text);
   static RobotCache cache;
-  const std::string key = xml + '\0' + base_link + '\0' + tip_link + '\0' +
-                          std::to_string(self_collision.samples) + '\0' +
-                          std::to_string(self_collision.seed);
+  // What the skip pairs depend on (the disk cache's key), then the SRDF (the memory cache's).
+  const std::string inputs = xml + '\0' + base_link + '\0' + tip_link + '\0' +
+                             std::to_string(self_collision.samples) + '\0' +
+                             std::to_string(self_collision.seed);
+  const std::string key = inputs + '\0' + (srdf_collisions ? "srdf\0" + srdf_text : "");
   if (auto cached = cache.find(key)) return Robot(cached);
 
   const urdf::ModelInterfaceSharedPtr model = parse_model(xml, source);
@@ -498,7 +589,8 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
   if (!kdl_parser::treeFromUrdfModel(*model, tree))
     throw std::invalid_argument(source + ": kdl_parser could not build a kinematic tree");
   build_links(*model, tree, chain, *impl, source);
-  build_self_collision(*impl, self_collision);
+  build_self_collision(*impl, self_collision, *model,
+                       srdf_collisions ? &*srdf_collisions : nullptr, inputs, source);
   cache.add(key, impl);
   return Robot(impl);
 }
@@ -580,10 +672,19 @@ RowMatrix Robot::joint_positions_batch(const RowMatrix& qs) const {
 
 Eigen::Vector3d Robot::ee_position(const Config& q) const {
   check_config(q, "q");
+  return ee_pose(q).translation();
+}
+
+Eigen::Isometry3d Robot::ee_pose(const Config& q) const {
+  check_config(q, "q");
   std::vector<Eigen::Isometry3d> frames(impl_->links.size());
   compute_link_frames(*impl_, q.data(), frames.data());
-  return (frames.back() * impl_->tip_offset).translation();
+  return frames.back() * impl_->tip_offset;
 }
+
+const Config& Robot::max_velocity() const { return impl_->max_velocity; }
+
+const std::string& Robot::self_collision_source() const { return impl_->skip_source; }
 
 void Robot::link_frames(const double* q, Eigen::Isometry3d* frames) const {
   compute_link_frames(*impl_, q, frames);

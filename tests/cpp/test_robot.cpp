@@ -199,31 +199,6 @@ TEST(Robot, Ur5eCollisionGeometryIsPrimitives) {
 
 // --- a hand-written 7-DOF arm -------------------------------------------------------------
 
-std::string seven_dof_urdf(const std::string& base_geometry =
-                               "<cylinder radius=\"0.08\" length=\"0.1\"/>") {
-  std::string xml = "<?xml version=\"1.0\"?>\n<robot name=\"arm7\">\n";
-  xml += "<link name=\"base\"><collision><origin xyz=\"0 0 0.05\"/><geometry>" + base_geometry +
-         "</geometry></collision></link>\n";
-  std::string parent = "base";
-  for (int i = 1; i <= 7; ++i) {
-    const std::string link = "link" + std::to_string(i);
-    const char* axis = i % 2 ? "0 0 1" : "0 1 0";  // alternate yaw and pitch joints
-    xml += "<joint name=\"joint" + std::to_string(i) + "\" type=\"revolute\"><parent link=\"" +
-           parent + "\"/><child link=\"" + link + "\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"" + axis +
-           "\"/><limit lower=\"-2.5\" upper=\"2.5\" effort=\"10\" "
-           "velocity=\"1\"/></joint>\n";
-    xml += "<link name=\"" + link +
-           "\"><collision><origin xyz=\"0 0 0.1\"/><geometry><cylinder radius=\"0.04\" "
-           "length=\"0.15\"/></geometry></collision></link>\n";
-    parent = link;
-  }
-  xml += "<joint name=\"flange\" type=\"fixed\"><parent link=\"link7\"/><child link=\"hand\"/>"
-         "<origin xyz=\"0 0 0.1\"/></joint>\n"
-         "<link name=\"hand\"><collision><geometry><box size=\"0.05 0.1 0.02\"/></geometry>"
-         "</collision></link>\n</robot>\n";
-  return xml;
-}
-
 TEST(Robot, LoadsSevenDofUrdfString) {
   const Robot robot = Robot::from_urdf_string(seven_dof_urdf());
   EXPECT_EQ(robot.name(), "arm7");
@@ -292,13 +267,6 @@ TEST(Robot, MeshGeometryIsInvalidArgument) {
 }
 
 // --- URDF trees: fixed-joint links ride on their moving ancestor --------------------------
-
-std::string test_data(const std::string& name) {
-  std::ifstream in(std::string(SIMPNET_TEST_DATA_DIR) + "/" + name);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// A box of edge 0.01 touching the sphere of `robot`'s shape from URDF link `link` at q: centred
 /// 0.009 beyond it along `direction` (world), so its near face is 0.004 from the centre, inside

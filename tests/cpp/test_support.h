@@ -3,8 +3,11 @@
 #include <simpnet/robot.h>
 #include <simpnet/types.h>
 
+#include <fstream>
 #include <initializer_list>
 #include <random>
+#include <sstream>
+#include <string>
 
 namespace simpnet::test {
 
@@ -12,6 +15,41 @@ namespace simpnet::test {
 inline const Robot& ur5e() {
   static const Robot robot = Robot::ur5e();
   return robot;
+}
+
+/// The text of tests/data/<name> ("" when missing).
+inline std::string test_data(const std::string& name) {
+  std::ifstream in(std::string(SIMPNET_TEST_DATA_DIR) + "/" + name);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A hand-written 7-DOF arm (alternating yaw and pitch joints, cylinder links, a box hand on a
+/// fixed joint), with `base_geometry` for the base link.
+inline std::string seven_dof_urdf(const std::string& base_geometry =
+                               "<cylinder radius=\"0.08\" length=\"0.1\"/>") {
+  std::string xml = "<?xml version=\"1.0\"?>\n<robot name=\"arm7\">\n";
+  xml += "<link name=\"base\"><collision><origin xyz=\"0 0 0.05\"/><geometry>" + base_geometry +
+         "</geometry></collision></link>\n";
+  std::string parent = "base";
+  for (int i = 1; i <= 7; ++i) {
+    const std::string link = "link" + std::to_string(i);
+    const char* axis = i % 2 ? "0 0 1" : "0 1 0";  // alternate yaw and pitch joints
+    xml += "<joint name=\"joint" + std::to_string(i) + "\" type=\"revolute\"><parent link=\"" +
+           parent + "\"/><child link=\"" + link + "\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"" + axis +
+           "\"/><limit lower=\"-2.5\" upper=\"2.5\" effort=\"10\" "
+           "velocity=\"1\"/></joint>\n";
+    xml += "<link name=\"" + link +
+           "\"><collision><origin xyz=\"0 0 0.1\"/><geometry><cylinder radius=\"0.04\" "
+           "length=\"0.15\"/></geometry></collision></link>\n";
+    parent = link;
+  }
+  xml += "<joint name=\"flange\" type=\"fixed\"><parent link=\"link7\"/><child link=\"hand\"/>"
+         "<origin xyz=\"0 0 0.1\"/></joint>\n"
+         "<link name=\"hand\"><collision><geometry><box size=\"0.05 0.1 0.02\"/></geometry>"
+         "</collision></link>\n</robot>\n";
+  return xml;
 }
 
 /// A configuration from its joint values.

@@ -28,6 +28,9 @@ struct PlanResult {
   /// Why the planner gave this status, when it has more to say than the status (e.g. what the
   /// sampler did wrong: then stats["sampler_error"] holds the SamplerError kind); else empty.
   std::string message;
+  /// The planned robot's URDF joint velocity limits (NaN where it gives none): the default
+  /// limits of a time parameterization of `path` (Python: PlanResult.trajectory()).
+  Config max_velocity;
 
   bool success() const { return status == PlanStatus::Solved; }
 };

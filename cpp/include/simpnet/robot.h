@@ -47,17 +47,31 @@ class Robot {
   /// prismatic) joints from `base_link` to `tip_link`, the links on fixed joints riding on their
   /// nearest moving ancestor. An empty base picks the root link; an empty tip the end of the
   /// chain the moving joints form (below the last one, down any unbranched fixed joints).
+  ///
+  /// Self-collision: with an `srdf` (a MoveIt SRDF file path, or SRDF text when its first
+  /// non-blank character is '<'), exactly the pairs it disables are skipped (disable_collisions,
+  /// disable_default_collisions, less enable_collisions), as MoveIt does: links merged onto a
+  /// moving link count as it, links above base_link are not part of the robot and are ignored,
+  /// a link the URDF does not have is an error naming it. Without one, the pairs are computed
+  /// by sampling (see self_collision_skip()) and cached on disk, keyed by a hash of the URDF
+  /// text, base, tip and `self_collision` (folder: $SIMPNET_CACHE_DIR, else
+  /// $XDG_CACHE_HOME/simpnet, else ~/.cache/simpnet; a file that does not check out is
+  /// recomputed and rewritten).
+  ///
   /// Throws FileNotFoundError, or std::invalid_argument naming the offence: a graph that is not
   /// a tree (loops, two parents, dangling joints, duplicate names), a floating or planar joint,
-  /// a moving joint off the chain, an ambiguous default tip, bad sizes or limits.
+  /// a moving joint off the chain, an ambiguous default tip, bad sizes or limits, a malformed
+  /// SRDF or one naming an unknown link.
   static Robot from_urdf(const std::string& path, const std::string& base_link = "",
                          const std::string& tip_link = "",
-                         const SelfCollisionOptions& self_collision = {});
+                         const SelfCollisionOptions& self_collision = {},
+                         const std::string& srdf = "");
   /// Same, from URDF text; `source` names it in errors.
   static Robot from_urdf_string(const std::string& xml, const std::string& base_link = "",
                                 const std::string& tip_link = "",
                                 const SelfCollisionOptions& self_collision = {},
-                                const std::string& source = "<string>");
+                                const std::string& source = "<string>",
+                                const std::string& srdf = "");
   /// The shipped UR5e (robots/ur5e.urdf, see data_dir()).
   static Robot ur5e();
 
@@ -69,6 +83,8 @@ class Robot {
   const std::string& urdf_path() const;  ///< empty when loaded from a string
   const Config& lower() const;           ///< planning bounds
   const Config& upper() const;
+  /// The URDF's joint velocity limits (rad/s or m/s), NaN for a joint it gives none.
+  const Config& max_velocity() const;
   /// Replace the planning bounds (each lower < upper, finite, within +-kMaxBound).
   void set_bounds(const Config& lower, const Config& upper);
   bool in_bounds(const Config& q) const;
@@ -78,8 +94,9 @@ class Robot {
   const std::vector<Link>& links() const;
   /// Every checked collision shape, links() order (the same shapes as links()[i].shapes).
   std::vector<CollisionShape> collision_shapes() const;
-  /// Link index pairs (i < j) that the self-collision check skips: adjacent links, pairs that
-  /// always touch and pairs that never touched in the sampled configurations. Shapes of one
+  /// Link index pairs (i < j) that the self-collision check skips: those the SRDF disables, or
+  /// (computed) adjacent links, pairs that always touch and pairs that never touched in the
+  /// sampled configurations; with either, pairs where one side has no shapes. Shapes of one
   /// link (fixed-joint riders included) are never checked against each other.
   const std::vector<std::pair<int, int>>& self_collision_skip() const;
 
@@ -90,6 +107,10 @@ class Robot {
   RowMatrix joint_positions_batch(const RowMatrix& q) const;  ///< (N, dof*3)
   /// World position of the tip link's origin (tip_link(), not links().back()).
   Eigen::Vector3d ee_position(const Config& q) const;
+  /// World frame of the tip link.
+  Eigen::Isometry3d ee_pose(const Config& q) const;
+  /// Where the skip pairs came from: "srdf", "computed" or "cache" (read from the disk cache).
+  const std::string& self_collision_source() const;
   /// World frame of every link in links() order; `frames` must hold links().size() entries.
   void link_frames(const double* q, Eigen::Isometry3d* frames) const;
 

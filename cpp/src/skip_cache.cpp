@@ -1,0 +1,130 @@
+#include "skip_cache.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+#include <thread>
+
+namespace simpnet::detail {
+namespace {
+
+constexpr const char* kHeader = "simpnet-self-collision-skip 1";
+
+std::string hex(std::uint64_t v) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+  return buffer;
+}
+
+/// The file body (everything the checksum covers): header, key, link names, pairs.
+std::string body(std::uint64_t key, const std::vector<std::string>& link_names,
+                 const std::vector<std::pair<int, int>>& pairs) {
+  std::ostringstream out;
+  out << kHeader << "\nkey " << hex(key) << "\nlinks " << link_names.size() << '\n';
+  for (const auto& name : link_names) out << name << '\n';
+  out << "pairs " << pairs.size() << '\n';
+  for (const auto& [a, b] : pairs) out << a << ' ' << b << '\n';
+  return out.str();
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string skip_cache_dir() {
+  if (const char* dir = std::getenv("SIMPNET_CACHE_DIR"); dir && *dir) return dir;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/simpnet";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/simpnet";
+  return "";
+}
+
+std::string skip_cache_path(const std::string& dir, std::uint64_t key) {
+  return dir + "/self_collision_" + hex(key) + ".txt";
+}
+
+std::optional<std::vector<std::pair<int, int>>> load_skip_cache(
+    const std::string& dir, std::uint64_t key, const std::vector<std::string>& link_names) {
+  if (dir.empty()) return std::nullopt;
+  std::ifstream in(skip_cache_path(dir, key), std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.size() > (std::size_t{64} << 20)) return std::nullopt;
+  // The last line is "checksum <hex of the body before it>".
+  const auto tail = text.rfind("checksum ");
+  if (tail == std::string::npos || text != text.substr(0, tail) + "checksum " +
+                                               hex(fnv1a64(text.substr(0, tail))) + "\n")
+    return std::nullopt;
+  std::istringstream lines(text.substr(0, tail));
+  std::string line;
+  std::size_t count = 0;
+  if (!std::getline(lines, line) || line != kHeader) return std::nullopt;
+  if (!std::getline(lines, line) || line != "key " + hex(key)) return std::nullopt;
+  if (!std::getline(lines, line) || line != "links " + std::to_string(link_names.size()))
+    return std::nullopt;
+  for (const auto& name : link_names)
+    if (!std::getline(lines, line) || line != name) return std::nullopt;
+  if (!std::getline(lines, line) || std::sscanf(line.c_str(), "pairs %zu", &count) != 1 ||
+      line != "pairs " + std::to_string(count))
+    return std::nullopt;
+  const int n = static_cast<int>(link_names.size());
+  if (count > static_cast<std::size_t>(n) * static_cast<std::size_t>(n)) return std::nullopt;
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < count; ++i) {
+    int a = -1, b = -1;
+    if (!std::getline(lines, line) || std::sscanf(line.c_str(), "%d %d", &a, &b) != 2 ||
+        line != std::to_string(a) + ' ' + std::to_string(b))
+      return std::nullopt;
+    if (a < 0 || b <= a || b >= n || (!pairs.empty() && !(pairs.back() < std::make_pair(a, b))))
+      return std::nullopt;
+    pairs.emplace_back(a, b);
+  }
+  if (std::getline(lines, line)) return std::nullopt;  // trailing content
+  return pairs;
+}
+
+bool store_skip_cache(const std::string& dir, std::uint64_t key,
+                      const std::vector<std::string>& link_names,
+                      const std::vector<std::pair<int, int>>& pairs) {
+  if (dir.empty()) return false;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return false;
+  const std::string target = skip_cache_path(dir, key);
+  // Unique per process and thread, so concurrent loaders never write the same temporary file.
+  const std::string temporary =
+      target + ".tmp" + std::to_string(::getpid()) + "-" +
+      hex(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+  const std::string text = body(key, link_names, pairs);
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text << "checksum " << hex(fnv1a64(text)) << '\n';
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(temporary, ec);
+      return false;
+    }
+  }
+  std::filesystem::rename(temporary, target, ec);
+  if (ec) {
+    std::filesystem::remove(temporary, ec);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace simpnet::detail
