@@ -9,6 +9,8 @@ from simpnet._core import (
     Robot,
     __version__,
     data_dirs,
+    ik,
+    ik_solutions,
     interpolate_path,
     path_cost,
     path_length,
@@ -16,16 +18,22 @@ from simpnet._core import (
     wrap_angle,
 )
 from simpnet.planning import PLANNERS, plan
+from simpnet.pose_goals import Pose
 from simpnet.scene import Scene
-from simpnet import planners, workspaces
+from simpnet.trajectory import Trajectory
+from simpnet import io, planners, workspaces
 
 __all__ = [
     "CollisionChecker",
     "PLANNERS",
+    "Pose",
     "Robot",
     "Scene",
+    "Trajectory",
     "__version__",
     "data_dirs",
+    "ik",
+    "ik_solutions",
     "interpolate_path",
     "path_cost",
     "path_length",

@@ -111,7 +111,10 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
          plan_seed: Optional[int] = typer.Option(None, "--plan-seed", help="Planner seed."),
          output: Optional[Path] = typer.Option(None, help="Write the path: .json or .csv."),
          picture: Optional[Path] = typer.Option(None, help="Write a picture of the plan (.png)."),
-         force: bool = typer.Option(False, help="Overwrite --output / --picture if they exist."),
+         trajectory: Optional[Path] = typer.Option(None, help="Write the time-optimal trajectory (.csv: "
+                                                   "t, q, qd, qdd per joint; URDF velocity limits, "
+                                                   "see simpnet.trajectory)."),
+         force: bool = typer.Option(False, help="Overwrite --output / --picture / --trajectory if they exist."),
          checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl.")) -> None:
     """Plan one query and print (or save) the result."""
     import numpy as np
@@ -119,7 +122,7 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
     import simpnet
     from simpnet import workspaces
 
-    for target, option in ((output, "--output"), (picture, "--picture")):
+    for target, option in ((output, "--output"), (picture, "--picture"), (trajectory, "--trajectory")):
         if target is not None:
             _writable(target, force, option)
 
@@ -146,6 +149,10 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
             np.savetxt(output, result.path, delimiter=",", header=",".join(robot.joint_names))
         else:
             output.write_text(json.dumps(dict(summary, path=result.path.tolist()), indent=1))
+    if trajectory and result.success:
+        timed = result.trajectory()
+        timed.save_csv(trajectory, robot.joint_names)
+        typer.echo(f"wrote {trajectory}: {len(timed.t)} samples over {timed.duration:.3f} s")
     if picture and result.success:
         from simpnet import viz
 
@@ -266,15 +273,39 @@ def bench(planners: List[str] = typer.Option(["simpnet", "rrt-connect"], "--plan
           families: List[str] = typer.Option(["simple", "complex"], "--family", help="Families (repeat)."),
           queries: int = typer.Option(20, help="Queries per workspace."),
           time_limit: float = typer.Option(5.0, help="Time limit per plan (s)."),
-          out: Path = typer.Option(Path("bench_planners.json"), help="JSON output."),
+          out: Optional[Path] = typer.Option(None, help="Output: JSON (default bench_planners.json), "
+                                                  "with --moveit the OMPL log (default moveit.log)."),
           force: bool = typer.Option(False, help="Overwrite --out if it exists."),
-          checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl.")) -> None:
-    """End-to-end planner benchmark on seeded unseen workspaces (JSON out)."""
+          checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl."),
+          moveit: Optional[Path] = typer.Option(None, metavar="DIR",
+                                                help="Plan the MoveIt problems in DIR instead: "
+                                                     "sceneNNNN.yaml + requestNNNN.yaml pairs "
+                                                     "(see simpnet.moveit_bench); writes an OMPL log."),
+          robot_urdf: Optional[Path] = typer.Option(None, "--robot", help="With --moveit: the robot's URDF (default the UR5e)."),
+          srdf: Optional[Path] = typer.Option(None, help="With --moveit: the robot's SRDF (self-collision pairs)."),
+          planning_frame: Optional[str] = typer.Option(None, help="With --moveit: a frame id accepted "
+                                                       "besides world (default the robot's base link).")) -> None:
+    """End-to-end planner benchmark on seeded unseen workspaces (JSON out), or on MoveIt problems."""
+    if moveit is not None:
+        import simpnet
+        from simpnet.moveit_bench import run_moveit_bench
+
+        log = _writable(out or Path("moveit.log"), force, "--out")
+        robot = (simpnet.Robot.from_urdf(robot_urdf, srdf=srdf) if robot_urdf
+                 else simpnet.Robot.ur5e() if srdf is None
+                 else simpnet.Robot.from_urdf(simpnet.Robot.ur5e().urdf_path, srdf=srdf))
+        records = run_moveit_bench(moveit, planners, robot, out=log, time_limit=time_limit,
+                                   planning_frame=planning_frame, backend=checker)
+        solved = sum(r["solved"] for r in records)
+        typer.echo(f"wrote {log}: {len(records)} runs, {solved} solved")
+        return
+    if robot_urdf is not None or srdf is not None or planning_frame is not None:
+        raise ValueError("--robot, --srdf, --planning-frame: only with --moveit")
     import logging
 
     from simpnet.bench import run_bench
 
-    _writable(out, force, "--out")
+    out = _writable(out or Path("bench_planners.json"), force, "--out")
     logging.basicConfig(level=logging.INFO, format="%(message)s")  # each planner's figures as done
     report = run_bench(planners, families, queries=queries, time_limit=time_limit, out=out,
                        checker=checker)

@@ -13,6 +13,7 @@ from typing import Any
 
 from simpnet import _core, planners
 from simpnet.planners import CLASSICAL_PLANNERS, NEURAL_PLANNERS, PLANNERS
+from simpnet.pose_goals import Pose, plan_to_pose
 
 
 def _checker_for(scene: Any, robot: Any) -> _core.CollisionChecker:
@@ -37,7 +38,9 @@ def plan(start: Any, goal: Any, scene: Any, planner: str = "simpnet", *, robot: 
     """Plan a collision-free joint-space path from ``start`` to ``goal``.
 
     Args:
-        start, goal: (dof,) configurations in radians.
+        start: (dof,) configuration in radians.
+        goal: (dof,) configuration, or a ``simpnet.Pose`` for the tip link: planned to one of
+            its IK solutions (the rule and the ``ik_solutions`` option: ``simpnet.pose_goals``).
         scene: a ``Scene`` (a ``CollisionChecker`` is built for it) or a ``CollisionChecker``
             (reused as is: cheaper when planning many queries in one workspace).
         planner: one of ``PLANNERS`` (``simpnet.planners.REGISTRY``).
@@ -64,6 +67,9 @@ def plan(start: Any, goal: Any, scene: Any, planner: str = "simpnet", *, robot: 
     """
     spec = planners.spec(planner)
     checker = _checker_for(scene, robot)
+    if isinstance(goal, Pose):
+        return plan_to_pose(start, goal, checker, planner=planner, model=model,
+                            time_limit=time_limit, seed=seed, **options)
     if not spec.neural:
         if model is not None:
             raise ValueError(f"model: the classical planner {planner!r} takes no model (expected None)")

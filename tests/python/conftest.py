@@ -1,7 +1,26 @@
+import atexit
+import os
+import shutil
+import tempfile
+
 import numpy as np
 import pytest
 
-import simpnet
+# The computed self-collision pairs are cached on disk: the tests use a folder of their own, not
+# the user's ~/.cache/simpnet (set before any robot loads).
+_CACHE_DIR = tempfile.mkdtemp(prefix="simpnet-test-cache-")
+os.environ["SIMPNET_CACHE_DIR"] = _CACHE_DIR
+atexit.register(shutil.rmtree, _CACHE_DIR, True)
+
+import simpnet  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def data_dir():
+    """tests/data."""
+    from pathlib import Path
+
+    return Path(__file__).resolve().parents[1] / "data"
 
 
 @pytest.fixture(scope="session")
