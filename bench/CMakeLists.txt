@@ -60,4 +60,11 @@ if(Python_EXECUTABLE)
                    --out ${CMAKE_BINARY_DIR}/bench_spheres_safety.json
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(bench_spheres_safety PROPERTIES LABELS bench TIMEOUT 600)
+  # IK on reachable poses and the robot load time with and without the disk cache (the full
+  # 1,000 poses: python bench/bench_ik.py --poses 1000).
+  add_test(NAME bench_ik
+           COMMAND ${Python_EXECUTABLE} bench/bench_ik.py --poses 100
+                   --out ${CMAKE_BINARY_DIR}/bench_ik.json
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_ik PROPERTIES LABELS bench TIMEOUT 600)
 endif()
