@@ -33,6 +33,22 @@ std::string body(std::uint64_t key, const std::vector<std::string>& link_names,
   return out.str();
 }
 
+/// Keeps the folder at kMaxSkipCacheEntries files, dropping the oldest: every distinct URDF
+/// text is an entry (a fuzzer or a script writing variants must not fill the disk).
+void prune_skip_cache(const std::string& dir) {
+  std::error_code ec;
+  std::vector<std::pair<std::filesystem::file_time_type, std::filesystem::path>> entries;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("self_collision_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".txt")
+      entries.emplace_back(e.last_write_time(ec), e.path());
+  }
+  if (entries.size() <= kMaxSkipCacheEntries) return;
+  std::sort(entries.begin(), entries.end());
+  for (std::size_t i = 0; i + kMaxSkipCacheEntries < entries.size(); ++i)
+    std::filesystem::remove(entries[i].second, ec);
+}
+
 }  // namespace
 
 std::uint64_t fnv1a64(const std::string& text) {
@@ -124,6 +140,7 @@ bool store_skip_cache(const std::string& dir, std::uint64_t key,
     std::filesystem::remove(temporary, ec);
     return false;
   }
+  prune_skip_cache(dir);
   return true;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Private: the on-disk cache of computed self-collision skip pairs (sampling thousands of
 // configurations at every load is what it saves).
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -8,6 +9,9 @@
 #include <vector>
 
 namespace simpnet::detail {
+
+/// Most cache files kept in the folder (the oldest beyond it are removed at each store).
+inline constexpr std::size_t kMaxSkipCacheEntries = 256;
 
 /// 64-bit FNV-1a of `text`: stable across runs, compilers and machines (std::hash is not).
 std::uint64_t fnv1a64(const std::string& text);
@@ -24,7 +28,7 @@ std::optional<std::vector<std::pair<int, int>>> load_skip_cache(
     const std::string& dir, std::uint64_t key, const std::vector<std::string>& link_names);
 
 /// Writes the pairs under `key` atomically (a temporary file renamed over the target), creating
-/// the folder. Returns false (and writes nothing) when the folder cannot be made or written: the
+/// the folder, then keeps at most kMaxSkipCacheEntries cache files there (oldest removed). Returns false (and writes nothing) when the folder cannot be made or written: the
 /// cache is an optimisation, a read-only home must not stop a robot from loading.
 bool store_skip_cache(const std::string& dir, std::uint64_t key,
                       const std::vector<std::string>& link_names,

@@ -10,10 +10,11 @@ motion makes every joint follow the same normalised profile: a straight line in 
 time-optimal under the velocity and acceleration limits (jerk unlimited: Ruckig's second-order
 profiles; pass ``max_jerk`` to limit it). The samples are checked to lie on their segment.
 
-Why Ruckig and not TOPP-RA: TOPP-RA parameterises a smooth path (it would spline through the
-waypoints and leave the checked segments, or need a path derivative that jumps at the
-corners), and its PyPI release is an sdist that must be compiled; Ruckig ships a manylinux
-wheel, and on straight segments between rests it gives exactly the time-optimal profile.
+Why Ruckig and not TOPP-RA (both install as wheels: ruckig 0.19.4 and toppra 0.6.10 have
+cp311 manylinux wheels): TOPP-RA parameterises a smooth path, so it would spline through the
+waypoints and leave the checked segments (or need a path derivative that jumps at the
+corners); on straight segments between rests Ruckig gives exactly the time-optimal profile,
+with an optional jerk limit, and has no dependencies.
 
 Limits: ``max_velocity`` defaults to the URDF's joint velocity limits (``robot.max_velocity``,
 carried by the result); ``max_acceleration`` defaults to ``DEFAULT_ACCELERATION_FACTOR`` (2.0)

@@ -177,6 +177,16 @@ TEST_F(SkipCache, CorruptFilesAreNotTrusted) {
   EXPECT_EQ(detail::load_skip_cache(dir_.string(), 7, names_), pairs_);
 }
 
+TEST_F(SkipCache, FolderIsBounded) {
+  for (std::uint64_t key = 0; key < detail::kMaxSkipCacheEntries + 5; ++key)
+    ASSERT_TRUE(detail::store_skip_cache(dir_.string(), key, names_, pairs_));
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir_)) ++files;
+  EXPECT_EQ(files, detail::kMaxSkipCacheEntries);
+  // The newest entry is kept.
+  EXPECT_TRUE(detail::load_skip_cache(dir_.string(), detail::kMaxSkipCacheEntries + 4, names_));
+}
+
 TEST_F(SkipCache, UnwritableFolderIsNotAnError) {
   std::filesystem::create_directories(dir_);
   std::ofstream(dir_ / "file") << "x";
