@@ -61,9 +61,11 @@ def moveit_problems(directory: str | Path) -> list[tuple[str, Path, Path]]:
 
 def run_moveit_bench(directory: str | Path, planners: Sequence[str], robot: _core.Robot, *,
                      out: str | Path, time_limit: float = 5.0, resolution: float = 0.05,
-                     validate_resolution: float = 0.01, planning_frame: str | None = None) -> list[dict[str, Any]]:
+                     validate_resolution: float = 0.01, planning_frame: str | None = None,
+                     backend: str = "fcl") -> list[dict[str, Any]]:
     """Plan every problem of ``directory`` with every planner; write the OMPL log to ``out``.
-    Returns the run records (one per planner and problem)."""
+    ``backend``: the collision checker's ("fcl" or "spheres"). Returns the run records (one per
+    planner and problem)."""
     for name in planners:
         registry.spec(name)  # ValueError for an unknown planner, before any work
     problems = moveit_problems(directory)
@@ -73,7 +75,7 @@ def run_moveit_bench(directory: str | Path, planners: Sequence[str], robot: _cor
     for number, scene_file, request_file in problems:
         scene = load_moveit_scene(scene_file, planning_frame=planning_frame or robot.base_link)
         start, goal = load_moveit_request(request_file, robot)
-        checker = _core.CollisionChecker(robot, scene)
+        checker = _core.CollisionChecker(robot, scene, backend)
         hard = is_hard(checker, start, goal, resolution)
         for index, name in enumerate(planners):
             r = plan(start, goal, checker, name, time_limit=time_limit, seed=int(number),
@@ -86,7 +88,7 @@ def run_moveit_bench(directory: str | Path, planners: Sequence[str], robot: _cor
                             "collision_checks": r.stats.get("collision_checks"),
                             "motion_checks": r.stats.get("motion_checks"),
                             "time_limit": time_limit, "hard": hard})
-    settings = {name: {"planner VARCHAR": name, "plan_resolution REAL": resolution,
+    settings = {name: {"planner VARCHAR": name, "checker VARCHAR": backend, "plan_resolution REAL": resolution,
                        "validate_resolution REAL": validate_resolution} for name in planners}
     ompl_log.write_log(out, Path(directory).resolve().name, records, variants=list(planners),
                        environments=[f"problem{n}" for n, _, _ in problems], settings=settings,
