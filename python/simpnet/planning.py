@@ -68,8 +68,12 @@ def plan(start: Any, goal: Any, scene: Any, planner: str = "simpnet", *, robot: 
     spec = planners.spec(planner)
     checker = _checker_for(scene, robot)
     if isinstance(goal, Pose):
-        return plan_to_pose(start, goal, checker, planner=planner, model=model,
-                            time_limit=time_limit, seed=seed, **options)
+        def to_joint_goal(s: Any, g: Any, limit: float, **joint_options: Any) -> _core.PlanResult:
+            return plan(s, g, checker, planner, model=model, time_limit=limit, seed=seed,
+                        backend=backend, **joint_options)
+
+        return plan_to_pose(start, goal, checker, to_joint_goal, time_limit=time_limit, seed=seed,
+                            **options)
     if not spec.neural:
         if model is not None:
             raise ValueError(f"model: the classical planner {planner!r} takes no model (expected None)")

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -60,13 +60,14 @@ class Pose:
             object.__setattr__(self, "quat_xyzw", q / norm)
 
 
-def plan_to_pose(start: Any, goal: Pose, checker: _core.CollisionChecker, *, planner: str,
-                 model: Any, time_limit: float, seed: int | None, ik_solutions: int = 8,
-                 ik_min_distance: float = 0.1, **options: Any) -> _core.PlanResult:
+def plan_to_pose(start: Any, goal: Pose, checker: _core.CollisionChecker,
+                 plan_joint_goal: Callable[..., _core.PlanResult], *, time_limit: float,
+                 seed: int | None, ik_solutions: int = 8, ik_min_distance: float = 0.1,
+                 **options: Any) -> _core.PlanResult:
     """Plan from ``start`` to one of the IK solutions of ``goal`` (the rule in this module's
-    docstring). ``options`` go to the planner, as in ``simpnet.plan``."""
-    from simpnet.planning import plan  # noqa: PLC0415 - planning dispatches here
-
+    docstring). ``plan_joint_goal(start, joint_goal, time_limit, **options)`` plans to one
+    solution (``simpnet.plan`` passes itself, with the planner, model, seed and backend bound);
+    ``options`` go to it."""
     robot = checker.robot
     start = _vector(start, robot.dof, "start")
     if not (isinstance(time_limit, (int, float)) and time_limit > 0):
@@ -88,8 +89,7 @@ def plan_to_pose(start: Any, goal: Pose, checker: _core.CollisionChecker, *, pla
         left = time_limit - (time.perf_counter() - began)
         if left <= 0:
             break
-        result = plan(start, joint_goal, checker, planner, model=model, time_limit=left, seed=seed,
-                      **options)
+        result = plan_joint_goal(start, joint_goal, left, **options)
         stats["goal_index"] = index
         if result.success or result.status == "invalid_start":
             break
