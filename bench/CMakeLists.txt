@@ -31,15 +31,20 @@ simpnet_add_benchmark(bench_core)
 simpnet_add_benchmark(bench_neural)
 simpnet_add_benchmark(bench_native)
 
-# The Python backend's sampler call (TorchSampler on the shipped models), when the build knows
-# the Python that has simpnet installed (scripts/test.sh passes the venv's).
-if(Python_EXECUTABLE)
-  add_test(NAME bench_sampler
-           COMMAND ${Python_EXECUTABLE} bench/bench_sampler.py --calls 200
-                   --out ${CMAKE_BINARY_DIR}/bench_sampler.json
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(bench_sampler PROPERTIES LABELS bench TIMEOUT 300)
-endif()
+# A Python benchmark script bench/<name>.py run by `ctest -L bench` (CI size: its ARGN), writing
+# <name>.json in the build directory; only when the build knows the Python that has simpnet
+# installed (scripts/test.sh passes the venv's).
+function(simpnet_add_python_benchmark name)
+  if(Python_EXECUTABLE)
+    add_test(NAME ${name}
+             COMMAND ${Python_EXECUTABLE} bench/${name}.py ${ARGN} --out ${CMAKE_BINARY_DIR}/${name}.json
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(${name} PROPERTIES LABELS bench TIMEOUT 600)
+  endif()
+endfunction()
+
+# The Python backend's sampler call (TorchSampler on the shipped models).
+simpnet_add_python_benchmark(bench_sampler --calls 200)
 
 # The two collision backends side by side (bench_spheres.json) and RRTConnect on each
 # (bench_spheres_planners.json: complex workspace and MotionBenchMaker-like scenes).
@@ -54,17 +59,7 @@ set_tests_properties(bench_spheres_planners PROPERTIES LABELS bench TIMEOUT 600)
 
 # The spheres backend's safety sweep against FCL, small in CI (the full 1,000,000 states:
 # python bench/bench_spheres_safety.py --states 1000000).
-if(Python_EXECUTABLE)
-  add_test(NAME bench_spheres_safety
-           COMMAND ${Python_EXECUTABLE} bench/bench_spheres_safety.py --states 30000
-                   --out ${CMAKE_BINARY_DIR}/bench_spheres_safety.json
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(bench_spheres_safety PROPERTIES LABELS bench TIMEOUT 600)
-  # IK on reachable poses and the robot load time with and without the disk cache (the full
-  # 1,000 poses: python bench/bench_ik.py --poses 1000).
-  add_test(NAME bench_ik
-           COMMAND ${Python_EXECUTABLE} bench/bench_ik.py --poses 100
-                   --out ${CMAKE_BINARY_DIR}/bench_ik.json
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(bench_ik PROPERTIES LABELS bench TIMEOUT 600)
-endif()
+simpnet_add_python_benchmark(bench_spheres_safety --states 30000)
+# IK on reachable poses and the robot load time with and without the disk cache (the full
+# 1,000 poses: python bench/bench_ik.py --poses 1000).
+simpnet_add_python_benchmark(bench_ik --poses 100)

@@ -15,18 +15,6 @@ import simpnet
 from simpnet import workspaces
 
 
-def random_scene(rng):
-    scene = simpnet.Scene()
-    for i in range(int(rng.integers(10, 26))):
-        center = rng.uniform([-0.9, -0.9, -0.2], [0.9, 0.9, 1.0])
-        quat = rng.normal(size=4)
-        if i % 3:
-            scene.add_box(center, rng.uniform(0.03, 0.4, size=3), quat)
-        else:
-            scene.add_cylinder(center, rng.uniform(0.01, 0.12), rng.uniform(0.05, 0.4), quat)
-    return scene
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--states", type=int, default=30000, help="total states, split over the scene kinds")
@@ -37,7 +25,7 @@ def main():
     kinds = {
         "complex": lambda s: workspaces.generate("complex", s),
         "simple": lambda s: workspaces.generate("simple", s),
-        "random_oriented": lambda s: random_scene(np.random.default_rng(s)),
+        "random_oriented": workspaces.random_oriented_scene,
     }
     per_scene = max(1, args.states // (len(kinds) * args.scenes))
     report = {"robot": "ur5e", "states_per_scene": per_scene, "kinds": {}}

@@ -58,6 +58,7 @@ __all__ = [
     "make_query_set",
     "network_boxes",
     "query_joint_bounds",
+    "random_oriented_scene",
     "sample_queries",
     "table_positions",
     "unseen_seeds",
@@ -315,5 +316,18 @@ def _positions(positions: Any) -> np.ndarray:
     return xy
 
 
-
-
+def random_oriented_scene(seed: int, n_obstacles: int | None = None) -> Scene:
+    """A seeded scene of randomly posed boxes and cylinders around the arm (10-25 of them, a
+    third cylinders; or ``n_obstacles``, alternating): stress scenes for the collision backends,
+    not a workspace of the paper."""
+    rng = np.random.default_rng(_seed(seed))
+    n = int(rng.integers(10, 26)) if n_obstacles is None else _count(n_obstacles, "n_obstacles")
+    scene = Scene()
+    for i in range(n):
+        center = rng.uniform([-0.9, -0.9, -0.2], [0.9, 0.9, 1.0])
+        quat = rng.normal(size=4)
+        if (i % 3 if n_obstacles is None else i % 2):
+            scene.add_box(center, rng.uniform(0.03, 0.4, size=3), quat)
+        else:
+            scene.add_cylinder(center, rng.uniform(0.01, 0.12), rng.uniform(0.05, 0.4), quat)
+    return scene

@@ -30,15 +30,8 @@ def test_spheres_never_call_a_colliding_state_valid(robot, family):
 
 
 def test_random_oriented_boxes_and_cylinders_no_false_valid(robot):
-    rng = np.random.default_rng(3)
-    scene = simpnet.Scene()
-    for i in range(15):
-        center = rng.uniform([-0.9, -0.9, -0.2], [0.9, 0.9, 1.0])
-        quat = rng.normal(size=4)
-        if i % 2:
-            scene.add_box(center, rng.uniform(0.03, 0.4, size=3), quat)
-        else:
-            scene.add_cylinder(center, rng.uniform(0.01, 0.12), rng.uniform(0.05, 0.4), quat)
+    scene = workspaces.random_oriented_scene(3, 15)
+    assert {ob["type"] for ob in scene.obstacles} == {"box", "cylinder"} and len(scene) == 15
     fcl = simpnet.CollisionChecker(robot, scene)
     spheres = simpnet.CollisionChecker(robot, scene, backend="spheres")
     qs = random_states(robot, 3000, 4)
