@@ -1,0 +1,41 @@
+"""Pure SIMPNet (native and TorchScript backends) vs RRTConnect on the paper suite's unseen
+complex queries, same checker, same resolution (0.01 rad), interleaved per query."""
+import argparse, json
+import numpy as np
+import simpnet
+from simpnet import workspaces
+from simpnet.eval import load_suite
+from simpnet.neural import replan_resolutions_for
+
+parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+parser.add_argument("--queries", type=int, default=50)
+parser.add_argument("--out", default="bench_neural_vs_rrt.json")
+args = parser.parse_args()
+n = args.queries
+env = load_suite("paper").environment("complex-unseen")
+scene = env.query_set.scene
+checker = simpnet.CollisionChecker(simpnet.Robot.ur5e(), scene)
+seen = workspaces.network_boxes(scene)
+model = str(simpnet.planners.find_model("simpnet", "complex"))
+neural = dict(resolution=0.01, replan_resolutions=replan_resolutions_for(0.01), obstacles=seen, model=model)
+runs = {"simpnet-native": [], "simpnet-torchscript": [], "rrt-connect": []}
+for q in range(n):
+    start, goal = env.query_set.queries[q]
+    for name in runs:
+        if name == "rrt-connect":
+            r = simpnet.plan(start, goal, checker, "rrt-connect", time_limit=5.0, seed=q, resolution=0.01)
+        else:
+            r = simpnet.plan(start, goal, checker, "simpnet", time_limit=5.0, seed=q,
+                             backend=name.split("-")[1], **neural)
+        runs[name].append((r.success and checker.check_path(r.path, 0.01), r.planning_time, r.cost,
+                           bool(env.query_set.hard[q])))
+out = {}
+for name, rs in runs.items():
+    t = np.array([x[1] for x in rs]); hard = [x for x in rs if x[3]]
+    out[name] = {"queries": len(rs), "solved": float(np.mean([x[0] for x in rs])),
+                 "median_time_s": float(np.median(t)), "mean_time_s": float(t.mean()),
+                 "hard_queries": len(hard), "hard_solved": float(np.mean([x[0] for x in hard])) if hard else None,
+                 "hard_median_time_s": float(np.median([x[1] for x in hard])) if hard else None}
+print(json.dumps(out, indent=1))
+with open(args.out, "w") as f:
+    json.dump(out, f, indent=1)

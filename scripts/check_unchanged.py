@@ -1,0 +1,61 @@
+"""Behaviour-unchanged check (run with OMP_NUM_THREADS=1, from the repository root): re-plan the first N queries of paper-suite environments exactly as
+the stored evaluation did (same seeds, options, TorchScript backend) and compare each run's
+status, cost and collision-check count with the OMPL log the old code wrote."""
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import simpnet
+from simpnet import workspaces
+from simpnet.eval import load_suite
+from simpnet.eval.jobs import plan_seed
+from simpnet.neural import replan_resolutions_for
+
+N = int(sys.argv[1]) if len(sys.argv) > 1 else 10
+
+
+def parse(log):
+    lines = Path(log).read_text().splitlines()
+    out, i = {}, 0
+    while i < len(lines):
+        if lines[i].endswith("common properties") and i > 0:
+            name = lines[i - 1]
+            j = i + int(lines[i].split()[0]) + 1
+            nprops = int(lines[j].split()[0])
+            props = lines[j + 1:j + 1 + nprops]
+            k = j + 1 + nprops
+            nruns = int(lines[k].split()[0])
+            rows = [r.split(";")[:-1] for r in lines[k + 1:k + 1 + nruns]]
+            out[name] = [dict(zip([p.rsplit(" ", 1)[0] for p in props], [x.strip() for x in r])) for r in rows]
+            i = k + nruns
+        i += 1
+    return out
+
+
+suite = load_suite("paper")
+same = diff = 0
+for env_name, variant, planner in [("complex-seen", "simpnet", "simpnet"), ("simple-unseen", "simpnet", "simpnet"),
+                                   ("complex-seen", "rrt-connect-1s", "rrt-connect"),
+                                   ("complex-unseen", "rrt-connect-1s", "rrt-connect")]:
+    env = suite.environment(env_name)
+    log = parse(f"results/paper/ompl/{env_name}.log")[variant]
+    checker = simpnet.CollisionChecker(simpnet.Robot.ur5e(), env.query_set.scene)
+    for q in range(N):
+        start, goal = env.query_set.queries[q]
+        seed = plan_seed(0, "paper", env_name, q, variant)
+        if planner == "simpnet":
+            model = simpnet.planners.find_model("simpnet", env.model_family)
+            r = simpnet.plan(start, goal, checker, "simpnet", model=str(model), time_limit=5.0, seed=seed,
+                             resolution=0.01, replan_resolutions=replan_resolutions_for(0.01),
+                             obstacles=workspaces.network_boxes(env.query_set.scene), backend="torchscript")
+        else:
+            r = simpnet.plan(start, goal, checker, "rrt-connect", time_limit=1.0, seed=seed, resolution=0.01)
+        old = log[q]
+        ok = ((old["status"] == "6") == r.success and str(int(r.stats["collision_checks"])) == old["collision checks"]
+              and (not r.success or abs(r.cost - float(old["solution length"])) < 1e-9))
+        same += ok
+        diff += not ok
+        if not ok:
+            print("DIFF", env_name, variant, q, r.status, r.cost, r.stats["collision_checks"], old)
+print(f"{same} runs identical to the stored evaluation (status, cost, collision checks), {diff} different")
