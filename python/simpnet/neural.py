@@ -27,6 +27,7 @@ from typing import Any, Callable
 import numpy as np
 
 from simpnet import _core, planners
+from simpnet.scene import box_rows
 
 __all__ = [
     "METADATA_FILE",
@@ -334,21 +335,6 @@ def load_sampler(model: str | os.PathLike | None, planner: str = "simpnet",
         return sampler
 
 
-def _network_boxes(scene: _core.Scene) -> np.ndarray:
-    """Every obstacle of ``scene`` as a box row for the network, which reads only axis-aligned
-    boxes: anything else is an error (never silently hidden from the network)."""
-    rows = []
-    for i, ob in enumerate(scene.obstacles):
-        quat = ob.get("quat_xyzw", [0.0, 0.0, 0.0, 1.0])
-        if ob["type"] != "box" or not np.allclose(np.abs(quat), [0.0, 0.0, 0.0, 1.0]):
-            raise ValueError(
-                f"obstacles: the network reads axis-aligned boxes, and obstacle {i} "
-                f"({ob.get('name')!r}) is a {'rotated box' if ob['type'] == 'box' else ob['type']}; "
-                "pass obstacles=(n, 6) boxes [cx, cy, cz, L, W, H] to say what it sees")
-        rows.append(list(ob["center"]) + list(ob["size"]))
-    return np.asarray(rows, dtype=np.float64).reshape(len(rows), 6)
-
-
 #: Suffix of the native engine's file beside a TorchScript sampler file (docs/native_format.md).
 NATIVE_SUFFIX = ".simpnet"
 
@@ -429,7 +415,8 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
         raise ValueError(f"model: expected a sampler file path, a TorchSampler or None, got "
                          f"{type(model).__name__}")
     config = _core.NeuralPlannerOptions(time_limit=time_limit, seed=seed, **options)
-    config.obstacles = _network_boxes(checker.scene) if obstacles is None else obstacles
+    config.obstacles = obstacles if obstacles is not None else box_rows(
+        checker.scene, argument="obstacles", hint="; pass obstacles=(n, 6) boxes [cx, cy, cz, L, W, H] to say what it sees")
     if _backend_for(model, planner, backend) == "native":
         native = load_native(model, planner)
         meta = SamplerMetadata(planner=native.planner, feature_kind=native.feature_kind, dof=native.dof,

@@ -9,6 +9,8 @@ import os
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from simpnet import _core
 from simpnet._atomic import atomic_write_text, read_json
 
@@ -107,6 +109,26 @@ class _SceneJson:
         parts = ", ".join(f"{n} {k}{'es' if k == 'box' and n != 1 else 's' if n != 1 else ''}"
                           for k, n in kinds.items())
         return f"<simpnet.Scene {parts or 'empty'}>"
+
+
+def box_rows(scene: Any, skip: Any = frozenset(), argument: str = "scene", hint: str = "") -> Any:
+    """(n, 6) rows ``[cx, cy, cz, L, W, H]`` of the obstacles of ``scene`` whose names are not in
+    ``skip``, in scene order: what a sampling network reads. Each must be an axis-aligned box
+    (the only shape the networks read); anything else is a ValueError naming ``argument`` and
+    the obstacle, with ``hint`` appended, never a silent omission."""
+    if not isinstance(scene, _core.Scene):
+        raise ValueError(f"{argument}: expected a simpnet.Scene, got {type(scene).__name__}")
+    rows = []
+    for i, ob in enumerate(scene.obstacles):
+        if ob.get("name") in skip:
+            continue
+        quat = ob.get("quat_xyzw", [0.0, 0.0, 0.0, 1.0])
+        if ob["type"] != "box" or not np.allclose(np.abs(quat), [0.0, 0.0, 0.0, 1.0]):
+            kind = "rotated box" if ob["type"] == "box" else ob["type"]
+            raise ValueError(f"{argument}: obstacle {i} ({ob.get('name')!r}) is a {kind}, but the "
+                             f"network reads axis-aligned boxes only{hint}")
+        rows.append(list(ob["center"]) + list(ob["size"]))
+    return np.asarray(rows, dtype=np.float64).reshape(len(rows), 6)
 
 
 def _has_bool(value: Any) -> bool:

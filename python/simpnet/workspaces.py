@@ -36,7 +36,7 @@ from simpnet.layout_facts import (FURNITURE, PAPER_UNSEEN_LAYOUT, RAISED_BOXES, 
 from simpnet.queries import (QUERY_REGION, QUERY_SET_FORMAT, QUERY_SET_VERSION,
                              QuerySet, hard_mask, is_hard,
                              query_joint_bounds, sample_queries)
-from simpnet.scene import Scene
+from simpnet.scene import Scene, box_rows
 
 __all__ = [
     "FAMILIES",
@@ -185,19 +185,7 @@ def network_boxes(scene: _core.Scene) -> np.ndarray:
     and the wall). Each of them must be an axis-aligned box, the only shape the network reads;
     anything else raises ``ValueError``.
     """
-    rows = []
-    for i, ob in enumerate(_obstacles(scene)):
-        if ob.get("name") in FURNITURE:
-            continue
-        if ob.get("type") != "box":
-            raise ValueError(f"scene: obstacle {i} ({ob.get('name')!r}) is a {ob.get('type')}, "
-                             "but the network reads only boxes")
-        quat = ob.get("quat_xyzw", [0.0, 0.0, 0.0, 1.0])
-        if not np.allclose(np.abs(quat), [0.0, 0.0, 0.0, 1.0]):
-            raise ValueError(f"scene: box {i} ({ob.get('name')!r}) is rotated, "
-                             "but the network reads only axis-aligned boxes")
-        rows.append(list(ob["center"]) + list(ob["size"]))
-    return np.asarray(rows, dtype=np.float64).reshape(len(rows), 6)
+    return box_rows(scene, skip=FURNITURE)
 
 
 
