@@ -57,21 +57,22 @@ bool python_signal_pending();
 [[noreturn]] void raise_interrupt();
 
 /// Runs `work` with the GIL released under an InterruptScope asking python_signal_pending: a
-/// Ctrl-C ends it within kInterruptPollSeconds and raises KeyboardInterrupt here (whether the
-/// work stopped with PlanInterrupted or returned early, as a stopped motion check does).
-template <class Work>
-auto interruptible(Work&& work) -> decltype(work()) {
+/// Ctrl-C ends it within kInterruptPollSeconds and `raise_error()` (which must throw; default
+/// raise_interrupt: KeyboardInterrupt) runs here with the GIL held, whether the work stopped
+/// with PlanInterrupted or returned early, as a stopped motion check does.
+template <class Work, class Raise = void (*)()>
+auto interruptible(Work&& work, Raise raise_error = &raise_interrupt) -> decltype(work()) {
   const InterruptScope scope(python_signal_pending);
   try {
     auto result = [&] {
       py::gil_scoped_release release;
       return work();
     }();
-    if (scope.fired()) raise_interrupt();
-    return result;
+    if (!scope.fired()) return result;
   } catch (const PlanInterrupted&) {
-    raise_interrupt();  // the GIL is back: release's scope has ended
   }
+  raise_error();  // the GIL is back: release's scope has ended
+  throw py::error_already_set();  // not reached: raise_error throws
 }
 
 py::array_t<double> to_numpy(const Config& v);

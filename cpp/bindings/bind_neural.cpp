@@ -231,13 +231,9 @@ lengthens the path and never makes a valid path invalid.)doc");
         const int slots = static_cast<int>(to_integer(max_obstacles, "max_obstacles", 0, kMaxSamplerObstacles));
         const NeuralPlannerOptions o = planner_options<NeuralPlannerOptions>(options, kwargs);
         PythonSampler backend(sampler, parse_feature_kind(feature_kind), slots);
-        const InterruptScope interrupt(python_signal_pending);
-        try {
-          py::gil_scoped_release release;
-          return plan_neural(checker, s, g, backend, o);
-        } catch (const PlanInterrupted&) {
-          backend.rethrow_interrupt();  // the GIL is back: release's scope has ended
-        }
+        // A sampler's own KeyboardInterrupt/SystemExit is raised again, else the signal's.
+        return interruptible([&] { return plan_neural(checker, s, g, backend, o); },
+                             [&] { backend.rethrow_interrupt(); });
       },
       py::arg("checker"), py::arg("start"), py::arg("goal"), py::arg("sampler"),
       py::arg("options") = py::none(), py::kw_only(), py::arg("feature_kind") = "full",
