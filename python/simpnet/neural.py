@@ -317,22 +317,33 @@ def default_model_path(planner: str) -> Path:
     return path
 
 
+def _model_file(model: str | os.PathLike | None, planner: str) -> Path:
+    """The sampler file ``model`` names, or the planner's shipped one for None."""
+    return default_model_path(planner) if model is None else Path(model)
+
+
+def _cached(cache: dict, path: Path, variant: str, load: Callable[[], Any], missing: str,
+            hint: str = "") -> Any:
+    """``load()`` once per (file, its mtime and size, ``variant``), under one lock: a changed
+    file is loaded again. FileNotFoundError saying ``missing`` (and ``hint``) when the file is
+    not there."""
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise FileNotFoundError(f"model: {missing} at {str(path)!r}{hint}") from None
+    key = (str(path.resolve()), st.st_mtime_ns, st.st_size, variant)
+    with _CACHE_LOCK:
+        if key not in cache:
+            cache[key] = load()
+        return cache[key]
+
+
 def load_sampler(model: str | os.PathLike | None, planner: str = "simpnet",
                  device: str = "cpu") -> TorchSampler:
     """A TorchSampler for a file (None: the planner's shipped model), loaded once per file and
     device and cached (thread-safe; a changed file is reloaded)."""
-    path = default_model_path(planner) if model is None else Path(model)
-    try:
-        st = path.stat()
-    except FileNotFoundError:
-        raise FileNotFoundError(f"model: no sampler file at {str(path)!r}") from None
-    key = (str(path.resolve()), st.st_mtime_ns, st.st_size, str(device))
-    with _CACHE_LOCK:
-        sampler = _CACHE.get(key)
-        if sampler is None:
-            sampler = TorchSampler(path, device)
-            _CACHE[key] = sampler
-        return sampler
+    path = _model_file(model, planner)
+    return _cached(_CACHE, path, str(device), lambda: TorchSampler(path, device), "no sampler file")
 
 
 #: Suffix of the native engine's file beside a TorchScript sampler file (docs/native_format.md).
@@ -347,25 +358,16 @@ def native_path(path: str | os.PathLike) -> Path:
 #: Sampler backends of plan_neural: the core's native engine (the .simpnet file beside the
 #: TorchScript file; no Python, no GIL) and the TorchScript module called back from C++.
 BACKENDS = ("native", "torchscript")
-_NATIVE_CACHE: dict[tuple[str, int, int], _core.NativeSampler] = {}
+_NATIVE_CACHE: dict[tuple[str, int, int, str], _core.NativeSampler] = {}
 
 
 def load_native(model: str | os.PathLike | None, planner: str = "simpnet") -> _core.NativeSampler:
     """The native sampler that goes with sampler file ``model`` (None: the planner's shipped
     model): ``<model>.simpnet`` beside it, loaded once and cached (a changed file is reloaded).
     FileNotFoundError when there is none."""
-    path = native_path(default_model_path(planner) if model is None else Path(model))
-    try:
-        st = path.stat()
-    except FileNotFoundError:
-        raise FileNotFoundError(f"model: no native sampler file at {str(path)!r} "
-                                "(simpnet native MODEL.pt writes it)") from None
-    key = (str(path.resolve()), st.st_mtime_ns, st.st_size)
-    with _CACHE_LOCK:
-        sampler = _NATIVE_CACHE.get(key)
-        if sampler is None:
-            sampler = _NATIVE_CACHE[key] = _core.NativeSampler(str(path))
-        return sampler
+    path = native_path(_model_file(model, planner))
+    return _cached(_NATIVE_CACHE, path, "", lambda: _core.NativeSampler(str(path)),
+                   "no native sampler file", " (simpnet native MODEL.pt writes it)")
 
 
 def _backend_for(model: Any, planner: str, backend: str | None) -> str:
@@ -378,7 +380,7 @@ def _backend_for(model: Any, planner: str, backend: str | None) -> str:
     if backend is not None:
         return backend
     try:
-        path = default_model_path(planner) if model is None else Path(model)
+        path = _model_file(model, planner)
     except FileNotFoundError:
         return "torchscript"  # let load_sampler report the missing model
     return "native" if native_path(path).is_file() else "torchscript"
