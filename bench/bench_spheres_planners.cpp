@@ -1,6 +1,9 @@
 // RRTConnect (plan_classical, 1 s limit, no simplification, resolution 0.05 rad) on both
-// collision backends, the same queries for each: the SPEC's complex workspace with random
-// start/goal pairs, and MotionBenchMaker-like scenes (mbm_like_scenes.h), one query per scene.
+// collision backends, the same queries for each: the SPEC's complex workspace with start/goal
+// pairs drawn by the SPEC's query rule (section 6, simpnet.queries.sample_queries: shoulder_lift
+// in [-pi, 0], the tool point in the query region over the table; uniform joint states also
+// land under the table, a pocket no path leaves), and MotionBenchMaker-like scenes
+// (mbm_like_scenes.h), one uniform query per scene.
 // Writes median/p90 plan time, solved share and the check counts as JSON.
 //   bench_spheres_planners [--queries N] [--out FILE]
 #include <simpnet/simpnet.h>
@@ -32,12 +35,22 @@ Config random_config(const simpnet::Robot& robot, std::mt19937& rng) {
   return q;
 }
 
-/// A start and goal valid under both backends and not joined by a straight free motion.
-bool make_query(const simpnet::Robot& robot, const simpnet::Scene& scene, std::mt19937& rng, Query& out) {
+/// The SPEC's query rule (simpnet.queries: QUERY_REGION and UR5E_QUERY_SHOULDER_LIFT).
+bool spec_query_state(const simpnet::Robot& robot, const Config& q) {
+  const Eigen::Vector3d p = robot.ee_position(q);
+  return q[1] <= 0.0 && p.x() >= 0.1 && p.x() <= 1.0 && p.y() >= -1.0 && p.y() <= 1.0 &&
+         p.z() >= 0.1 && p.z() <= 1.0;
+}
+
+/// A start and goal valid under both backends and not joined by a straight free motion; with
+/// `spec_rule`, both satisfy spec_query_state.
+bool make_query(const simpnet::Robot& robot, const simpnet::Scene& scene, std::mt19937& rng, Query& out,
+                bool spec_rule = false) {
   const simpnet::CollisionChecker fcl(robot, scene, "fcl"), spheres(robot, scene, "spheres");
   auto sample = [&](Config& q) {
-    for (int attempt = 0; attempt < 2000; ++attempt) {
+    for (int attempt = 0; attempt < 20000; ++attempt) {
       q = random_config(robot, rng);
+      if (spec_rule && !spec_query_state(robot, q)) continue;
       if (spheres.is_valid(q) && fcl.is_valid(q)) return true;
     }
     return false;
@@ -107,7 +120,7 @@ int main(int argc, char** argv) {
   const simpnet::Scene complex = simpnet::bench::complex_workspace();
   for (int i = 0; static_cast<int>(families[0].second.size()) < n && i < 10 * n; ++i) {
     Query q;
-    if (make_query(robot, complex, rng, q)) families[0].second.push_back(q);
+    if (make_query(robot, complex, rng, q, true)) families[0].second.push_back(q);
   }
   for (unsigned seed = 1; static_cast<int>(families[1].second.size()) < n && seed < 10u * n; ++seed) {
     Query q;

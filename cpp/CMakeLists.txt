@@ -8,6 +8,7 @@ add_library(simpnet_core
   src/shape.cpp
   src/collision_checker.cpp
   src/fcl_backend.cpp
+  src/separation.cpp
   src/sphere_model.cpp
   src/sphere_backend.cpp
   src/sphere_kernels.cpp

@@ -29,6 +29,12 @@ class CollisionBackend {
   /// Whether posed state `i` touches no obstacle / no non-skipped link pair.
   virtual bool scene_free(BackendScratch& scratch, int i) const = 0;
   virtual bool self_free(BackendScratch& scratch, int i) const = 0;
+  /// The posed states (bit i: state i of `count`) that scene_free and self_free must decide;
+  /// every other one is valid. A backend with a cheap conservative screen of the whole batch
+  /// overrides this; the default sends every state to the full tests.
+  virtual unsigned suspects(BackendScratch& /*scratch*/, int count) const {
+    return count >= 32 ? ~0u : (1u << count) - 1;
+  }
 };
 
 /// The exact backend: FCL against the URDF primitives, with a dynamic AABB tree broadphase.

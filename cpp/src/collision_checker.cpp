@@ -78,10 +78,11 @@ struct CollisionChecker::Impl {
     return true;
   }
 
-  /// State i of the posed batch: counted, then obstacles, then self.
-  bool posed_valid(Context& c, int i) const {
+  /// State i of the posed batch: counted, then obstacles, then self (only when `suspect`: the
+  /// backend's screen of the batch cleared the others).
+  bool posed_valid(Context& c, int i, bool suspect = true) const {
     state_checks.fetch_add(1, std::memory_order_relaxed);
-    return backend->scene_free(*c.backend, i) && backend->self_free(*c.backend, i);
+    return !suspect || (backend->scene_free(*c.backend, i) && backend->self_free(*c.backend, i));
   }
 
   bool valid(Context& c, const double* q) const {
@@ -104,8 +105,9 @@ struct CollisionChecker::Impl {
       for (int j = 0; j < dof; ++j) q[j] = a[j] + t * (b[j] - a[j]);
     }
     backend->pose(*c.backend, c.states.data(), count);
+    const unsigned suspects = backend->suspects(*c.backend, count);
     for (int i = 0; i < count; ++i)
-      if (!posed_valid(c, i)) return false;
+      if (!posed_valid(c, i, (suspects >> i) & 1u)) return false;
     return true;
   }
 
@@ -204,8 +206,10 @@ std::vector<bool> CollisionChecker::is_valid_batch(const RowMatrix& qs) const {
     for (int i = 0; i < count; ++i)
       std::copy(qs.row(rows[i]).data(), qs.row(rows[i]).data() + dof,
                 context->states.data() + static_cast<std::size_t>(i) * dof);
-    if (count > 0) impl.backend->pose(*context->backend, context->states.data(), count);
-    for (int i = 0; i < count; ++i) out[rows[i]] = impl.posed_valid(*context, i);
+    if (count == 0) return;
+    impl.backend->pose(*context->backend, context->states.data(), count);
+    const unsigned suspects = impl.backend->suspects(*context->backend, count);
+    for (int i = 0; i < count; ++i) out[rows[i]] = impl.posed_valid(*context, i, (suspects >> i) & 1u);
     rows.clear();
   };
   for (Eigen::Index r = 0; r < qs.rows(); ++r) {

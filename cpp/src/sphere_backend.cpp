@@ -9,6 +9,7 @@
 #include "collision_backend.h"
 #include "fcl_shapes.h"
 #include "robot_impl.h"
+#include "separation.h"
 #include "simpnet/sphere_model.h"
 #include "sphere_kernels.h"
 
@@ -213,18 +214,23 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
 }
 
 /// Scratch of one check: the posed spheres, the batch's states and, for the exact
-/// confirmations, the link frames of one state and the robot's FCL primitives.
+/// confirmations, the link frames of one state, the robot primitives' bounds in it and their
+/// FCL objects (posed only when a filter cannot decide).
 struct SphereScratch : BackendScratch {
   spheres::Posed posed;
   std::vector<double> states;  ///< kBatch x dof, as posed
   std::vector<Eigen::Isometry3d> frames;
-  int frames_of = -1;  ///< the state `frames` hold, -1: none
+  int frames_of = -1;  ///< the state `frames` and `bounds` hold, -1: none
+  std::vector<PrimitiveBound> bounds;                          ///< per robot primitive
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> parts;  ///< per robot primitive
+  /// Per primitive, for the state frames_of: bit 0 `bounds`, bit 1 `parts` posed.
+  std::vector<unsigned char> posed_flags;
 };
 
-/// The sphere cover decides every free state and pair; a contact it reports is confirmed by
-/// FCL on the exact primitives (link vs obstacle, link vs link), so the backend answers as FCL
-/// does while FCL runs only where the spheres touch.
+/// The sphere cover decides every free state and pair; a contact it reports is confirmed on
+/// the exact primitives (link vs obstacle, link vs link): first the separation filters, then
+/// FCL where they cannot decide. So the backend answers as FCL does while GJK runs only where
+/// the spheres touch and no filter proves the primitives apart.
 class SphereBackend final : public CollisionBackend {
  public:
   SphereBackend(const Robot& robot, const Scene& scene)
@@ -233,11 +239,15 @@ class SphereBackend final : public CollisionBackend {
       auto object = std::make_unique<fcl::CollisionObjectd>(make_geometry(o));
       object->setTransform(o.orientation.toRotationMatrix(), o.center);
       object->computeAABB();
+      scene_bounds_.push_back(transformed(local_bound(*object->collisionGeometry()), o.pose()));
       scene_objects_.push_back(std::move(object));
     }
     const auto& prims = robot_.impl().primitives;
     link_parts_.resize(model_.links);
-    for (std::size_t p = 0; p < prims.size(); ++p) link_parts_[prims[p].link].push_back(static_cast<int>(p));
+    for (std::size_t p = 0; p < prims.size(); ++p) {
+      link_parts_[prims[p].link].push_back(static_cast<int>(p));
+      part_bounds_.push_back(transformed(local_bound(*prims[p].geometry), prims[p].origin));
+    }
   }
 
   int batch_width() const override { return spheres::kBatch; }
@@ -249,6 +259,8 @@ class SphereBackend final : public CollisionBackend {
     scratch->frames.resize(model_.links);
     for (const auto& prim : robot_.impl().primitives)
       scratch->parts.push_back(std::make_unique<fcl::CollisionObjectd>(prim.geometry));
+    scratch->bounds.resize(scratch->parts.size());
+    scratch->posed_flags.assign(scratch->parts.size(), 0);
     return scratch;
   }
 
@@ -263,6 +275,12 @@ class SphereBackend final : public CollisionBackend {
     auto& c = static_cast<SphereScratch&>(scratch);
     Query query{this, &c};
     return spheres::scene_free(model_, obstacles_, c.posed, i, query.confirm());
+  }
+
+  unsigned suspects(BackendScratch& scratch, int count) const override {
+    auto& c = static_cast<SphereScratch&>(scratch);
+    if (count == 1) return 1;  // one state: the per-state tests are as cheap as the screen
+    return spheres::suspects(model_, obstacles_, c.posed, count);
   }
 
   bool self_free(BackendScratch& scratch, int i) const override {
@@ -285,39 +303,63 @@ class SphereBackend final : public CollisionBackend {
     }
   };
 
-  /// Poses link l's FCL primitives for state i (the state's link frames computed once).
-  void pose_parts(SphereScratch& c, int i, int l) const {
-    if (c.frames_of != i) {
-      robot_.link_frames(c.states.data() + static_cast<std::size_t>(i) * model_.dof, c.frames.data());
-      c.frames_of = i;
+  /// Link frames of state i (computed once per state; the primitives' bounds and FCL objects
+  /// are then posed on first use).
+  void pose_state(SphereScratch& c, int i) const {
+    if (c.frames_of == i) return;
+    robot_.link_frames(c.states.data() + static_cast<std::size_t>(i) * model_.dof, c.frames.data());
+    std::fill(c.posed_flags.begin(), c.posed_flags.end(), 0);
+    c.frames_of = i;
+  }
+
+  /// Primitive p's bound, posed for the state pose_state() last took.
+  const PrimitiveBound& bound(SphereScratch& c, int p) const {
+    if (!(c.posed_flags[p] & 1)) {
+      c.bounds[p] = transformed(part_bounds_[p], c.frames[robot_.impl().primitives[p].link]);
+      c.posed_flags[p] |= 1;
     }
-    const auto& prims = robot_.impl().primitives;
-    for (int p : link_parts_[l]) {
-      const Eigen::Isometry3d pose = c.frames[l] * prims[p].origin;
+    return c.bounds[p];
+  }
+
+  /// Primitive p's FCL object, posed for the state pose_state() last took.
+  const fcl::CollisionObjectd& part(SphereScratch& c, int p) const {
+    if (!(c.posed_flags[p] & 2)) {
+      const auto& prim = robot_.impl().primitives[p];
+      const Eigen::Isometry3d pose = c.frames[prim.link] * prim.origin;
       c.parts[p]->setTransform(pose.linear(), pose.translation());
       c.parts[p]->computeAABB();
+      c.posed_flags[p] |= 2;
     }
+    return *c.parts[p];
+  }
+
+  /// Whether primitives touch exactly. GJK may differ on a grazing contact (< 1 um deep) with
+  /// the argument order, and the FCL backend's broadphase passes either; a contact either order
+  /// sees counts.
+  static bool touch(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+    return objects_touch(a, b) || objects_touch(b, a);
   }
 
   static bool scene_contact(void* context, int i, int l, int obstacle) {
     auto& q = *static_cast<Query*>(context);
-    q.backend->pose_parts(*q.scratch, i, l);
-    const auto& o = *q.backend->scene_objects_[obstacle];
-    // Both argument orders: GJK may differ on a grazing contact (< 1 um deep) with the order,
-    // and the FCL backend's broadphase passes either; a contact either order sees counts.
-    for (int p : q.backend->link_parts_[l])
-      if (objects_touch(*q.scratch->parts[p], o) || objects_touch(o, *q.scratch->parts[p])) return true;
+    const SphereBackend& self = *q.backend;
+    SphereScratch& c = *q.scratch;
+    self.pose_state(c, i);
+    for (int p : self.link_parts_[l])
+      if (may_touch(self.bound(c, p), self.scene_bounds_[obstacle]) &&
+          touch(self.part(c, p), *self.scene_objects_[obstacle]))
+        return true;
     return false;
   }
 
   static bool self_contact(void* context, int i, int a, int b) {
     auto& q = *static_cast<Query*>(context);
-    q.backend->pose_parts(*q.scratch, i, a);
-    q.backend->pose_parts(*q.scratch, i, b);
-    for (int pa : q.backend->link_parts_[a])
-      for (int pb : q.backend->link_parts_[b])
-        if (objects_touch(*q.scratch->parts[pa], *q.scratch->parts[pb]) ||
-            objects_touch(*q.scratch->parts[pb], *q.scratch->parts[pa]))
+    const SphereBackend& self = *q.backend;
+    SphereScratch& c = *q.scratch;
+    self.pose_state(c, i);
+    for (int pa : self.link_parts_[a])
+      for (int pb : self.link_parts_[b])
+        if (may_touch(self.bound(c, pa), self.bound(c, pb)) && touch(self.part(c, pa), self.part(c, pb)))
           return true;
     return false;
   }
@@ -326,7 +368,9 @@ class SphereBackend final : public CollisionBackend {
   spheres::Model model_;
   spheres::Obstacles obstacles_;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> scene_objects_;  ///< scene order
+  std::vector<PrimitiveBound> scene_bounds_;  ///< scene order, world frame
   std::vector<std::vector<int>> link_parts_;  ///< per link: its robot primitives
+  std::vector<PrimitiveBound> part_bounds_;   ///< per robot primitive, link frame
 };
 
 }  // namespace

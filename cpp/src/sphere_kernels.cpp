@@ -8,6 +8,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
 namespace simpnet::detail::spheres {
 namespace {
 
@@ -43,15 +47,16 @@ struct Frames {
 };
 
 /// Points [first, last) of `local` (3 per point, link frame) in the world frame of each lane:
-/// point s of lane k at x[k * n + s].
+/// point s of lane k at x[s * kBatch + k]. All W lanes are written (lanes past the batch's
+/// count hold a copy of its last state).
 template <int W>
-void place(const Frames<W>& F, int count, const std::vector<double>& local, int first, int last,
-           int n, std::vector<float>& x, std::vector<float>& y, std::vector<float>& z) {
+void place(const Frames<W>& F, const std::vector<double>& local, int first, int last,
+           std::vector<float>& x, std::vector<float>& y, std::vector<float>& z) {
   const auto& f = F.f;
   for (int s = first; s < last; ++s) {
     const double* c = &local[3 * s];
-    for (int k = 0; k < count; ++k) {
-      const int at = k * n + s;
+    for (int k = 0; k < W; ++k) {
+      const int at = s * kBatch + k;
       x[at] = static_cast<float>(f[0][k] * c[0] + f[1][k] * c[1] + f[2][k] * c[2] + f[9][k]);
       y[at] = static_cast<float>(f[3][k] * c[0] + f[4][k] * c[1] + f[5][k] * c[2] + f[10][k]);
       z[at] = static_cast<float>(f[6][k] * c[0] + f[7][k] * c[1] + f[8][k] * c[2] + f[11][k]);
@@ -60,18 +65,17 @@ void place(const Frames<W>& F, int count, const std::vector<double>& local, int 
 }
 
 template <int W>
-void emit(const Model& m, int link, const Frames<W>& F, int count, Posed& out) {
+void emit(const Model& m, int link, const Frames<W>& F, Posed& out) {
   const double* b = &m.bound_local[3 * link];
-  for (int k = 0; k < count; ++k) {
+  for (int k = 0; k < W; ++k) {
     const auto& f = F.f;
-    const int at = k * m.links + link;
+    const int at = link * kBatch + k;
     out.lx[at] = static_cast<float>(f[0][k] * b[0] + f[1][k] * b[1] + f[2][k] * b[2] + f[9][k]);
     out.ly[at] = static_cast<float>(f[3][k] * b[0] + f[4][k] * b[1] + f[5][k] * b[2] + f[10][k]);
     out.lz[at] = static_cast<float>(f[6][k] * b[0] + f[7][k] * b[1] + f[8][k] * b[2] + f[11][k]);
   }
-  place(F, count, m.local, m.first[link], m.first[link + 1], m.spheres(), out.x, out.y, out.z);
-  place(F, count, m.inner_local, m.inner_first[link], m.inner_first[link + 1], m.inner(), out.ix,
-        out.iy, out.iz);
+  place(F, m.local, m.first[link], m.first[link + 1], out.x, out.y, out.z);
+  place(F, m.inner_local, m.inner_first[link], m.inner_first[link + 1], out.ix, out.iy, out.iz);
 }
 
 template <int W>
@@ -79,7 +83,7 @@ void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
   Frames<W> F;
   for (int e = 0; e < 12; ++e)
     for (int k = 0; k < W; ++k) F.f[e][k] = (e == 0 || e == 4 || e == 8) ? 1.0 : 0.0;
-  emit(m, 0, F, count, out);
+  emit(m, 0, F, out);
   double q[W] = {}, s[W] = {}, c[W] = {};
   double M[12][W];
   for (std::size_t seg_index = 0; seg_index < m.segments.size(); ++seg_index) {
@@ -118,7 +122,7 @@ void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
                         F.f[3 * r + 2][k] * M[11][k] + F.f[9 + r][k];
     }
     F = G;
-    emit(m, static_cast<int>(seg_index) + 1, F, count, out);
+    emit(m, static_cast<int>(seg_index) + 1, F, out);
   }
 }
 
@@ -155,7 +159,7 @@ template <typename Touch>
 bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vector<int>& hits,
                   float r_bound, const std::vector<int>& index, const Confirm& confirm,
                   Touch touch) {
-  const int at = i * m.links + l;
+  const int at = l * kBatch + i;
   const float bx = p.lx[at], by = p.ly[at], bz = p.lz[at];
   int any = 0;
   for (int k = 0; k < n; ++k) {
@@ -163,15 +167,13 @@ bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vect
     any |= hits[k];
   }
   if (!any) return false;
-  const int S = m.spheres();
   for (int k = 0; k < n; ++k) {
     if (!hits[k]) continue;
     for (int s = m.first[l]; s < m.first[l + 1]; ++s)
-      if (touch(k, p.x[i * S + s], p.y[i * S + s], p.z[i * S + s], m.radius[s])) {
+      if (touch(k, p.x[s * kBatch + i], p.y[s * kBatch + i], p.z[s * kBatch + i], m.radius[s])) {
         if (!confirm.scene) return true;
-        const int I = m.inner();
         for (int t = m.inner_first[l]; t < m.inner_first[l + 1]; ++t)
-          if (touch(k, p.ix[i * I + t], p.iy[i * I + t], p.iz[i * I + t], m.inner_radius[t]))
+          if (touch(k, p.ix[t * kBatch + i], p.iy[t * kBatch + i], p.iz[t * kBatch + i], m.inner_radius[t]))
             return true;  // certain
         if (confirm.scene(confirm.context, i, l, index[k])) return true;
         break;  // denied: the next obstacle
@@ -186,10 +188,49 @@ inline bool spheres_touch(float ax, float ay, float az, float ar, float bx, floa
   return dx * dx + dy * dy + dz * dz <= reach * reach;
 }
 
+/// Bit k of the result: hit[k] != 0 (hit holds 0 or -1 per lane).
+inline unsigned pack(const int* hit) {
+#if defined(__AVX__)
+  static_assert(kBatch == 8, "one 256-bit vector of lanes");
+  return static_cast<unsigned>(
+      _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(hit)))));
+#else
+  unsigned mask = 0;
+  for (int k = 0; k < kBatch; ++k) mask |= static_cast<unsigned>(hit[k] != 0) << k;
+  return mask;
+#endif
+}
+
+/// Bit k set when lane k's point (x[k], y[k], z[k]) with radius r touches: `touch` runs on all
+/// kBatch lanes in one vectorised loop, then the verdicts are packed.
+template <typename Touch>
+inline unsigned lanes_touching(const float* x, const float* y, const float* z, float r, Touch touch) {
+  alignas(32) int hit[kBatch];
+  for (int k = 0; k < kBatch; ++k) hit[k] = -static_cast<int>(touch(x[k], y[k], z[k], r));
+  return pack(hit);
+}
+
+/// The lanes of `open` in which a sphere of link l touches one of the n obstacles of one type
+/// (padding entries, index < 0, skipped): per obstacle the link's bound first, then its spheres.
+template <typename Touch>
+unsigned link_lanes(const Model& m, const Posed& p, int l, int n, const std::vector<int>& index,
+                    unsigned open, Touch touch) {
+  unsigned bad = 0;
+  const int at = l * kBatch;
+  for (int k = 0; k < n && (open & ~bad); ++k) {
+    if (index[k] < 0) continue;
+    const auto t = [&touch, k](float x, float y, float z, float r) { return touch(k, x, y, z, r); };
+    const unsigned near = lanes_touching(&p.lx[at], &p.ly[at], &p.lz[at], m.bound_radius[l], t) & open & ~bad;
+    for (int s = m.first[l]; s < m.first[l + 1] && near & ~bad; ++s)
+      bad |= lanes_touching(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], t) & near;
+  }
+  return bad;
+}
+
 }  // namespace
 
 void Posed::resize(const Model& m, const Obstacles& o) {
-  const std::size_t n = static_cast<std::size_t>(kBatch) * m.spheres();
+  const std::size_t n = static_cast<std::size_t>(kBatch) * m.spheres();  // lane-major
   const std::size_t l = static_cast<std::size_t>(kBatch) * m.links;
   x.assign(n, 0.f), y.assign(n, 0.f), z.assign(n, 0.f);
   lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
@@ -223,28 +264,26 @@ bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confi
 }
 
 bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm) {
-  const int S = m.spheres(), L = m.links;
   for (std::size_t pair = 0; pair < m.pair_a.size(); ++pair) {
     const int a = m.pair_a[pair], b = m.pair_b[pair];
-    const int la = i * L + a, lb = i * L + b;
+    const int la = a * kBatch + i, lb = b * kBatch + i;
     if (!spheres_touch(p.lx[la], p.ly[la], p.lz[la], m.bound_radius[a], p.lx[lb], p.ly[lb],
                        p.lz[lb], m.bound_radius[b]))
       continue;
     bool touch = false;
     for (int sa = m.first[a]; sa < m.first[a + 1] && !touch; ++sa) {
-      const int ka = i * S + sa;
+      const int ka = sa * kBatch + i;
       for (int sb = m.first[b]; sb < m.first[b + 1] && !touch; ++sb) {
-        const int kb = i * S + sb;
+        const int kb = sb * kBatch + i;
         touch = spheres_touch(p.x[ka], p.y[ka], p.z[ka], m.radius[sa], p.x[kb], p.y[kb], p.z[kb],
                               m.radius[sb]);
       }
     }
     if (!touch) continue;
     if (!confirm.self) return false;
-    const int I = m.inner();
     for (int ta = m.inner_first[a]; ta < m.inner_first[a + 1]; ++ta)
       for (int tb = m.inner_first[b]; tb < m.inner_first[b + 1]; ++tb) {
-        const int ka = i * I + ta, kb = i * I + tb;
+        const int ka = ta * kBatch + i, kb = tb * kBatch + i;
         if (spheres_touch(p.ix[ka], p.iy[ka], p.iz[ka], m.inner_radius[ta], p.ix[kb], p.iy[kb],
                           p.iz[kb], m.inner_radius[tb]))
           return false;  // certain
@@ -252,6 +291,42 @@ bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm) {
     if (confirm.self(confirm.context, i, a, b)) return false;
   }
   return true;
+}
+
+unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count) {
+  const unsigned all = (1u << count) - 1;  // count <= kBatch < 32
+  if (m.static_scene_hit) return all;
+  const auto box = [&o](int k, float x, float y, float z, float r) { return box_touch(o, k, x, y, z, r * r); };
+  const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_touch(o, k, x, y, z, r * r); };
+  const auto ball = [&o](int k, float x, float y, float z, float r) { return ball_touch(o, k, x, y, z, r); };
+  unsigned bad = 0;
+  for (int l = 0; l < m.links && bad != all; ++l) {
+    if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
+    bad |= link_lanes(m, p, l, o.boxes(), o.box_index, all & ~bad, box);
+    bad |= link_lanes(m, p, l, o.cylinders(), o.cylinder_index, all & ~bad, cylinder);
+    bad |= link_lanes(m, p, l, o.spheres(), o.sphere_index, all & ~bad, ball);
+  }
+  for (std::size_t pair = 0; pair < m.pair_a.size() && bad != all; ++pair) {
+    const int a = m.pair_a[pair], b = m.pair_b[pair];
+    const float ra = m.bound_radius[a], rb = m.bound_radius[b];
+    const int la = a * kBatch, lb = b * kBatch;
+    alignas(32) int hit[kBatch];
+    for (int k = 0; k < kBatch; ++k)
+      hit[k] = -static_cast<int>(spheres_touch(p.lx[la + k], p.ly[la + k], p.lz[la + k], ra,
+                                               p.lx[lb + k], p.ly[lb + k], p.lz[lb + k], rb));
+    unsigned near = pack(hit) & all & ~bad;
+    for (int sa = m.first[a]; sa < m.first[a + 1] && near; ++sa)
+      for (int sb = m.first[b]; sb < m.first[b + 1] && near; ++sb) {
+        const int ka = sa * kBatch, kb = sb * kBatch;
+        for (int k = 0; k < kBatch; ++k)
+          hit[k] = -static_cast<int>(spheres_touch(p.x[ka + k], p.y[ka + k], p.z[ka + k], m.radius[sa],
+                                                   p.x[kb + k], p.y[kb + k], p.z[kb + k], m.radius[sb]));
+        const unsigned touching = pack(hit) & near;
+        bad |= touching;
+        near &= ~touching;
+      }
+  }
+  return bad & all;
 }
 
 }  // namespace simpnet::detail::spheres

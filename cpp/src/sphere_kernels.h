@@ -66,7 +66,9 @@ struct Obstacles {
   int spheres() const { return static_cast<int>(sx.size()); }
 };
 
-/// Sphere and link-bound centres of a posed batch, world frame: x[i * spheres + s] for state i.
+/// Sphere and link-bound centres of a posed batch, world frame, lane-major: x[s * kBatch + i]
+/// for sphere s of state i (lx[l * kBatch + i] for link l's bound), so that one sphere of every
+/// state of a batch sits in one vector.
 struct Posed {
   std::vector<float> x, y, z;     ///< kBatch x spheres
   std::vector<float> lx, ly, lz;  ///< kBatch x links (the link bounds)
@@ -91,5 +93,10 @@ void pose(const Model& m, const double* states, int count, Posed& out);
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm);
 /// Whether posed state i has no touching sphere pair on the checked link pairs.
 bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm);
+/// The states of the posed batch (bit i: state i of `count`) in which some sphere touches an
+/// obstacle or a sphere of a checked link pair: one pass over the whole batch, every test
+/// vectorised across its states. A state whose bit is clear is valid (the cover is
+/// conservative); one whose bit is set is decided by scene_free and self_free.
+unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count);
 
 }  // namespace simpnet::detail::spheres

@@ -208,19 +208,28 @@ TEST(SphereBackend, KnownStatesAndNearMisses) {
   EXPECT_FALSE(CollisionChecker(ur5e(), Scene(), "spheres").is_valid(out));
 }
 
-TEST(SphereBackend, MotionsAgreeWithFclWhereFclSaysColliding) {
+TEST(SphereBackend, MotionsAndBatchesAgreeWithFcl) {
+  // The motion's batch screen (8 states at once) clears states only when no sphere touches, and
+  // the contacts it flags are decided exactly: every motion and batch verdict is FCL's.
   std::mt19937 rng(21);
-  const Scene scene = bench::complex_workspace();
-  const CollisionChecker fcl(ur5e(), scene, "fcl"), spheres(ur5e(), scene, "spheres");
-  int free_both = 0;
-  for (int i = 0; i < 300; ++i) {
-    const Config a = random_config(rng, ur5e()), b = random_config(rng, ur5e());
-    const Config c = a + 0.1 * (b - a);
-    const bool fast = spheres.check_motion(a, c, 0.01), exact = fcl.check_motion(a, c, 0.01);
-    EXPECT_FALSE(fast && !exact) << a.transpose() << " -> " << c.transpose();
-    free_both += fast && exact;
+  std::vector<Scene> scenes{bench::complex_workspace(), random_scene(rng, 20), random_scene(rng, 25)};
+  for (const Scene& scene : scenes) {
+    const CollisionChecker fcl(ur5e(), scene, "fcl"), spheres(ur5e(), scene, "spheres");
+    int free_both = 0, colliding_both = 0;
+    for (int i = 0; i < 300; ++i) {
+      const Config a = random_config(rng, ur5e()), b = random_config(rng, ur5e());
+      const Config c = a + 0.1 * (b - a);
+      const bool fast = spheres.check_motion(a, c, 0.01), exact = fcl.check_motion(a, c, 0.01);
+      EXPECT_EQ(fast, exact) << a.transpose() << " -> " << c.transpose();
+      free_both += fast && exact;
+      colliding_both += !fast && !exact;
+    }
+    EXPECT_GT(free_both, 10);
+    EXPECT_GT(colliding_both, 10);
+    RowMatrix qs(203, 6);  // not a multiple of the batch width
+    for (int i = 0; i < qs.rows(); ++i) qs.row(i) = random_config(rng, ur5e()).transpose();
+    EXPECT_EQ(spheres.is_valid_batch(qs), fcl.is_valid_batch(qs));
   }
-  EXPECT_GT(free_both, 10);
 }
 
 TEST(SphereBackend, CountersMatchTheStatesOfAFreeMotion) {
@@ -277,7 +286,8 @@ TEST(SphereBackend, UnknownBackendIsRejectedByName) {
     EXPECT_NE(std::string(e.what()).find("backend"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("bullet"), std::string::npos);
   }
-  EXPECT_EQ(CollisionChecker(ur5e(), Scene()).backend(), "fcl");
+  EXPECT_EQ(CollisionChecker(ur5e(), Scene()).backend(), "spheres");  // the default
+  EXPECT_EQ(CollisionChecker(ur5e(), Scene(), "fcl").backend(), "fcl");
   EXPECT_EQ(CollisionChecker(ur5e(), Scene(), "spheres").backend(), "spheres");
 }
 

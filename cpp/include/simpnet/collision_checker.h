@@ -18,10 +18,13 @@ struct CheckCounters {
 /// A state is valid when it is inside the robot's planning bounds, no link primitive touches
 /// an obstacle, and no pair of links outside Robot::self_collision_skip() touches.
 ///
-/// Backends: "fcl" is exact against the URDF primitives (FCL narrow phase, AABB-tree
-/// broadphase). "spheres" tests the robot's collision spheres (sphere_model.h, a conservative
-/// cover: it never calls a colliding state valid, and rejects some states that only the cover
-/// touches) against the obstacles in float32 SIMD kernels, batching the states of a motion.
+/// Backends, with the same verdicts: "fcl" tests the URDF primitives with FCL (AABB-tree
+/// broadphase, separation filters, GJK). "spheres" (the default) tests the robot's collision
+/// spheres (sphere_model.h, a conservative cover) against the obstacles in float32 SIMD kernels,
+/// screening the states of a motion 8 at a time; every state and link pair the cover clears is
+/// free, and a contact the cover reports counts only when the primitives really touch (inner
+/// spheres make it certain, or the separation filters and FCL decide it). So it answers as
+/// "fcl" does, several times faster (README, "Collision backends").
 ///
 /// Thread safety: every method may be called from several threads at once. Each call borrows
 /// a per-thread scratch context from a pool, so after warm-up a state check allocates nothing.
@@ -32,8 +35,8 @@ struct CheckCounters {
 /// batch-width equal parts of the segment).
 class CollisionChecker {
  public:
-  /// `backend` is "fcl" or "spheres"; anything else throws std::invalid_argument naming it.
-  CollisionChecker(const Robot& robot, const Scene& scene, const std::string& backend = "fcl");
+  /// `backend` is "spheres" or "fcl"; anything else throws std::invalid_argument naming it.
+  CollisionChecker(const Robot& robot, const Scene& scene, const std::string& backend = "spheres");
   ~CollisionChecker();
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
