@@ -216,14 +216,16 @@ def show(path_file: Optional[Path] = typer.Argument(None, help="A path file: pla
          seed: int = typer.Option(1000, help="Workspace seed when no --scene."),
          planner: Optional[str] = typer.Option(None, help="Which plan of a demo.json."),
          host: str = typer.Option("127.0.0.1", help="Viewer address."),
-         port: int = typer.Option(8080, help="Viewer port.")) -> None:
+         port: int = typer.Option(8080, help="Viewer port."),
+         spheres: bool = typer.Option(False, help="Draw the robot's collision spheres, not its primitives.")) -> None:
     """Draw a plan (picture, animation, standalone HTML) or open the interactive viewer."""
     import simpnet
     from simpnet import viz, workspaces
 
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
     path = viz.load_path(path_file, planner=planner) if path_file else None
-    written = viz.show(world, path, output, host=host, port=port)
+    written = viz.show(world, path, output, host=host, port=port,
+                       geometry="spheres" if spheres else "primitives")
     if written is not None:
         typer.echo(f"wrote {written}")
 

@@ -206,3 +206,26 @@ def test_viewer_builds_scene_and_plays_back(robot, scene, paths):
     finally:
         viewer.close()
         viewer.server.stop()
+
+
+def test_show_draws_the_collision_spheres(tmp_path, robot, scene):
+    # One mesh part per collision sphere, on its link, centred where the sphere model says.
+    data = viz.read_html_data(viz.show(scene, None, tmp_path / "spheres.html", robot=robot,
+                                       geometry="spheres"))
+    model = robot.collision_spheres
+    parts = data["mesh"]["links"]
+    assert len(parts) == sum(len(link["radii"]) for link in model)
+    expected = [(li, c) for li, link in enumerate(model) for c in np.asarray(link["centers"]).reshape(-1, 3)]
+    for part, (li, centre) in zip(parts, expected):
+        assert part["link"] == li
+        np.testing.assert_allclose(np.asarray(part["vertices"]).mean(axis=0), centre, atol=1e-3)
+    primitives = viz.read_html_data(viz.show(scene, None, tmp_path / "prims.html", robot=robot))
+    assert len(primitives["mesh"]["links"]) != len(parts)
+    with pytest.raises(ValueError, match="geometry"):
+        viz.show(scene, None, tmp_path / "bad.html", robot=robot, geometry="voxels")
+    assert not (tmp_path / "bad.html").exists()
+    from typer.testing import CliRunner
+    from simpnet.cli import app
+    res = CliRunner().invoke(app, ["show", "--spheres", "--output", str(tmp_path / "cli.html")])
+    assert res.exit_code == 0, res.output
+    assert len(viz.read_html_data(tmp_path / "cli.html")["mesh"]["links"]) == len(parts)

@@ -45,28 +45,31 @@ SHOW_SUFFIXES = (".png", ".gif", ".mp4", ".html", ".htm")
 
 
 def serve(scene: Any, path: Any = None, *, robot: Any = None, host: str = "127.0.0.1", port: int = 8080,
-          fps: float = 25.0, block: bool = True) -> Any:
+          fps: float = 25.0, block: bool = True, geometry: str = "primitives") -> Any:
     """Serve the interactive viser viewer; see :func:`simpnet.viz.viewer.serve`."""
     from simpnet.viz import viewer
 
-    return viewer.serve(scene, path, robot=robot, host=host, port=port, fps=fps, block=block)
+    return viewer.serve(scene, path, robot=robot, host=host, port=port, fps=fps, block=block, geometry=geometry)
 
 
-def build_viewer(server: Any, scene: Any, path: Any = None, *, robot: Any = None, fps: float = 25.0) -> Any:
+def build_viewer(server: Any, scene: Any, path: Any = None, *, robot: Any = None, fps: float = 25.0,
+                 geometry: str = "primitives") -> Any:
     """Build the viewer on a running viser server; see :func:`simpnet.viz.viewer.build_viewer`."""
     from simpnet.viz import viewer
 
-    return viewer.build_viewer(server, scene, path, robot=robot, fps=fps)
+    return viewer.build_viewer(server, scene, path, robot=robot, fps=fps, geometry=geometry)
 
 
 def show(scene: Any, path: Any = None, output: str | os.PathLike | None = None, *, robot: Any = None,
-         title: str | None = None, host: str = "127.0.0.1", port: int = 8080) -> Path | None:
+         title: str | None = None, host: str = "127.0.0.1", port: int = 8080,
+         geometry: str = "primitives") -> Path | None:
     """Show a scene and a path: write ``output``, or serve the viewer when it is ``None``.
 
     By ``output``'s suffix: ``.png`` -> :func:`plot_plan`, ``.gif``/``.mp4`` ->
     :func:`animate_plan`, ``.html``/``.htm`` -> :func:`export_html`. With ``output=None`` it
     runs :func:`serve` until Ctrl-C (needs viser). ``path=None`` shows the arm at the zero
-    configuration.
+    configuration. ``geometry``: draw the link primitives ("primitives") or the collision
+    spheres the "spheres" backend tests ("spheres").
 
     Returns:
         The written file, or ``None`` after the viewer stopped.
@@ -74,17 +77,18 @@ def show(scene: Any, path: Any = None, output: str | os.PathLike | None = None, 
     from simpnet.viz import _geometry as geo
 
     robot = geo.resolve_robot(robot)
+    geo.ArmGeometry(robot, geometry)  # checks `geometry` before anything is served or written
     q = np.zeros((1, robot.dof)) if path is None else geo.as_path(path, robot.dof)
     if output is None:
-        serve(scene, q, robot=robot, host=host, port=port)
+        serve(scene, q, robot=robot, host=host, port=port, geometry=geometry)
         return None
     suffix = Path(output).suffix.lower() if isinstance(output, (str, os.PathLike)) else ""
     if suffix == ".png":
-        return plot_plan(scene, q, output, robot=robot, title=title)
+        return plot_plan(scene, q, output, robot=robot, title=title, geometry=geometry)
     if suffix in (".gif", ".mp4"):
-        return animate_plan(scene, q, output, robot=robot, title=title)
+        return animate_plan(scene, q, output, robot=robot, title=title, geometry=geometry)
     if suffix in (".html", ".htm"):
-        return export_html(scene, q, output, robot=robot, title=title)
+        return export_html(scene, q, output, robot=robot, title=title, geometry=geometry)
     raise ValueError(f"output: expected a file ending in {', '.join(SHOW_SUFFIXES)} or None, got {output!r}")
 
 

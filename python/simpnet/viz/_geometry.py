@@ -225,18 +225,32 @@ def obstacle_meshes(scene: Any) -> list[tuple[dict[str, Any], Mesh]]:
     return out
 
 
+ARM_GEOMETRIES = ("primitives", "spheres")
+
+
 class ArmGeometry:
-    """The robot's link primitives as meshes in their link frames, posed by ``link_frames``.
+    """The robot as meshes in its link frames, posed by ``link_frames``: its link primitives
+    (``geometry="primitives"``) or the collision spheres the "spheres" backend tests
+    (``geometry="spheres"``, ``robot.collision_spheres``).
 
     Works for any robot the core loads: nothing here knows the UR5e. Links without shapes
     draw nothing.
     """
 
-    def __init__(self, robot: Any):
+    def __init__(self, robot: Any, geometry: str = "primitives"):
+        if geometry not in ARM_GEOMETRIES:
+            raise ValueError(f"geometry: expected one of {', '.join(ARM_GEOMETRIES)}, got {geometry!r}")
         self.robot = robot
         self.link_names = list(robot.link_names)
         # (link index, mesh in link frame)
         self.parts: list[tuple[int, Mesh]] = []
+        if geometry == "spheres":
+            for li, link in enumerate(robot.collision_spheres):
+                for centre, radius in zip(np.asarray(link["centers"], dtype=float).reshape(-1, 3),
+                                          np.asarray(link["radii"], dtype=float)):
+                    v, f = sphere_mesh(float(radius))
+                    self.parts.append((li, (v + centre, f)))
+            return
         for li, shapes in enumerate(robot.link_shapes):
             for shape in shapes:
                 v, f = shape_mesh(shape)

@@ -16,6 +16,7 @@ from simpnet.viz import static
 
 
 def animate_plan(scene: Any, path: Any, out_gif_or_mp4: str | os.PathLike, *, robot: Any = None,
+                 geometry: str = "primitives",
                  fps: int = 12, frames: int | None = None, title: str | None = None,
                  view: tuple[float, float] = static.DEFAULT_VIEW,
                  size: tuple[float, float] = (5.0, 4.5)) -> Path:
@@ -57,7 +58,7 @@ def animate_plan(scene: Any, path: Any, out_gif_or_mp4: str | os.PathLike, *, ro
     else:
         writer = PillowWriter(fps=fps)
 
-    arm = geo.ArmGeometry(robot)
+    arm = geo.ArmGeometry(robot, geometry)
     poses = geo.resample(dense, int(frames))
     trace = np.array([robot.ee_position(c) for c in dense])
     fig = static.new_figure(size)

@@ -33,7 +33,7 @@ def _round(a: np.ndarray, digits: int = 5) -> list:
     return np.round(np.asarray(a, dtype=float), digits).tolist()
 
 
-def scene_data(scene: Any, path: Any, *, robot: Any = None, title: str | None = None,
+def scene_data(scene: Any, path: Any, *, robot: Any = None, geometry: str = "primitives", title: str | None = None,
                max_frames: int = MAX_FRAMES) -> dict[str, Any]:
     """The JSON-ready data the HTML page draws (also handy for other front ends).
 
@@ -42,7 +42,7 @@ def scene_data(scene: Any, path: Any, *, robot: Any = None, title: str | None = 
     """
     robot = geo.resolve_robot(robot)
     q = geo.as_path(path, robot.dof)
-    arm = geo.ArmGeometry(robot)
+    arm = geo.ArmGeometry(robot, geometry)
     dense = geo.densify(q)
     if len(dense) > max_frames:
         dense = geo.resample(dense, max_frames)
@@ -81,6 +81,7 @@ def _json_default(value: Any) -> Any:
 
 
 def export_html(scene: Any, path: Any, out_html: str | os.PathLike, *, robot: Any = None,
+                geometry: str = "primitives",
                 title: str | None = None) -> Path:
     """Write a standalone HTML page showing the scene and the arm moving along ``path``.
 
@@ -101,7 +102,7 @@ def export_html(scene: Any, path: Any, out_html: str | os.PathLike, *, robot: An
         The path of the written file.
     """
     out = geo.output_file(out_html, (".html", ".htm"), "out_html")
-    data = scene_data(scene, path, robot=robot, title=title)
+    data = scene_data(scene, path, robot=robot, geometry=geometry, title=title)
     # "</" cannot appear inside a <script> block; "<\/" is the same JSON string.
     payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
     page = (_PAGE.replace("@@TITLE@@", _html.escape(data["title"]))

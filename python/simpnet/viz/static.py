@@ -77,6 +77,7 @@ def plot_bounds(scene: Any, arm: geo.ArmGeometry, poses: np.ndarray) -> np.ndarr
 
 
 def plot_plan(scene: Any, path: Any, out_png: str | os.PathLike, *, robot: Any = None,
+              geometry: str = "primitives",
               title: str | None = None, waypoints: Any = None,
               view: tuple[float, float] = DEFAULT_VIEW, size: tuple[float, float] = (7.0, 6.0)) -> Path:
     """Write a PNG of the scene with the arm drawn along ``path``.
@@ -92,6 +93,7 @@ def plot_plan(scene: Any, path: Any, out_png: str | os.PathLike, *, robot: Any =
         path: (N, dof) joint angles in radians, start first (a single (dof,) pose is allowed).
         out_png: the file to write, ending in ``.png``; its folder is created.
         robot: the ``simpnet.Robot`` (default: ``Robot.ur5e()``).
+        geometry: draw the link primitives ("primitives") or the collision spheres ("spheres").
         title: text above the picture.
         waypoints: which poses to draw: ``None`` = the path's rows if there are at most 6,
             else 6 poses evenly spaced along it; an int = that many evenly spaced poses; a
@@ -105,7 +107,7 @@ def plot_plan(scene: Any, path: Any, out_png: str | os.PathLike, *, robot: Any =
     robot = geo.resolve_robot(robot)
     q = geo.as_path(path, robot.dof)
     out = geo.output_file(out_png, (".png",), "out_png")
-    arm = geo.ArmGeometry(robot)
+    arm = geo.ArmGeometry(robot, geometry)
     poses = geo.key_poses(q, waypoints)
     dense = geo.densify(q)
     trace = np.array([robot.ee_position(c) for c in dense])

@@ -58,12 +58,13 @@ class PlanViewer:
     thread (the server itself belongs to the caller).
     """
 
-    def __init__(self, server: Any, scene: Any, path: np.ndarray, robot: Any, fps: float):
+    def __init__(self, server: Any, scene: Any, path: np.ndarray, robot: Any, fps: float,
+                 geometry: str = "primitives"):
         self.server = server
         self.robot = robot
         self.path = path
         self.fps = float(fps)
-        self._arm = geo.ArmGeometry(robot)
+        self._arm = geo.ArmGeometry(robot, geometry)
         dense = geo.densify(path)
         self.frames = geo.resample(dense, MAX_FRAMES) if len(dense) > MAX_FRAMES else dense
         self._lock = threading.RLock()  # set_frame may re-enter through the slider callback
@@ -178,7 +179,8 @@ def _node_name(name: str) -> str:
     return "".join(c if c.isalnum() or c in "_-" else "_" for c in str(name)) or "node"
 
 
-def build_viewer(server: Any, scene: Any, path: Any = None, *, robot: Any = None, fps: float = 25.0) -> PlanViewer:
+def build_viewer(server: Any, scene: Any, path: Any = None, *, robot: Any = None, fps: float = 25.0,
+                 geometry: str = "primitives") -> PlanViewer:
     """Put the scene, the arm and the path's playback controls on a running viser server.
 
     Args:
@@ -187,6 +189,7 @@ def build_viewer(server: Any, scene: Any, path: Any = None, *, robot: Any = None
         path: (N, dof) joint angles (a single pose allowed; ``None`` = the zero configuration).
         robot: the ``simpnet.Robot`` (default: ``Robot.ur5e()``).
         fps: the initial playback speed, frames per second (frames are 0.05 rad apart).
+        geometry: draw the link primitives ("primitives") or the collision spheres ("spheres").
 
     Returns:
         The :class:`PlanViewer`; call ``close()`` on it before stopping the server.
@@ -196,11 +199,11 @@ def build_viewer(server: Any, scene: Any, path: Any = None, *, robot: Any = None
     if not 1.0 <= float(fps) <= 60.0:
         raise ValueError(f"fps: expected 1..60, got {fps!r}")
     geo.obstacles_of(scene)
-    return PlanViewer(server, scene, q, robot, fps)
+    return PlanViewer(server, scene, q, robot, fps, geometry)
 
 
 def serve(scene: Any, path: Any = None, *, robot: Any = None, host: str = "127.0.0.1", port: int = 8080,
-          fps: float = 25.0, block: bool = True) -> PlanViewer:
+          fps: float = 25.0, block: bool = True, geometry: str = "primitives") -> PlanViewer:
     """Serve the interactive viewer at ``http://host:port`` (viser).
 
     Binds to 127.0.0.1 by default, so only this machine can connect; pass ``host="0.0.0.0"``
@@ -214,7 +217,7 @@ def serve(scene: Any, path: Any = None, *, robot: Any = None, host: str = "127.0
         raise ValueError(f"port: expected an int in 0..65535, got {port!r}")
     server = viser.ViserServer(host=host, port=port, verbose=block)  # viser prints the URL
     try:
-        viewer = build_viewer(server, scene, path, robot=robot, fps=fps)
+        viewer = build_viewer(server, scene, path, robot=robot, fps=fps, geometry=geometry)
     except BaseException:
         server.stop()
         raise
