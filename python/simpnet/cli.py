@@ -78,6 +78,7 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
             max_iterations: Optional[int] = typer.Option(None, help="Oracle: iteration cap per query (default: OracleConfig)."),
             time_limit: float = typer.Option(None, help="Oracle wall-clock cap per query (s)."),
             simplify: bool = typer.Option(True, help="Simplify oracle paths."),
+            checker: str = typer.Option("spheres", help="Oracle collision backend: spheres | fcl."),
             seed: int = typer.Option(0, help="Data set seed."),
             workers: Optional[int] = typer.Option(None, help="Worker processes (default: all cores)."),
             backend: str = typer.Option("process", help="process | serial | ray (RAY_ADDRESS joins a cluster)."),
@@ -90,7 +91,7 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
                           min_iterations=min_iterations if min_iterations is not None else defaults.min_iterations,
                           max_iterations=max_iterations if max_iterations is not None else defaults.max_iterations,
                           time_limit=time_limit if time_limit is not None else defaults.time_limit,
-                          simplify=simplify)
+                          simplify=simplify, checker=checker)
     config = CollectConfig(families=tuple(families), workspace_seeds=tuple(range(workspaces_)),
                            paths_per_workspace=paths, shard_size=shard_size, seed=seed, oracle=oracle)
     manifest = _resumable(lambda: run_collect(config, out, workers=workers, backend=backend,
@@ -245,6 +246,7 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
              neural_time_limit: Optional[float] = typer.Option(None, help="Neural time limit (s)."),
              fixed_budget: Optional[float] = typer.Option(None, help="Fixed classical budget (s)."),
              seed: Optional[int] = typer.Option(None, help="Base seed of every plan."),
+             checker: str = typer.Option("spheres", help="Collision backend of every planner and the re-check: spheres | fcl."),
              doc: Optional[Path] = typer.Option(None, help="Also write the results document here."),
              make_suites: Optional[Path] = typer.Option(None, metavar="DIR",
                                                         help="Write the suite files to DIR and exit.")) -> None:
@@ -256,6 +258,7 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
             typer.echo(path)
         return
     given = {"plan_resolution": plan_resolution, "validate_resolution": validate_resolution,
+             "checker": checker,
              "neural_time_limit": neural_time_limit, "fixed_budget": fixed_budget, "seed": seed}
     config = evaluation.EvalConfig(**{k: v for k, v in given.items() if v is not None})
     run_dir = _resumable(lambda: evaluation.run_eval(

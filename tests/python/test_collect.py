@@ -52,6 +52,20 @@ def test_same_command_same_bytes(reference, tmp_path):
     assert shard_bytes(tmp_path) == shard_bytes(root)
 
 
+def test_the_fcl_checker_collects_the_same_paths(reference, tmp_path):
+    # Same verdicts, so the same seeded oracle paths; the backend is part of the settings.
+    root, _ = reference
+    import dataclasses
+    fcl = dataclasses.replace(SMALL, oracle=dataclasses.replace(ORACLE, checker="fcl"))
+    assert SMALL.oracle.checker == "spheres" and fcl.digest() != SMALL.digest()
+    collect(fcl, tmp_path, backend="serial", progress=False)
+    ours = [p for item in iter_paths(tmp_path) for p in item.paths]
+    theirs = [p for item in iter_paths(root) for p in item.paths]
+    assert len(ours) == len(theirs) == 6
+    for a, b in zip(ours, theirs):
+        np.testing.assert_array_equal(a, b)
+
+
 def test_interrupted_run_resumes_to_the_same_data(reference, tmp_path):
     root, manifest = reference
     cmd = [sys.executable, "-m", "simpnet.cli", "collect", "--out", str(tmp_path), "--family", "simple",
@@ -111,6 +125,7 @@ def test_ray_backend_gives_the_same_data(reference, tmp_path):
     ({"paths_per_workspace": 0}, "paths_per_workspace"),
     ({"oracle": OracleConfig(planner="prm")}, "oracle.planner"),
     ({"oracle": OracleConfig(min_iterations=10, max_iterations=5)}, "min_iterations"),
+    ({"oracle": OracleConfig(checker="bullet")}, "oracle.checker"),
 ])
 def test_bad_settings(kwargs, message):
     with pytest.raises(ValueError, match=message):

@@ -390,3 +390,22 @@ def test_ray_backend_gives_the_same_runs(tiny_suite, tmp_path):
         assert (a["seed"], a["status"], a["path"]) == (b["seed"], b["status"], b["path"])
     with pytest.raises(ValueError, match="backend"):
         ev.run_eval(tiny_suite, out_dir=tmp_path / "x", backend="threads", **kwargs)
+
+
+def test_both_collision_backends_give_the_same_runs(tiny_suite, tmp_path):
+    # The checker is a setting of the evaluation (recorded per run and in the results header);
+    # the two backends have the same verdicts, so a seeded classical plan is the same path.
+    kwargs = dict(planners=["rrt-connect-1s"], progress=False, workers=0, report=False)
+    runs = {b: current_runs(ev.run_eval(tiny_suite, out_dir=tmp_path / b, **kwargs,
+                                        config=ev.EvalConfig(fixed_budget=5.0, checker=b)))
+            for b in ("spheres", "fcl")}
+    key = lambda r: (r["environment"], r["query"])  # noqa: E731
+    assert len(runs["spheres"]) == len(runs["fcl"]) > 0
+    for a, b in zip(sorted(runs["spheres"], key=key), sorted(runs["fcl"], key=key)):
+        assert (a["checker"], b["checker"]) == ("spheres", "fcl")
+        assert a["status"] == b["status"] == "solved"
+        np.testing.assert_array_equal(np.array(a["path"]), np.array(b["path"]))
+    with pytest.raises(ValueError, match="checker"):
+        ev.EvalConfig(checker="bullet")
+    with pytest.raises(ValueError, match="other settings"):  # stored runs of the other backend
+        ev.run_eval(tiny_suite, out_dir=tmp_path / "fcl", **kwargs, config=ev.EvalConfig(fixed_budget=5.0))

@@ -66,7 +66,7 @@ def test_counters_and_motion_on_spheres(robot):
     checker.reset_counters()
     assert checker.counters["state_checks"] == 0
     assert checker.backend == "spheres"
-    assert simpnet.CollisionChecker(robot, simpnet.Scene()).backend == "fcl"
+    assert simpnet.CollisionChecker(robot, simpnet.Scene()).backend == "spheres"  # the default
 
 
 def test_concurrent_checks_agree(robot):

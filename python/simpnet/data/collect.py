@@ -41,6 +41,8 @@ class OracleConfig:
     simplify: bool = True
     resolution: float = 0.05
     range: float = 0.0
+    #: Collision backend ("spheres" or "fcl": the same verdicts, spheres several times faster).
+    checker: str = "spheres"
 
 
 @dataclass(frozen=True)
@@ -69,6 +71,8 @@ class CollectConfig:
             raise ValueError(f"oracle.planner: unknown planner {self.oracle.planner!r}")
         if not (1 <= self.oracle.min_iterations <= self.oracle.max_iterations) or not self.oracle.time_limit > 0:
             raise ValueError("oracle: expected 1 <= min_iterations <= max_iterations and time_limit > 0")
+        if self.oracle.checker not in ("spheres", "fcl"):
+            raise ValueError(f"oracle.checker: expected 'spheres' or 'fcl', got {self.oracle.checker!r}")
 
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
@@ -118,8 +122,8 @@ def run_shard(config: CollectConfig, spec: ShardSpec, out: Path,
     """Collect one shard and write it; returns its manifest entry."""
     robot = _core.Robot.ur5e()
     scene = workspaces.generate(spec.family, spec.workspace_seed)
-    checker = _core.CollisionChecker(robot, scene)
     oracle = config.oracle
+    checker = _core.CollisionChecker(robot, scene, oracle.checker)
     qseed = _query_seed(config, spec)
     paths, queries, attempted = [], [], 0
     # Failed queries are replaced by the next candidates of the same seeded stream.

@@ -43,6 +43,7 @@ class Job:
     seed: int
     validate_resolution: float
     budget: str
+    checker: str = "spheres"
 
 
 _STATE: dict[str, Any] = {}
@@ -69,11 +70,12 @@ def swap_state(state: dict[str, Any]) -> dict[str, Any]:
     return old
 
 
-def _checker(env: str) -> _core.CollisionChecker:
+def _checker(env: str, backend: str) -> _core.CollisionChecker:
     checkers = _STATE["checkers"]
-    if env not in checkers:
-        checkers[env] = _core.CollisionChecker(_core.Robot.ur5e(), Scene.from_dict(_STATE["scenes"][env]))
-    return checkers[env]
+    if (env, backend) not in checkers:
+        checkers[(env, backend)] = _core.CollisionChecker(
+            _core.Robot.ur5e(), Scene.from_dict(_STATE["scenes"][env]), backend)
+    return checkers[(env, backend)]
 
 
 def _sampler(path: str) -> Any:
@@ -118,7 +120,7 @@ def _outcome(result: Any, checker: _core.CollisionChecker, start: list[float], g
 
 def run_job(job: Job) -> list[dict[str, Any]]:
     """Plan the job's queries; one record per query, in order."""
-    checker = _checker(job.env)
+    checker = _checker(job.env, job.checker)
     model = _sampler(job.model) if job.model else None
     records = []
     for index, start, goal, hard in job.queries:
@@ -127,6 +129,7 @@ def run_job(job: Job) -> list[dict[str, Any]]:
             "format": RUN_FORMAT, "suite": job.suite, "environment": job.env, "query": index,
             "hard": hard, "variant": job.variant, "planner": job.planner, "budget": job.budget,
             "time_limit": job.time_limit, "seed": seed, "model": job.model, "model_sha": job.model_sha,
+            "checker": job.checker,
         }
         wall = time.perf_counter()
         cpu = time.process_time()  # this process's CPU time: wall >> cpu means CPU contention

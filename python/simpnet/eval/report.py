@@ -303,7 +303,8 @@ def default_command(config: dict[str, Any]) -> str:
     if config.get("quick"):
         parts.append("--quick")
     parts += [f"--plan-resolution {c['plan_resolution']:g}",
-              f"--validate-resolution {c['validate_resolution']:g}"]
+              f"--validate-resolution {c['validate_resolution']:g}",
+              f"--checker {c.get('checker', 'fcl')}"]
     return " ".join(parts)
 
 
@@ -331,7 +332,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
     c = first["config"]
     out += [f"Commit {commit or 'unknown'}; machine: {first.get('cpu', '?')}, {first.get('cpu_count')} "
             f"cores, {first.get('workers')} worker processes (one plan per core at a time); "
-            f"{first.get('platform', '')}.", "",
+            f"{first.get('platform', '')}; collision backend: {c.get('checker', 'fcl')} (every "
+            "planner and the re-check).", "",
             "## Protocol and decisions", "",
             "- Problems: the saved suites in `suites/` (JSON; `simpnet.eval.make_suites` rebuilds them "
             "byte for byte). Every planner plans the identical queries with the identical collision checker.",

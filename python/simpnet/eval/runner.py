@@ -233,7 +233,8 @@ class _Evaluation:
                     time_limit=float(time_limit), options=options,
                     model=model[0] if model else None, model_sha=model[1] if model else None,
                     queries=todo[k:k + config.chunk_size], seed=config.seed,
-                    validate_resolution=config.validate_resolution, budget=v.budget)
+                    validate_resolution=config.validate_resolution, budget=v.budget,
+                    checker=config.checker)
                 for k in range(0, len(todo), config.chunk_size)]
         return jobs, len(todo)
 

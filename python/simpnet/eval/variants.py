@@ -77,6 +77,9 @@ def select_variants(planners: Sequence[str] | None, quick: bool) -> list[str]:
     return [v for v in VARIANTS if v in chosen]
 
 
+CHECKERS = ("spheres", "fcl")
+
+
 @dataclass(frozen=True)
 class EvalConfig:
     """Settings of one evaluation; runs made with other settings are not reused on resume.
@@ -88,6 +91,8 @@ class EvalConfig:
     success. ``neural_time_limit``: wall-clock cap (s) of a neural plan. ``fixed_budget``: the
     "-1s" classical variants' time limit (s). ``min_budget``: floor (s) of the budget rule's
     time limit. ``seed``: base of every plan's seed. ``chunk_size``: queries per job.
+    ``checker``: the collision backend every planner plans on and the evaluator re-checks with
+    ("spheres" or "fcl"; the same verdicts, README "Collision backends").
     """
 
     plan_resolution: float = 0.01
@@ -97,8 +102,11 @@ class EvalConfig:
     min_budget: float = 0.001
     seed: int = 0
     chunk_size: int = 5
+    checker: str = "spheres"
 
     def __post_init__(self) -> None:
+        if self.checker not in CHECKERS:
+            raise ValueError(f"checker: expected one of {', '.join(CHECKERS)}, got {self.checker!r}")
         for name in ("plan_resolution", "validate_resolution", "neural_time_limit", "fixed_budget",
                      "min_budget"):
             value = getattr(self, name)
