@@ -31,6 +31,7 @@ bool scene_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* da
   auto* query = static_cast<SceneQuery*>(data);
   const fcl::CollisionObjectd* obstacle = a == query->robot_object ? b : a;
   const auto* bound = static_cast<const PrimitiveBound*>(obstacle->getUserData());
+  if (!query->hit && bound && certainly_touch(*query->bound, *bound)) query->hit = true;
   if (!query->hit && (!bound || may_touch(*query->bound, *bound)) && objects_touch(*a, *b))
     query->hit = true;
   return query->hit;  // true stops the broadphase traversal

@@ -9,6 +9,23 @@ double clamp01(double x) { return x < 0 ? 0 : (x > 1 ? 1 : x); }
 
 bool finite(const Obb& b) { return b.half.allFinite(); }
 
+/// Separating-axis test of the segment a-b against `box` with every half extent grown by
+/// `grow` (negative: shrunk); false when the segment certainly misses it (Ericson 5.3.3).
+bool segment_may_hit_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Obb& box, double grow) {
+  const Eigen::Vector3d e = box.half.array() + grow;
+  if ((e.array() <= 0).any()) return false;
+  const Eigen::Matrix3d to_local = box.axes.transpose();
+  const Eigen::Vector3d m = to_local * ((a + b) / 2 - box.center);
+  const Eigen::Vector3d d = to_local * ((b - a) / 2);
+  Eigen::Vector3d ad = d.cwiseAbs();
+  if ((m.cwiseAbs().array() > (e + ad).array()).any()) return false;
+  ad.array() += 1e-12;  // near-axis-parallel segments: keep the cross-axis tests honest
+  if (std::abs(m.y() * d.z() - m.z() * d.y()) > e.y() * ad.z() + e.z() * ad.y()) return false;
+  if (std::abs(m.z() * d.x() - m.x() * d.z()) > e.x() * ad.z() + e.z() * ad.x()) return false;
+  if (std::abs(m.x() * d.y() - m.y() * d.x()) > e.x() * ad.y() + e.y() * ad.x()) return false;
+  return true;
+}
+
 }  // namespace
 
 PrimitiveBound local_bound(const fcl::CollisionGeometryd& geometry) {
@@ -26,6 +43,7 @@ PrimitiveBound local_bound(const fcl::CollisionGeometryd& geometry) {
       const double r = static_cast<const fcl::Sphered&>(geometry).radius;
       c.radius = r;
       bound.obb.half = Eigen::Vector3d::Constant(r);
+      bound.is_sphere = true;
       break;
     }
     case fcl::GEOM_BOX: {
@@ -91,19 +109,19 @@ bool capsules_may_touch(const Capsule& x, const Capsule& y) {
 
 bool capsule_may_touch_box(const Capsule& c, const Obb& box) {
   if (!std::isfinite(c.radius) || !finite(box)) return true;
-  // Separating-axis test of a segment against an axis-aligned box (Ericson 5.3.3), in the box
-  // frame, the box grown by the capsule radius on every side.
-  const Eigen::Vector3d e = box.half.array() + (c.radius + kFilterMargin);
-  const Eigen::Matrix3d to_local = box.axes.transpose();
-  const Eigen::Vector3d m = to_local * ((c.a + c.b) / 2 - box.center);
-  const Eigen::Vector3d d = to_local * ((c.b - c.a) / 2);
-  Eigen::Vector3d ad = d.cwiseAbs();
-  if ((m.cwiseAbs().array() > (e + ad).array()).any()) return false;
-  ad.array() += 1e-12;  // near-axis-parallel segments: keep the cross-axis tests honest
-  if (std::abs(m.y() * d.z() - m.z() * d.y()) > e.y() * ad.z() + e.z() * ad.y()) return false;
-  if (std::abs(m.z() * d.x() - m.x() * d.z()) > e.x() * ad.z() + e.z() * ad.x()) return false;
-  if (std::abs(m.x() * d.y() - m.y() * d.x()) > e.x() * ad.y() + e.y() * ad.x()) return false;
-  return true;
+  return segment_may_hit_box(c.a, c.b, box, c.radius + kFilterMargin);
+}
+
+bool certainly_touch(const PrimitiveBound& x, const PrimitiveBound& y) {
+  if (!std::isfinite(x.capsule.radius)) return false;  // unknown shape: no segment inside it
+  // The segment test is conservative towards "hit" only through its 1e-12 guard, far below
+  // the margin the box was shrunk by.
+  if (y.is_box) return finite(y.obb) && segment_may_hit_box(x.capsule.a, x.capsule.b, y.obb, -kFilterMargin);
+  if (y.is_sphere) {
+    const double reach = y.capsule.radius - kFilterMargin;
+    return reach > 0 && segment_distance_sq(x.capsule.a, x.capsule.b, y.capsule.a, y.capsule.a) < reach * reach;
+  }
+  return false;
 }
 
 // Ericson 4.4.1: the 15 candidate axes, each with the margin added to the projected radii.

@@ -36,6 +36,7 @@ struct PrimitiveBound {
   Capsule capsule;
   Obb obb;
   bool is_box = false;
+  bool is_sphere = false;
 };
 
 /// The bound of an FCL primitive in its own frame (box, cylinder and sphere known; any other
@@ -55,5 +56,10 @@ bool capsule_may_touch_box(const Capsule& c, const Obb& box);
 bool obbs_may_touch(const Obb& x, const Obb& y);
 /// False only when some filter proves the two primitives apart.
 bool may_touch(const PrimitiveBound& x, const PrimitiveBound& y);
+/// True only when the two primitives certainly overlap (by more than kFilterMargin): the
+/// segment of x's capsule (inside x: a cylinder's axis, a sphere's centre, a box's mid-line)
+/// passes through box y shrunk by the margin, or comes within y's radius less the margin of a
+/// sphere y's centre. Decides deep contacts without GJK.
+bool certainly_touch(const PrimitiveBound& x, const PrimitiveBound& y);
 
 }  // namespace simpnet::detail

@@ -345,10 +345,12 @@ class SphereBackend final : public CollisionBackend {
     const SphereBackend& self = *q.backend;
     SphereScratch& c = *q.scratch;
     self.pose_state(c, i);
-    for (int p : self.link_parts_[l])
-      if (may_touch(self.bound(c, p), self.scene_bounds_[obstacle]) &&
-          touch(self.part(c, p), *self.scene_objects_[obstacle]))
-        return true;
+    const PrimitiveBound& ob = self.scene_bounds_[obstacle];
+    for (int p : self.link_parts_[l]) {
+      const PrimitiveBound& part = self.bound(c, p);
+      if (certainly_touch(part, ob)) return true;
+      if (may_touch(part, ob) && touch(self.part(c, p), *self.scene_objects_[obstacle])) return true;
+    }
     return false;
   }
 
