@@ -1,10 +1,13 @@
 """Train, export and card the shipped models: the commands their model cards name.
 
     python scripts/train_models.py simpnet-complex simpnet-simple ...   # names of configs/*.toml
+    python scripts/train_models.py --recheck simpnet-complex ...          # only the planning check
 
 For each name: what `simpnet train configs/<name>.toml --export models/<name>.pt` does, then the planning
 check of the card (50 queries in unseen workspaces of the model's families, pure neural mode),
-then models/<name>.md. Threads per run: SIMPNET_TRAIN_THREADS (default 1) so two runs can
+then models/<name>.md. With --recheck: only the planning check of the shipped model, with
+today's code and default collision backend, rewriting models/<name>.json's "planning" and the
+card (training figures kept). Threads per run: SIMPNET_TRAIN_THREADS (default 1) so two runs can
 share a 2-core machine.
 """
 
@@ -34,7 +37,7 @@ def planning_check(model: Path, planner: str, families: list[str]) -> dict:
     for family in families:
         for seed in CARD_WORKSPACES:
             scene = workspaces.generate(family, seed)
-            checker = simpnet.CollisionChecker(robot, scene)
+            checker = simpnet.CollisionChecker(robot, scene)  # the default backend
             queries = workspaces.sample_queries(robot, scene, per, seed=seed, checker=checker)
             hard = workspaces.hard_mask(checker, queries)
             seen = workspaces.network_boxes(scene)  # the paper's view: furniture hidden
@@ -46,7 +49,10 @@ def planning_check(model: Path, planner: str, families: list[str]) -> dict:
                              "time": r.planning_time, "cost": r.cost if r.success else None})
     ok = [r for r in rows if r["success"]]
     hard = [r for r in rows if r["hard"]]
+    from simpnet._provenance import git_commit
+
     return {"queries": len(rows), "workspace_seeds": list(CARD_WORKSPACES), "families": families,
+            "checker": checker.backend, "commit": git_commit(short=True),
             "success": float(np.mean([r["success"] for r in rows])),
             "success_fine_0.01": float(np.mean([r["fine"] for r in rows])),
             "hard_queries": len(hard),
@@ -85,15 +91,33 @@ def card(name: str, info: dict) -> str:
         "## Planning check",
         f"{p['queries']} queries in unseen workspaces (seeds {', '.join(map(str, p['workspace_seeds']))}) "
         f"of the {', '.join(p['families'])} family, pure neural mode (no fallback), time limit 5 s, "
-        "resolution 0.05:",
+        f"resolution 0.05, collision backend {p.get('checker', 'fcl')}"
+        + (f", commit {p['commit']}" if p.get("commit") else "") + ":",
         f"- Success {100 * p['success']:.0f} % ({100 * p['success_fine_0.01']:.0f} % also valid at 0.01 rad); "
         f"hard subset ({p['hard_queries']} queries): "
         + (f"{100 * p['hard_success']:.0f} %" if p["hard_success"] is not None else "n/a") + ".",
         f"- Planning time mean {p['mean_time'] * 1e3:.0f} ms, median {p['median_time'] * 1e3:.0f} ms; "
-        + (f"mean cost {p['mean_cost']:.2f}." if p["mean_cost"] is not None else "no successes."),
-        "", "Measured by `python scripts/train_models.py` on this machine; "
-        f"raw figures in `models/{name}.json`.", ""]
+        + (f"mean cost {p['mean_cost']:.2f} (unwrapped joint-space L2)." if p["mean_cost"] is not None
+           else "no successes."),
+        "", f"Measured by `python scripts/train_models.py{' --recheck' if p.get('rechecked') else ''} {name}` "
+        f"on this machine; raw figures in `models/{name}.json`.", ""]
     return "\n".join(lines)
+
+
+def recheck(names: list[str]) -> int:
+    """The planning check of each shipped model again; its json and card rewritten."""
+    for name in names:
+        card_json = ROOT / "models" / f"{name}.json"
+        info = json.loads(card_json.read_text())
+        config = __import__("tomllib").loads((ROOT / "configs" / f"{name}.toml").read_text())
+        print(f"+ planning check of models/{name}.pt", flush=True)
+        info["planning"] = planning_check(ROOT / "models" / f"{name}.pt", info["meta"]["planner"],
+                                          config["data"]["families"])
+        info["planning"]["rechecked"] = True
+        card_json.write_text(json.dumps(info, indent=1, default=str) + "\n")
+        (ROOT / "models" / f"{name}.md").write_text(card(name, info))
+        print(json.dumps(info["planning"]), flush=True)
+    return 0
 
 
 def main(names: list[str]) -> int:
@@ -143,4 +167,6 @@ def main(names: list[str]) -> int:
 
 
 if __name__ == "__main__":
+    if sys.argv[1:2] == ["--recheck"]:
+        sys.exit(recheck(sys.argv[2:]))
     sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,106 @@
+"""One-batch overfit check of the sampler architectures (a sanity check before a baseline goes
+in a table): each network, built from its shipped config, trains on one fixed batch of
+synthetic samples (random UR5e states and goals, the next waypoint a 0.3 rad capped step
+towards the goal, random boxes) with Adam; a network that cannot drive this loss down cannot
+learn the real data either. Each kind runs with its config's dropout and with dropout 0
+(and MPNet also with SPEC's no-dropout last hidden layer and with dropout 0.1). Writes JSON.
+
+    OMP_NUM_THREADS=1 python scripts/overfit_check.py --steps 400 --out overfit.json
+"""
+import argparse
+import json
+import math
+import os
+import time
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+
+import simpnet
+from simpnet.learn.config import ModelConfig
+from simpnet.learn.features import node_features_batch
+from simpnet.learn.models import build_model
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def batch(robot, size, boxes_per_sample, seed):
+    rng = np.random.default_rng(seed)
+    q = rng.uniform(-math.pi, math.pi, (size, robot.dof))
+    goal = rng.uniform(-math.pi, math.pi, (size, robot.dof))
+    nxt = q + np.clip(goal - q, -0.3, 0.3)
+    boxes = np.concatenate([rng.uniform(-1, 1, (size, boxes_per_sample, 3)),
+                            rng.uniform(0.1, 0.4, (size, boxes_per_sample, 3))], axis=2)
+    return q, goal, boxes, np.stack([np.sin(nxt), np.cos(nxt)], -1)
+
+
+def model_config(name, **overrides):
+    values = tomllib.loads((ROOT / "configs" / f"{name}.toml").read_text())["model"]
+    return ModelConfig(**{**values, **overrides})
+
+
+def run(robot, data, config, steps, lr, drop_last_dropout=False):
+    torch.manual_seed(0)
+    q, goal, boxes, target = data
+    t = lambda a: torch.tensor(np.asarray(a), dtype=torch.float32)  # noqa: E731
+    model = build_model(config, robot.dof, boxes.shape[1])
+    if drop_last_dropout:  # MPNet's net: ..., Linear, PReLU, Dropout, Linear -> no last Dropout
+        layers = list(model.net)
+        assert isinstance(layers[-2], nn.Dropout)
+        model.net = nn.Sequential(*(layers[:-2] + layers[-1:]))
+    kind = config.feature_kind
+    features = t(node_features_batch(robot, q, goal, kind)) if kind != "none" else torch.zeros(len(q), robot.dof, 0)
+    args = (features, t(q), t(goal), t(boxes), torch.ones(boxes.shape[:2], dtype=torch.bool))
+    target = t(target)
+    optimiser = torch.optim.Adam(model.parameters(), lr=lr)
+    model.train()
+    curve, start = [], time.perf_counter()
+    for step in range(steps):
+        loss = nn.functional.mse_loss(model.sincos(*args), target)
+        optimiser.zero_grad()
+        loss.backward()
+        optimiser.step()
+        if step % max(1, steps // 20) == 0 or step == steps - 1:
+            curve.append((step, round(loss.item(), 5)))
+    model.eval()
+    with torch.no_grad():
+        final = nn.functional.mse_loss(model.sincos(*args), target).item()
+    return {"first_loss": curve[0][1], "last_train_loss": curve[-1][1], "eval_loss_no_dropout": round(final, 5),
+            "seconds": round(time.perf_counter() - start, 1), "curve": curve}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=400)
+    parser.add_argument("--batch", type=int, default=256)
+    parser.add_argument("--lr", type=float, default=3e-4)
+    parser.add_argument("--out", default="overfit.json")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    robot = simpnet.Robot.ur5e()
+    data = batch(robot, args.batch, 7, seed=0)
+    cases = [
+        ("simpnet", "simpnet-complex", {}, False),
+        ("simpnet, dropout 0", "simpnet-complex", {"dropout": 0.0}, False),
+        ("mpnet", "mpnet-complex", {}, False),
+        ("mpnet, dropout 0", "mpnet-complex", {"dropout": 0.0}, False),
+        ("mpnet, no dropout on the last hidden layer (SPEC)", "mpnet-complex", {}, True),
+        ("mpnet, dropout 0.1, none on the last hidden layer", "mpnet-complex", {"dropout": 0.1}, True),
+        ("kg-planner", "kg-planner-complex", {}, False),
+        ("kg-planner, dropout 0", "kg-planner-complex", {"dropout": 0.0}, False),
+    ]
+    results = {"steps": args.steps, "batch": args.batch, "lr": args.lr, "load_average": os.getloadavg(),
+               "runs": {}}
+    for label, config_name, overrides, drop_last in cases:
+        r = run(robot, data, model_config(config_name, **overrides), args.steps, args.lr, drop_last)
+        results["runs"][label] = r
+        print(f"{label:55s} first {r['first_loss']:.4f} train {r['last_train_loss']:.4f} "
+              f"eval {r['eval_loss_no_dropout']:.4f} ({r['seconds']} s)", flush=True)
+    Path(args.out).write_text(json.dumps(results, indent=1))
+
+
+if __name__ == "__main__":
+    main()
