@@ -220,6 +220,7 @@ struct SphereScratch : BackendScratch {
   spheres::Posed posed;
   std::vector<double> states;  ///< kBatch x dof, as posed
   std::vector<Eigen::Isometry3d> frames;
+  std::vector<double> raw_frames;  ///< links x 12, as spheres::link_frames writes them
   int frames_of = -1;  ///< the state `frames` and `bounds` hold, -1: none
   std::vector<PrimitiveBound> bounds;                          ///< per robot primitive
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> parts;  ///< per robot primitive
@@ -257,6 +258,7 @@ class SphereBackend final : public CollisionBackend {
     scratch->posed.resize(model_, obstacles_);
     scratch->states.resize(static_cast<std::size_t>(spheres::kBatch) * model_.dof);
     scratch->frames.resize(model_.links);
+    scratch->raw_frames.resize(12 * static_cast<std::size_t>(model_.links));
     for (const auto& prim : robot_.impl().primitives)
       scratch->parts.push_back(std::make_unique<fcl::CollisionObjectd>(prim.geometry));
     scratch->bounds.resize(scratch->parts.size());
@@ -303,11 +305,19 @@ class SphereBackend final : public CollisionBackend {
     }
   };
 
-  /// Link frames of state i (computed once per state; the primitives' bounds and FCL objects
-  /// are then posed on first use).
+  /// Link frames of state i (computed once per state, by the kernels' kinematics, which agrees
+  /// with Robot::link_frames to rounding; the primitives' bounds and FCL objects are then
+  /// posed on first use).
   void pose_state(SphereScratch& c, int i) const {
     if (c.frames_of == i) return;
-    robot_.link_frames(c.states.data() + static_cast<std::size_t>(i) * model_.dof, c.frames.data());
+    spheres::link_frames(model_, c.states.data() + static_cast<std::size_t>(i) * model_.dof, c.raw_frames.data());
+    for (int l = 0; l < model_.links; ++l) {
+      const double* f = &c.raw_frames[12 * static_cast<std::size_t>(l)];
+      Eigen::Matrix3d r;
+      r << f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8];
+      c.frames[l].linear() = r;
+      c.frames[l].translation() = Eigen::Vector3d(f[9], f[10], f[11]);
+    }
     std::fill(c.posed_flags.begin(), c.posed_flags.end(), 0);
     c.frames_of = i;
   }

@@ -78,12 +78,19 @@ void emit(const Model& m, int link, const Frames<W>& F, Posed& out) {
   place(F, m.inner_local, m.inner_first[link], m.inner_first[link + 1], out.ix, out.iy, out.iz);
 }
 
+/// Forward kinematics of `count` states in W lanes; each link's frames go to `out`'s spheres
+/// (when non-null) and to `frames` (lane 0 only, 12 per link, when non-null).
 template <int W>
-void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
+void pose_lanes(const Model& m, const double* states, int count, Posed* out, double* frames) {
   Frames<W> F;
   for (int e = 0; e < 12; ++e)
     for (int k = 0; k < W; ++k) F.f[e][k] = (e == 0 || e == 4 || e == 8) ? 1.0 : 0.0;
-  emit(m, 0, F, out);
+  const auto done = [&](int link) {
+    if (out) emit(m, link, F, *out);
+    if (frames)
+      for (int e = 0; e < 12; ++e) frames[12 * link + e] = F.f[e][0];
+  };
+  done(0);
   double q[W] = {}, s[W] = {}, c[W] = {};
   double M[12][W];
   for (std::size_t seg_index = 0; seg_index < m.segments.size(); ++seg_index) {
@@ -122,7 +129,7 @@ void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
                         F.f[3 * r + 2][k] * M[11][k] + F.f[9 + r][k];
     }
     F = G;
-    emit(m, static_cast<int>(seg_index) + 1, F, out);
+    done(static_cast<int>(seg_index) + 1);
   }
 }
 
@@ -241,9 +248,13 @@ void Posed::resize(const Model& m, const Obstacles& o) {
 
 void pose(const Model& m, const double* states, int count, Posed& out) {
   if (count == 1)
-    pose_lanes<1>(m, states, 1, out);
+    pose_lanes<1>(m, states, 1, &out, nullptr);
   else
-    pose_lanes<kBatch>(m, states, count, out);
+    pose_lanes<kBatch>(m, states, count, &out, nullptr);
+}
+
+void link_frames(const Model& m, const double* state, double* frames) {
+  pose_lanes<1>(m, state, 1, nullptr, frames);
 }
 
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm) {

@@ -89,6 +89,9 @@ struct Confirm {
 
 /// Poses `count` (1..kBatch) states, row-major, dof each. Allocation-free.
 void pose(const Model& m, const double* states, int count, Posed& out);
+/// The world frame of every link of one state (dof doubles): 12 doubles per link, the rotation
+/// row-major then the translation; the same kinematics pose() uses. Allocation-free.
+void link_frames(const Model& m, const double* state, double* frames);
 /// Whether posed state i touches no obstacle: each link's bound first, then its spheres.
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm);
 /// Whether posed state i has no touching sphere pair on the checked link pairs.
