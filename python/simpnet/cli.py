@@ -38,6 +38,25 @@ def _writable(path: Path, force: bool, option: str) -> Path:
     return path
 
 
+_ROBOT_HELP = "The robot: a URDF file or a shipped robot (ur5e, panda); default the UR5e."
+_SRDF_HELP = "The robot's SRDF (its disable_collisions pairs); default: computed from the URDF."
+
+
+def _robot_option() -> Any:
+    return typer.Option(None, "--robot", metavar="URDF", help=_ROBOT_HELP)
+
+
+def _srdf_option() -> Any:
+    return typer.Option(None, "--srdf", help=_SRDF_HELP)
+
+
+def _robot(urdf: Optional[str], srdf: Optional[Path]) -> Any:
+    """The robot of --robot/--srdf (simpnet.robot_spec.load_robot; the UR5e by default)."""
+    from simpnet.robot_spec import load_robot
+
+    return load_robot(urdf, srdf, argument="--robot")
+
+
 def _rank0() -> bool:
     return int(os.environ.get("RANK", "0")) == 0
 
@@ -59,12 +78,17 @@ def demo(seed: int = typer.Option(1000, help="Workspace seed (an unseen complex 
          time_limit: float = typer.Option(5.0, help="Per-planner time limit (s)."),
          pictures: bool = typer.Option(True, help="Write pictures of the plans."),
          queries: int = typer.Option(10, min=1, help="Hard queries to plan."),
-         checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl.")) -> None:
+         checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl."),
+         robot_urdf: Optional[str] = _robot_option(),
+         srdf: Optional[Path] = _srdf_option(),
+         model: Optional[Path] = typer.Option(None, help="SIMPNet sampler file (default the shipped "
+                                              "UR5e model; another robot needs its own).")) -> None:
     """Plan hard queries in an unseen complex workspace: SIMPNet (pure and hybrid) vs RRTConnect."""
     from simpnet.demo import run_demo
 
+    robot = _robot(robot_urdf, srdf) if robot_urdf or srdf else None
     raise typer.Exit(run_demo(seed=seed, out=out, time_limit=time_limit, pictures=pictures, queries=queries,
-                              echo=typer.echo, checker=checker))
+                              echo=typer.echo, checker=checker, robot=robot, model=model))
 
 
 @app.command()
@@ -82,7 +106,9 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
             seed: int = typer.Option(0, help="Data set seed."),
             workers: Optional[int] = typer.Option(None, help="Worker processes (default: all cores)."),
             backend: str = typer.Option("process", help="process | serial | ray (RAY_ADDRESS joins a cluster)."),
-            overwrite: bool = typer.Option(False, help="Replace a data set collected with other settings.")) -> None:
+            overwrite: bool = typer.Option(False, help="Replace a data set collected with other settings."),
+            robot_urdf: Optional[str] = _robot_option(),
+            srdf: Optional[Path] = _srdf_option()) -> None:
     """Collect the oracle training data set (sharded, resumable: rerun to continue)."""
     from simpnet.data.collect import CollectConfig, OracleConfig, collect as run_collect
 
@@ -93,7 +119,8 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
                           time_limit=time_limit if time_limit is not None else defaults.time_limit,
                           simplify=simplify, checker=checker)
     config = CollectConfig(families=tuple(families), workspace_seeds=tuple(range(workspaces_)),
-                           paths_per_workspace=paths, shard_size=shard_size, seed=seed, oracle=oracle)
+                           paths_per_workspace=paths, shard_size=shard_size, seed=seed, oracle=oracle,
+                           robot=robot_urdf or "", srdf=str(srdf) if srdf else "")
     manifest = _resumable(lambda: run_collect(config, out, workers=workers, backend=backend,
                                               overwrite=overwrite), "shards")
     typer.echo(f"{manifest['paths']} paths in {len(manifest['shards'])} shards at {out} "
@@ -116,7 +143,11 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
                                                    "t, q, qd, qdd per joint; URDF velocity limits, "
                                                    "see simpnet.trajectory)."),
          force: bool = typer.Option(False, help="Overwrite --output / --picture / --trajectory if they exist."),
-         checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl.")) -> None:
+         fallback: bool = typer.Option(False, help="Neural planners: finish with the classical "
+                                       "fallback when the network's path fails (hybrid)."),
+         checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl."),
+         robot_urdf: Optional[str] = _robot_option(),
+         srdf: Optional[Path] = _srdf_option()) -> None:
     """Plan one query and print (or save) the result."""
     import numpy as np
 
@@ -133,15 +164,17 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
         except ValueError:
             raise typer.BadParameter(f"expected comma-separated numbers, got {text!r}", param_hint=name)
 
+    neural = simpnet.planners.spec(planner).neural
+    if fallback and not neural:
+        raise ValueError(f"--fallback: only for the neural planners; {planner!r} is classical")
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
     # A generated workspace is the paper's: its network does not see the furniture.
-    seen = ({"obstacles": workspaces.network_boxes(world)}
-            if simpnet.planners.spec(planner).neural and not scene else {})
-    robot = simpnet.Robot.ur5e()
+    seen = {"obstacles": workspaces.network_boxes(world)} if neural and not scene else {}
+    robot = _robot(robot_urdf, srdf)
     checking = simpnet.CollisionChecker(robot, world, backend=checker)
     result = simpnet.plan(parse(start, "--start"), parse(goal, "--goal"), checking, planner=planner,
                           model=str(model) if model else None, time_limit=time_limit,
-                          seed=plan_seed, **seen)
+                          seed=plan_seed, **seen, **({"fallback": True} if fallback else {}))
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}
     typer.echo(json.dumps(summary, indent=1))
@@ -168,17 +201,28 @@ def train(config: Optional[Path] = typer.Argument(None, help="TOML training conf
           out_dir: Optional[Path] = typer.Option(None, help="Output folder (default: the config's out_dir)."),
           device: Optional[str] = typer.Option(None, help="auto | cpu | cuda | cuda:N."),
           export_to: Optional[Path] = typer.Option(None, "--export", help="Also export the best checkpoint here."),
-          force: bool = typer.Option(False, help="Let --export replace an existing sampler file.")) -> None:
+          force: bool = typer.Option(False, help="Let --export replace an existing sampler file."),
+          data: Optional[Path] = typer.Option(None, help="Data set folder (simpnet collect --out); "
+                                              "overrides the config's data.root."),
+          robot_urdf: Optional[str] = typer.Option(None, "--robot", metavar="URDF",
+                                                   help="The robot (a URDF file or ur5e, panda); "
+                                                   "default the robot the data set records. "
+                                                   "Networks are sized from its joints.")) -> None:
     """Train a sampler network; prints a JSON summary (runs unchanged under torchrun for DDP)."""
     from simpnet.learn import Config, export as export_model, train as run_train
+    from simpnet.learn.config import as_config
     from simpnet.learn.export import check_export_target
 
     if config is None and not smoke:
         raise ValueError("config: a TOML training config is required (or --smoke)")
+    settings = as_config(config if config is not None else Config())
+    if data is not None or robot_urdf is not None:
+        settings = settings.replace(data={**({"root": str(data)} if data is not None else {}),
+                                          **({"robot": robot_urdf} if robot_urdf is not None else {})})
     if export_to is not None and _rank0():
         # Refused before training, not after: never over a checkpoint, only over a sampler with --force.
         check_export_target(Path(out_dir or ".") / "best.pt", export_to, overwrite=force)
-    result = run_train(config if config is not None else Config(), smoke=smoke, out_dir=out_dir, device=device)
+    result = run_train(settings, smoke=smoke, out_dir=out_dir, device=device)
     if _rank0():
         summary = {"out_dir": str(result.out_dir), "best_epoch": result.best_epoch,
                    "best_val_loss": result.best_val_loss, "epochs_run": result.epochs_run,
@@ -296,9 +340,7 @@ def bench(planners: List[str] = typer.Option(["simpnet", "rrt-connect"], "--plan
         from simpnet.moveit_bench import run_moveit_bench
 
         log = _writable(out or Path("moveit.log"), force, "--out")
-        robot = (simpnet.Robot.from_urdf(robot_urdf, srdf=srdf) if robot_urdf
-                 else simpnet.Robot.ur5e() if srdf is None
-                 else simpnet.Robot.from_urdf(simpnet.Robot.ur5e().urdf_path, srdf=srdf))
+        robot = _robot(str(robot_urdf) if robot_urdf else None, srdf)
         records = run_moveit_bench(moveit, planners, robot, out=log, time_limit=time_limit,
                                    planning_frame=planning_frame, backend=checker)
         solved = sum(r["solved"] for r in records)

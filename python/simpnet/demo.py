@@ -40,19 +40,23 @@ def _plan_record(result) -> dict:
 
 def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: float = 5.0,
              pictures: bool = True, queries: int = 10, echo: Callable[[str], None] = lambda line: None,
-             checker: str = "spheres") -> int:
+             checker: str = "spheres", robot: "simpnet.Robot | None" = None,
+             model: str | Path | None = None) -> int:
     """Plans ``queries`` hard queries of the unseen complex workspace ``seed`` with each of
     :data:`PLANNERS` at :data:`RESOLUTION`, prints a row per query and a summary, re-checks
     every returned path at it, and writes ``out/demo.json`` (every plan) and pictures of one query (the first
     that SIMPNet solved). ``echo`` receives the report line by line (the CLI prints it; the
-    library itself prints nothing). Returns 0 when some plan succeeded, 1 otherwise."""
+    library itself prints nothing). ``robot``: the arm (default the UR5e); ``model``: the
+    SIMPNet sampler file (default the shipped one, which is the UR5e's: another robot needs its
+    own, see README "Your robot"). Returns 0 when some plan succeeded, 1 otherwise."""
     if queries < 1:
         raise ValueError(f"queries: expected an integer >= 1, got {queries}")
-    robot = simpnet.Robot.ur5e()
+    label = "UR5e" if robot is None else robot.name
+    robot = simpnet.Robot.ur5e() if robot is None else robot
     scene = workspaces.generate("complex", seed)
     checker = simpnet.CollisionChecker(robot, scene, backend=checker)  # "fcl" | "spheres"
     seen = workspaces.network_boxes(scene)  # the paper's view: furniture is not shown to the network
-    echo(f"UR5e ({robot.dof} joints) in unseen complex workspace seed {seed}: "
+    echo(f"{label} ({robot.dof} joints) in unseen complex workspace seed {seed}: "
           f"{len(scene)} obstacles, {len(seen)} seen by the network")
 
     candidates = workspaces.sample_queries(robot, scene, max(CANDIDATES, queries), seed=seed, checker=checker)
@@ -68,7 +72,7 @@ def run_demo(seed: int = 1000, out: Path = Path("demo_output"), time_limit: floa
         results = {}
         for name, (planner, options) in PLANNERS.items():
             if planners.REGISTRY[planner].neural:
-                options = {**options, "obstacles": seen}
+                options = {**options, "obstacles": seen, "model": None if model is None else str(model)}
             try:
                 results[name] = simpnet.plan(start, goal, checker, planner=planner,
                                              time_limit=time_limit, seed=k, **options)

@@ -27,6 +27,7 @@ from typing import Any, Callable
 import numpy as np
 
 from simpnet import _core, planners
+from simpnet.robot_spec import check_robot
 from simpnet.scene import box_rows
 
 __all__ = [
@@ -34,6 +35,7 @@ __all__ = [
     "SamplerMetadata",
     "SamplerOutputError",
     "TorchSampler",
+    "declared_robot_sha256",
     "default_model_path",
     "jit_quietly",
     "replan_resolutions_for",
@@ -90,6 +92,9 @@ class SamplerMetadata:
     robot: str = ""
     obstacle_encoder: str = ""
     max_obstacles: int = 0
+    #: sha256 of the robot's URDF file (simpnet.robot_spec); "" = not recorded (the robot is
+    #: then matched by name and joint count only).
+    robot_sha256: str = ""
 
     def __post_init__(self) -> None:
         planners.spec(self.planner, ("neural",), "metadata['planner']")
@@ -103,12 +108,18 @@ class SamplerMetadata:
             if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
                 raise ValueError(f"metadata[{name!r}]: expected an integer in [{low}, {high}], "
                                  f"got {value!r}")
-        for name in ("robot", "obstacle_encoder"):
+        for name in ("robot", "obstacle_encoder", "robot_sha256"):
             if not isinstance(getattr(self, name), str):
                 raise ValueError(f"metadata[{name!r}]: expected a string")
+        sha = self.robot_sha256
+        if sha and (len(sha) != 64 or any(c not in "0123456789abcdef" for c in sha)):
+            raise ValueError(f"metadata['robot_sha256']: expected 64 hex digits or '', got {sha[:80]!r}")
 
     def to_dict(self) -> dict[str, Any]:
-        return {"format": SAMPLER_FORMAT, "version": SAMPLER_VERSION, **asdict(self)}
+        d = {"format": SAMPLER_FORMAT, "version": SAMPLER_VERSION, **asdict(self)}
+        if not self.robot_sha256:  # files without a hash stay as they were written before it
+            del d["robot_sha256"]
+        return d
 
     @classmethod
     def from_dict(cls, data: Any, source: str = "metadata") -> "SamplerMetadata":
@@ -119,7 +130,8 @@ class SamplerMetadata:
         if data.get("version", SAMPLER_VERSION) != SAMPLER_VERSION:
             raise ValueError(f"{source}: unsupported sampler version {data.get('version')!r} "
                              f"(expected {SAMPLER_VERSION})")
-        fields = {"planner", "feature_kind", "dof", "robot", "obstacle_encoder", "max_obstacles"}
+        fields = {"planner", "feature_kind", "dof", "robot", "obstacle_encoder", "max_obstacles",
+                  "robot_sha256"}
         missing = {"planner", "feature_kind", "dof"} - data.keys()
         if missing:
             raise ValueError(f"{source}: missing {sorted(missing)}")
@@ -338,6 +350,31 @@ def _cached(cache: dict, path: Path, variant: str, load: Callable[[], Any], miss
         return cache[key]
 
 
+_DECLARED_CACHE: dict[tuple[str, int, int, str], str] = {}
+
+
+def declared_robot_sha256(path: str | os.PathLike) -> str:
+    """The robot_sha256 that sampler file ``path`` declares in its simpnet.json ("" when none,
+    or when the file is missing or unreadable: loading it reports that), read from the archive
+    without torch, once per file version."""
+    def read() -> str:
+        import zipfile  # noqa: PLC0415
+
+        try:
+            with zipfile.ZipFile(path) as archive:
+                member = next((n for n in archive.namelist() if n.endswith("/extra/" + METADATA_FILE)), None)
+                data = json.loads(archive.read(member)) if member else {}
+        except (OSError, ValueError, zipfile.BadZipFile, RecursionError):
+            return ""
+        sha = data.get("robot_sha256", "") if isinstance(data, dict) else ""
+        return sha if isinstance(sha, str) else ""
+
+    try:
+        return _cached(_DECLARED_CACHE, Path(path), "", read, "no sampler file")
+    except FileNotFoundError:
+        return ""
+
+
 def load_sampler(model: str | os.PathLike | None, planner: str = "simpnet",
                  device: str = "cpu") -> TorchSampler:
     """A TorchSampler for a file (None: the planner's shipped model), loaded once per file and
@@ -421,25 +458,24 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
         checker.scene, argument="obstacles", hint="; pass obstacles=(n, 6) boxes [cx, cy, cz, L, W, H] to say what it sees")
     if _backend_for(model, planner, backend) == "native":
         native = load_native(model, planner)
+        # The native file has no URDF hash; the sampler file it was made from declares it.
         meta = SamplerMetadata(planner=native.planner, feature_kind=native.feature_kind, dof=native.dof,
                                robot=native.robot, obstacle_encoder=native.obstacle_encoder,
-                               max_obstacles=native.max_obstacles)
+                               max_obstacles=native.max_obstacles,
+                               robot_sha256=declared_robot_sha256(_model_file(model, planner)))
         sampler: Any = native
         where = f"model {model}" if model is not None else "model"
     else:
         sampler = model if isinstance(model, TorchSampler) else load_sampler(model, planner)
         meta = sampler.metadata
         where = f"model {sampler.path}" if sampler.path else "model"
-    robot = checker.robot
     if meta.planner != planner:
         raise ValueError(f"{where}: is a {meta.planner!r} sampler, not {planner!r}")
     if meta.feature_kind != spec.feature_kind:
         raise ValueError(f"{where}: reads {meta.feature_kind!r} node features; planner {planner!r} "
                          f"computes {spec.feature_kind!r}")
-    if meta.dof != robot.dof:
-        raise ValueError(f"{where}: trained for {meta.dof} joints, the robot has {robot.dof}")
-    if meta.robot and meta.robot != robot.name:
-        raise ValueError(f"{where}: trained for robot {meta.robot!r}, the checker's robot is {robot.name!r}")
+    check_robot({"name": meta.robot, "dof": meta.dof, "urdf_sha256": meta.robot_sha256},
+                checker.robot, where)
     result = _core.plan_neural(checker, start, goal, sampler, config, feature_kind=meta.feature_kind,
                                max_obstacles=meta.max_obstacles)
     if result.message:

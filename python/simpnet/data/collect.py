@@ -21,7 +21,7 @@ from typing import Any, Callable, Iterable
 
 import numpy as np
 
-from simpnet import _core, _pool, workspaces
+from simpnet import _core, _pool, robot_spec, workspaces
 from simpnet._provenance import seed_hash, sha256_file
 from simpnet.data import shards as shard_io
 
@@ -53,8 +53,17 @@ class CollectConfig:
     shard_size: int = 50
     seed: int = 0
     oracle: OracleConfig = field(default_factory=OracleConfig)
+    #: The robot (simpnet.robot_spec): "ur5e", another shipped name, or a URDF path (made
+    #: absolute); ``srdf`` an SRDF path or "" (its self-collision pairs computed instead).
+    robot: str = robot_spec.DEFAULT_ROBOT
+    srdf: str = ""
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "robot", robot_spec.resolve_spec(self.robot, "robot"))
+        if self.srdf:
+            if not Path(self.srdf).is_file():
+                raise FileNotFoundError(f"srdf: no such file {self.srdf!r}")
+            object.__setattr__(self, "srdf", str(Path(self.srdf).resolve()))
         for fam in self.families:
             if fam not in workspaces.FAMILIES:
                 raise ValueError(f"families: expected names from {workspaces.FAMILIES}, got {fam!r}")
@@ -77,6 +86,11 @@ class CollectConfig:
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
         d["families"], d["workspace_seeds"] = list(self.families), list(self.workspace_seeds)
+        # The UR5e without an SRDF is left out, so its data sets keep the digest they had
+        # before the robot was a setting (and resume as they did).
+        for key, default in (("robot", robot_spec.DEFAULT_ROBOT), ("srdf", "")):
+            if d[key] == default:
+                del d[key]
         return d
 
     @classmethod
@@ -88,7 +102,14 @@ class CollectConfig:
         return cls(**d)
 
     def digest(self) -> str:
-        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+        d = self.to_dict()
+        if "robot" in d or "srdf" in d:  # the files' contents, not only their paths
+            d["robot_sha256"] = sha256_file(robot_spec.urdf_file(self.robot))
+            d["srdf_sha256"] = sha256_file(self.srdf) if self.srdf else ""
+        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+    def load_robot(self) -> _core.Robot:
+        return robot_spec.load_robot(self.robot, self.srdf or None)
 
 
 @dataclass(frozen=True)
@@ -120,7 +141,7 @@ def _query_seed(config: CollectConfig, spec: ShardSpec) -> int:
 def run_shard(config: CollectConfig, spec: ShardSpec, out: Path,
               progress: Callable[[int], None] | None = None) -> dict[str, Any]:
     """Collect one shard and write it; returns its manifest entry."""
-    robot = _core.Robot.ur5e()
+    robot = config.load_robot()
     scene = workspaces.generate(spec.family, spec.workspace_seed)
     oracle = config.oracle
     checker = _core.CollisionChecker(robot, scene, oracle.checker)
@@ -233,13 +254,14 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
 
     def write_manifest(complete: bool, seconds: float) -> dict[str, Any]:
         manifest = {"format": FORMAT, "version": shard_io.SHARD_VERSION, "config": config.to_dict(),
-                    "config_digest": config.digest(), "complete": complete,
+                    "config_digest": config.digest(), "robot": robot, "complete": complete,
                     "paths": sum(e["paths"] for e in entries.values()),
                     "shards": [entries[s.file] for s in specs if s.file in entries],
                     "last_run_seconds": round(seconds, 3)}
         shard_io.write_manifest(out, manifest)
         return manifest
 
+    robot = robot_spec.robot_record(config.load_robot(), config.robot, config.srdf or None)
     total = sum(s.n_paths for s in specs)
     start = time.perf_counter()
     from tqdm import tqdm

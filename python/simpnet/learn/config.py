@@ -105,8 +105,10 @@ class DataConfig:
     root: str = ""
     #: Families to train on; empty = every family in the data set.
     families: tuple[str, ...] = ()
-    #: "ur5e" (the shipped arm) or a URDF file path; must match the data set's dof.
-    robot: str = "ur5e"
+    #: The robot (simpnet.robot_spec): "" = the robot the data set records (``simpnet collect
+    #: --robot``; the UR5e for data sets from before that), else a shipped robot's name
+    #: ("ur5e", "panda") or a URDF file path, which must be the data set's robot.
+    robot: str = ""
     #: "path": a seeded random val_fraction of the paths (both directions of a path stay in the
     #: same split; the same workspaces appear in both); "shard": whole shards go to validation.
     split: str = "path"

@@ -21,6 +21,7 @@ import torch
 from torch import Tensor
 
 from simpnet import _core, workspaces
+from simpnet.robot_spec import robot_record as _robot_record
 from simpnet.data import shards as shard_io
 from simpnet.learn.config import DataConfig
 from simpnet.learn.features import feature_count, node_features_batch
@@ -81,13 +82,16 @@ class Dataset:
     stats: dict[str, Tensor]
 
 
-def load_robot(spec: str) -> _core.Robot:
-    """"ur5e" (the shipped arm) or a URDF file path."""
-    if spec == "ur5e":
-        return _core.Robot.ur5e()
-    if not Path(spec).is_file():
-        raise FileNotFoundError(f"data.robot: expected 'ur5e' or a URDF file, no such file '{spec}'")
-    return _core.Robot.from_urdf(str(spec))
+def dataset_robot(root: str | Path) -> dict | None:
+    """The robot record (simpnet.robot_spec.robot_record) a data set's manifest.json holds, or
+    None for a data set written before data sets recorded their robot (the UR5e's) and for a
+    folder without a manifest (load_dataset reports that)."""
+    if not (Path(root) / shard_io.MANIFEST).is_file():
+        return None
+    record = shard_io.load_manifest(root).get("robot")
+    if record is not None and not isinstance(record, dict):
+        raise ValueError(f"data.root: manifest 'robot' in '{root}' is not a robot record")
+    return record
 
 
 def manifest_hash(root: str | Path) -> str:
@@ -204,14 +208,18 @@ def compute_stats(samples: SampleSet) -> dict[str, Tensor]:
 
 def make_synthetic_dataset(root: str | Path, *, robot: _core.Robot | None = None,
                            families: Sequence[str] = ("simple",), workspace_seeds: Sequence[int] = (0, 1),
-                           paths_per_workspace: int = 16, shard_size: int = 8, seed: int = 0) -> Path:
+                           paths_per_workspace: int = 16, shard_size: int = 8, seed: int = 0,
+                           robot_spec: str | None = None) -> Path:
     """Write a small data set of random paths (NOT collision-checked, NOT oracle paths) in the
     shard format of ``simpnet collect``: for tests and smoke runs without a collected data set.
 
     Each path runs from a random start to a random goal in 3-8 waypoints along the straight
-    joint-space line plus noise; boxes are the network boxes of the named workspaces.
+    joint-space line plus noise; boxes are the network boxes of the named workspaces. The
+    manifest records ``robot`` (with ``robot_spec``, what training loads it from: default
+    simpnet.robot_spec.spec_of(robot)).
     """
     robot = robot or _core.Robot.ur5e()
+    record = _robot_record(robot, robot_spec)
     root = Path(root)
     rng = np.random.default_rng(seed)
     dof = robot.dof
@@ -244,7 +252,8 @@ def make_synthetic_dataset(root: str | Path, *, robot: _core.Robot | None = None
               "paths_per_workspace": paths_per_workspace, "seed": seed, "robot": robot.name}
     digest = hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()[:16]
     shard_io.write_manifest(root, {"format": "simpnet.dataset", "version": shard_io.SHARD_VERSION,
-                                   "config": config, "config_digest": digest, "complete": True,
+                                   "config": config, "config_digest": digest, "robot": record,
+                                   "complete": True,
                                    "paths": sum(e["paths"] for e in entries), "shards": entries,
                                    "last_run_seconds": 0.0})
     return root

@@ -5,7 +5,8 @@ model, float32, saved in training mode (dropout ON: the stochastic sampler of SP
 with two extra files in the archive:
 
 * ``simpnet.json``: the contract's metadata (simpnet.neural.SamplerMetadata: format, version,
-  planner, feature_kind, dof, robot, obstacle_encoder, max_obstacles);
+  planner, feature_kind, dof, robot, obstacle_encoder, max_obstacles, robot_sha256 = the
+  training robot's URDF hash);
 * ``training.json``: provenance (training data hash = sha256 of the data set's manifest.json,
   git commit, the full training config, epoch, losses, parameter count, joint names, torch
   version). simpnet.neural rejects unknown keys in simpnet.json, so these live apart.
@@ -125,11 +126,13 @@ def export(checkpoint: str | Path, out_path: str | Path, overwrite: bool = False
     contract = SamplerMetadata(planner=config.model.kind, feature_kind=config.model.feature_kind,
                                dof=int(meta["dof"]), robot=str(meta["robot"]),
                                obstacle_encoder=config.model.obstacle_encoder,
-                               max_obstacles=int(model.max_obstacles))
+                               max_obstacles=int(model.max_obstacles),
+                               robot_sha256=str(meta.get("robot_sha256", "")))
     training = {"training_data_hash": meta["data_hash"], "git_commit": git_commit(), "config": payload["config"],
                 "epoch": payload["epoch"], "val_loss": payload["val_loss"], "train_loss": payload["train_loss"],
                 "parameters": parameter_count(model), "joint_names": meta["joint_names"],
-                "robot_spec": meta["robot_spec"], "families": meta["families"], "n_train": meta["n_train"],
+                "robot_spec": meta["robot_spec"], "robot_sha256": meta.get("robot_sha256", ""),
+                "families": meta["families"], "n_train": meta["n_train"],
                 "n_val": meta["n_val"], "n_features": model.n_features, "dropout": config.model.dropout,
                 "torch_version": torch.__version__, "parity_max_abs_diff": parity,
                 "checkpoint_format": payload["format"]}

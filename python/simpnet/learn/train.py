@@ -42,7 +42,8 @@ from torch.utils.data import DistributedSampler
 
 from simpnet._atomic import atomic_write, atomic_write_text
 from simpnet.learn.config import Config, as_config
-from simpnet.learn.dataset import Dataset, SampleSet, load_dataset, load_robot, make_synthetic_dataset
+from simpnet import robot_spec
+from simpnet.learn.dataset import Dataset, SampleSet, dataset_robot, load_dataset, make_synthetic_dataset
 from simpnet.learn.models import SamplerBase, build_model, parameter_count
 
 CHECKPOINT = "checkpoint.pt"
@@ -255,6 +256,20 @@ def train(config: Config | Mapping[str, Any] | str | Path, *, smoke: bool = Fals
         env.close()
 
 
+def _robot_of(config: Config) -> tuple[Config, Any]:
+    """The config with ``data.robot`` resolved and the robot it names: ``data.robot`` when set
+    (it must be the data set's robot), else the robot the data set records (``simpnet collect``
+    writes it into manifest.json; data sets from before that are the UR5e's). The UR5e resolves
+    to "ur5e", so its configs and checkpoints keep the digests they had."""
+    recorded = dataset_robot(config.data.root)
+    spec = config.data.robot or (recorded or {}).get("spec") or robot_spec.DEFAULT_ROBOT
+    robot = robot_spec.load_robot(spec, argument="data.robot")
+    if recorded:
+        robot_spec.check_robot(recorded, robot, f"data set '{config.data.root}'",
+                               verb="collected with", other="the configured robot")
+    return config.replace(data={"robot": robot_spec.resolve_spec(spec)}), robot
+
+
 def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainResult:
     tc = config.train
     if tc.threads:
@@ -264,11 +279,13 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
             raise ValueError("data.root: expected a data set folder (written by `simpnet collect`)")
         data_root = out / "smoke-data"
         if env.is_main and not (data_root / "manifest.json").is_file():
-            make_synthetic_dataset(data_root, robot=load_robot(config.data.robot))
+            spec = config.data.robot or robot_spec.DEFAULT_ROBOT
+            make_synthetic_dataset(data_root, robot=robot_spec.load_robot(spec, argument="data.robot"),
+                                   robot_spec=spec)
         if env.world_size > 1:
             dist.barrier()
         config = config.replace(data={"root": str(data_root)})
-    robot = load_robot(config.data.robot)
+    config, robot = _robot_of(config)
     data = load_dataset(config.data, config.model.feature_kind, robot)
     if len(data.train) == 0:
         raise ValueError("data: no training samples after the validation split")
@@ -282,6 +299,7 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
     model.to(env.device)
     optimiser = torch.optim.Adam(model.parameters(), lr=tc.lr)
     meta = {"dof": data.dof, "robot": data.robot_name, "robot_spec": config.data.robot,
+            "robot_sha256": robot_spec.urdf_sha256(robot),
             "joint_names": data.joint_names, "feature_kind": data.feature_kind,
             "max_obstacles": model.max_obstacles, "data_hash": data.data_hash, "families": data.families,
             "n_train": len(data.train), "n_val": len(data.val), "n_paths": list(data.n_paths),
