@@ -293,7 +293,11 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
              checker: str = typer.Option("spheres", help="Collision backend of every planner and the re-check: spheres | fcl."),
              doc: Optional[Path] = typer.Option(None, help="Also write the results document here."),
              make_suites: Optional[Path] = typer.Option(None, metavar="DIR",
-                                                        help="Write the suite files to DIR and exit.")) -> None:
+                                                        help="Write the suite files to DIR and exit."),
+             robot_urdf: Optional[str] = typer.Option(None, "--robot", metavar="URDF",
+                                                      help=_ROBOT_HELP + " Another robot's suite is built "
+                                                      "for it (<suite>-<robot>); --models must hold its models."),
+             srdf: Optional[Path] = _srdf_option()) -> None:
     """Run the paper's evaluation protocol; write tables, JSON, OMPL logs and figures."""
     from simpnet import eval as evaluation
 
@@ -307,7 +311,8 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
     config = evaluation.EvalConfig(**{k: v for k, v in given.items() if v is not None})
     run_dir = _resumable(lambda: evaluation.run_eval(
         suite, quick=quick, planners=planners or None, out_dir=out, workers=workers, models_dir=models,
-        resume=resume, progress=progress, config=config, backend=backend), "runs")
+        resume=resume, progress=progress, config=config, backend=backend, robot=robot_urdf,
+        srdf=srdf), "runs")
     if doc is not None:
         import shlex
 

@@ -35,7 +35,7 @@ __all__ = [
     "SamplerMetadata",
     "SamplerOutputError",
     "TorchSampler",
-    "declared_robot_sha256",
+    "declared_metadata",
     "default_model_path",
     "jit_quietly",
     "replan_resolutions_for",
@@ -350,14 +350,14 @@ def _cached(cache: dict, path: Path, variant: str, load: Callable[[], Any], miss
         return cache[key]
 
 
-_DECLARED_CACHE: dict[tuple[str, int, int, str], str] = {}
+_DECLARED_CACHE: dict[tuple[str, int, int, str], dict[str, Any]] = {}
 
 
-def declared_robot_sha256(path: str | os.PathLike) -> str:
-    """The robot_sha256 that sampler file ``path`` declares in its simpnet.json ("" when none,
-    or when the file is missing or unreadable: loading it reports that), read from the archive
-    without torch, once per file version."""
-    def read() -> str:
+def declared_metadata(path: str | os.PathLike) -> dict[str, Any]:
+    """The simpnet.json object sampler file ``path`` declares, read from the archive without
+    torch and unchecked ({} when the file is missing or unreadable: loading it reports that),
+    once per file version."""
+    def read() -> dict[str, Any]:
         import zipfile  # noqa: PLC0415
 
         try:
@@ -365,14 +365,13 @@ def declared_robot_sha256(path: str | os.PathLike) -> str:
                 member = next((n for n in archive.namelist() if n.endswith("/extra/" + METADATA_FILE)), None)
                 data = json.loads(archive.read(member)) if member else {}
         except (OSError, ValueError, zipfile.BadZipFile, RecursionError):
-            return ""
-        sha = data.get("robot_sha256", "") if isinstance(data, dict) else ""
-        return sha if isinstance(sha, str) else ""
+            return {}
+        return data if isinstance(data, dict) else {}
 
     try:
         return _cached(_DECLARED_CACHE, Path(path), "", read, "no sampler file")
     except FileNotFoundError:
-        return ""
+        return {}
 
 
 def load_sampler(model: str | os.PathLike | None, planner: str = "simpnet",
@@ -462,7 +461,8 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
         meta = SamplerMetadata(planner=native.planner, feature_kind=native.feature_kind, dof=native.dof,
                                robot=native.robot, obstacle_encoder=native.obstacle_encoder,
                                max_obstacles=native.max_obstacles,
-                               robot_sha256=declared_robot_sha256(_model_file(model, planner)))
+                               robot_sha256=declared_metadata(_model_file(model, planner)).get(
+                                   "robot_sha256", ""))
         sampler: Any = native
         where = f"model {model}" if model is not None else "model"
     else:

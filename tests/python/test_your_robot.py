@@ -136,3 +136,41 @@ def test_bad_robot_options_are_clear_errors(tmp_path):
         invoke("plan", "--robot", "nope.urdf", "--start", "0", "--goal", "0")
     with pytest.raises(FileNotFoundError, match="srdf: no such file"):
         invoke("collect", "--robot", PANDA, "--srdf", tmp_path / "missing.srdf", "--out", tmp_path / "d")
+
+
+@pytest.fixture(scope="module")
+def panda_models(pipeline, tmp_path_factory):
+    """A models folder holding the Panda's model as the general SIMPNet model."""
+    import shutil
+
+    folder = tmp_path_factory.mktemp("panda_models")
+    shutil.copy(pipeline["model"], folder / "simpnet.pt")
+    shutil.copy(pipeline["model"].with_suffix(".simpnet"), folder / "simpnet.simpnet")
+    return folder
+
+
+def test_eval_on_the_robot(panda_models, tmp_path):
+    from simpnet import eval as ev
+    from simpnet.eval.records import load_runs
+    from simpnet.eval.suites import Suite, load_suite
+
+    arm = robot_spec.load_robot(PANDA)
+    built = load_suite("paper", robot=arm)
+    assert built.name == "paper-panda"
+    assert all(env.query_set.robot == "panda" and env.query_set.queries.shape[-1] == 7
+               for env in built.environments)
+    toy = Suite(built.name, "toy", built.environments[:1]).subset(2)
+    run_dir = ev.run_eval(toy, planners=["simpnet", "rrt-connect-1s"], out_dir=tmp_path, workers=0,
+                          models_dir=panda_models, progress=False, robot=PANDA, report=False,
+                          config=ev.EvalConfig(neural_time_limit=0.3, fixed_budget=0.2))
+    runs = load_runs(run_dir)
+    assert {r["variant"] for r in runs} == {"simpnet", "rrt-connect-1s"} and len(runs) == 4
+    assert all(r["error"] is None and r["valid"] is not False for r in runs)
+    assert all(r["solved"] for r in runs if r["variant"] == "rrt-connect-1s")
+
+
+def test_eval_refuses_models_of_another_robot(panda_models, tmp_path):
+    with pytest.raises(ValueError, match=r"model .*simpnet.pt: trained for robot 'panda', the "
+                                         r"evaluation's robot is 'ur5e'"):
+        invoke("eval", "--quick", "--planner", "simpnet", "--models", panda_models, "--out", tmp_path,
+               "--no-progress", "--workers", 0)

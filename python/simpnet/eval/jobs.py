@@ -19,6 +19,7 @@ from simpnet import _core
 from simpnet._provenance import seed_hash
 from simpnet.eval.records import RUN_FORMAT
 from simpnet.planning import plan
+from simpnet.robot_spec import load_robot
 from simpnet.scene import Scene
 
 __all__ = ["Job", "init_state", "init_worker", "plan_seed", "run_job", "run_job_in", "swap_state"]
@@ -44,6 +45,9 @@ class Job:
     validate_resolution: float
     budget: str
     checker: str = "spheres"
+    #: The robot (simpnet.robot_spec: a shipped name or an absolute URDF path) and its SRDF.
+    robot: str = "ur5e"
+    srdf: str = ""
 
 
 _STATE: dict[str, Any] = {}
@@ -70,12 +74,13 @@ def swap_state(state: dict[str, Any]) -> dict[str, Any]:
     return old
 
 
-def _checker(env: str, backend: str) -> _core.CollisionChecker:
+def _checker(env: str, backend: str, robot: str = "ur5e", srdf: str = "") -> _core.CollisionChecker:
     checkers = _STATE["checkers"]
-    if (env, backend) not in checkers:
-        checkers[(env, backend)] = _core.CollisionChecker(
-            _core.Robot.ur5e(), Scene.from_dict(_STATE["scenes"][env]), backend)
-    return checkers[(env, backend)]
+    key = (env, backend, robot, srdf)
+    if key not in checkers:
+        checkers[key] = _core.CollisionChecker(load_robot(robot, srdf or None),
+                                               Scene.from_dict(_STATE["scenes"][env]), backend)
+    return checkers[key]
 
 
 def _sampler(path: str) -> Any:
@@ -120,7 +125,7 @@ def _outcome(result: Any, checker: _core.CollisionChecker, start: list[float], g
 
 def run_job(job: Job) -> list[dict[str, Any]]:
     """Plan the job's queries; one record per query, in order."""
-    checker = _checker(job.env, job.checker)
+    checker = _checker(job.env, job.checker, job.robot, job.srdf)
     model = _sampler(job.model) if job.model else None
     records = []
     for index, start, goal, hard in job.queries:

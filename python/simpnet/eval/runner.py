@@ -38,7 +38,9 @@ from simpnet.eval.records import (CONFIG_FILE, RUNS_FILE, drop_torn_tail, load_r
 from simpnet.eval.report import write_report
 from simpnet.eval.suites import Environment, Suite, load_suite
 from simpnet.eval.variants import BUDGET_PLANNER, QUICK_QUERIES, VARIANTS, EvalConfig, select_variants
+from simpnet.neural import declared_metadata
 from simpnet.planners import find_model
+from simpnet.robot_spec import check_robot, load_robot, resolve_spec
 from simpnet.workspaces import network_boxes
 
 __all__ = ["BACKENDS", "run_eval"]
@@ -54,7 +56,8 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
              workers: int | None = None, models_dir: str | os.PathLike | None = None,
              resume: bool = True, progress: bool = True, config: EvalConfig | None = None,
              quick_queries: int = QUICK_QUERIES, suites_dir: str | os.PathLike | None = None,
-             report: bool = True, backend: str = "process") -> Path:
+             report: bool = True, backend: str = "process", robot: str | os.PathLike | None = None,
+             srdf: str | os.PathLike | None = None) -> Path:
     """Run the evaluation protocol (SPEC.md section 6) on a suite and write its results.
 
     Args:
@@ -79,6 +82,10 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
         report: write the tables, figures and OMPL logs when done (``simpnet.eval.report``).
         backend: "process" (local worker processes) or "ray" (Ray tasks, ``workers`` CPUs of a
             local Ray instance, or the cluster ``RAY_ADDRESS`` names).
+        robot, srdf: the robot (simpnet.robot_spec: a URDF path or a shipped name; default the
+            UR5e) and its SRDF. For another robot a suite name is built for it (its queries
+            sampled for that robot, see ``load_suite``) and named ``<suite>-<robot>``; every
+            model found must have been trained for it (ValueError naming both otherwise).
 
     Returns:
         The run folder: ``runs.jsonl`` (every run), ``config.json`` and, with ``report``,
@@ -94,7 +101,9 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
         raise ValueError(f"config: expected an EvalConfig, got {type(config).__name__}")
     if backend not in BACKENDS:
         raise ValueError(f"backend: expected one of {BACKENDS}, got {backend!r}")
-    the_suite = suite if isinstance(suite, Suite) else load_suite(suite, suites_dir)
+    arm = load_robot(robot, srdf, argument="robot")
+    robot_key = (resolve_spec(robot), str(Path(srdf).resolve()) if srdf else "")
+    the_suite = suite if isinstance(suite, Suite) else load_suite(suite, suites_dir, robot=arm)
     if quick:
         the_suite = the_suite.subset(quick_queries)
     variants = select_variants(planners, quick)
@@ -103,10 +112,17 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 0:
         raise ValueError(f"workers: expected an int >= 0, got {workers!r}")
     robot_names = {env.query_set.robot for env in the_suite.environments}
-    if robot_names != {"ur5e"}:
-        raise ValueError(f"suite: the evaluation plans for the UR5e only, got robots {sorted(robot_names)}")
+    if robot_names != {arm.name}:
+        raise ValueError(f"suite: its queries are for robots {sorted(robot_names)}, the evaluation's "
+                         f"robot is {arm.name!r} (pass robot=, --robot)")
     evaluation = _Evaluation(the_suite, variants, config, Path(out_dir), quick=quick,
-                             models_dir=models_dir, resume=resume, workers=workers)
+                             models_dir=models_dir, resume=resume, workers=workers, robot=robot_key)
+    for (planner, family), found in evaluation.models.items():
+        if found is not None:
+            meta = declared_metadata(found[0])
+            check_robot({"name": meta.get("robot"), "dof": meta.get("dof"),
+                         "urdf_sha256": meta.get("robot_sha256")}, arm, f"model {found[0]}",
+                        other="the evaluation's robot")
     evaluation.execute(progress, backend)
     if report:
         write_report(evaluation.run_dir)
@@ -123,8 +139,10 @@ class _Evaluation:
     time there is known)."""
 
     def __init__(self, suite: Suite, variants: list[str], config: EvalConfig, out_dir: Path, *,
-                 quick: bool, models_dir: str | os.PathLike | None, resume: bool, workers: int) -> None:
+                 quick: bool, models_dir: str | os.PathLike | None, resume: bool, workers: int,
+                 robot: tuple[str, str] = ("ur5e", "")) -> None:
         self.suite, self.variants, self.config = suite, variants, config
+        self.robot = robot
         self.models_dir, self.workers, self.quick = models_dir, workers, quick
         for env in suite.environments:
             file_name(env.name, f"suite {suite.name!r}: environment name")
@@ -234,7 +252,7 @@ class _Evaluation:
                     model=model[0] if model else None, model_sha=model[1] if model else None,
                     queries=todo[k:k + config.chunk_size], seed=config.seed,
                     validate_resolution=config.validate_resolution, budget=v.budget,
-                    checker=config.checker)
+                    checker=config.checker, robot=self.robot[0], srdf=self.robot[1])
                 for k in range(0, len(todo), config.chunk_size)]
         return jobs, len(todo)
 

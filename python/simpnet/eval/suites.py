@@ -284,18 +284,25 @@ def default_suites_dir() -> Path | None:
     return None
 
 
-def load_suite(suite: str | os.PathLike, suites_dir: str | os.PathLike | None = None) -> Suite:
+def load_suite(suite: str | os.PathLike, suites_dir: str | os.PathLike | None = None, *,
+               robot: _core.Robot | None = None) -> Suite:
     """A suite by file path or by name.
 
     A name (:data:`SUITE_NAMES`) is looked up as ``<suites_dir>/<name>.json``, then
     ``./suites/<name>.json``, then the source checkout's ``suites/``; when no file is found the
-    suite is built from its seeds (:func:`build_suite`), which gives the same problems.
+    suite is built from its seeds (:func:`build_suite`), which gives the same problems. With a
+    ``robot`` other than the UR5e (the suite files' robot) a name is built for that robot
+    (same workspaces and query seeds, queries sampled for it) and named ``<name>-<robot>``.
     """
     text = os.fspath(suite)
     if text.endswith(".json") or os.sep in text:
         return Suite.load(text)
     if text not in SUITE_NAMES:
         raise ValueError(f"suite: expected one of {SUITE_NAMES} or a path to a suite .json, got {text!r}")
+    if robot is not None and robot.name != "ur5e":
+        built = build_suite(text, robot=robot)
+        built.name = f"{text}-{robot.name}"
+        return built
     dirs = [Path(suites_dir)] if suites_dir is not None else []
     dirs.append(Path("suites"))
     repo = default_suites_dir()
