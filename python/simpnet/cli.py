@@ -190,7 +190,7 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
     if picture and result.success:
         from simpnet import viz
 
-        viz.plot_plan(world, result.path, picture)
+        viz.plot_plan(world, result.path, picture, robot=robot)
     raise typer.Exit(0 if result.success else 1)
 
 
@@ -262,14 +262,16 @@ def show(path_file: Optional[Path] = typer.Argument(None, help="A path file: pla
          planner: Optional[str] = typer.Option(None, help="Which plan of a demo.json."),
          host: str = typer.Option("127.0.0.1", help="Viewer address."),
          port: int = typer.Option(8080, help="Viewer port."),
-         spheres: bool = typer.Option(False, help="Draw the robot's collision spheres, not its primitives.")) -> None:
+         spheres: bool = typer.Option(False, help="Draw the robot's collision spheres, not its primitives."),
+         robot_urdf: Optional[str] = _robot_option(),
+         srdf: Optional[Path] = _srdf_option()) -> None:
     """Draw a plan (picture, animation, standalone HTML) or open the interactive viewer."""
     import simpnet
     from simpnet import viz, workspaces
 
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
     path = viz.load_path(path_file, planner=planner) if path_file else None
-    written = viz.show(world, path, output, host=host, port=port,
+    written = viz.show(world, path, output, host=host, port=port, robot=_robot(robot_urdf, srdf),
                        geometry="spheres" if spheres else "primitives")
     if written is not None:
         typer.echo(f"wrote {written}")
@@ -341,7 +343,6 @@ def bench(planners: List[str] = typer.Option(["simpnet", "rrt-connect"], "--plan
                                                        "besides world (default the robot's base link).")) -> None:
     """End-to-end planner benchmark on seeded unseen workspaces (JSON out), or on MoveIt problems."""
     if moveit is not None:
-        import simpnet
         from simpnet.moveit_bench import run_moveit_bench
 
         log = _writable(out or Path("moveit.log"), force, "--out")

@@ -3,11 +3,9 @@
 the data set and the model, and a model refused on a robot it was not trained for."""
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
-import torch
 from typer.testing import CliRunner
 
 import simpnet
@@ -35,10 +33,11 @@ def invoke(*args: str) -> str:
 
 @pytest.fixture(scope="module")
 def pipeline(tmp_path_factory):
-    """collect (2 workspaces x 6 RRTConnect paths) -> train --smoke (2 epochs) --export."""
+    """collect (one workspace of each family x 6 RRTConnect paths: the concat encoder then reads
+    the complex family's 7 boxes) -> train --smoke (2 epochs) --export."""
     root = tmp_path_factory.mktemp("your_robot")
     data, run, model = root / "data", root / "run", root / "panda.pt"
-    invoke("collect", "--robot", PANDA, "--out", data, "--family", "simple", "--workspaces", 2,
+    invoke("collect", "--robot", PANDA, "--out", data, "--family", "simple", "--family", "complex", "--workspaces", 1,
            "--paths", 6, "--shard-size", 6, "--planner", "rrt-connect", "--min-iterations", 1,
            "--max-iterations", 5000, "--time-limit", 2.0, "--backend", "serial")
     summary = invoke("train", "--smoke", "--data", data, "--out-dir", run, "--device", "cpu",
@@ -66,8 +65,9 @@ def test_the_model_is_sized_from_the_robots_joints(pipeline):
     goal = q[::-1].copy()
     features = node_features_batch(robot, q, goal, "full")
     assert features.shape == (5, 7, 16)
-    boxes = np.zeros((5, sampler.max_obstacles, 6), np.float32)
-    boxes[:] = workspaces.network_boxes(workspaces.generate(FAMILY, SEED))
+    assert sampler.max_obstacles == 7  # the complex family's boxes
+    boxes = np.zeros((5, 7, 6), np.float32)
+    boxes[:] = workspaces.network_boxes(workspaces.generate("complex", SEED))
     out = sampler(features, q, goal, boxes, np.ones(boxes.shape[:2], bool))
     assert out.shape == (5, 7) and np.isfinite(out).all()
 
@@ -84,8 +84,9 @@ def test_plan_on_the_robot_returns_a_valid_path(pipeline, tmp_path):
     printed = invoke("plan", "--robot", PANDA, "--planner", "simpnet", "--model", pipeline["model"],
                      "--family", FAMILY, "--seed", SEED, "--fallback", "--plan-seed", 3,
                      "--start", ",".join(map(repr, start.tolist())), "--goal", ",".join(map(repr, goal.tolist())),
-                     "--output", out)
+                     "--output", out, "--picture", tmp_path / "plan.png")
     summary = json.loads(printed)
+    assert (tmp_path / "plan.png").stat().st_size > 0  # drawn with the Panda's links
     assert summary["status"] == "solved"
     path = np.asarray(json.loads(out.read_text())["path"])
     assert path.shape[1] == 7 and len(path) >= 3  # the direct segment collides
@@ -96,6 +97,16 @@ def test_plan_on_the_robot_returns_a_valid_path(pipeline, tmp_path):
     # The 7-joint network was asked (at toy size its proposals rarely finish a hard query; the
     # fallback then does, on the same checker).
     assert summary["stats"]["network_calls"] > 0
+
+
+def test_demo_on_the_robot(pipeline, tmp_path):
+    printed = invoke("demo", "--robot", PANDA, "--model", pipeline["model"], "--queries", 2,
+                     "--time-limit", 0.5, "--no-pictures", "--out", tmp_path)
+    assert "panda (7 joints) in unseen complex workspace seed 1000" in printed
+    record = json.loads((tmp_path / "demo.json").read_text())
+    assert len(record["queries"]) == 2
+    assert all(len(q["start"]) == 7 for q in record["queries"])
+    assert record["summary"]["rrt-connect"]["solved"] >= 1
 
 
 def test_a_model_for_another_robot_is_a_clear_error(pipeline):
