@@ -185,3 +185,17 @@ def test_eval_refuses_models_of_another_robot(panda_models, tmp_path):
                                          r"evaluation's robot is 'ur5e'"):
         invoke("eval", "--quick", "--planner", "simpnet", "--models", panda_models, "--out", tmp_path,
                "--no-progress", "--workers", 0)
+
+
+def test_shipped_robots_by_name():
+    panda = robot_spec.load_robot("panda")
+    assert panda.dof == 7 and panda.joint_names == PANDA_JOINTS and panda.tip_link == "panda_hand_tcp"
+    assert robot_spec.spec_of(panda) == "panda" and robot_spec.resolve_spec("panda") == "panda"
+    # Franka's published "ready" pose puts the hand's TCP at (0.307, 0, 0.487) m.
+    ready = np.array([0, -np.pi / 4, 0, -3 * np.pi / 4, 0, np.pi / 2, np.pi / 4])
+    np.testing.assert_allclose(panda.ee_position(ready), [0.307, 0.0, 0.487], atol=1e-3)
+    # Planning bounds: the published limits, within [-pi, pi] (joint 6's 3.7525 is cut to pi).
+    np.testing.assert_allclose(panda.lower, [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973])
+    np.testing.assert_allclose(panda.upper, [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, np.pi, 2.8973])
+    with pytest.raises(ValueError, match=r"robot: expected one of \('ur5e', 'panda'\)"):
+        robot_spec.shipped_urdf("kuka")

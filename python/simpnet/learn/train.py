@@ -40,9 +40,9 @@ import torch.distributed as dist
 from torch import nn
 from torch.utils.data import DistributedSampler
 
+from simpnet import robot_spec
 from simpnet._atomic import atomic_write, atomic_write_text
 from simpnet.learn.config import Config, as_config
-from simpnet import robot_spec
 from simpnet.learn.dataset import Dataset, SampleSet, dataset_robot, load_dataset, make_synthetic_dataset
 from simpnet.learn.models import SamplerBase, build_model, parameter_count
 
