@@ -114,18 +114,18 @@ def check_robot(record: Mapping[str, Any], robot: _core.Robot, what: str, *,
 
         model m.pt: trained for robot 'panda', the checker's robot is 'ur5e'; trained for 7 joints, the robot has 6
     """
-    mine = robot_record(robot)
     name, dof = record.get("name") or "", record.get("dof")
     names, sha = record.get("joint_names"), record.get("urdf_sha256") or ""
     differences = []
     if dof not in (None, robot.dof):
         differences.append(f"{verb} {dof} joints, the robot has {robot.dof}")
-    elif names and list(names) != mine["joint_names"]:
-        differences.append(f"{verb} joints {list(names)}, the robot has {mine['joint_names']}")
-    if not differences and name in ("", robot.name) and sha and mine["urdf_sha256"] \
-            and sha != mine["urdf_sha256"]:
+    elif names and list(names) != list(robot.joint_names):
+        differences.append(f"{verb} joints {list(names)}, the robot has {list(robot.joint_names)}")
+    # The hash is read only when the record has one (plan_neural checks before every plan).
+    mine = urdf_sha256(robot) if sha and not differences and name in ("", robot.name) else ""
+    if mine and sha != mine:
         differences.append(f"{verb} the URDF with sha256 {sha[:12]}..., the robot's URDF "
-                           f"{robot.urdf_path!r} has {mine['urdf_sha256'][:12]}...")
+                           f"{robot.urdf_path!r} has {mine[:12]}...")
     if differences or (name and name != robot.name):
         raise ValueError("; ".join([f"{what}: {verb} robot {name or '?'!r}, {other} is {robot.name!r}",
                                     *differences]))
