@@ -74,7 +74,7 @@ def swap_state(state: dict[str, Any]) -> dict[str, Any]:
     return old
 
 
-def _checker(env: str, backend: str, robot: str = "ur5e", srdf: str = "") -> _core.CollisionChecker:
+def _checker(env: str, backend: str, robot: str, srdf: str) -> _core.CollisionChecker:
     checkers = _STATE["checkers"]
     key = (env, backend, robot, srdf)
     if key not in checkers:
