@@ -6,6 +6,9 @@ find_package(ompl REQUIRED)                # OMPL_INCLUDE_DIRS, OMPL_LIBRARIES
 find_package(orocos_kdl REQUIRED)          # orocos_kdl_INCLUDE_DIRS, orocos_kdl_LIBRARIES
 find_package(urdfdom REQUIRED)             # urdfdom_INCLUDE_DIRS, urdfdom_LIBRARIES
 find_package(Threads REQUIRED)
+# assimp (Debian's libassimp-dev) reads the URDF collision meshes: STL, OBJ and COLLADA in one
+# library, the reader MoveIt and RViz use (docs/meshes.md says why).
+find_package(assimp REQUIRED)              # exports target assimp::assimp
 find_library(SIMPNET_KDL_PARSER_LIBRARY NAMES kdl_parser REQUIRED)
 find_path(SIMPNET_KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
 # TinyXML (v1), the parser urdfdom itself uses: the loader checks a URDF's link/joint graph on

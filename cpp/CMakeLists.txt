@@ -6,6 +6,9 @@ add_library(simpnet_core
   src/ik.cpp
   src/scene.cpp
   src/shape.cpp
+  src/mesh.cpp
+  src/mesh_path.cpp
+  src/mesh_cover.cpp
   src/collision_checker.cpp
   src/fcl_backend.cpp
   src/separation.cpp
@@ -40,7 +43,8 @@ target_link_libraries(simpnet_core
   # dynamic linker binds OMPL's calls to whichever library it finds first (the informed samplers
   # broke with KDL's copy; see ompl_planner.cpp).
   PRIVATE $<BUILD_INTERFACE:simpnet_deps::ompl> $<BUILD_INTERFACE:fcl>
-          $<BUILD_INTERFACE:simpnet_deps::kdl> $<BUILD_INTERFACE:simpnet_deps::urdf> ${CMAKE_DL_LIBS})
+          $<BUILD_INTERFACE:simpnet_deps::kdl> $<BUILD_INTERFACE:simpnet_deps::urdf>
+          $<BUILD_INTERFACE:assimp::assimp> ${CMAKE_DL_LIBS})
 target_compile_options(simpnet_core PRIVATE -Wall -Wextra)
 # The spheres backend's kernels: the one file built for the build machine's CPU (AVX2 where it
 # has it), as VAMP does. It uses no Eigen, so its flags cannot split Eigen's alignment across

@@ -11,7 +11,7 @@ dev=0
 
 packages=(build-essential cmake ninja-build python3-venv python3-dev pkg-config
           libeigen3-dev libfcl-dev libccd-dev liborocos-kdl-dev liburdfdom-dev
-          libkdl-parser-dev libompl-dev)
+          libkdl-parser-dev libompl-dev libassimp-dev)
 # clang + libclang-rt: the libFuzzer build of scripts/sanitizers.sh fuzz.
 [ "$dev" = 1 ] && packages+=(libbenchmark-dev libgtest-dev ompl-demos chromium clang libclang-rt-14-dev)
 

@@ -6,6 +6,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <algorithm>
 #include <limits>
@@ -16,6 +17,7 @@
 #include <set>
 #include <sstream>
 
+#include "mesh_path.h"
 #include "robot_impl.h"
 #include "skip_cache.h"
 #include "srdf.h"
@@ -36,8 +38,10 @@ Eigen::Isometry3d to_isometry(const KDL::Frame& f) {
   return t;
 }
 
-/// The collision primitives of one URDF link, posed in the link frame.
-std::vector<Shape> link_shapes(const urdf::Link& link, const std::string& source) {
+/// The collision shapes of one URDF link, posed in the link frame; meshes read from the files
+/// `roots` resolve their filenames to.
+std::vector<Shape> link_shapes(const urdf::Link& link, const detail::MeshPathRoots& roots,
+                               const std::string& source) {
   std::vector<Shape> shapes;
   for (const auto& collision : link.collision_array) {
     if (!collision || !collision->geometry) continue;
@@ -66,16 +70,27 @@ std::vector<Shape> link_shapes(const urdf::Link& link, const std::string& source
         shape.radius = sph->radius;
         break;
       }
+      case urdf::Geometry::MESH: {
+        auto mesh = std::static_pointer_cast<urdf::Mesh>(collision->geometry);
+        const std::string context = source + ": link '" + link.name + "': ";
+        shape.type = Shape::Type::Mesh;
+        shape.mesh = load_mesh(detail::resolve_mesh_path(mesh->filename, roots, context),
+                               Eigen::Vector3d(mesh->scale.x, mesh->scale.y, mesh->scale.z),
+                               context);
+        break;
+      }
       default:
         throw std::invalid_argument(source + ": link '" + link.name +
-                                    "' has mesh collision geometry; expected box, cylinder or "
-                                    "sphere primitives");
+                                    "' has collision geometry of an unknown type; expected box, "
+                                    "cylinder, sphere or mesh");
     }
-    const bool positive = shape.type == Shape::Type::Box
-                              ? (shape.size.array() > 0).all() && shape.size.allFinite()
-                              : shape.radius > 0 && std::isfinite(shape.radius) &&
-                                    (shape.type != Shape::Type::Cylinder ||
-                                     (shape.length > 0 && std::isfinite(shape.length)));
+    const bool positive =
+        shape.type == Shape::Type::Mesh ||  // load_mesh checked it
+        (shape.type == Shape::Type::Box
+             ? (shape.size.array() > 0).all() && shape.size.allFinite()
+             : shape.radius > 0 && std::isfinite(shape.radius) &&
+                   (shape.type != Shape::Type::Cylinder ||
+                    (shape.length > 0 && std::isfinite(shape.length))));
     if (!positive)
       throw std::invalid_argument(source + ": link '" + link.name +
                                   "' has a collision primitive with a non-positive size");
@@ -367,8 +382,8 @@ void add_moving_joint(const urdf::Joint& joint, const Eigen::Isometry3d& origin,
 /// ancestor, its shapes posed there by the composed fixed transforms. A moving joint off the
 /// chain is refused: the checker could not pose what it moves.
 void build_links(const urdf::ModelInterface& model, const KDL::Tree& tree,
-                 const std::vector<std::string>& chain, Robot::Impl& impl,
-                 const std::string& source) {
+                 const std::vector<std::string>& chain, const detail::MeshPathRoots& roots,
+                 Robot::Impl& impl, const std::string& source) {
   const std::set<std::string> on_chain(chain.begin(), chain.end());
   struct Rider {
     urdf::LinkConstSharedPtr link;
@@ -383,7 +398,7 @@ void build_links(const urdf::ModelInterface& model, const KDL::Tree& tree,
     todo.pop_back();
     const std::string owner = impl.links[r.owner].name;  // (links grows below)
     impl.link_index[r.link->name] = r.owner;
-    for (Shape shape : link_shapes(*r.link, source)) {
+    for (Shape shape : link_shapes(*r.link, roots, source)) {
       if (!r.at_owner) {
         const Eigen::Isometry3d pose = r.pose * shape.pose();
         shape.center = pose.translation();
@@ -519,6 +534,24 @@ void build_self_collision(Robot::Impl& impl, const SelfCollisionOptions& options
     }
 }
 
+/// The files and exact triangles of every mesh the robot checks, hashed: what the built robot
+/// depends on beyond the URDF text.
+std::string mesh_digest(const Robot::Impl& impl) {
+  std::string digest;
+  for (const auto& link : impl.links)
+    for (const auto& shape : link.shapes) {
+      if (shape.type != Shape::Type::Mesh) continue;
+      const auto& mesh = *shape.mesh;
+      std::string bytes = mesh.file + '\0';
+      bytes.append(reinterpret_cast<const char*>(mesh.vertices.data()),
+                   mesh.vertices.size() * sizeof(Eigen::Vector3d));
+      bytes.append(reinterpret_cast<const char*>(mesh.triangles.data()),
+                   mesh.triangles.size() * sizeof(mesh.triangles[0]));
+      digest += "\0mesh " + std::to_string(detail::fnv1a64(bytes));
+    }
+  return digest;
+}
+
 /// Built robots by their inputs: computing the self-collision pairs samples thousands of
 /// configurations. Bounded: a process loading many URDFs must not grow.
 class RobotCache {
@@ -546,8 +579,11 @@ Robot::Robot(std::shared_ptr<const Impl> impl)
 
 Robot Robot::from_urdf(const std::string& path, const std::string& base_link,
                        const std::string& tip_link, const SelfCollisionOptions& self_collision,
-                       const std::string& srdf) {
-  Robot robot = from_urdf_string(read_file(path), base_link, tip_link, self_collision, path, srdf);
+                       const std::string& srdf, const PackageDirs& package_dirs) {
+  std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  Robot robot = from_urdf_string(read_file(path), base_link, tip_link, self_collision, path, srdf,
+                                 package_dirs, dir);
   auto impl = std::make_shared<Impl>(*robot.impl_);
   impl->urdf_path = path;
   return Robot(std::move(impl));
@@ -556,19 +592,25 @@ Robot Robot::from_urdf(const std::string& path, const std::string& base_link,
 Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_link,
                               const std::string& tip_link,
                               const SelfCollisionOptions& self_collision,
-                              const std::string& source, const std::string& srdf) {
+                              const std::string& source, const std::string& srdf,
+                              const PackageDirs& package_dirs, const std::string& base_dir) {
   if (self_collision.samples < 0)
     throw std::invalid_argument("self_collision.samples: expected >= 0");
+  detail::check_package_dirs(package_dirs);
   std::string srdf_text;
   std::optional<detail::SrdfCollisions> srdf_collisions;
   if (!srdf.empty()) srdf_collisions = detail::read_srdf_collisions(srdf, &srdf_text);
   static RobotCache cache;
   // What the skip pairs depend on (the disk cache's key), then the SRDF (the memory cache's).
-  const std::string inputs = xml + '\0' + base_link + '\0' + tip_link + '\0' +
-                             std::to_string(self_collision.samples) + '\0' +
-                             std::to_string(self_collision.seed);
-  const std::string key = inputs + '\0' + (srdf_collisions ? "srdf\0" + srdf_text : "");
-  if (auto cached = cache.find(key)) return Robot(cached);
+  std::string inputs = xml + '\0' + base_link + '\0' + tip_link + '\0' +
+                       std::to_string(self_collision.samples) + '\0' +
+                       std::to_string(self_collision.seed);
+  const auto cache_key = [&] { return inputs + '\0' + (srdf_collisions ? "srdf\0" + srdf_text : ""); };
+  // Text naming no <mesh> is all the robot depends on; otherwise the mesh files are read first
+  // and their contents join the keys (an edited mesh file must not be served from a cache).
+  const bool may_have_meshes = xml.find("<mesh") != std::string::npos;
+  if (!may_have_meshes)
+    if (auto cached = cache.find(cache_key())) return Robot(cached);
 
   const urdf::ModelInterfaceSharedPtr model = parse_model(xml, source);
   auto impl = std::make_shared<Impl>();
@@ -588,10 +630,14 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base_li
   KDL::Tree tree;
   if (!kdl_parser::treeFromUrdfModel(*model, tree))
     throw std::invalid_argument(source + ": kdl_parser could not build a kinematic tree");
-  build_links(*model, tree, chain, *impl, source);
+  build_links(*model, tree, chain, {base_dir, package_dirs}, *impl, source);
+  if (may_have_meshes) {
+    inputs += mesh_digest(*impl);
+    if (auto cached = cache.find(cache_key())) return Robot(cached);
+  }
   build_self_collision(*impl, self_collision, *model,
                        srdf_collisions ? &*srdf_collisions : nullptr, inputs, source);
-  cache.add(key, impl);
+  cache.add(cache_key(), impl);
   return Robot(impl);
 }
 

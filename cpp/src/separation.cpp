@@ -58,6 +58,18 @@ PrimitiveBound local_bound(const fcl::CollisionGeometryd& geometry) {
       break;
     }
     default:
+      // A mesh (BVH): its local bounding box, and the capsule along that box's longest side.
+      if (geometry.getObjectType() == fcl::OT_BVH) {
+        const Eigen::Vector3d centre = geometry.aabb_local.center();
+        const Eigen::Vector3d half = (geometry.aabb_local.max_ - geometry.aabb_local.min_) / 2;
+        Eigen::Index k;
+        half.maxCoeff(&k);
+        c.a = centre, c.b = centre;
+        c.a[k] += half[k], c.b[k] -= half[k];
+        c.radius = std::sqrt(half.squaredNorm() - half[k] * half[k]);
+        bound.obb.center = centre;
+        bound.obb.half = half;
+      }
       break;
   }
   return bound;

@@ -39,8 +39,8 @@ struct PrimitiveBound {
   bool is_sphere = false;
 };
 
-/// The bound of an FCL primitive in its own frame (box, cylinder and sphere known; any other
-/// geometry gets the infinite bound: always "may touch").
+/// The bound of an FCL primitive in its own frame (box, cylinder and sphere known; a mesh gets
+/// its bounding box; any other geometry the infinite bound: always "may touch").
 PrimitiveBound local_bound(const fcl::CollisionGeometryd& geometry);
 /// `bound` carried into the frame `pose`.
 PrimitiveBound transformed(const PrimitiveBound& bound, const Eigen::Isometry3d& pose);

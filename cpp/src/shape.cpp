@@ -18,6 +18,7 @@ const char* type_name(Shape::Type type) {
     case Shape::Type::Box: return "box";
     case Shape::Type::Cylinder: return "cylinder";
     case Shape::Type::Sphere: return "sphere";
+    case Shape::Type::Mesh: return "mesh";
   }
   return "shape";
 }

@@ -49,6 +49,7 @@ bool static_link_touches(const Link& link, const Eigen::Isometry3d& frame, const
 /// confirmations of deep contacts.
 std::vector<Sphere> inner_spheres(const Shape& shape) {
   std::vector<Sphere> out;
+  if (shape.type == Shape::Type::Mesh) return out;  // none: a mesh's inside is not known
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double radius = shape.radius, half = 0;
   if (shape.type == Shape::Type::Cylinder) {
@@ -201,6 +202,8 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
         o.sr.push_back(f(ob.radius + margin));
         o.sphere_index.push_back(static_cast<int>(index));
         break;
+      case Shape::Type::Mesh:
+        throw std::logic_error("spheres backend: scene obstacles are boxes, cylinders or spheres");
     }
   }
   pad({&o.bx, &o.by, &o.bz, &o.r00, &o.r01, &o.r02, &o.r10, &o.r11, &o.r12, &o.r20, &o.r21, &o.r22,

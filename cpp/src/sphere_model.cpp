@@ -8,11 +8,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "mesh_cover.h"
+
 namespace simpnet {
 namespace {
 
-/// Most spheres one primitive gets; a larger primitive gets coarser (still containing) cells.
-constexpr int kMaxSpheresPerShape = 1024;
 
 /// Spheres on the mid-plane z = 0 covering the box [-a, a] x [-b, b] x [-c, c] (c the thinnest
 /// half extent): each covers its (2 ha, 2 hb, 2 c) cell, the cell's half diagonal as radius.
@@ -56,12 +56,17 @@ void append_bytes(std::string& key, const T& value) {
   key.append(reinterpret_cast<const char*>(&value), sizeof(value));
 }
 
-}  // namespace
-
-std::vector<Sphere> sphere_cover(const Shape& shape, double overshoot) {
+void check_overshoot(double overshoot) {
   if (!(overshoot > 0) || !std::isfinite(overshoot))
     throw std::invalid_argument("overshoot: expected a finite value > 0 (metres), got " +
                                 std::to_string(overshoot));
+}
+
+/// sphere_cover(), and in `mesh_reach` (when given) how far a mesh's spheres may reach beyond
+/// it (0 for the primitives).
+std::vector<Sphere> shape_cover(const Shape& shape, double overshoot, double* mesh_reach) {
+  check_overshoot(overshoot);
+  if (mesh_reach) *mesh_reach = 0;
   std::vector<Sphere> local;
   switch (shape.type) {
     case Shape::Type::Sphere:
@@ -83,10 +88,23 @@ std::vector<Sphere> sphere_cover(const Shape& shape, double overshoot) {
       }
       break;
     }
+    case Shape::Type::Mesh: {
+      if (!shape.mesh) throw std::logic_error("sphere_cover: a mesh shape without its mesh");
+      auto cover = detail::mesh_cover(*shape.mesh, overshoot, kMaxSpheresPerShape);
+      if (mesh_reach) *mesh_reach = cover.overshoot;
+      local = std::move(cover.spheres);
+      break;
+    }
   }
   grow(local);
   for (auto& s : local) s.center = shape.pose() * s.center;
   return local;
+}
+
+}  // namespace
+
+std::vector<Sphere> sphere_cover(const Shape& shape, double overshoot) {
+  return shape_cover(shape, overshoot, nullptr);
 }
 
 Sphere bounding_sphere(const std::vector<Sphere>& spheres) {
@@ -106,9 +124,7 @@ Sphere bounding_sphere(const std::vector<Sphere>& spheres) {
 
 std::shared_ptr<const std::vector<LinkSpheres>> collision_spheres(const Robot& robot,
                                                                    double overshoot) {
-  if (!(overshoot > 0) || !std::isfinite(overshoot))
-    throw std::invalid_argument("overshoot: expected a finite value > 0 (metres), got " +
-                                std::to_string(overshoot));
+  check_overshoot(overshoot);
   // The cover depends only on the shapes and the overshoot: key on their exact bytes.
   std::string key;
   append_bytes(key, overshoot);
@@ -121,6 +137,14 @@ std::shared_ptr<const std::vector<LinkSpheres>> collision_spheres(const Robot& r
       append_bytes(key, s.size);
       append_bytes(key, s.radius);
       append_bytes(key, s.length);
+      if (s.mesh) {  // the mesh itself, byte for byte
+        append_bytes(key, s.mesh->vertices.size());
+        key.append(reinterpret_cast<const char*>(s.mesh->vertices.data()),
+                   s.mesh->vertices.size() * sizeof(Eigen::Vector3d));
+        append_bytes(key, s.mesh->triangles.size());
+        key.append(reinterpret_cast<const char*>(s.mesh->triangles.data()),
+                   s.mesh->triangles.size() * sizeof(s.mesh->triangles[0]));
+      }
     }
   }
   static std::mutex mutex;
@@ -134,8 +158,10 @@ std::shared_ptr<const std::vector<LinkSpheres>> collision_spheres(const Robot& r
   for (const auto& link : robot.links()) {
     LinkSpheres ls;
     for (const auto& shape : link.shapes) {
-      const auto cover = sphere_cover(shape, overshoot);
+      double mesh_reach = 0;
+      const auto cover = shape_cover(shape, overshoot, &mesh_reach);
       ls.spheres.insert(ls.spheres.end(), cover.begin(), cover.end());
+      ls.mesh_overshoot = std::max(ls.mesh_overshoot, mesh_reach);
     }
     ls.bound = bounding_sphere(ls.spheres);
     model->push_back(std::move(ls));

@@ -104,7 +104,7 @@ TEST_F(BadInput, EveryCaseThrowsAClearError) {
       {"urdf-empty", [] { Robot::from_urdf_string(""); }, "malformed URDF"},
       {"urdf-garbage", [] { Robot::from_urdf_string("<robot"); }, "malformed URDF"},
       {"urdf-mesh", [] { Robot::from_urdf_string(two_joints("revolute", "0 0 1", "-1", "1", "<mesh filename=\"a.stl\"/>")); },
-       "mesh collision geometry"},
+       "link 'l1': mesh 'a.stl': URDF text reads mesh files only when given base_dir"},
       {"urdf-zero-box", [] { Robot::from_urdf_string(two_joints("revolute", "0 0 1", "-1", "1", "<box size=\"0 1 1\"/>")); },
        "non-positive size"},
       {"urdf-zero-axis", [] { Robot::from_urdf_string(two_joints("revolute", "0 0 0")); }, "zero or non-finite axis"},

@@ -283,6 +283,7 @@ std::shared_ptr<fcl::CollisionGeometryd> geometry(const Shape& s) {
     case Shape::Type::Box: return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
     case Shape::Type::Cylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
     case Shape::Type::Sphere: return std::make_shared<fcl::Sphered>(s.radius);
+    case Shape::Type::Mesh: break;  // the reference robots here are primitives
   }
   return nullptr;
 }

@@ -256,13 +256,14 @@ TEST(Robot, UnknownBaseOrTipLinkIsInvalidArgument) {
   EXPECT_THROW(Robot::from_urdf_string(seven_dof_urdf(), "link5", "link2"), std::invalid_argument);
 }
 
-TEST(Robot, MeshGeometryIsInvalidArgument) {
+TEST(Robot, MeshWithoutPackageDirsIsInvalidArgument) {
   const std::string xml = seven_dof_urdf("<mesh filename=\"package://arm/base.stl\"/>");
   try {
     Robot::from_urdf_string(xml);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("mesh"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("package 'arm' is not in package_dirs"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -36,6 +36,10 @@ Eigen::Vector3d point_in(const Shape& shape, std::mt19937& rng) {
       do p = Eigen::Vector3d(u(rng), u(rng), u(rng)); while (p.squaredNorm() > 1);
       p *= shape.radius;
       break;
+    case Shape::Type::Mesh:  // a vertex (test_mesh.cpp samples the triangles)
+      p = shape.mesh->vertices[std::uniform_int_distribution<std::size_t>(
+          0, shape.mesh->vertices.size() - 1)(rng)];
+      break;
   }
   return shape.pose() * p;
 }

@@ -145,7 +145,7 @@ CASES = [
     ("urdf-file-truncated", lambda c: simpnet.Robot.from_urdf(c.file("t.urdf", urdf()[:300])), ValueError,
      "t.urdf: malformed"),
     ("urdf-mesh", lambda c: simpnet.Robot.from_urdf_string(urdf(geom='<mesh filename="a.stl"/>')), ValueError,
-     "mesh collision geometry"),
+     "link 'l1'.*'a.stl'.*base_dir"),
     ("urdf-zero-box", lambda c: simpnet.Robot.from_urdf_string(urdf(geom='<box size="0 0.1 0.1"/>')), ValueError,
      "non-positive size"),
     ("urdf-negative-radius", lambda c: simpnet.Robot.from_urdf_string(

@@ -144,7 +144,7 @@ def test_urdf_errors(tmp_path, seven_dof_urdf):
     mesh = tmp_path / "mesh.urdf"
     mesh.write_text(seven_dof_urdf.replace('<cylinder radius="0.03" length="0.15"/>',
                                       '<mesh filename="x.stl"/>', 1))
-    with pytest.raises(ValueError, match="mesh collision geometry"):
+    with pytest.raises(ValueError, match=r"link '\w+'.*mesh file '.*x\.stl' cannot be opened"):
         simpnet.Robot.from_urdf(mesh)
 
 

@@ -2,6 +2,7 @@
 // A serial-chain robot loaded from a URDF tree: the chain of moving joints from a base link to a
 // tip link, every link on a fixed joint riding on its nearest moving ancestor; kinematics,
 // planning bounds and the collision primitives of every link.
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -39,6 +40,10 @@ struct SelfCollisionOptions {
   unsigned int seed = 42;     ///< sampling seed (the result is deterministic)
 };
 
+/// package:// resolution for mesh filenames: package name -> its folder
+/// (package://NAME/REST reads <folder>/REST; REST may not lead outside the folder).
+using PackageDirs = std::map<std::string, std::string>;
+
 /// Copies are cheap (the kinematics and geometry are shared and immutable); every const method
 /// is safe to call from several threads at once.
 class Robot {
@@ -58,20 +63,30 @@ class Robot {
   /// $XDG_CACHE_HOME/simpnet, else ~/.cache/simpnet; a file that does not check out is
   /// recomputed and rewritten).
   ///
+  /// Meshes (<mesh filename scale>, STL, OBJ or DAE, read by load_mesh in mesh.h): a relative
+  /// filename is read relative to the URDF file's folder, an absolute one (or file:///...) as
+  /// is, package://NAME/REST from package_dirs[NAME]. Only the links of the robot (base_link's
+  /// subtree) have their meshes read.
+  ///
   /// Throws FileNotFoundError, or std::invalid_argument naming the offence: a graph that is not
   /// a tree (loops, two parents, dangling joints, duplicate names), a floating or planar joint,
   /// a moving joint off the chain, an ambiguous default tip, bad sizes or limits, a malformed
-  /// SRDF or one naming an unknown link.
+  /// SRDF or one naming an unknown link, a bad package_dirs entry; for a mesh (naming the link
+  /// and the file) an unknown package, a missing, unreadable or malformed file, one without
+  /// triangles or with non-finite vertices.
   static Robot from_urdf(const std::string& path, const std::string& base_link = "",
                          const std::string& tip_link = "",
                          const SelfCollisionOptions& self_collision = {},
-                         const std::string& srdf = "");
-  /// Same, from URDF text; `source` names it in errors.
+                         const std::string& srdf = "", const PackageDirs& package_dirs = {});
+  /// Same, from URDF text; `source` names it in errors. Text reads no mesh file unless told
+  /// where: relative and absolute mesh paths need `base_dir` (relative ones are read from it),
+  /// package:// paths need package_dirs; without them a <mesh> is an error naming it.
   static Robot from_urdf_string(const std::string& xml, const std::string& base_link = "",
                                 const std::string& tip_link = "",
                                 const SelfCollisionOptions& self_collision = {},
                                 const std::string& source = "<string>",
-                                const std::string& srdf = "");
+                                const std::string& srdf = "", const PackageDirs& package_dirs = {},
+                                const std::string& base_dir = "");
   /// The shipped UR5e (robots/ur5e.urdf, see data_dir()).
   static Robot ur5e();
 

@@ -1,6 +1,10 @@
 #pragma once
-// One collision primitive (box, cylinder or sphere) posed in a parent frame: a robot link's
-// collision shapes (in the link frame) and a scene's obstacles (in the world frame) are both this.
+// One collision shape (box, cylinder, sphere or triangle mesh) posed in a parent frame: a robot
+// link's collision shapes (in the link frame) and a scene's obstacles (in the world frame, boxes,
+// cylinders and spheres only) are both this.
+#include <memory>
+
+#include "simpnet/mesh.h"
 #include "simpnet/types.h"
 
 namespace simpnet {
@@ -12,20 +16,21 @@ namespace simpnet {
 inline constexpr double kMaxExtent = 1e6;
 
 struct Shape {
-  enum class Type { Box, Cylinder, Sphere };
+  enum class Type { Box, Cylinder, Sphere, Mesh };
   Type type = Type::Box;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();                 ///< in the parent frame
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< unit quaternion
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full extents (L, W, H)
   double radius = 0.0;                             ///< cylinder, sphere
   double length = 0.0;                             ///< cylinder, along local z
+  std::shared_ptr<const TriangleMesh> mesh;        ///< mesh: its triangles in the shape frame
 
   /// The shape's frame in its parent frame (center and orientation).
   Eigen::Isometry3d pose() const;
   bool axis_aligned() const;
 };
 
-/// "box", "cylinder" or "sphere".
+/// "box", "cylinder", "sphere" or "mesh".
 const char* type_name(Shape::Type type);
 
 }  // namespace simpnet

@@ -168,7 +168,7 @@ def sphere_mesh(radius: float, rings: int = SPHERE_RINGS, segments: int = SPHERE
 
 
 def shape_mesh(shape: dict[str, Any]) -> Mesh:
-    """Mesh of one primitive dict (a link shape or an obstacle), in its own frame."""
+    """Mesh of one shape dict (a link shape, primitive or mesh, or an obstacle), in its own frame."""
     kind = shape.get("type")
     if kind == "box":
         return box_mesh(shape["size"])
@@ -176,6 +176,9 @@ def shape_mesh(shape: dict[str, Any]) -> Mesh:
         return cylinder_mesh(float(shape["radius"]), float(shape["length"]))
     if kind == "sphere":
         return sphere_mesh(float(shape["radius"]))
+    if kind == "mesh":  # a robot's mesh link: its own triangles (winding as the file has it)
+        return (np.asarray(shape["vertices"], dtype=float),
+                [tuple(int(i) for i in t) for t in np.asarray(shape["triangles"])])
     raise ValueError(f"shape: unknown primitive type {kind!r}")
 
 
