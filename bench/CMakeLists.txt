@@ -63,3 +63,6 @@ simpnet_add_python_benchmark(bench_spheres_safety --states 30000)
 # IK on reachable poses and the robot load time with and without the disk cache (the full
 # 1,000 poses: python bench/bench_ik.py --poses 1000).
 simpnet_add_python_benchmark(bench_ik --poses 100)
+# Mesh links (the UR5e's cylinders as prism STLs) under both backends against their primitives:
+# no state valid under the spheres may collide under FCL (python bench/bench_mesh.py --states 20000).
+simpnet_add_python_benchmark(bench_mesh --states 4000)

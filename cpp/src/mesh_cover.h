@@ -10,18 +10,22 @@ namespace simpnet::detail {
 /// A cover of the mesh's triangles, in the mesh frame.
 struct MeshCover {
   std::vector<Sphere> spheres;
-  double cell = 0;       ///< side of the voxel cells used (metres)
-  double overshoot = 0;  ///< how far a sphere may reach beyond the triangles: cell * sqrt(3)
+  /// How far the spheres reach beyond the two large faces of the box the columns cut (the
+  /// overshoot asked, more once coarsened); beyond its edges, and beyond a mesh that does not
+  /// fill its box, they reach farther.
+  double overshoot = 0;
 };
 
-/// One sphere per cubic cell of a grid that a triangle touches (exact triangle-box overlap,
-/// cells grown by a rounding margin), each the cell's circumscribed sphere: every point of every
-/// triangle lies in some sphere, and no sphere reaches farther than cell * sqrt(3) from the
-/// triangles. The cell is overshoot / sqrt(3), coarsened (x1.25 at a time) until at most
-/// `max_spheres` cells are touched: the cover stays conservative, its reach beyond the mesh
-/// grows (MeshCover::overshoot tells how far). The triangles, not the volume they close, are
-/// covered: contacts are FCL's on the triangle soup (fcl_shapes.h), which sees nothing wholly
-/// inside a closed mesh either.
+/// The mesh's bounding box (the tighter of its own frame's and its principal axes') is cut into
+/// columns across its thinnest extent, sized as sphere_cover's box cells (each column's sphere
+/// reaches at most `overshoot` beyond the box's large faces); a column that some triangle meets
+/// (exact triangle-box test, columns grown by a rounding margin) gets its circumscribed sphere,
+/// the others none. Every point of every triangle lies in some sphere. Columns coarsen (x1.25 a
+/// side at a time) until at most `max_spheres` are kept. Columns, not cubes: as few spheres as a
+/// primitive's cover gets, which the spheres kernels' all-pairs self-collision test needs (a
+/// 1 cm voxel cover of the UR5e's links as meshes took 12 ms a state). The triangles, not the
+/// volume they close, decide what is kept: contacts are FCL's on the triangle soup
+/// (fcl_shapes.h), which sees nothing wholly inside a closed mesh either.
 MeshCover mesh_cover(const TriangleMesh& mesh, double overshoot, int max_spheres);
 
 }  // namespace simpnet::detail

@@ -62,8 +62,8 @@ void check_overshoot(double overshoot) {
                                 std::to_string(overshoot));
 }
 
-/// sphere_cover(), and in `mesh_reach` (when given) how far a mesh's spheres may reach beyond
-/// it (0 for the primitives).
+/// sphere_cover(), and in `mesh_reach` (when given) a mesh cover's MeshCover::overshoot (0 for
+/// the primitives).
 std::vector<Sphere> shape_cover(const Shape& shape, double overshoot, double* mesh_reach) {
   check_overshoot(overshoot);
   if (mesh_reach) *mesh_reach = 0;

@@ -266,7 +266,7 @@ TEST_F(MeshFiles, SphereCoverContainsTheTrianglesAndStaysNearThem) {
 }
 
 TEST_F(MeshFiles, LargeMeshCoverIsCappedAndCoarsened) {
-  // A 3 m x 3 m plate at 1 cm overshoot would need ~10^5 cells: capped, reach reported.
+  // A 3 m x 3 m plate at 1 cm overshoot would need 150 x 150 cells: capped, reach reported.
   write_binary_stl(dir / "big.stl", box_triangles({0, 0, 0}, {3, 3, 0.01}));
   const Robot robot = load(mesh_robot_urdf("<mesh filename=\"big.stl\"/>"));
   const auto model = collision_spheres(robot, 0.01);
@@ -284,7 +284,11 @@ TEST_F(MeshFiles, SmallMeshCoverKeepsTheOvershootAsked) {
   write_binary_stl(dir / "l.stl", l_shape());
   const Robot robot = load(mesh_robot_urdf("<mesh filename=\"l.stl\"/>"));
   const auto model = collision_spheres(robot, 0.05);
-  EXPECT_NEAR((*model)[1].mesh_overshoot, 0.05, 1e-6);
+  EXPECT_GT((*model)[1].mesh_overshoot, 0.0);
+  EXPECT_LE((*model)[1].mesh_overshoot, 0.05 + 1e-9);
+  // The cover follows the L, not its bounding box: nothing covers the empty quadrant.
+  for (const auto& s : (*model)[1].spheres)
+    EXPECT_GT((s.center - Eigen::Vector3d(0.3, 0.3, 0.02)).norm(), s.radius);
 }
 
 TEST_F(MeshFiles, FilenamesResolveRelativeAbsoluteAndThroughPackages) {

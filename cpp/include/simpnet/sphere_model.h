@@ -19,9 +19,9 @@ struct Sphere {
 struct LinkSpheres {
   std::vector<Sphere> spheres;
   Sphere bound;
-  /// How far the spheres of the link's meshes may reach beyond their triangles (0: no mesh):
-  /// about the overshoot asked, more where a mesh's cover was coarsened to stay within
-  /// kMaxSpheresPerShape.
+  /// How far the spheres of the link's meshes reach beyond the large faces of each mesh's
+  /// bounding box (0: no mesh): the overshoot asked, more where a mesh's cover was coarsened to
+  /// stay within kMaxSpheresPerShape.
   double mesh_overshoot = 0;
 };
 
@@ -33,9 +33,9 @@ inline constexpr double kDefaultSphereOvershoot = 0.01;
 inline constexpr int kMaxSpheresPerShape = 1024;
 
 /// Spheres whose union contains `shape` (posed in its link frame by shape.origin). A sphere is
-/// itself. A mesh gets one sphere per voxel cell its triangles touch (cells of side
-/// overshoot / sqrt(3), so no sphere reaches farther than `overshoot` from the triangles; coarser
-/// cells when that would exceed kMaxSpheresPerShape). A cylinder gets spheres on its axis, a box spheres on the mid-plane of its thinnest
+/// itself. A mesh's bounding box is covered as a box is, less the spheres whose cell no triangle
+/// meets (the cover follows an L-shaped part, not its box; coarser cells when more than
+/// kMaxSpheresPerShape would be kept). A cylinder gets spheres on its axis, a box spheres on the mid-plane of its thinnest
 /// side, spaced so that each sphere reaches at most `overshoot` beyond the side faces (the caps
 /// and edges overshoot more: a single row cannot follow a corner). Throws std::invalid_argument
 /// naming `overshoot` unless it is finite and > 0.
