@@ -3,7 +3,10 @@ in a table): each network, built from its shipped config, trains on one fixed ba
 synthetic samples (random UR5e states and goals, the next waypoint a 0.3 rad capped step
 towards the goal, random boxes) with Adam; a network that cannot drive this loss down cannot
 learn the real data either. Each kind runs with its config's dropout and with dropout 0
-(and MPNet also with SPEC's no-dropout last hidden layer and with dropout 0.1). Writes JSON.
+(and MPNet also with SPEC's no-dropout last hidden layer and with dropout 0.1). Also, per
+kind at initialisation (dropout off): how much the output changes when the angles (and goals)
+of joints 0 and 1 are swapped, against how much it changes between unrelated inputs; a network
+whose output ignores which joint holds which angle cannot predict per-joint steps. Writes JSON.
 
     OMP_NUM_THREADS=1 python scripts/overfit_check.py --steps 400 --out overfit.json
 """
@@ -72,11 +75,34 @@ def run(robot, data, config, steps, lr, drop_last_dropout=False):
             "seconds": round(time.perf_counter() - start, 1), "curve": curve}
 
 
+def joint_swap_sensitivity(robot, data, config):
+    """Mean |f(swapped) - f(x)| / mean |f(y) - f(x)| over the batch: near 0, the network cannot
+    tell joint 0's angle from joint 1's."""
+    torch.manual_seed(0)
+    q, goal, boxes, _ = data
+    t = lambda a: torch.tensor(np.asarray(a), dtype=torch.float32)  # noqa: E731
+    model = build_model(config, robot.dof, boxes.shape[1]).eval()
+    kind = config.feature_kind
+    swap = [1, 0] + list(range(2, robot.dof))
+
+    def out(qq, gg):
+        features = (t(node_features_batch(robot, qq, gg, kind)) if kind != "none"
+                    else torch.zeros(len(qq), robot.dof, 0))
+        with torch.no_grad():
+            return model.sincos(features, t(qq), t(gg), t(boxes), torch.ones(boxes.shape[:2], dtype=torch.bool))
+
+    base = out(q, goal)
+    swapped = out(q[:, swap], goal[:, swap])
+    other = out(np.roll(q, 1, axis=0), np.roll(goal, 1, axis=0))
+    return float((swapped - base).abs().mean() / (other - base).abs().mean())
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=400)
     parser.add_argument("--batch", type=int, default=256)
     parser.add_argument("--lr", type=float, default=3e-4)
+    parser.add_argument("--only", default="", help="run only the cases whose label contains this")
     parser.add_argument("--out", default="overfit.json")
     args = parser.parse_args()
     torch.set_num_threads(1)
@@ -95,10 +121,18 @@ def main():
     results = {"steps": args.steps, "batch": args.batch, "lr": args.lr, "load_average": os.getloadavg(),
                "runs": {}}
     for label, config_name, overrides, drop_last in cases:
+        if args.only not in label:
+            continue
         r = run(robot, data, model_config(config_name, **overrides), args.steps, args.lr, drop_last)
         results["runs"][label] = r
         print(f"{label:55s} first {r['first_loss']:.4f} train {r['last_train_loss']:.4f} "
               f"eval {r['eval_loss_no_dropout']:.4f} ({r['seconds']} s)", flush=True)
+    results["joint_swap_sensitivity"] = {}
+    for kind, config_name in (("simpnet", "simpnet-complex"), ("simpnet-relaxedfk", "simpnet-relaxedfk-complex"),
+                              ("mpnet", "mpnet-complex"), ("kg-planner", "kg-planner-complex")):
+        value = joint_swap_sensitivity(robot, data, model_config(config_name))
+        results["joint_swap_sensitivity"][kind] = value
+        print(f"joint 0/1 swap sensitivity at initialisation, {kind:18s} {value:.2e}", flush=True)
     Path(args.out).write_text(json.dumps(results, indent=1))
 
 

@@ -99,6 +99,16 @@ def card(name: str, info: dict) -> str:
         f"- Planning time mean {p['mean_time'] * 1e3:.0f} ms, median {p['median_time'] * 1e3:.0f} ms; "
         + (f"mean cost {p['mean_cost']:.2f} (unwrapped joint-space L2)." if p["mean_cost"] is not None
            else "no successes."),
+        *([] if m["planner"] not in ("mpnet", "kg-planner") else [
+            "", "## Why its validation loss is high",
+            "It is far above SIMPNet's on the same data. `docs/baselines.md` shows why, by a one-batch "
+            "overfit check and a joint-swap test (`python scripts/overfit_check.py`): "
+            + ("with dropout 0.5 after its ten hidden layers this network does not fit even one batch in "
+               "400 steps (0.44; without dropout 0.29, and 0.06 after 2,000 steps), so it predicts the mean."
+               if m["planner"] == "mpnet" else
+               "its output hardly depends on which joint holds which angle (joint-swap sensitivity 0.006 "
+               "trained, against 0.48 for SIMPNet): goal and obstacle nodes joined to every joint, ten GCN "
+               "layers and mean pooling smooth the joints together, so it cannot predict per-joint steps.")]),
         "", f"Measured by `python scripts/train_models.py{' --recheck' if p.get('rechecked') else ''} {name}` "
         f"on this machine; raw figures in `models/{name}.json`.", ""]
     return "\n".join(lines)
