@@ -8,7 +8,8 @@ void bind_motion(py::module_& m) {
       "path_cost",
       [](const py::object& path) { return path_cost(to_matrix(path, -1, "path", 1)); },
       py::arg("path"),
-      "Sum over segments of the joint-space L2 norm, each joint difference wrapped into [-pi, pi).");
+      "Path cost (SPEC.md 5.6): sum over segments of the unwrapped joint-space L2 norm ||q[i+1] - q[i]||, "
+      "the segments the checker interpolated; equal to path_length.");
   m.def(
       "path_length",
       [](const py::object& path) { return path_length(to_matrix(path, -1, "path", 1)); },
@@ -22,7 +23,7 @@ void bind_motion(py::module_& m) {
       "The path with each segment split into equal steps no longer than `resolution`.");
   m.def("segment_steps", &segment_steps, py::arg("length"), py::arg("resolution"),
         "Steps a segment of `length` is checked in: max(1, ceil(length / resolution)).");
-  m.def("wrap_angle", &wrap_angle, py::arg("delta"), "An angle difference wrapped into [-pi, pi).");
+  m.def("wrap_angle", &wrap_angle, py::arg("delta"), "An angle difference wrapped into [-pi, pi) (costs and distances do not wrap).");
 }
 
 }  // namespace simpnet::bindings

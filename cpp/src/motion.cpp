@@ -16,24 +16,13 @@ double wrap_angle(double delta) {
 
 double distance(const Config& a, const Config& b) { return (b - a).norm(); }
 
-double path_cost(const Path& path) {
-  double cost = 0;
-  for (Eigen::Index i = 1; i < path.rows(); ++i) {
-    double sq = 0;
-    for (Eigen::Index j = 0; j < path.cols(); ++j) {
-      const double d = wrap_angle(path(i, j) - path(i - 1, j));
-      sq += d * d;
-    }
-    cost += std::sqrt(sq);
-  }
-  return cost;
-}
-
 double path_length(const Path& path) {
   double length = 0;
   for (Eigen::Index i = 1; i < path.rows(); ++i) length += (path.row(i) - path.row(i - 1)).norm();
   return length;
 }
+
+double path_cost(const Path& path) { return path_length(path); }
 
 namespace {
 /// Six significant digits in the shortest notation (std::to_string prints 1e-300 as 0.000000).

@@ -1,4 +1,4 @@
-// Joint-space helpers: wrapping, cost, step counts and interpolation.
+// Joint-space helpers: wrapping, cost (unwrapped), step counts and interpolation.
 #include <gtest/gtest.h>
 
 #include <simpnet/motion.h>
@@ -28,18 +28,23 @@ TEST(Motion, WrapAngleIntoHalfOpenRange) {
   }
 }
 
-TEST(Motion, PathCostWrapsEachJointDifference) {
+TEST(Motion, PathCostIsTheUnwrappedLength) {
   Path path(2, 2);
-  path << 3.0, 0.0, -3.0, 0.0;  // 6 rad apart raw, 2 pi - 6 wrapped
-  EXPECT_NEAR(path_cost(path), 2 * kPi - 6.0, 1e-12);
+  path << 3.0, 0.0, -3.0, 0.0;  // 6 rad apart: the checker interpolates all 6 (2 pi - 6 wrapped)
+  EXPECT_NEAR(path_cost(path), 6.0, 1e-12);
   EXPECT_NEAR(path_length(path), 6.0, 1e-12);
 
+  Path direct(2, 6);  // the example: a direct segment 4.96 rad long once scored 3.93
+  direct.setZero();
+  direct(0, 0) = -2.48, direct(1, 0) = 2.48;
+  EXPECT_NEAR(path_cost(direct), 4.96, 1e-12);
+
   Path square(3, 2);
-  square << 0, 0, 0.3, 0.4, 0.3, 0;  // 0.5 + 0.4, nothing to wrap
+  square << 0, 0, 0.3, 0.4, 0.3, 0;  // 0.5 + 0.4
   EXPECT_NEAR(path_cost(square), 0.9, 1e-12);
   EXPECT_NEAR(path_length(square), 0.9, 1e-12);
-  square(2, 1) = 4.4;  // 4 rad on joint 1 costs 2 pi - 4
-  EXPECT_NEAR(path_cost(square), 0.5 + (2 * kPi - 4.0), 1e-12);
+  square(2, 1) = 4.4;  // 4 rad on joint 1 costs 4, not 2 pi - 4
+  EXPECT_NEAR(path_cost(square), 0.5 + 4.0, 1e-12);
 
   Path single(1, 6);
   single.setZero();

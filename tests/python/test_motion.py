@@ -14,8 +14,11 @@ def test_wrap_angle():
 def test_path_cost_and_length():
     path = np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 4.0]])
     assert simpnet.path_length(path) == pytest.approx(5.0)
-    # 3 rad and 4 rad steps wrap to 3 and 4 - 2 pi.
-    assert simpnet.path_cost(path) == pytest.approx(np.hypot(3.0, 4.0 - 2 * np.pi))
+    # Unwrapped (SPEC 5.6): the 4 rad step costs 4, not 4 - 2 pi; cost equals length.
+    assert simpnet.path_cost(path) == pytest.approx(5.0)
+    direct = np.zeros((2, 6))
+    direct[0, 0], direct[1, 0] = -2.48, 2.48  # once scored 2 pi - 4.96
+    assert simpnet.path_cost(direct) == pytest.approx(4.96)
     assert simpnet.path_cost(np.zeros((1, 6))) == 0.0
     small = np.array([[0.0, 0.0], [0.3, 0.4]])
     assert simpnet.path_cost(small) == pytest.approx(0.5)

@@ -4,12 +4,14 @@
 
 namespace simpnet {
 
-/// Wraps an angle difference into [-pi, pi).
+/// Wraps an angle difference into [-pi, pi). Not used by distances or costs: the joints are
+/// bounded, and every planner, check and interpolation moves along the unwrapped segment.
 double wrap_angle(double delta);
 /// Joint-space L2 distance of the straight segment a -> b (no wrapping: joints are bounded).
 double distance(const Config& a, const Config& b);
-/// Path cost as SPEC.md defines it: sum over segments of the L2 norm of the per-joint
-/// differences wrapped into [-pi, pi).
+/// Path cost as SPEC.md 5.6 defines it: sum over segments of the unwrapped joint-space L2 norm
+/// ||q_{i+1} - q_i||, the segments the checker interpolated (a joint going from -2.48 to 2.48
+/// travels 4.96 rad, not 2 pi - 4.96). Equal to path_length: the cost is the length.
 double path_cost(const Path& path);
 /// Sum of the straight-segment lengths (the distance actually travelled in joint space).
 double path_length(const Path& path);
