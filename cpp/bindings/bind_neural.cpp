@@ -136,6 +136,9 @@ struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
       .field("fallback", &NeuralPlannerOptions::fallback,
              "Hybrid: OMPL RRTConnect joins what the network cannot.")
       .field("fallback_time", &NeuralPlannerOptions::fallback_time, "Seconds per fallback call (> 0).")
+      .field("anytime", &NeuralPlannerOptions::anytime,
+             "Restart after the last replanning round fails, until the time limit (SPEC 5.7); "
+             "False: the paper's fixed rounds.")
       .field("proposals", &NeuralPlannerOptions::proposals, "Proposals per sampler call (1..1024).")
       .field("time_limit", &NeuralPlannerOptions::time_limit, "Wall-clock seconds of the whole call (> 0).")
       .field("seed", &NeuralPlannerOptions::seed, "None or an integer in [0, 2**32).")

@@ -200,8 +200,10 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
   std::map<std::string, double> stats{{"steps", 0}, {"network_calls", 0}, {"samples", 0},
                                       {"replans", 0}, {"direct", 0}, {"fallback_used", 0},
                                       {"fallback_calls", 0}, {"sampler_error", 0},
-                                      {"sampler_time", 0}};
+                                      {"sampler_time", 0}, {"restarts", 0},
+                                      {"restarts_from_partial", 0}};
   double replans = 0, fallback_used = 0, fallback_calls = 0;
+  int restarts = 0, restarts_from_partial = 0;
   auto finish = [&](PlanStatus status, const std::vector<Config>& path = {}) {
     stats["steps"] = search.steps;
     stats["network_calls"] = search.network_calls;
@@ -210,6 +212,8 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     stats["replans"] = replans;
     stats["fallback_used"] = fallback_used;
     stats["fallback_calls"] = fallback_calls;
+    stats["restarts"] = restarts;
+    stats["restarts_from_partial"] = restarts_from_partial;
     return call.finish(status, path.empty() ? Path() : to_path(path), stats);
   };
 
@@ -239,23 +243,31 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
       out->emplace_back(joined.path.row(row).transpose());
     return true;
   };
-  try {
-    std::vector<Config> path;
-    switch (search.bidirectional(start, goal, options.resolution, &path)) {
-      case NeuralSearch::Outcome::Timeout: return finish(PlanStatus::Timeout);
-      case NeuralSearch::Outcome::Exhausted:
-        path = {start};
-        if (!fallback(start, goal, options.resolution, &path))
-          return finish(deadline.expired() ? PlanStatus::Timeout : PlanStatus::Failed);
-        break;
-      case NeuralSearch::Outcome::Joined: break;
+  // Steps 2-5 once: with `fresh`, a bidirectional search start -> goal and its contraction
+  // first; else `path` (a partial path start -> goal) goes straight to the full check and the
+  // replanning rounds. Solved leaves the valid path in `path`; Failed leaves there the best the
+  // episode reached (empty when the search joined nothing), the anytime restarts' material.
+  enum class End { Solved, Timeout, Failed };
+  auto episode = [&](std::vector<Config>& path, bool fresh) -> End {
+    if (fresh) {
+      path.clear();
+      switch (search.bidirectional(start, goal, options.resolution, &path)) {
+        case NeuralSearch::Outcome::Timeout: return End::Timeout;
+        case NeuralSearch::Outcome::Exhausted:
+          path = {start};
+          if (!fallback(start, goal, options.resolution, &path)) {
+            path.clear();
+            return deadline.expired() ? End::Timeout : End::Failed;
+          }
+          break;
+        case NeuralSearch::Outcome::Joined: break;
+      }
+      path = contract_path(checker, path, options.resolution);
     }
-    path = contract_path(checker, path, options.resolution);
     for (int attempt = 0;; ++attempt) {
-      if (checker.first_invalid_segment(to_path(path), options.resolution) < 0)
-        return finish(PlanStatus::Solved, path);
+      if (checker.first_invalid_segment(to_path(path), options.resolution) < 0) return End::Solved;
       if (attempt >= options.replan_attempts) {
-        if (!options.fallback) return finish(PlanStatus::Failed);
+        if (!options.fallback) return End::Failed;
         // Hybrid: the segments the replanning rounds left colliding (the network "joined"
         // them through obstacles) go to the classical planner, one pair at a time.
         path = drop_invalid_states(checker, path);
@@ -264,15 +276,14 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
           if (checker.check_motion(path[i - 1], path[i], options.resolution)) {
             joined.push_back(path[i]);
           } else if (!fallback(path[i - 1], path[i], options.resolution, &joined)) {
-            return finish(deadline.expired() ? PlanStatus::Timeout : PlanStatus::Failed);
+            return deadline.expired() ? End::Timeout : End::Failed;
           }
         }
         path = contract_path(checker, joined, options.resolution);
-        if (checker.first_invalid_segment(to_path(path), options.resolution) < 0)
-          return finish(PlanStatus::Solved, path);
-        return finish(PlanStatus::Failed);
+        return checker.first_invalid_segment(to_path(path), options.resolution) < 0 ? End::Solved
+                                                                                   : End::Failed;
       }
-      if (deadline.expired()) return finish(PlanStatus::Timeout);
+      if (deadline.expired()) return End::Timeout;
       ++replans;
       const double r = options.replan_resolutions[std::min<std::size_t>(
           static_cast<std::size_t>(attempt), options.replan_resolutions.size() - 1)];
@@ -287,7 +298,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
         }
         std::vector<Config> piece;
         const NeuralSearch::Outcome outcome = search.bidirectional(from, to, r, &piece);
-        if (outcome == NeuralSearch::Outcome::Timeout) return finish(PlanStatus::Timeout);
+        if (outcome == NeuralSearch::Outcome::Timeout) return End::Timeout;
         if (outcome == NeuralSearch::Outcome::Joined) {
           repaired.insert(repaired.end(), piece.begin() + 1, piece.end());
           continue;
@@ -297,6 +308,47 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
       }
       path = contract_path(checker, repaired, r);
     }
+  };
+  // How far a partial path is from a solution: its colliding segments once the states in
+  // collision are dropped (what the next replanning round would have to repair).
+  auto colliding_segments = [&](std::vector<Config>& path) {
+    path = drop_invalid_states(checker, path);
+    std::size_t broken = 0;
+    for (std::size_t i = 1; i < path.size(); ++i)
+      broken += !checker.check_motion(path[i - 1], path[i], options.resolution);
+    return broken;
+  };
+  try {
+    std::vector<Config> path;
+    End end = episode(path, true);
+    if (options.anytime) {
+      std::vector<Config> best;
+      std::size_t best_broken = std::numeric_limits<std::size_t>::max();
+      while (end == End::Failed) {
+        throw_if_interrupted();
+        if (deadline.expired()) {
+          end = End::Timeout;
+          break;
+        }
+        if (!path.empty()) {
+          const std::size_t broken = colliding_segments(path);
+          if (broken < best_broken) best_broken = broken, best = path;
+        }
+        ++restarts;
+        const bool from_partial = !best.empty() && restarts % 2 == 1;
+        if (from_partial) {
+          ++restarts_from_partial;
+          path = best;
+        }
+        end = episode(path, !from_partial);
+      }
+    }
+    switch (end) {
+      case End::Solved: return finish(PlanStatus::Solved, path);
+      case End::Timeout: return finish(PlanStatus::Timeout);
+      case End::Failed: break;
+    }
+    return finish(PlanStatus::Failed);
   } catch (const SamplerError& e) {
     stats["sampler_error"] = e.code();
     PlanResult failed = finish(PlanStatus::Failed);

@@ -172,6 +172,21 @@ class GarbageSampler : public Sampler {
   double delay_s_;
 };
 
+/// Delegates its first `calls` calls to `first`, the rest to `then`.
+class SwitchingSampler : public Sampler {
+ public:
+  SwitchingSampler(int calls, Sampler& first, Sampler& then) : calls_(calls), first_(first), then_(then) {}
+  FeatureKind feature_kind() const override { return then_.feature_kind(); }
+  void propose(const SamplerQuery& q, float* out) override {
+    (made_++ < calls_ ? first_ : then_).propose(q, out);
+  }
+
+ private:
+  int calls_, made_ = 0;
+  Sampler& first_;
+  Sampler& then_;
+};
+
 NeuralPlannerOptions no_direct() {
   NeuralPlannerOptions o;
   o.try_direct = false;
@@ -338,6 +353,78 @@ TEST(NeuralPlanner, ReplanningGivesUpCleanlyWithoutFallback) {
   EXPECT_EQ(r.status, PlanStatus::Failed);
   EXPECT_EQ(r.stats.at("replans"), 5);
   EXPECT_EQ(r.path.rows(), 0);
+}
+
+TEST(NeuralPlanner, AnytimeRunsOutTheClockInsteadOfFailing) {
+  // The sampler that cannot go around the pillar: paper mode fails after its 5 rounds, anytime
+  // restarts (alternately from the partial path and from scratch) until the limit.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  StepTowardSampler straight(0.5);
+  NeuralPlannerOptions o = no_direct();
+  o.max_steps = 20;
+  o.time_limit = 0.3;
+  JumpThenSampler paper_sampler(arm(0.6), straight);
+  const PlanResult paper = plan_neural(checker, arm(-1.0), arm(1.0), paper_sampler, o);
+  EXPECT_EQ(paper.status, PlanStatus::Failed);
+  EXPECT_EQ(paper.stats.at("restarts"), 0);
+  o.anytime = true;
+  JumpThenSampler sampler(arm(0.6), straight);
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  EXPECT_EQ(r.status, PlanStatus::Timeout);
+  EXPECT_GE(r.stats.at("restarts"), 2);
+  EXPECT_GE(r.stats.at("restarts_from_partial"), 1);
+  EXPECT_LT(r.stats.at("restarts_from_partial"), r.stats.at("restarts"));
+  EXPECT_GT(r.stats.at("replans"), paper.stats.at("replans"));
+  EXPECT_GE(r.planning_time, 0.3);
+  EXPECT_LT(r.planning_time, 0.3 + 0.2);
+}
+
+TEST(NeuralPlanner, AnytimeRestartSolvesWhatThePaperModeGaveUpOn) {
+  // Straight steps for exactly as many calls as paper mode makes, then a sampler that finds
+  // the detour: paper mode fails, anytime solves on a restart, and its prefix is the paper run.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  StepTowardSampler straight(0.5);
+  DetourSampler detour(checker);
+  NeuralPlannerOptions o = no_direct();
+  o.max_steps = 20;
+  JumpThenSampler paper_sampler(arm(0.6), straight);
+  const PlanResult paper = plan_neural(checker, arm(-1.0), arm(1.0), paper_sampler, o);
+  ASSERT_EQ(paper.status, PlanStatus::Failed);
+  const int calls = static_cast<int>(paper.stats.at("network_calls"));
+  JumpThenSampler jump_then_straight(arm(0.6), straight);
+  SwitchingSampler sampler(calls, jump_then_straight, detour);
+  o.anytime = true;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
+  EXPECT_GE(r.stats.at("restarts"), 1);
+  EXPECT_GT(r.stats.at("network_calls"), calls);
+  EXPECT_TRUE(checker.check_path(r.path, o.resolution));
+  EXPECT_NEAR(r.cost, path_length(r.path), 1e-12);
+}
+
+TEST(NeuralPlanner, AnytimeStopsAtAnInterrupt) {
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  StepTowardSampler straight(0.5);
+  NeuralPlannerOptions o = no_direct();
+  o.max_steps = 20;
+  o.anytime = true;
+  o.time_limit = 60;
+  const auto t0 = std::chrono::steady_clock::now();
+  InterruptScope scope([&] { return std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(200); });
+  JumpThenSampler sampler(arm(0.6), straight);
+  EXPECT_THROW(plan_neural(checker, arm(-1.0), arm(1.0), sampler, o), PlanInterrupted);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}
+
+TEST(NeuralPlanner, DirectSegmentCostIsItsUnwrappedLength) {
+  // The example: base joint -2.48 -> 2.48 travels 4.96 rad (wrapped it scored 1.32).
+  const CollisionChecker checker(ur5e(), Scene());
+  Config a = arm(-2.48), b = arm(2.48);
+  StepTowardSampler sampler;
+  const PlanResult r = plan_neural(checker, a, b, sampler, NeuralPlannerOptions{});
+  ASSERT_TRUE(r.success());
+  EXPECT_EQ(r.stats.at("direct"), 1);
+  EXPECT_NEAR(r.cost, 4.96, 1e-12);
 }
 
 TEST(NeuralPlanner, FallbackJoinsWhatTheNetworkCannot) {

@@ -36,6 +36,16 @@ struct NeuralPlannerOptions {
   /// The largest batch `proposals` accepts: the sampler's input buffers grow with it (10**6
   /// would mean about 10 GB), and past a few dozen extra proposals stop paying.
   static constexpr int kMaxProposals = 1024;
+  /// Anytime mode (beyond the paper, SPEC.md 5.7): when the last replanning round (and, with
+  /// `fallback`, the classical repair) leaves the path colliding, or the first search runs out
+  /// of steps, restart instead of failing, until a path is found, the time limit passes or an
+  /// interrupt stops the call. Restarts alternate: odd ones run `replan_attempts` more rounds
+  /// on the best partial path so far (fewest colliding segments after dropping the states in
+  /// collision), even ones, and odd ones before any partial path exists, start from scratch;
+  /// every sampler call draws a fresh seed, so each restart sees new proposals. A call that
+  /// runs out of time ends "timeout", never "failed" (except a sampler failure). Off: the
+  /// paper's fixed rounds, exactly (the paper tables' mode).
+  bool anytime = false;
   /// Wall-clock budget of the whole call (> 0 s); checked after every sampler call, so a slow
   /// sampler overruns it by at most one call.
   double time_limit = 5.0;
@@ -56,14 +66,16 @@ void validate(const NeuralPlannerOptions& options);
 /// Misuse throws std::invalid_argument (shapes, non-finite values, a goal out of bounds, bad
 /// options, more boxes than the sampler's max_obstacles()). Outcomes are statuses: Solved (the
 /// path passes check_path at options.resolution), InvalidStart / InvalidGoal, Timeout (the
-/// budget ran out), Failed (no valid path after every replanning round, or the sampler failed:
-/// then stats["sampler_error"] is SamplerError::code() and PlanResult::message says why).
+/// budget ran out), Failed (no valid path after every replanning round: never in anytime mode;
+/// or the sampler failed: then stats["sampler_error"] is SamplerError::code() and
+/// PlanResult::message says why).
 ///
 /// Stats, besides PlanCall's collision_checks and motion_checks: "steps" (states appended to
 /// the chains), "network_calls" (sampler calls), "samples" (proposals received), "replans"
 /// (replanning rounds run), "direct" (1 when the straight segment solved it),
 /// "fallback_used" (segments joined by the fallback), "fallback_calls", "sampler_error" (0 or
-/// the code), "sampler_time" (s spent inside the sampler).
+/// the code), "sampler_time" (s spent inside the sampler), "restarts" (anytime restarts run; 0
+/// in paper mode), "restarts_from_partial" (those that repaired the best partial path).
 /// Thread-safe as far as the sampler is: the planner shares nothing else but the checker.
 PlanResult plan_neural(const CollisionChecker& checker, const Config& start, const Config& goal,
                        Sampler& sampler, const NeuralPlannerOptions& options = {});

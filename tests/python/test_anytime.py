@@ -1,0 +1,128 @@
+"""Anytime neural planning (SPEC.md 5.7) and the paper mode it must leave alone.
+
+The golden file tests/data/paper_mode_golden.json holds seeded paper-mode plans (pure and
+hybrid) of a model-independent Python sampler on the authors' unseen complex layout, checked by
+FCL (exact, so independent of the sphere model), written by ``python test_anytime.py
+--regenerate`` on the code before anytime mode existed. Paper mode must reproduce every status,
+path and counter of it.
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import simpnet
+from simpnet import _core, workspaces
+
+GOLDEN = Path(__file__).resolve().parents[1] / "data" / "paper_mode_golden.json"
+COUNTERS = ("collision_checks", "motion_checks", "network_calls", "samples", "steps", "replans",
+            "fallback_calls", "fallback_used")
+
+
+def noisy_step_sampler(features, q, target, boxes, mask, seed):
+    """A step of at most 0.6 rad toward the target plus N(0, 0.25) noise drawn from ``seed``:
+    stochastic like a dropout network, reproducible like a seeded one."""
+    rng = np.random.default_rng(seed)
+    d = target - q
+    n = np.linalg.norm(d, axis=1, keepdims=True)
+    return (q + d * np.minimum(1.0, 0.6 / np.maximum(n, 1e-9)) + rng.normal(0, 0.25, q.shape)).astype(np.float32)
+
+
+def golden_problems():
+    robot = simpnet.Robot.ur5e()
+    scene = workspaces.generate_layout("complex", workspaces.PAPER_UNSEEN_LAYOUT)
+    checker = simpnet.CollisionChecker(robot, scene, backend="fcl")
+    queries = workspaces.sample_queries(robot, scene, 40, seed=5, checker=checker)
+    hard = np.flatnonzero(workspaces.hard_mask(checker, queries, 0.05))[:16]
+    return checker, [(int(i), queries[i, 0], queries[i, 1]) for i in hard]
+
+
+def paper_plan(checker, start, goal, seed, **options):
+    return _core.plan_neural(checker, start, goal, noisy_step_sampler, feature_kind="none", seed=seed,
+                             max_steps=60, time_limit=30.0, **options)
+
+
+def golden_runs(**options):
+    checker, problems = golden_problems()
+    out = []
+    for fallback in (False, True):
+        for i, start, goal in problems:
+            r = paper_plan(checker, start, goal, seed=i, fallback=fallback, **options)
+            out.append({"query": i, "fallback": fallback, "status": r.status,
+                        "path": np.asarray(r.path).tolist(),
+                        **{k: int(r.stats[k]) for k in COUNTERS}})
+    return out
+
+
+def test_paper_mode_reproduces_the_plans_made_before_anytime_existed():
+    golden = json.loads(GOLDEN.read_text())
+    runs = golden_runs(anytime=False)
+    assert len(runs) == len(golden) == 32
+    assert {r["status"] for r in golden} == {"solved", "failed"}  # both outcomes are covered
+    for new, old in zip(runs, golden):
+        assert (new["query"], new["fallback"], new["status"]) == (old["query"], old["fallback"], old["status"])
+        assert {k: new[k] for k in COUNTERS} == {k: old[k] for k in COUNTERS}, new["query"]
+        np.testing.assert_allclose(np.asarray(new["path"]).reshape(-1, 6),
+                                   np.asarray(old["path"]).reshape(-1, 6), rtol=0, atol=1e-12)
+
+
+def test_anytime_is_off_by_default():
+    assert _core.NeuralPlannerOptions().anytime is False
+    assert "anytime" in _core.NeuralPlannerOptions.fields
+    with pytest.raises(ValueError, match="anytime"):
+        _core.NeuralPlannerOptions(anytime="yes")
+
+
+def test_anytime_restarts_what_paper_mode_gives_up_on():
+    checker, problems = golden_problems()
+    golden = json.loads(GOLDEN.read_text())
+    failed = [p for p, g in zip(problems, golden) if g["status"] == "failed"]
+    assert len(failed) >= 4
+    solved = 0
+    for i, start, goal in failed:
+        r = paper_plan(checker, start, goal, seed=i, anytime=True)
+        assert r.status in ("solved", "timeout")  # never "failed": it plans until the limit
+        assert r.stats["restarts"] >= 1 and r.stats["replans"] > 5
+        if r.success:
+            solved += 1
+            assert checker.check_path(r.path, 0.05)
+            assert r.cost == pytest.approx(simpnet.path_length(r.path))
+    assert solved >= len(failed) // 2  # restarts with fresh proposals solve most of them
+
+
+def stuck_sampler(features, q, target, boxes, mask, seed):
+    """Proposes the state it was given: the chains never join."""
+    return q.astype(np.float32)
+
+
+def test_anytime_at_the_limit_is_a_timeout_and_paper_mode_counts_no_restarts():
+    scene = simpnet.Scene()
+    scene.add_box([-0.62, -0.13, 0.25], [0.12, 0.12, 0.5])  # the wrist hits it panning -1 -> 1
+    checker = simpnet.CollisionChecker(simpnet.Robot.ur5e(), scene, backend="fcl")
+    start, goal = (np.array([pan, -1.2, 1.2, -1.57, -1.57, 0.0]) for pan in (-1.0, 1.0))
+    assert checker.is_valid(start) and checker.is_valid(goal) and not checker.check_motion(start, goal)
+    paper = _core.plan_neural(checker, start, goal, stuck_sampler, feature_kind="none", seed=1,
+                              max_steps=5, time_limit=30.0)
+    assert paper.status == "failed" and paper.stats["restarts"] == 0 and paper.stats["network_calls"] == 5
+    anytime = _core.plan_neural(checker, start, goal, stuck_sampler, feature_kind="none", seed=1,
+                                max_steps=5, time_limit=0.3, anytime=True)
+    assert anytime.status == "timeout"
+    assert anytime.stats["restarts"] >= 2 and anytime.stats["restarts_from_partial"] == 0  # none to repair
+    # Every episode a fresh search of max_steps calls, the last one cut short by the limit.
+    assert 5 * anytime.stats["restarts"] < anytime.stats["network_calls"] <= 5 * (anytime.stats["restarts"] + 1)
+    assert 0.3 <= anytime.planning_time < 0.3 + 0.2
+
+
+def test_plan_takes_anytime(table_scene):
+    start = np.array([-1.0, -1.2, 1.0, 0.0, 0.0, 0.0])
+    goal = np.array([1.0, -1.2, 1.0, 0.0, 0.0, 0.0])
+    r = simpnet.plan(start, goal, table_scene, "simpnet", seed=3, anytime=True, try_direct=False)
+    assert r.success and "restarts" in r.stats
+
+
+if __name__ == "__main__" and "--regenerate" in sys.argv:
+    GOLDEN.write_text(json.dumps(golden_runs(), indent=0) + "\n")
+    print(f"wrote {GOLDEN}")
