@@ -1,6 +1,8 @@
 """Behaviour-unchanged check (run with OMP_NUM_THREADS=1, from the repository root): re-plan the first N queries of paper-suite environments exactly as
 the stored evaluation did (same seeds, options, TorchScript backend) and compare each run's
-status, cost and collision-check count with the OMPL log the old code wrote."""
+status, cost and collision-check count with the OMPL log the old code wrote. The stored logs hold
+the cost as it was defined then (joint differences wrapped into [-pi, pi)), so the new path's
+cost is compared under that old definition (``wrapped_cost``); anytime mode stays off."""
 import sys
 from pathlib import Path
 
@@ -13,6 +15,13 @@ from simpnet.eval.jobs import plan_seed
 from simpnet.neural import replan_resolutions_for
 
 N = int(sys.argv[1]) if len(sys.argv) > 1 else 10
+
+
+def wrapped_cost(path):
+    """The cost the stored results were scored with (before SPEC 5.6 said unwrapped)."""
+    d = np.diff(np.asarray(path, dtype=np.float64), axis=0)
+    return float(np.linalg.norm(np.mod(d + np.pi, 2 * np.pi) - np.pi, axis=1).sum())
+
 
 
 def parse(log):
@@ -53,7 +62,7 @@ for env_name, variant, planner in [("complex-seen", "simpnet", "simpnet"), ("sim
             r = simpnet.plan(start, goal, checker, "rrt-connect", time_limit=1.0, seed=seed, resolution=0.01)
         old = log[q]
         ok = ((old["status"] == "6") == r.success and str(int(r.stats["collision_checks"])) == old["collision checks"]
-              and (not r.success or abs(r.cost - float(old["solution length"])) < 1e-9))
+              and (not r.success or abs(wrapped_cost(r.path) - float(old["solution length"])) < 1e-9))
         same += ok
         diff += not ok
         if not ok:

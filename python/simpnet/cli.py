@@ -145,6 +145,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
          force: bool = typer.Option(False, help="Overwrite --output / --picture / --trajectory if they exist."),
          fallback: bool = typer.Option(False, help="Neural planners: finish with the classical "
                                        "fallback when the network's path fails (hybrid)."),
+         anytime: bool = typer.Option(False, help="Neural planners: restart until --time-limit instead of "
+                                      "stopping after the paper's replanning rounds."),
          checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl."),
          robot_urdf: Optional[str] = _robot_option(),
          srdf: Optional[Path] = _srdf_option()) -> None:
@@ -167,6 +169,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
     neural = simpnet.planners.spec(planner).neural
     if fallback and not neural:
         raise ValueError(f"--fallback: only for the neural planners; {planner!r} is classical")
+    if anytime and not neural:
+        raise ValueError(f"--anytime: only for the neural planners; {planner!r} is classical")
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
     # A generated workspace is the paper's: its network does not see the furniture.
     seen = {"obstacles": workspaces.network_boxes(world)} if neural and not scene else {}
@@ -174,7 +178,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
     checking = simpnet.CollisionChecker(robot, world, backend=checker)
     result = simpnet.plan(parse(start, "--start"), parse(goal, "--goal"), checking, planner=planner,
                           model=str(model) if model else None, time_limit=time_limit,
-                          seed=plan_seed, **seen, **({"fallback": True} if fallback else {}))
+                          seed=plan_seed, **seen, **({"fallback": True} if fallback else {}),
+                          **({"anytime": True} if anytime else {}))
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}
     typer.echo(json.dumps(summary, indent=1))
@@ -293,6 +298,7 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
              fixed_budget: Optional[float] = typer.Option(None, help="Fixed classical budget (s)."),
              seed: Optional[int] = typer.Option(None, help="Base seed of every plan."),
              checker: str = typer.Option("spheres", help="Collision backend of every planner and the re-check: spheres | fcl."),
+             anytime: bool = typer.Option(False, help="Also run SIMPNet in anytime mode (simpnet-anytime)."),
              doc: Optional[Path] = typer.Option(None, help="Also write the results document here."),
              make_suites: Optional[Path] = typer.Option(None, metavar="DIR",
                                                         help="Write the suite files to DIR and exit."),
@@ -314,7 +320,7 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
     run_dir = _resumable(lambda: evaluation.run_eval(
         suite, quick=quick, planners=planners or None, out_dir=out, workers=workers, models_dir=models,
         resume=resume, progress=progress, config=config, backend=backend, robot=robot_urdf,
-        srdf=srdf), "runs")
+        srdf=srdf, anytime=anytime), "runs")
     if doc is not None:
         import shlex
 

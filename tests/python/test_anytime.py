@@ -123,6 +123,21 @@ def test_plan_takes_anytime(table_scene):
     assert r.success and "restarts" in r.stats
 
 
+def test_cli_plan_anytime():
+    import subprocess
+
+    base = [sys.executable, "-m", "simpnet.cli", "plan", "--start", "-1.0,-1.2,1.2,-1.57,-1.57,0",
+            "--goal", "1.0,-1.2,1.2,-1.57,-1.57,0", "--family", "complex", "--seed", "1000",
+            "--time-limit", "1"]
+    r = subprocess.run(base + ["--planner", "simpnet", "--anytime", "--plan-seed", "1"],
+                       capture_output=True, text=True)
+    assert r.returncode in (0, 1), r.stderr
+    summary = json.loads(r.stdout)
+    assert summary["status"] in ("solved", "timeout") and "restarts" in summary["stats"]
+    r = subprocess.run(base + ["--planner", "rrt-connect", "--anytime"], capture_output=True, text=True)
+    assert r.returncode == 2 and "--anytime: only for the neural planners" in r.stderr
+
+
 if __name__ == "__main__" and "--regenerate" in sys.argv:
     GOLDEN.write_text(json.dumps(golden_runs(), indent=0) + "\n")
     print(f"wrote {GOLDEN}")

@@ -372,6 +372,24 @@ def test_variants_come_from_the_registry():
         assert v.label.startswith(REGISTRY[v.planner].label)
     assert [v for v in ev.VARIANTS if v.endswith("-1s")] == ["rrt-connect-1s", "informed-rrt-star-1s"]
     assert dict(ev.VARIANTS["simpnet-hybrid"].options) == {"fallback": True}
+    assert dict(ev.VARIANTS["simpnet-anytime"].options) == {"anytime": True}
+    # The paper's fixed rounds are the default; anytime mode runs when asked for.
+    assert "simpnet-anytime" not in ev.DEFAULT_VARIANTS
+    assert "simpnet-anytime" in ev.select_variants(None, quick=False, anytime=True)
+    assert ev.select_variants(["simpnet"], quick=True, anytime=True) == ["simpnet", "simpnet-anytime"]
+
+
+def test_anytime_variant_plans_until_its_limit(tiny_suite, models_dir, tmp_path):
+    run_dir = ev.run_eval(tiny_suite, planners=["simpnet"], anytime=True, out_dir=tmp_path, workers=0,
+                          models_dir=models_dir, progress=False, report=False,
+                          config=ev.EvalConfig(neural_time_limit=0.3))
+    runs = current_runs(run_dir)
+    paper_mode = [r for r in runs if r["variant"] == "simpnet"]
+    anytime = [r for r in runs if r["variant"] == "simpnet-anytime"]
+    assert len(paper_mode) == len(anytime) == 6
+    assert all(r["stats"]["restarts"] == 0 for r in paper_mode)
+    assert all(r["status"] in ("solved", "timeout") for r in anytime)
+    assert all(r["stats"]["restarts"] >= 1 for r in anytime if not r["stats"]["direct"])
 
 
 def test_ray_backend_gives_the_same_runs(tiny_suite, tmp_path):

@@ -57,7 +57,7 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
              resume: bool = True, progress: bool = True, config: EvalConfig | None = None,
              quick_queries: int = QUICK_QUERIES, suites_dir: str | os.PathLike | None = None,
              report: bool = True, backend: str = "process", robot: str | os.PathLike | None = None,
-             srdf: str | os.PathLike | None = None) -> Path:
+             srdf: str | os.PathLike | None = None, anytime: bool = False) -> Path:
     """Run the evaluation protocol (SPEC.md section 6) on a suite and write its results.
 
     Args:
@@ -86,6 +86,7 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
             UR5e) and its SRDF. For another robot a suite name is built for it (its queries
             sampled for that robot, see ``load_suite``) and named ``<suite>-<robot>``; every
             model found must have been trained for it (ValueError naming both otherwise).
+        anytime: also run SIMPNet in anytime mode (variant "simpnet-anytime", SPEC 5.7).
 
     Returns:
         The run folder: ``runs.jsonl`` (every run), ``config.json`` and, with ``report``,
@@ -106,7 +107,7 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
     the_suite = suite if isinstance(suite, Suite) else load_suite(suite, suites_dir, robot=arm)
     if quick:
         the_suite = the_suite.subset(quick_queries)
-    variants = select_variants(planners, quick)
+    variants = select_variants(planners, quick, anytime)
     if workers is None:
         workers = os.cpu_count() or 1
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 0:

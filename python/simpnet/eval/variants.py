@@ -1,8 +1,10 @@
 """The planner variants of the evaluation and its settings (SPEC.md section 6).
 
 A variant is one planner setting the evaluation runs: every neural planner of the registry
-(:data:`simpnet.planners.REGISTRY`), SIMPNet with the hybrid fallback, and the paper's two
-classical baselines under the budget rule plus their fixed-budget "-1s" twins.
+(:data:`simpnet.planners.REGISTRY`), SIMPNet with the hybrid fallback, SIMPNet in anytime
+mode (SPEC 5.7: restarts until the time limit; not in the default set, which is the paper's
+fixed-rounds mode: ``select_variants(anytime=True)`` or ``simpnet eval --anytime`` adds it), and
+the paper's two classical baselines under the budget rule plus their fixed-budget "-1s" twins.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from simpnet.eval.paper import PAPER_PLANNER
 from simpnet.neural import replan_resolutions_for
 from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
-__all__ = ["DEFAULT_VARIANTS", "QUICK_QUERIES", "QUICK_VARIANTS", "VARIANTS", "EvalConfig", "Variant",
+__all__ = ["ANYTIME_VARIANT", "DEFAULT_VARIANTS", "QUICK_QUERIES", "QUICK_VARIANTS", "VARIANTS", "EvalConfig", "Variant",
            "select_variants"]
 
 
@@ -43,6 +45,8 @@ class Variant:
 BUDGET_PLANNER = PAPER_PLANNER
 PAPER_CLASSICAL = ("rrt-connect", "informed-rrt-star")
 FIXED_SUFFIX = "-1s"
+#: SIMPNet restarting until its time limit (SPEC 5.7) instead of stopping after the paper's rounds.
+ANYTIME_VARIANT = f"{BUDGET_PLANNER}-anytime"
 
 
 def _variants() -> dict[str, Variant]:
@@ -51,6 +55,8 @@ def _variants() -> dict[str, Variant]:
     variants = [Variant(name, label[name], name, "neural") for name in NEURAL_PLANNERS]
     variants.append(Variant(f"{budget}-hybrid", f"{label[budget]} hybrid", budget, "neural",
                             (("fallback", True),)))
+    variants.append(Variant(ANYTIME_VARIANT, f"{label[budget]} anytime", budget, "neural",
+                            (("anytime", True),)))
     variants += [Variant(name, label[name], name, "simpnet-mean") for name in PAPER_CLASSICAL]
     variants += [Variant(name + FIXED_SUFFIX, f"{label[name]} (fixed)", name, "fixed")
                  for name in PAPER_CLASSICAL]
@@ -60,17 +66,19 @@ def _variants() -> dict[str, Variant]:
 VARIANTS: dict[str, Variant] = _variants()
 """Every variant id ``run_eval(planners=...)`` accepts, in table order."""
 
-DEFAULT_VARIANTS = tuple(VARIANTS)
+DEFAULT_VARIANTS = tuple(v for v in VARIANTS if v != ANYTIME_VARIANT)
 #: ``quick=True`` runs these unless ``planners`` says otherwise.
 QUICK_VARIANTS = (BUDGET_PLANNER, *PAPER_CLASSICAL)
 #: Queries per environment in quick mode.
 QUICK_QUERIES = 5
 
 
-def select_variants(planners: Sequence[str] | None, quick: bool) -> list[str]:
-    """The variant ids to run, in table order, without duplicates; ValueError naming
-    ``planners`` for an unknown id or none at all."""
+def select_variants(planners: Sequence[str] | None, quick: bool, anytime: bool = False) -> list[str]:
+    """The variant ids to run, in table order, without duplicates (``anytime``: plus
+    :data:`ANYTIME_VARIANT`); ValueError naming ``planners`` for an unknown id or none at all."""
     chosen = list(QUICK_VARIANTS if quick else DEFAULT_VARIANTS) if planners is None else list(planners)
+    if anytime:
+        chosen.append(ANYTIME_VARIANT)
     unknown = [p for p in chosen if p not in VARIANTS]
     if unknown or not chosen:
         raise ValueError(f"planners: expected some of {', '.join(VARIANTS)}, got {chosen!r}")
