@@ -16,7 +16,7 @@ import pytest
 
 import simpnet
 from simpnet import eval as ev
-from simpnet.eval import paper, suites
+from simpnet.eval import paper, suites, variants
 from simpnet.eval.records import current_runs
 
 REPO = Path(__file__).resolve().parents[2]
@@ -375,8 +375,8 @@ def test_variants_come_from_the_registry():
     assert dict(ev.VARIANTS["simpnet-anytime"].options) == {"anytime": True}
     # The paper's fixed rounds are the default; anytime mode runs when asked for.
     assert "simpnet-anytime" not in ev.DEFAULT_VARIANTS
-    assert "simpnet-anytime" in ev.select_variants(None, quick=False, anytime=True)
-    assert ev.select_variants(["simpnet"], quick=True, anytime=True) == ["simpnet", "simpnet-anytime"]
+    assert "simpnet-anytime" in variants.select_variants(None, quick=False, anytime=True)
+    assert variants.select_variants(["simpnet"], quick=True, anytime=True) == ["simpnet", "simpnet-anytime"]
 
 
 def test_anytime_variant_plans_until_its_limit(tiny_suite, models_dir, tmp_path):
