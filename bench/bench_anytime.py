@@ -1,0 +1,101 @@
+"""Pure SIMPNet in the paper's mode (fixed replanning rounds) vs anytime mode (restarts until the
+time limit, SPEC 5.7), with RRTConnect beside them, on hard unseen complex queries: the paper
+suite's complex-unseen layout and the extended suite's ten unseen complex workspaces. Same
+checker, same plan resolution (0.01 rad) and the evaluator's re-check (0.002 rad), the shipped
+default model, interleaved per query. Run with OMP_NUM_THREADS=1; writes JSON."""
+import argparse
+import json
+import os
+import platform
+import time
+
+import numpy as np
+
+import simpnet
+from simpnet import workspaces
+from simpnet._provenance import git_commit
+from simpnet.eval import load_suite
+from simpnet.neural import replan_resolutions_for
+
+parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+parser.add_argument("--queries", type=int, default=100, help="hard queries of the paper's complex-unseen")
+parser.add_argument("--per-workspace", type=int, default=5,
+                    help="hard queries of each of the extended suite's unseen complex workspaces")
+parser.add_argument("--time-limit", type=float, default=5.0)
+parser.add_argument("--no-rrt", action="store_true", help="skip RRTConnect")
+parser.add_argument("--out", default="bench_anytime.json")
+args = parser.parse_args()
+
+RESOLUTION, RECHECK = 0.01, 0.002
+model = simpnet.planners.find_model("simpnet", "complex")
+if model is None:
+    raise SystemExit("no shipped simpnet-complex model (models/simpnet-complex.pt)")
+problems = []  # (workspace name, environment, query index)
+paper = load_suite("paper").environment("complex-unseen")
+problems += [("paper/complex-unseen", paper, int(i)) for i in np.flatnonzero(paper.query_set.hard)[:args.queries]]
+if args.per_workspace > 0:
+    for env in load_suite("extended").environments:
+        if env.family == "complex" and not env.seen:
+            problems += [(f"extended/{env.name}", env, int(i))
+                         for i in np.flatnonzero(env.query_set.hard)[:args.per_workspace]]
+
+variants = {"paper": {}, "anytime": {"anytime": True}}
+if not args.no_rrt:
+    variants["rrt-connect"] = None
+checkers: dict[str, simpnet.CollisionChecker] = {}
+runs: dict[str, list[dict]] = {v: [] for v in variants}
+load_before = os.getloadavg()
+started = time.time()
+for name, env, q in problems:
+    scene = env.query_set.scene
+    if name not in checkers:
+        checkers[name] = simpnet.CollisionChecker(simpnet.Robot.ur5e(), scene)
+    checker = checkers[name]
+    start, goal = env.query_set.queries[q]
+    for variant, extra in variants.items():
+        if extra is None:
+            r = simpnet.plan(start, goal, checker, "rrt-connect", time_limit=args.time_limit, seed=q,
+                             resolution=RESOLUTION)
+        else:
+            r = simpnet.plan(start, goal, checker, "simpnet", model=str(model), time_limit=args.time_limit,
+                             seed=q, resolution=RESOLUTION, replan_resolutions=replan_resolutions_for(RESOLUTION),
+                             obstacles=workspaces.network_boxes(scene), **extra)
+        solved = bool(r.success and checker.check_path(r.path, RECHECK))
+        runs[variant].append({"workspace": name, "query": q, "status": r.status, "solved": solved,
+                              "time": r.planning_time, "cost": r.cost if solved else None,
+                              "restarts": r.stats.get("restarts"), "replans": r.stats.get("replans")})
+
+
+def summary(rs):
+    t = np.array([r["time"] for r in rs])
+    costs = [r["cost"] for r in rs if r["solved"]]
+    statuses: dict[str, int] = {}
+    for r in rs:
+        statuses[r["status"]] = statuses.get(r["status"], 0) + 1
+    restarts = [r["restarts"] for r in rs if r["restarts"] is not None]
+    return {"queries": len(rs), "solved_pct": 100.0 * float(np.mean([r["solved"] for r in rs])),
+            "median_time_s": float(np.median(t)), "mean_time_s": float(t.mean()),
+            "median_cost": float(np.median(costs)) if costs else None, "statuses": statuses,
+            "mean_restarts": float(np.mean(restarts)) if restarts else None}
+
+
+# Per-query cost ratio against RRTConnect where both solved (the issue's "median per-query cost").
+out = {"commit": git_commit(), "host": platform.node(), "omp_num_threads": os.environ.get("OMP_NUM_THREADS"),
+       "model": str(model), "time_limit_s": args.time_limit, "plan_resolution": RESOLUTION,
+       "recheck_resolution": RECHECK, "loadavg_before": load_before, "loadavg_after": os.getloadavg(),
+       "cpu_count": os.cpu_count(), "wall_s": time.time() - started,
+       "subsets": {}}
+for subset in ("all", "paper/complex-unseen", "extended"):
+    pick = [i for i, (name, _, _) in enumerate(problems) if subset == "all" or name.startswith(subset)]
+    if not pick:
+        continue
+    block = {v: summary([runs[v][i] for i in pick]) for v in variants}
+    if "rrt-connect" in variants:
+        for v in ("paper", "anytime"):
+            ratios = [runs[v][i]["cost"] / runs["rrt-connect"][i]["cost"] for i in pick
+                      if runs[v][i]["solved"] and runs["rrt-connect"][i]["solved"]]
+            block[v]["median_cost_over_rrt"] = float(np.median(ratios)) if ratios else None
+    out["subsets"][subset] = block
+print(json.dumps(out, indent=1))
+with open(args.out, "w") as f:
+    json.dump({**out, "runs": runs}, f, indent=1)
