@@ -62,7 +62,8 @@ def sample_queries(robot: _core.Robot, scene: _core.Scene, n: int, seed: int, *,
     link's origin) lies in ``region`` (default :data:`QUERY_REGION`). Consecutive kept
     configurations form a pair (start, goal); a pair is dropped when the wrapped joint-space
     distance between them is below ``min_separation`` (default 0.5 rad), so no query is
-    trivially short. Candidates are drawn in fixed batches, so the first k queries do not
+    trivially short (wrapped is the stricter test: the unwrapped length the planners travel and
+    the cost counts is never shorter). Candidates are drawn in fixed batches, so the first k queries do not
     depend on ``n``.
 
     ``checker`` (default: a new ``CollisionChecker(robot, scene)``) must check ``robot`` in
@@ -70,50 +71,68 @@ def sample_queries(robot: _core.Robot, scene: _core.Scene, n: int, seed: int, *,
     ``20_000 + 5_000 * n``); ``RuntimeError`` when it runs out.
     """
     n = _count(n, "n")
-    seed = _seed(seed)
-    if checker is None:
-        checker = _core.CollisionChecker(robot, scene)
-    box = _region(region)
-    min_separation = _finite(min_separation, "min_separation")
-    if min_separation < 0:
-        raise ValueError(f"min_separation: expected >= 0, got {min_separation}")
     if max_tries is None:
         max_tries = 20_000 + 5_000 * n
     max_tries = _count(max_tries, "max_tries")
+    stream = _QueryStream(robot, scene, seed, checker=checker, region=region,
+                          min_separation=min_separation, joint_bounds=joint_bounds)
+    return stream.take(n, max_tries)
 
-    lower, upper = query_joint_bounds(robot) if joint_bounds is None else joint_bounds
-    lower = np.asarray(lower, dtype=np.float64).reshape(-1)
-    upper = np.asarray(upper, dtype=np.float64).reshape(-1)
-    if lower.shape != (robot.dof,) or upper.shape != (robot.dof,):
-        raise ValueError(f"joint_bounds: expected two ({robot.dof},) arrays (lower, upper)")
-    if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper))):
-        raise ValueError("robot: expected finite planning bounds (robot.lower, robot.upper)")
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_QUERY_STREAM,)))
-    queries = np.empty((n, 2, robot.dof))
-    found = 0
-    pending = None  # a kept configuration waiting for its partner
-    drawn = 0
-    while found < n:
-        if drawn >= max_tries:
-            raise RuntimeError(f"sample_queries: found {found} of {n} queries in {drawn} "
-                               f"candidate configurations (max_tries={max_tries}); the region "
-                               "may be unreachable or blocked in this scene")
-        batch = rng.uniform(lower, upper, size=(_QUERY_BATCH, robot.dof))
-        drawn += _QUERY_BATCH
-        for q in batch[np.asarray(checker.is_valid_batch(batch), dtype=bool)]:
+
+class _QueryStream:
+    """The seeded sequence of queries :func:`sample_queries` describes, drawn on demand: one
+    stream's first n queries are sample_queries(n), the next ones continue it."""
+
+    def __init__(self, robot: _core.Robot, scene: _core.Scene, seed: int, *,
+                 checker: _core.CollisionChecker | None, region: Sequence[Sequence[float]],
+                 min_separation: float, joint_bounds: tuple[Any, Any] | None) -> None:
+        seed = _seed(seed)
+        self.robot = robot
+        self.checker = _core.CollisionChecker(robot, scene) if checker is None else checker
+        self.box = _region(region)
+        self.min_separation = _finite(min_separation, "min_separation")
+        if self.min_separation < 0:
+            raise ValueError(f"min_separation: expected >= 0, got {self.min_separation}")
+        lower, upper = query_joint_bounds(robot) if joint_bounds is None else joint_bounds
+        self.lower = np.asarray(lower, dtype=np.float64).reshape(-1)
+        self.upper = np.asarray(upper, dtype=np.float64).reshape(-1)
+        if self.lower.shape != (robot.dof,) or self.upper.shape != (robot.dof,):
+            raise ValueError(f"joint_bounds: expected two ({robot.dof},) arrays (lower, upper)")
+        if not (np.all(np.isfinite(self.lower)) and np.all(np.isfinite(self.upper))):
+            raise ValueError("robot: expected finite planning bounds (robot.lower, robot.upper)")
+        self.rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_QUERY_STREAM,)))
+        self.drawn = 0  # candidate configurations drawn so far
+        self.pending: np.ndarray | None = None  # a kept configuration waiting for its partner
+        self.valid: list[np.ndarray] = []  # the current batch's valid candidates not yet used
+
+    def take(self, n: int, max_tries: int) -> np.ndarray:
+        """The next n queries; RuntimeError when more than ``max_tries`` candidates (counted
+        from the stream's start) would be needed."""
+        robot = self.robot
+        queries = np.empty((n, 2, robot.dof))
+        found = 0
+        while found < n:
+            if not self.valid:
+                if self.drawn >= max_tries:
+                    raise RuntimeError(f"sample_queries: found {found} of {n} queries in {self.drawn} "
+                                       f"candidate configurations (max_tries={max_tries}); the region "
+                                       "may be unreachable or blocked in this scene")
+                batch = self.rng.uniform(self.lower, self.upper, size=(_QUERY_BATCH, robot.dof))
+                self.drawn += _QUERY_BATCH
+                self.valid = list(batch[np.asarray(self.checker.is_valid_batch(batch), dtype=bool)][::-1])
+                continue
+            q = self.valid.pop()
             p = robot.ee_position(q)
-            if not all(lo <= v <= hi for v, (lo, hi) in zip(p, box)):
+            if not all(lo <= v <= hi for v, (lo, hi) in zip(p, self.box)):
                 continue
-            if pending is None:
-                pending = q
+            if self.pending is None:
+                self.pending = q
                 continue
-            if np.linalg.norm(_wrap(q - pending)) >= min_separation:
-                queries[found, 0], queries[found, 1] = pending, q
+            if np.linalg.norm(_wrap(q - self.pending)) >= self.min_separation:
+                queries[found, 0], queries[found, 1] = self.pending, q
                 found += 1
-                if found == n:
-                    break
-            pending = None
-    return queries
+            self.pending = None
+        return queries
 
 
 def is_hard(checker: _core.CollisionChecker, start: Any, goal: Any, resolution: float = 0.05) -> bool:
@@ -130,14 +149,72 @@ def hard_mask(checker: _core.CollisionChecker, queries: Any, resolution: float =
                        dtype=bool, count=len(queries))
 
 
+def sample_with_hard(robot: _core.Robot, scene: _core.Scene, n: int, min_hard: int, seed: int, *,
+                     checker: _core.CollisionChecker | None = None, resolution: float = 0.05,
+                     max_queries: int | None = None,
+                     **sample_options: Any) -> tuple[np.ndarray, np.ndarray, int]:
+    """``(queries, hard, n_all)``: the first ``n_all = n`` queries are :func:`sample_queries`'s
+    first ``n`` (the uniform sample, the "all" subset); after them come the hard queries (see
+    :func:`is_hard` at ``resolution``) among the ones the same stream draws next, until at least
+    ``min_hard`` of all are hard (none are added when the first ``n`` hold enough). So the hard
+    subset has ``max(min_hard, hard among the first n)`` queries, drawn from the same
+    distribution, and the first ``n`` do not depend on ``min_hard``.
+
+    ``max_queries`` (default ``max(50 * n, 50 * min_hard)``) caps the queries drawn in all;
+    ``RuntimeError`` saying how many hard ones were found when it is reached. ``sample_options``
+    go to :func:`sample_queries`.
+    """
+    n = _count(n, "n")
+    if isinstance(min_hard, bool) or not isinstance(min_hard, int) or min_hard < 0:
+        raise ValueError(f"min_hard: expected an int >= 0, got {min_hard!r}")
+    if max_queries is None:
+        max_queries = 50 * max(n, min_hard)
+    max_queries = _count(max_queries, "max_queries")
+    if max_queries < n:
+        raise ValueError(f"max_queries: expected >= n ({n}), got {max_queries}")
+    if checker is None:
+        checker = _core.CollisionChecker(robot, scene)
+    max_tries = sample_options.pop("max_tries", None)
+    max_tries = _count(20_000 + 5_000 * max_queries if max_tries is None else max_tries, "max_tries")
+    stream = _QueryStream(robot, scene, seed, checker=checker,
+                          region=sample_options.pop("region", QUERY_REGION),
+                          min_separation=sample_options.pop("min_separation", 0.5),
+                          joint_bounds=sample_options.pop("joint_bounds", None))
+    if sample_options:
+        raise ValueError(f"sample_options: not options of sample_queries: {sorted(sample_options)}")
+    queries = stream.take(n, max_tries)
+    hard = hard_mask(checker, queries, resolution)
+    drawn = n
+    extra = []
+    found = int(hard.sum())
+    while found < min_hard:
+        if drawn >= max_queries:
+            raise RuntimeError(
+                f"sample_with_hard: {found} of the min_hard={min_hard} hard queries found in "
+                f"{drawn} queries (max_queries={max_queries}); raise max_queries or lower min_hard")
+        chunk = stream.take(min(256, max_queries - drawn), max_tries)
+        drawn += len(chunk)
+        chunk_hard = hard_mask(checker, chunk, resolution)
+        keep = chunk[chunk_hard][:min_hard - found]
+        extra.append(keep)
+        found += len(keep)
+    if extra:
+        queries = np.concatenate([queries, *extra])
+        hard = np.concatenate([hard, np.ones(len(queries) - n, dtype=bool)])
+    return queries, hard, n
+
+
 @dataclass(eq=False)
 class QuerySet:
     """One evaluated workspace and its fixed queries, with a versioned JSON form.
 
     ``queries`` is (n, 2, dof) start/goal pairs; ``hard`` is (n,) bool, True where the direct
     segment collides at ``resolution``. ``seed`` is the workspace seed (``None`` for an
-    explicit layout), ``query_seed`` the seed of :func:`sample_queries`. ``save`` writes
-    atomically; floats survive the round trip exactly. ``meta`` holds free-form JSON values.
+    explicit layout), ``query_seed`` the seed of :func:`sample_queries`. ``n_all``: None when
+    every query is the uniform sample; else only the first ``n_all`` are (the "all" subset) and
+    the rest are hard queries drawn after them to fill the hard subset
+    (:func:`sample_with_hard`). ``save`` writes atomically; floats survive the round trip
+    exactly. ``meta`` holds free-form JSON values.
     """
 
     family: str
@@ -150,6 +227,13 @@ class QuerySet:
     resolution: float = 0.05
     n_objects: int | None = None
     meta: dict[str, Any] = field(default_factory=dict)
+    n_all: int | None = None
+
+    @property
+    def in_all(self) -> np.ndarray:
+        """(n,) bool: which queries belong to the uniform sample (the "all" subset)."""
+        n = len(self.queries) if self.n_all is None else self.n_all
+        return np.arange(len(self.queries)) < n
 
     @property
     def dof(self) -> int:
@@ -177,6 +261,7 @@ class QuerySet:
             "queries": np.asarray(self.queries, dtype=np.float64).tolist(),
             "hard": [bool(h) for h in self.hard],
             "meta": self.meta,
+            **({} if self.n_all is None else {"n_all": int(self.n_all)}),
         }
 
     @classmethod
@@ -212,10 +297,17 @@ class QuerySet:
         meta = data.get("meta", {})
         if not isinstance(meta, dict):
             raise ValueError(f"data['meta']: expected a dict, got {type(meta).__name__}")
+        n_all = data.get("n_all")
+        if n_all is not None:
+            if isinstance(n_all, bool) or not isinstance(n_all, int) or not 0 <= n_all <= len(queries):
+                raise ValueError(f"data['n_all']: expected null or an int in [0, {len(queries)}], got {n_all!r}")
+            if not all(hard_list[n_all:]):
+                raise ValueError("data['hard']: the queries after the first n_all must all be hard "
+                                 "(they were added to fill the hard subset)")
         return cls(family=family, seed=seed, scene=scene, queries=queries,
                    hard=np.asarray(hard_list, dtype=bool).reshape(len(hard_list)),
                    robot=robot, query_seed=query_seed, resolution=resolution,
-                   n_objects=n_objects, meta=meta)
+                   n_objects=n_objects, meta=meta, n_all=n_all)
 
     def save(self, path: str | os.PathLike) -> None:
         """Write the query set as JSON, atomically."""

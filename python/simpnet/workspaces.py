@@ -35,7 +35,7 @@ from simpnet.layout_facts import (FURNITURE, PAPER_UNSEEN_LAYOUT, RAISED_BOXES, 
                                   TABLE_OBJECTS, TABLE_SLABS, WALL, _n_objects, is_seen)
 from simpnet.queries import (QUERY_REGION, QUERY_SET_FORMAT, QUERY_SET_VERSION,
                              QuerySet, hard_mask, is_hard,
-                             query_joint_bounds, sample_queries)
+                             query_joint_bounds, sample_queries, sample_with_hard)
 from simpnet.scene import Scene, box_rows
 
 __all__ = [
@@ -60,6 +60,7 @@ __all__ = [
     "query_joint_bounds",
     "random_oriented_scene",
     "sample_queries",
+    "sample_with_hard",
     "table_positions",
     "unseen_seeds",
 ]

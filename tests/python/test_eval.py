@@ -75,22 +75,78 @@ def quick_run(models_dir, tmp_path_factory):
 # ------------------------------------------------------------------ suites
 
 def test_saved_suites_are_what_make_suites_writes(tmp_path):
-    written = ev.make_suites(tmp_path)
-    assert [p.name for p in written] == ["paper.json", "obstacles.json", "extended.json"]
+    # paper and obstacles rebuilt whole; extended (minutes to sample) by two of its environments
+    written = ev.make_suites(tmp_path, names=("paper", "obstacles"))
+    assert [p.name for p in written] == ["paper.json", "obstacles.json"]
     for path in written:
         assert path.read_bytes() == (REPO / "suites" / path.name).read_bytes(), path.name
+    extended = ev.load_suite(REPO / "suites" / "extended.json")
+    robot = simpnet.Robot.ur5e()
+    for family, seed in (("simple", 1003), ("complex", 4)):
+        env = suites.extended_environment(robot, family, seed)
+        assert env.to_dict() == extended.environment(env.name).to_dict()
+
+
+def test_every_environment_has_at_least_100_hard_queries_beside_its_sample():
+    old_paper_prefix = {"simple-seen": 17, "simple-unseen": 7, "complex-seen": 142, "complex-unseen": 139}
+    for name in ("paper", "obstacles", "extended"):
+        suite = ev.load_suite(REPO / "suites" / f"{name}.json")
+        for env in suite.environments:
+            qs = env.query_set
+            assert int(qs.hard.sum()) >= suites.MIN_HARD, env.name
+            n_all = int(qs.in_all.sum())
+            assert n_all == (50 if name == "extended" else 200)
+            assert qs.hard[n_all:].all()  # only hard queries are added after the sample
+            if name == "paper" and env.name in old_paper_prefix:  # the sample itself is unchanged
+                assert int(qs.hard[:n_all].sum()) == old_paper_prefix[env.name]
+    simple = ev.load_suite(REPO / "suites" / "paper.json").environment("simple-unseen").query_set
+    assert len(simple) == 200 + 93 and simple.n_all == 200
+
+
+def test_sample_with_hard_is_the_sample_then_hard_queries_and_has_a_cap(table_scene):
+    robot = simpnet.Robot.ur5e()
+    scene = simpnet.workspaces.generate("simple", 3)
+    checker = simpnet.CollisionChecker(robot, scene)
+    queries, hard, n_all = simpnet.workspaces.sample_with_hard(robot, scene, 10, 6, seed=2, checker=checker,
+                                                               resolution=0.01)
+    assert n_all == 10 and hard.sum() == max(6, hard[:10].sum()) and hard[10:].all()
+    np.testing.assert_array_equal(queries[:10], simpnet.workspaces.sample_queries(robot, scene, 10, 2))
+    np.testing.assert_array_equal(hard, simpnet.workspaces.hard_mask(checker, queries, 0.01))
+    stream = simpnet.workspaces.sample_queries(robot, scene, 200, 2)  # the extras come from the same stream
+    extras = [i for i in range(10, 200) if any(np.array_equal(stream[i], q) for q in queries[10:])]
+    assert len(extras) == len(queries) - 10
+    with pytest.raises(RuntimeError, match="min_hard=50 .*max_queries=20"):
+        simpnet.workspaces.sample_with_hard(robot, scene, 10, 50, seed=2, checker=checker, max_queries=20)
+    with pytest.raises(ValueError, match="min_hard"):
+        simpnet.workspaces.sample_with_hard(robot, scene, 10, -1, seed=2)
+    with pytest.raises(ValueError, match="sample_options"):
+        simpnet.workspaces.sample_with_hard(robot, scene, 10, 1, seed=2, bogus=1)
+
+
+def test_toy_suites_are_configurable():
+    toy = suites.build_suite("paper", n_queries=4, min_hard=3)
+    for env in toy.environments:
+        assert int(env.query_set.in_all.sum()) == 4 and env.query_set.hard.sum() >= 3
+    assert toy.meta["min_hard"] == 3
+    again = ev.Suite.from_dict(json.loads(toy.to_json()))
+    assert [e.query_set.n_all for e in again.environments] == [e.query_set.n_all for e in toy.environments]
+    bad = json.loads(toy.to_json())
+    qs = next(e["query_set"] for e in bad["environments"] if e["query_set"].get("n_all") is not None)
+    qs["hard"][-1] = False
+    with pytest.raises(ValueError, match="n_all"):
+        ev.Suite.from_dict(bad)
 
 
 def test_paper_suite_follows_the_protocol(paper_suite):
     table1 = [e for e in paper_suite.environments if "I" in e.tables]
     assert [e.name for e in table1] == list(paper.PAPER_ENVIRONMENTS)
-    assert all(len(e) == 200 and e.planners is None for e in table1)
+    assert all(int(e.query_set.in_all.sum()) == 200 and e.planners is None for e in table1)
     assert [e.seen for e in table1] == [True, False, True, False]
     assert [e.family for e in table1] == ["simple", "simple", "complex", "complex"]
     assert paper_suite.environment("simple-unseen").query_set.meta == {"layout": "paper_unseen"}
     table3 = sorted((e for e in paper_suite.environments if "III" in e.tables), key=lambda e: e.n_objects)
     assert [e.n_objects for e in table3] == [4, 5, 6, 7]
-    assert all(e.model_family == "complex" and len(e) == 200 for e in table3)
+    assert all(e.model_family == "complex" and int(e.query_set.in_all.sum()) == 200 for e in table3)
     # hard flags are what the checker says at the suite's resolution
     env = paper_suite.environment("complex-seen")
     checker = simpnet.CollisionChecker(simpnet.Robot.ur5e(), env.query_set.scene)
@@ -105,7 +161,8 @@ def test_obstacles_and_extended_suites(paper_suite):
     seven = obstacles.environment("complex-unseen-7obs").query_set
     np.testing.assert_array_equal(seven.queries, paper_suite.environment("complex-unseen").query_set.queries)
     extended = ev.load_suite(REPO / "suites" / "extended.json")
-    assert len(extended.environments) == 40 and extended.n_queries == 2000
+    assert len(extended.environments) == 40
+    assert sum(int(e.query_set.in_all.sum()) for e in extended.environments) == 2000
     assert sum(e.seen for e in extended.environments) == 20
 
 
@@ -427,3 +484,29 @@ def test_both_collision_backends_give_the_same_runs(tiny_suite, tmp_path):
         ev.EvalConfig(checker="bullet")
     with pytest.raises(ValueError, match="other settings"):  # stored runs of the other backend
         ev.run_eval(tiny_suite, out_dir=tmp_path / "fcl", **kwargs, config=ev.EvalConfig(fixed_budget=5.0))
+
+
+def test_all_is_the_sample_and_hard_includes_the_added_queries(tmp_path):
+    toy = suites.build_suite("paper", n_queries=3, min_hard=4)
+    suite = ev.Suite("toy", "test", [toy.environment("simple-unseen")])
+    qs = suite.environments[0].query_set
+    assert qs.n_all == 3 and len(qs) > 3
+    run_dir = ev.run_eval(suite, planners=["rrt-connect-1s"], out_dir=tmp_path, workers=0, progress=False,
+                          config=ev.EvalConfig(fixed_budget=2.0))
+    runs = current_runs(run_dir)
+    assert [r["in_all"] for r in sorted(runs, key=lambda r: r["query"])] == [True] * 3 + [False] * (len(qs) - 3)
+    stats = json.loads((run_dir / "results.json").read_text())["summary"]["simple-unseen"]["rrt-connect-1s"]
+    assert stats["all"]["n"] == 3 and stats["hard"]["n"] == int(qs.hard.sum()) >= 4
+    assert all(r["cost_definition"] == "unwrapped-l2" for r in runs)
+
+
+def test_old_records_are_rescored_from_their_paths(tmp_path):
+    from simpnet.eval.records import load_runs
+
+    path = [[-2.48, 0, 0, 0, 0, 0], [2.48, 0, 0, 0, 0, 0]]
+    old = {"environment": "e", "query": 0, "variant": "v", "solved": True, "cost": 2 * np.pi - 4.96, "path": path}
+    failed = {"environment": "e", "query": 1, "variant": "v", "solved": False, "cost": None, "path": None}
+    (tmp_path / "runs.jsonl").write_text(json.dumps(old) + "\n" + json.dumps(failed) + "\n")
+    a, b = load_runs(tmp_path)
+    assert a["cost"] == pytest.approx(4.96) and a["cost_rescored"] and a["cost_definition"] == "unwrapped-l2"
+    assert b["cost"] is None and "cost_rescored" not in b

@@ -11,6 +11,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from simpnet.eval.metrics import in_all
+
 __all__ = ["plot_cost_distributions", "plot_success_vs_obstacles", "plot_time_vs_success"]
 
 
@@ -46,7 +48,7 @@ def plot_time_vs_success(records: Sequence[dict[str, Any]], environments: Sequen
         ax = fig.add_subplot(rows, cols, k + 1)
         for v in variants:
             rs = [r for r in records if r["environment"] == env and r["variant"] == v
-                  and (subset == "all" or r["hard"])]
+                  and (r["hard"] if subset == "hard" else in_all(r))]
             if not rs:
                 continue
             t = np.sort([max(float(r["planning_time"]), 1e-5) for r in rs if r["solved"]])
@@ -73,7 +75,8 @@ def plot_time_vs_success(records: Sequence[dict[str, Any]], environments: Sequen
 def plot_cost_distributions(records: Sequence[dict[str, Any]], environments: Sequence[str],
                             variants: Sequence[str], labels: dict[str, str],
                             path: str | os.PathLike) -> Path:
-    """Per environment: box plots of the cost of the solved paths, per variant."""
+    """Per environment: box plots of the cost of the solved paths of the uniform sample ("all"),
+    per variant."""
     rows, cols = _grid(len(environments))
     fig = _figure(4.2 * cols, 3.6 * rows)
     for k, env in enumerate(environments):
@@ -81,7 +84,7 @@ def plot_cost_distributions(records: Sequence[dict[str, Any]], environments: Seq
         data, names = [], []
         for v in variants:
             costs = [float(r["cost"]) for r in records
-                     if r["environment"] == env and r["variant"] == v and r["solved"]]
+                     if r["environment"] == env and r["variant"] == v and r["solved"] and in_all(r)]
             if costs:
                 data.append(costs)
                 names.append(labels.get(v, v))

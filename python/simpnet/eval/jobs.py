@@ -17,7 +17,7 @@ import numpy as np
 
 from simpnet import _core
 from simpnet._provenance import seed_hash
-from simpnet.eval.records import RUN_FORMAT
+from simpnet.eval.records import COST_DEFINITION, RUN_FORMAT
 from simpnet.planning import plan
 from simpnet.robot_spec import load_robot
 from simpnet.scene import Scene
@@ -40,7 +40,9 @@ class Job:
     options: dict[str, Any]
     model: str | None
     model_sha: str | None
-    queries: list[tuple[int, list[float], list[float], bool]]
+    #: (index, start, goal, hard, in_all): in_all is False for a hard query added after the
+    #: environment's uniform sample (``QuerySet.n_all``).
+    queries: list[tuple[int, list[float], list[float], bool, bool]]
     seed: int
     validate_resolution: float
     budget: str
@@ -97,7 +99,7 @@ def _failed(err: Exception, wall: float, cpu: float) -> dict[str, Any]:
     end the evaluation)."""
     return dict(status="error", error=f"{type(err).__name__}: {err}", planner_success=False,
                 cpu_time=time.process_time() - cpu, valid=None, solved=False,
-                planning_time=time.perf_counter() - wall, cost=None, length=None, waypoints=0,
+                planning_time=time.perf_counter() - wall, cost=None, cost_definition=COST_DEFINITION, length=None, waypoints=0,
                 collision_checks=None, motion_checks=None, stats={}, path=None)
 
 
@@ -117,6 +119,7 @@ def _outcome(result: Any, checker: _core.CollisionChecker, start: list[float], g
         status=result.status, error=None, planner_success=bool(result.success), valid=valid,
         solved=bool(result.success and valid), planning_time=float(result.planning_time),
         cpu_time=cpu_time, cost=float(result.cost) if result.success else None,
+        cost_definition=COST_DEFINITION,
         length=float(_core.path_length(path)) if result.success else None,
         waypoints=int(len(path)), collision_checks=stats.get("collision_checks"),
         motion_checks=stats.get("motion_checks"), stats=stats,
@@ -128,11 +131,11 @@ def run_job(job: Job) -> list[dict[str, Any]]:
     checker = _checker(job.env, job.checker, job.robot, job.srdf)
     model = _sampler(job.model) if job.model else None
     records = []
-    for index, start, goal, hard in job.queries:
+    for index, start, goal, hard, in_all in job.queries:
         seed = plan_seed(job.seed, job.suite, job.env, index, job.variant)
         record: dict[str, Any] = {
             "format": RUN_FORMAT, "suite": job.suite, "environment": job.env, "query": index,
-            "hard": hard, "variant": job.variant, "planner": job.planner, "budget": job.budget,
+            "hard": hard, "in_all": in_all, "variant": job.variant, "planner": job.planner, "budget": job.budget,
             "time_limit": job.time_limit, "seed": seed, "model": job.model, "model_sha": job.model_sha,
             "checker": job.checker,
         }

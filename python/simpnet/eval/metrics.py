@@ -1,10 +1,14 @@
 """Metrics of the evaluation (SPEC.md section 6) from run records (``runs.jsonl`` lines).
 
-Per (environment, variant) and per subset ("all" queries, "hard" ones: the direct start-goal
-segment collides):
+Per (environment, variant) and per subset: "all" (the environment's uniform sample of
+queries, records with ``in_all``; records written before that field existed count as in it) and
+"hard" (every query whose direct start-goal segment collides: the sample's hard ones plus those
+added after it, so at least ``simpnet.eval.suites.MIN_HARD`` in a shipped suite):
 
 * T: planning time (s) of every run, failures included: mean, std (sample, ddof=1), median;
-* C: cost (joint-space L2, SPEC's wrapped ``path_cost``) of the solved runs: mean, std;
+* C: cost (``path_cost``: the unwrapped joint-space L2 length, SPEC 5.6) of the solved runs: mean,
+  std (records written before the cost was unwrapped are rescored from their paths on load:
+  ``simpnet.eval.records.load_runs``);
 * S: solved runs / runs, in percent. A run is solved when the planner returned a path and the
   evaluator's re-check at the fine resolution passed (``fine_check_failures`` counts the paths
   the planner returned that failed only that re-check);
@@ -19,9 +23,14 @@ from typing import Any, Iterable
 
 import numpy as np
 
-__all__ = ["SUBSETS", "summarize", "subset_stats"]
+__all__ = ["SUBSETS", "in_all", "summarize", "subset_stats"]
 
 SUBSETS = ("all", "hard")
+
+
+def in_all(r: dict[str, Any]) -> bool:
+    """Whether a record is a run of the environment's uniform sample (the "all" subset)."""
+    return bool(r.get("in_all", True))
 
 
 def _mean(values: list[float]) -> float | None:
@@ -68,5 +77,5 @@ def summarize(records: Iterable[dict[str, Any]]) -> dict[str, dict[str, dict[str
     for (env, variant), rs in groups.items():
         rs.sort(key=lambda r: r["query"])
         out.setdefault(env, {})[variant] = {
-            "all": subset_stats(rs), "hard": subset_stats([r for r in rs if r["hard"]])}
+            "all": subset_stats([r for r in rs if in_all(r)]), "hard": subset_stats([r for r in rs if r["hard"]])}
     return out

@@ -2,6 +2,11 @@
 ``runs.jsonl`` (one JSON line per plan, appended, flushed and fsynced per job), read back
 by resume and by the reports. A killed run leaves at most a torn last line, which readers
 skip and :func:`drop_torn_tail` cuts before appending.
+
+Every record's ``cost`` is ``path_cost`` as SPEC 5.6 defines it now (unwrapped joint-space L2,
+``cost_definition`` = :data:`COST_DEFINITION`). Records written before (their cost wrapped each
+joint difference into [-pi, pi)) are rescored from their stored path when read, and marked
+``cost_rescored``: the path is what the checker validated, so the new cost is exact.
 """
 
 from __future__ import annotations
@@ -11,12 +16,29 @@ import os
 from pathlib import Path
 from typing import IO, Any, Iterable
 
-__all__ = ["CONFIG_FILE", "RUNS_FILE", "RUN_FORMAT", "current_runs", "drop_torn_tail", "load_runs",
+import numpy as np
+
+from simpnet import _core
+
+__all__ = ["CONFIG_FILE", "COST_DEFINITION", "RUNS_FILE", "RUN_FORMAT", "current_runs", "drop_torn_tail", "load_runs",
            "read_header", "run_key", "signature", "write_records"]
 
 RUNS_FILE = "runs.jsonl"
 CONFIG_FILE = "config.json"
 RUN_FORMAT = "simpnet.eval.run"
+#: What a record's ``cost`` measures (SPEC 5.6: the unwrapped joint-space length).
+COST_DEFINITION = "unwrapped-l2"
+
+
+def rescore(r: dict[str, Any]) -> dict[str, Any]:
+    """A record written before ``cost_definition`` existed gets the cost of its stored path
+    (``cost_rescored``); a newer record is returned as is."""
+    if r.get("cost_definition") is None:
+        if r.get("path"):
+            r["cost"] = float(_core.path_cost(np.asarray(r["path"], dtype=np.float64)))
+            r["cost_rescored"] = True
+        r["cost_definition"] = COST_DEFINITION
+    return r
 
 
 def run_key(r: dict[str, Any]) -> tuple[str, int, str]:
@@ -38,7 +60,8 @@ def write_records(f: IO[str], records: Iterable[dict[str, Any]]) -> None:
 
 
 def load_runs(run_dir: str | os.PathLike) -> list[dict[str, Any]]:
-    """The records in ``run_dir/runs.jsonl`` (a torn last line, from a killed run, is skipped)."""
+    """The records in ``run_dir/runs.jsonl`` (a torn last line, from a killed run, is skipped;
+    old wrapped costs rescored, see :func:`rescore`)."""
     path = Path(run_dir) / RUNS_FILE
     if not path.is_file():
         return []
@@ -46,7 +69,7 @@ def load_runs(run_dir: str | os.PathLike) -> list[dict[str, Any]]:
     with open(path, encoding="utf-8") as f:
         for line in f:
             try:
-                records.append(json.loads(line))
+                records.append(rescore(json.loads(line)))
             except json.JSONDecodeError:
                 continue
     return records

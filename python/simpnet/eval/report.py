@@ -107,7 +107,7 @@ def _table1(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[
             head += ["Paper T", "Paper C", "Paper S", "T / paper T"]
         md += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for env in envs:
-            n_sub = env["n_queries"] if subset == "all" else env["n_hard"]
+            n_sub = env.get("n_all", env["n_queries"]) if subset == "all" else env["n_hard"]
             for variant in _env_variants(config, env):
                 stats = summary.get(env["name"], {}).get(variant, {}).get(subset)
                 note = _skipped(config, env, variant)
@@ -187,7 +187,7 @@ def _table3(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[
         paper = PAPER_TABLE3_S.get(env["n_objects"])
         if stats is None or stats["all"]["n"] == 0:
             note = _skipped(config, env, PAPER_PLANNER) or "not run"
-            md.append(f"| {env['n_objects']} | {env['name']} | {note} | | | {env['n_queries']} "
+            md.append(f"| {env['n_objects']} | {env['name']} | {note} | | | {env.get('n_all', env['n_queries'])} "
                       f"({env['n_hard']}) | {_num(paper, 0)} |")
             rows.append({"n_objects": env["n_objects"], "environment": env["name"], "note": note,
                          "paper_S": paper})
@@ -353,9 +353,11 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "Bi-RRT stops at its first solution; IRRT* spends its whole budget (then one "
             "simplification round, so its T can exceed the limit slightly).",
             "- T is the planner's own wall clock (`PlanResult.planning_time`) of every run, failures "
-            "included; C is the cost of the solved paths (SPEC: joint-space L2, wrapped joint "
-            "differences); std is the sample std (ddof = 1). Hard subset: queries whose direct "
-            "start-goal segment collides (at 0.01 rad).",
+            "included; C is the cost of the solved paths (SPEC 5.6: the sum of the unwrapped "
+            "joint-space L2 segment lengths, the segments the checker interpolated); std is the "
+            "sample std (ddof = 1). All: each environment's uniform sample of queries. Hard: "
+            "queries whose direct start-goal segment collides (at 0.01 rad), the sample's and "
+            "those drawn after it until there are at least 100 per environment.",
             f"- Seeds: each plan's seed is a hash of (seed {c['seed']}, suite, environment, query, "
             "planner), so results do not depend on scheduling. The paper's figures were measured in "
             "Python with ROS/MoveIt on an i7-1355U laptop; ours in C++ (OMPL 1.5, FCL, TorchScript "

@@ -245,7 +245,8 @@ class _Evaluation:
             options["obstacles"] = network_boxes(env.query_set.scene).tolist()  # the paper's view
         want = (vid, v.planner, model[1] if model else None, round(float(time_limit), 12))
         qs = env.query_set
-        todo = [(i, qs.queries[i, 0].tolist(), qs.queries[i, 1].tolist(), bool(qs.hard[i]))
+        in_all = qs.in_all
+        todo = [(i, qs.queries[i, 0].tolist(), qs.queries[i, 1].tolist(), bool(qs.hard[i]), bool(in_all[i]))
                 for i in range(len(qs))
                 if not ((env.name, i, vid) in self.done and signature(self.done[(env.name, i, vid)]) == want)]
         jobs = [Job(suite=self.suite.name, env=env.name, variant=vid, planner=v.planner,
@@ -258,17 +259,20 @@ class _Evaluation:
         return jobs, len(todo)
 
     def budget_mean(self, env: Environment) -> float | None:
-        """SIMPNet's mean planning time in ``env`` from runs of the current model, once all are done."""
+        """SIMPNet's mean planning time over ``env``'s uniform sample (the paper's rule: its
+        queries, not the hard ones added after them) from runs of the current model, once all of
+        the environment's runs are done."""
         model = self.models.get((BUDGET_PLANNER, env.model_family))
         if model is None:  # SIMPNet not asked for in this call: the model of its stored runs
             path = find_model(BUDGET_PLANNER, env.model_family, self.models_dir)
             model = (None, sha256_file(path) if path is not None else None)
         want = (BUDGET_PLANNER, BUDGET_PLANNER, model[1], round(self.config.neural_time_limit, 12))
         keys = [(env.name, i, BUDGET_PLANNER) for i in range(len(env))]
-        times = [self.done[k]["planning_time"] for k in keys
-                 if k in self.done and signature(self.done[k]) == want]
-        if not times or len(times) < len(env):
+        done = [k for k in keys if k in self.done and signature(self.done[k]) == want]
+        if not done or len(done) < len(env):
             return None
+        in_all = env.query_set.in_all
+        times = [self.done[k]["planning_time"] for k in done if in_all[k[1]]]
         return max(self.config.min_budget, float(np.mean(times)))
 
     def schedule(self) -> tuple[list[Job], int]:
@@ -395,5 +399,6 @@ def _env_meta(env: Environment) -> dict[str, Any]:
     return {"name": env.name, "family": env.family, "seen": env.seen, "n_objects": env.n_objects,
             "model_family": env.model_family, "tables": list(env.tables),
             "planners": None if env.planners is None else list(env.planners),
-            "n_queries": len(env), "n_hard": int(np.sum(env.query_set.hard)),
+            "n_queries": len(env), "n_all": int(np.sum(env.query_set.in_all)),
+            "n_hard": int(np.sum(env.query_set.hard)),
             "workspace_seed": env.query_set.seed, "query_seed": env.query_set.query_seed}

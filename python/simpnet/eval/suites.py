@@ -5,6 +5,12 @@ A suite is one JSON file (``suites/<name>.json`` in the repository) holding a li
 queries, floats stored exactly) plus what the evaluation needs to know about it: which
 family's trained model plans there, which planners run there and which paper table it feeds.
 
+Every environment holds a uniform sample of queries (the "all" subset: ``QuerySet.n_all``
+of them, 200 in ``paper``) and at least :data:`MIN_HARD` hard ones (the direct segment collides
+at :data:`HARD_RESOLUTION`): where the sample holds fewer, the queries the same seeded stream
+draws next are added, hard ones only, until there are (``simpnet.workspaces.sample_with_hard``),
+so the simple family measures planning too (SPEC.md section 6).
+
 The shipped suites (:data:`SUITE_NAMES`), all built by :func:`make_suites` from seeds alone,
 so rebuilding them gives byte-identical files:
 
@@ -38,10 +44,11 @@ from simpnet._atomic import atomic_write_text, check_header, read_json
 from simpnet._paths import file_name
 from simpnet._provenance import seed_hash
 from simpnet.workspaces import (PAPER_UNSEEN_LAYOUT, QuerySet, SEEN_SEEDS, generate, generate_layout,
-                                hard_mask, sample_queries, unseen_seeds)
+                                sample_with_hard, unseen_seeds)
 
 __all__ = [
     "HARD_RESOLUTION",
+    "MIN_HARD",
     "SUITE_FORMAT",
     "SUITE_NAMES",
     "SUITE_VERSION",
@@ -49,6 +56,7 @@ __all__ = [
     "Suite",
     "build_suite",
     "default_suites_dir",
+    "extended_environment",
     "load_suite",
     "make_suites",
 ]
@@ -58,6 +66,8 @@ SUITE_VERSION = 1
 SUITE_NAMES = ("paper", "obstacles", "extended")
 #: Resolution (rad) at which a query's direct segment is checked to mark it "hard".
 HARD_RESOLUTION = 0.01
+#: Hard queries every environment of a shipped suite holds at least (SPEC.md section 6).
+MIN_HARD = 100
 #: Table names an environment may feed.
 TABLES = ("I", "II", "III")
 
@@ -148,14 +158,16 @@ class Suite:
         return sum(len(e) for e in self.environments)
 
     def subset(self, n_queries: int) -> "Suite":
-        """The same suite with the first ``n_queries`` queries of every environment."""
+        """The same suite with the first ``n_queries`` queries of every environment (the
+        uniform sample's first ones: no added hard queries unless n_queries reaches them)."""
         if isinstance(n_queries, bool) or not isinstance(n_queries, int) or n_queries < 1:
             raise ValueError(f"n_queries: expected a positive int, got {n_queries!r}")
         envs = []
         for env in self.environments:
             qs = env.query_set
+            n_all = None if qs.n_all is None or qs.n_all >= n_queries else qs.n_all
             envs.append(replace(env, query_set=replace(qs, queries=qs.queries[:n_queries],
-                                                       hard=qs.hard[:n_queries])))
+                                                       hard=qs.hard[:n_queries], n_all=n_all)))
         return Suite(self.name, self.description, envs, dict(self.meta))
 
     def to_dict(self) -> dict[str, Any]:
@@ -200,21 +212,22 @@ def _query_seed(suite: str, env: str) -> int:
 
 
 def _query_set(robot: _core.Robot, family: str, seed: int | None, n: int, query_seed: int,
-               n_objects: int | None = None) -> QuerySet:
+               n_objects: int | None = None, min_hard: int = MIN_HARD) -> QuerySet:
     if seed is None:
         scene = generate_layout(family, PAPER_UNSEEN_LAYOUT, n_objects)
     else:
         scene = generate(family, seed, n_objects)
     checker = _core.CollisionChecker(robot, scene)
-    queries = sample_queries(robot, scene, n, query_seed, checker=checker)
+    queries, hard, n_all = sample_with_hard(robot, scene, n, min_hard, query_seed, checker=checker,
+                                            resolution=HARD_RESOLUTION)
     meta = {"layout": "paper_unseen"} if seed is None else {}
-    return QuerySet(family=family, seed=seed, scene=scene, queries=queries,
-                    hard=hard_mask(checker, queries, HARD_RESOLUTION), robot=robot.name,
-                    query_seed=query_seed, resolution=HARD_RESOLUTION, n_objects=n_objects, meta=meta)
+    return QuerySet(family=family, seed=seed, scene=scene, queries=queries, hard=hard, robot=robot.name,
+                    query_seed=query_seed, resolution=HARD_RESOLUTION, n_objects=n_objects, meta=meta,
+                    n_all=n_all if len(queries) > n_all else None)
 
 
 def _paper_envs(robot: _core.Robot, n: int, obstacle_counts: Sequence[int],
-                with_table1: bool) -> list[Environment]:
+                with_table1: bool, min_hard: int) -> list[Environment]:
     """Query seeds are the paper suite's, so the obstacles suite repeats its Table III problems."""
     envs = []
     if with_table1:
@@ -222,45 +235,60 @@ def _paper_envs(robot: _core.Robot, n: int, obstacle_counts: Sequence[int],
             for seen in (True, False):
                 name = f"{family}-{'seen' if seen else 'unseen'}"
                 qseed = _query_seed("paper", name)
-                envs.append(Environment(name, _query_set(robot, family, 0 if seen else None, n, qseed),
+                envs.append(Environment(name, _query_set(robot, family, 0 if seen else None, n, qseed,
+                                                         min_hard=min_hard),
                                         model_family=family, tables=("I", "II") if family != "complex"
                                         or seen else ("I", "II", "III")))
     for k in obstacle_counts:
         if k == 7:  # identical to the paper suite's complex-unseen environment
-            qs = _query_set(robot, "complex", None, n, _query_seed("paper", "complex-unseen"))
+            qs = _query_set(robot, "complex", None, n, _query_seed("paper", "complex-unseen"),
+                            min_hard=min_hard)
         else:
-            qs = _query_set(robot, "complex", None, n, _query_seed("paper", f"complex-unseen-{k}obs"), k)
+            qs = _query_set(robot, "complex", None, n, _query_seed("paper", f"complex-unseen-{k}obs"), k,
+                            min_hard=min_hard)
         envs.append(Environment(f"complex-unseen-{k}obs", qs, model_family="complex",
                                 planners=("simpnet",), tables=("III",)))
     return envs
 
 
-def build_suite(name: str, *, robot: _core.Robot | None = None) -> Suite:
-    """Build the shipped suite ``name`` (one of :data:`SUITE_NAMES`) from its seeds."""
+def extended_environment(robot: _core.Robot, family: str, seed: int, n: int = 50,
+                         min_hard: int = MIN_HARD) -> Environment:
+    """One environment of the ``extended`` suite: workspace ``(family, seed)`` with its queries."""
+    env = f"{family}-{'seen' if seed in SEEN_SEEDS else 'unseen'}-s{seed}"
+    return Environment(env, _query_set(robot, family, seed, n, _query_seed("extended", env), min_hard=min_hard),
+                       model_family=family, tables=("I", "II"))
+
+
+def build_suite(name: str, *, robot: _core.Robot | None = None, n_queries: int | None = None,
+                min_hard: int = MIN_HARD) -> Suite:
+    """Build the shipped suite ``name`` (one of :data:`SUITE_NAMES`) from its seeds.
+
+    ``n_queries`` (default 200 per environment, 50 in ``extended``) is the uniform sample per
+    environment, ``min_hard`` the hard queries each holds at least (smaller values: toy suites
+    for tests; the shipped files use the defaults). RuntimeError when an environment's queries
+    hit ``sample_with_hard``'s cap before ``min_hard`` hard ones.
+    """
     robot = _core.Robot.ur5e() if robot is None else robot
+    n = n_queries if n_queries is not None else (50 if name == "extended" else 200)
     if name == "paper":
-        envs = _paper_envs(robot, 200, (4, 5, 6), with_table1=True)
+        envs = _paper_envs(robot, n, (4, 5, 6), with_table1=True, min_hard=min_hard)
         desc = ("The paper's protocol: per family a seen workspace (seed 0) and the authors' unseen "
-                "layout, 200 queries each (Tables I, II); the complex unseen layout with 4, 5, 6 "
+                f"layout, {n} queries each (Tables I, II); the complex unseen layout with 4, 5, 6 "
                 "obstacles (Table III, SIMPNet only; its 7-obstacle column is complex-unseen).")
     elif name == "obstacles":
-        envs = _paper_envs(robot, 200, (4, 5, 6, 7), with_table1=False)
+        envs = _paper_envs(robot, n, (4, 5, 6, 7), with_table1=False, min_hard=min_hard)
         desc = ("Table III: the complex-trained SIMPNet on the authors' unseen layout with 4, 5, 6, 7 "
-                "obstacles, 200 queries each (7 obstacles = the paper suite's complex-unseen).")
+                f"obstacles, {n} queries each (7 obstacles = the paper suite's complex-unseen).")
     elif name == "extended":
-        envs = []
-        for family in ("simple", "complex"):
-            for seed in SEEN_SEEDS + unseen_seeds(10):
-                env = f"{family}-{'seen' if seed in SEEN_SEEDS else 'unseen'}-s{seed}"
-                envs.append(Environment(env, _query_set(robot, family, seed, 50,
-                                                        _query_seed("extended", env)),
-                                        model_family=family, tables=("I", "II")))
+        envs = [extended_environment(robot, family, seed, n, min_hard)
+                for family in ("simple", "complex") for seed in SEEN_SEEDS + unseen_seeds(10)]
         desc = ("Every seen workspace (seeds 0..9) and ten unseen ones (seeds 1000..1009) of both "
-                "families, 50 queries each.")
+                f"families, {n} queries each.")
     else:
         raise ValueError(f"suite: expected one of {SUITE_NAMES} or a suite file, got {name!r}")
+    desc += f" Each environment adds hard queries until it holds at least {min_hard}."
     return Suite(name, desc, envs, meta={"robot": robot.name, "hard_resolution": HARD_RESOLUTION,
-                                         "generator": "simpnet.eval.suites.build_suite"})
+                                         "min_hard": min_hard, "generator": "simpnet.eval.suites.build_suite"})
 
 
 def make_suites(out_dir: str | os.PathLike = "suites", *, names: Sequence[str] = SUITE_NAMES) -> list[Path]:
