@@ -1,5 +1,5 @@
 """Pure SIMPNet in the paper's mode (fixed replanning rounds) vs anytime mode (restarts until the
-time limit, SPEC 5.7), with RRTConnect beside them, on hard unseen complex queries: the paper
+time limit, SPEC 5.7), with the hybrid (paper mode + RRTConnect fallback) and RRTConnect beside them, on hard unseen complex queries: the paper
 suite's complex-unseen layout and the extended suite's ten unseen complex workspaces. Same
 checker, same plan resolution (0.01 rad) and the evaluator's re-check (0.002 rad), the shipped
 default model, interleaved per query. Run with OMP_NUM_THREADS=1; writes JSON."""
@@ -22,7 +22,7 @@ parser.add_argument("--queries", type=int, default=100, help="hard queries of th
 parser.add_argument("--per-workspace", type=int, default=5,
                     help="hard queries of each of the extended suite's unseen complex workspaces")
 parser.add_argument("--time-limit", type=float, default=5.0)
-parser.add_argument("--no-rrt", action="store_true", help="skip RRTConnect")
+parser.add_argument("--no-rrt", action="store_true", help="skip RRTConnect and the hybrid")
 parser.add_argument("--out", default="bench_anytime.json")
 args = parser.parse_args()
 
@@ -41,6 +41,7 @@ if args.per_workspace > 0:
 
 variants = {"paper": {}, "anytime": {"anytime": True}}
 if not args.no_rrt:
+    variants["hybrid"] = {"fallback": True}
     variants["rrt-connect"] = None
 checkers: dict[str, simpnet.CollisionChecker] = {}
 runs: dict[str, list[dict]] = {v: [] for v in variants}
@@ -91,7 +92,7 @@ for subset in ("all", "paper/complex-unseen", "extended"):
         continue
     block = {v: summary([runs[v][i] for i in pick]) for v in variants}
     if "rrt-connect" in variants:
-        for v in ("paper", "anytime"):
+        for v in ("paper", "anytime", "hybrid"):
             ratios = [runs[v][i]["cost"] / runs["rrt-connect"][i]["cost"] for i in pick
                       if runs[v][i]["solved"] and runs["rrt-connect"][i]["solved"]]
             block[v]["median_cost_over_rrt"] = float(np.median(ratios)) if ratios else None

@@ -27,7 +27,11 @@ struct NeuralPlannerOptions {
   bool try_direct = true;
   /// Hybrid fallback: OMPL RRTConnect (plan_classical, at most `fallback_time` seconds per
   /// call) joins a pair the network cannot: when a bidirectional search runs out of steps,
-  /// and, after the last replanning round, every segment that still collides.
+  /// and, after the last replanning round, every segment that still collides. The network
+  /// always goes first: RRTConnect runs only on a pair whose own search (max_steps sampler
+  /// calls) ended without joining, or, after the rounds, on a segment the network "joined"
+  /// through an obstacle; segments that are already free never reach it. With `anytime`, a
+  /// hybrid episode that still fails restarts like a pure one.
   bool fallback = false;
   double fallback_time = 1.0;
   /// Proposals per sampler call (batch k, 1..kMaxProposals). With k > 1 the planner keeps the
