@@ -335,7 +335,9 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
           if (broken < best_broken) best_broken = broken, best = path;
         }
         ++restarts;
-        const bool from_partial = !best.empty() && restarts % 2 == 1;
+        // A best path with no colliding segment left once its states in collision are dropped
+        // is a solution: the partial episode's first check returns it.
+        const bool from_partial = !best.empty() && (restarts % 2 == 1 || best_broken == 0);
         if (from_partial) {
           ++restarts_from_partial;
           path = best;

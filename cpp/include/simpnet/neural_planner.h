@@ -45,7 +45,8 @@ struct NeuralPlannerOptions {
   /// of steps, restart instead of failing, until a path is found, the time limit passes or an
   /// interrupt stops the call. Restarts alternate: odd ones run `replan_attempts` more rounds
   /// on the best partial path so far (fewest colliding segments after dropping the states in
-  /// collision), even ones, and odd ones before any partial path exists, start from scratch;
+  /// collision; every restart does once it has none), even ones, and odd ones before any
+  /// partial path exists, start from scratch;
   /// every sampler call draws a fresh seed, so each restart sees new proposals. A call that
   /// runs out of time ends "timeout", never "failed" (except a sampler failure). Off: the
   /// paper's fixed rounds, exactly (the paper tables' mode).
