@@ -2,7 +2,8 @@
 the stored evaluation did (same seeds, options, TorchScript backend) and compare each run's
 status, cost and collision-check count with the OMPL log the old code wrote. The stored logs hold
 the cost as it was defined then (joint differences wrapped into [-pi, pi)), so the new path's
-cost is compared under that old definition (``wrapped_cost``); anytime mode stays off."""
+cost is compared under that old definition (``wrapped_cost``); anytime mode stays off.
+Usage: check_unchanged.py [N=10] [BACKEND=spheres|fcl] (the collision backend to re-plan with)."""
 import sys
 from pathlib import Path
 
@@ -15,6 +16,7 @@ from simpnet.eval.jobs import plan_seed
 from simpnet.neural import replan_resolutions_for
 
 N = int(sys.argv[1]) if len(sys.argv) > 1 else 10
+BACKEND = sys.argv[2] if len(sys.argv) > 2 else "spheres"
 
 
 def wrapped_cost(path):
@@ -49,7 +51,7 @@ for env_name, variant, planner in [("complex-seen", "simpnet", "simpnet"), ("sim
                                    ("complex-unseen", "rrt-connect-1s", "rrt-connect")]:
     env = suite.environment(env_name)
     log = parse(f"results/paper/ompl/{env_name}.log")[variant]
-    checker = simpnet.CollisionChecker(simpnet.Robot.ur5e(), env.query_set.scene)
+    checker = simpnet.CollisionChecker(simpnet.Robot.ur5e(), env.query_set.scene, backend=BACKEND)
     for q in range(N):
         start, goal = env.query_set.queries[q]
         seed = plan_seed(0, "paper", env_name, q, variant)
