@@ -1,6 +1,7 @@
 """Behaviour-unchanged check (run with OMP_NUM_THREADS=1, from the repository root): re-plan the first N queries of paper-suite environments exactly as
 the stored evaluation did (same seeds, options, TorchScript backend) and compare each run's
-status, cost and collision-check count with the OMPL log the old code wrote. The stored logs hold
+status, cost and collision-check count (the count only on the fcl backend, whose motion order
+the stored runs used) with the OMPL log the old code wrote. The stored logs hold
 the cost as it was defined then (joint differences wrapped into [-pi, pi)), so the new path's
 cost is compared under that old definition (``wrapped_cost``); anytime mode stays off.
 Usage: check_unchanged.py [N=10] [BACKEND=spheres|fcl] (the collision backend to re-plan with)."""
@@ -63,7 +64,11 @@ for env_name, variant, planner in [("complex-seen", "simpnet", "simpnet"), ("sim
         else:
             r = simpnet.plan(start, goal, checker, "rrt-connect", time_limit=1.0, seed=seed, resolution=0.01)
         old = log[q]
-        ok = ((old["status"] == "6") == r.success and str(int(r.stats["collision_checks"])) == old["collision checks"]
+        # The stored runs checked motions with FCL, one state at a time in bisection order; the
+        # spheres backend tests a motion's states in rake order, 8 at a time, so a colliding
+        # motion stops after another number of states: with it the counts are not compared.
+        same_checks = BACKEND != "fcl" or str(int(r.stats["collision_checks"])) == old["collision checks"]
+        ok = ((old["status"] == "6") == r.success and same_checks
               and (not r.success or abs(wrapped_cost(r.path) - float(old["solution length"])) < 1e-9))
         same += ok
         diff += not ok
