@@ -60,7 +60,8 @@ for env_name, variant, planner in [("complex-seen", "simpnet", "simpnet"), ("sim
             model = simpnet.planners.find_model("simpnet", env.model_family)
             r = simpnet.plan(start, goal, checker, "simpnet", model=str(model), time_limit=5.0, seed=seed,
                              resolution=0.01, replan_resolutions=replan_resolutions_for(0.01),
-                             obstacles=workspaces.network_boxes(env.query_set.scene), backend="torchscript")
+                             obstacles=workspaces.network_boxes(env.query_set.scene), backend="torchscript",
+                             proposals=1)
         else:
             r = simpnet.plan(start, goal, checker, "rrt-connect", time_limit=1.0, seed=seed, resolution=0.01)
         old = log[q]

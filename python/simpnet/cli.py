@@ -268,11 +268,22 @@ def show(path_file: Optional[Path] = typer.Argument(None, help="A path file: pla
          host: str = typer.Option("127.0.0.1", help="Viewer address."),
          port: int = typer.Option(8080, help="Viewer port."),
          spheres: bool = typer.Option(False, help="Draw the robot's collision spheres, not its primitives."),
+         trajectory: Optional[Path] = typer.Option(None, help="Plot a trajectory CSV (plan --trajectory) to --output .png."),
          robot_urdf: Optional[str] = _robot_option(),
          srdf: Optional[Path] = _srdf_option()) -> None:
-    """Draw a plan (picture, animation, standalone HTML) or open the interactive viewer."""
+    """Draw a plan (picture, animation, standalone HTML) or open the interactive viewer; or plot
+    a timed trajectory (--trajectory)."""
     import simpnet
     from simpnet import viz, workspaces
+
+    if trajectory is not None:
+        from simpnet.trajectory import Trajectory
+
+        if output is None or output.suffix.lower() != ".png" or path_file is not None:
+            raise ValueError("--trajectory: expected --output FILE.png and no path file")
+        timed, names = Trajectory.load_csv(trajectory)
+        typer.echo(f"wrote {viz.plot_trajectory(timed, output, joint_names=names, title=trajectory.name)}")
+        return
 
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
     path = viz.load_path(path_file, planner=planner) if path_file else None

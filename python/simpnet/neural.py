@@ -422,6 +422,12 @@ def _backend_for(model: Any, planner: str, backend: str | None) -> str:
     return "native" if native_path(path).is_file() else "torchscript"
 
 
+#: Proposals per network call that ``simpnet.plan`` asks a neural planner's sampler for when the
+#: caller does not say (``_core.NeuralPlannerOptions`` keeps 1, the paper's algorithm). Measured:
+#: README "proposals" (``bench/bench_proposals.py``: k = 4 solved more, faster, than 1, 2 and 8).
+DEFAULT_PROPOSALS = 4
+
+
 def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner: str = "simpnet",
                 model: str | os.PathLike | TorchSampler | None = None, time_limit: float = 5.0,
                 seed: int | None = None, obstacles: Any = None, backend: str | None = None,
@@ -440,7 +446,8 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     native when that file exists, else torchscript. ``options``
     are fields of ``_core.NeuralPlannerOptions`` (defaults and ranges there): max_steps,
     resolution, replan_attempts, replan_resolutions, try_direct, fallback, fallback_time,
-    proposals. An unknown option or a bad value is a ValueError naming it.
+    proposals (default here :data:`DEFAULT_PROPOSALS`, 4), anytime. An unknown option or a bad
+    value is a ValueError naming it.
 
     A sampler failure (exception, NaN, wrong shape) gives status "failed" with
     stats["sampler_error"] set (``_core.SamplerErrorKind``), the reason in ``result.message``,
@@ -452,7 +459,8 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     if not (model is None or isinstance(model, (str, os.PathLike, TorchSampler))):
         raise ValueError(f"model: expected a sampler file path, a TorchSampler or None, got "
                          f"{type(model).__name__}")
-    config = _core.NeuralPlannerOptions(time_limit=time_limit, seed=seed, **options)
+    config = _core.NeuralPlannerOptions(time_limit=time_limit, seed=seed,
+                                        **{"proposals": DEFAULT_PROPOSALS, **options})
     config.obstacles = obstacles if obstacles is not None else box_rows(
         checker.scene, argument="obstacles", hint="; pass obstacles=(n, 6) boxes [cx, cy, cz, L, W, H] to say what it sees")
     if _backend_for(model, planner, backend) == "native":

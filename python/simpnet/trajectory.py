@@ -72,6 +72,31 @@ class Trajectory:
                 writer.writerow([repr(float(v)) for v in row])
         return path
 
+    @classmethod
+    def load_csv(cls, path: str | os.PathLike) -> tuple["Trajectory", list[str]]:
+        """Read what :meth:`save_csv` wrote: the trajectory (limits unknown: NaN) and the joint
+        names of its header. ValueError naming the file when it is not such a CSV."""
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"file: no trajectory file at '{path}'")
+        with path.open(newline="", encoding="utf-8") as f:
+            header = next(csv.reader(f), [])
+        dof, extra = divmod(len(header) - 1, 3)
+        names = [h[2:] for h in header[1:1 + dof]]
+        expected = ["t"] + [f"q_{n}" for n in names] + [f"qd_{n}" for n in names] + [f"qdd_{n}" for n in names]
+        if dof < 1 or extra or header != expected:
+            raise ValueError(f"file: '{path}' is not a trajectory CSV (expected a header t, q_..., qd_..., "
+                             f"qdd_... as simpnet plan --trajectory writes), got {header[:4]}...")
+        try:
+            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        except ValueError as err:
+            raise ValueError(f"file: '{path}' holds a non-numeric row ({err})") from None
+        if data.shape[1] != 1 + 3 * dof or len(data) < 1 or not np.all(np.isfinite(data)):
+            raise ValueError(f"file: '{path}' rows must hold {1 + 3 * dof} finite numbers")
+        unknown = np.full(dof, np.nan)
+        return cls(data[:, 0], data[:, 1:1 + dof], data[:, 1 + dof:1 + 2 * dof], data[:, 1 + 2 * dof:],
+                   unknown, unknown.copy()), names
+
 
 def _limits(value: Any, dof: int, name: str) -> np.ndarray:
     try:

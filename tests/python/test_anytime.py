@@ -42,7 +42,7 @@ def golden_problems():
 
 def paper_plan(checker, start, goal, seed, **options):
     return _core.plan_neural(checker, start, goal, noisy_step_sampler, feature_kind="none", seed=seed,
-                             max_steps=60, time_limit=30.0, **options)
+                             max_steps=60, time_limit=30.0, **{"proposals": 1, **options})
 
 
 def golden_runs(**options):

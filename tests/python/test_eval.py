@@ -423,13 +423,15 @@ def test_a_report_refuses_a_config_whose_suite_name_leaves_the_folder(tiny_suite
 def test_variants_come_from_the_registry():
     from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
-    neural = [v for v in ev.VARIANTS.values() if v.neural and not v.options]
+    neural = [v for v in ev.VARIANTS.values() if v.neural and dict(v.options) == {"proposals": 1}]
     assert [v.id for v in neural] == list(NEURAL_PLANNERS)
+    # Every neural variant plans the paper's algorithm: one proposal per network call.
+    assert all(dict(v.options)["proposals"] == 1 for v in ev.VARIANTS.values() if v.neural)
     for v in ev.VARIANTS.values():
         assert v.label.startswith(REGISTRY[v.planner].label)
     assert [v for v in ev.VARIANTS if v.endswith("-1s")] == ["rrt-connect-1s", "informed-rrt-star-1s"]
-    assert dict(ev.VARIANTS["simpnet-hybrid"].options) == {"fallback": True}
-    assert dict(ev.VARIANTS["simpnet-anytime"].options) == {"anytime": True}
+    assert dict(ev.VARIANTS["simpnet-hybrid"].options) == {"fallback": True, "proposals": 1}
+    assert dict(ev.VARIANTS["simpnet-anytime"].options) == {"anytime": True, "proposals": 1}
     # The paper's fixed rounds are the default; anytime mode runs when asked for.
     assert "simpnet-anytime" not in ev.DEFAULT_VARIANTS
     assert "simpnet-anytime" in variants.select_variants(None, quick=False, anytime=True)

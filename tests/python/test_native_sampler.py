@@ -272,7 +272,10 @@ def test_plan_backends(robot):
         planning.plan(start, goal, checker, simpnet_classical(), backend="native")
     with pytest.raises(FileNotFoundError, match="native"):
         neural.load_native(MODELS / "nothing.pt")
-    result = _core.plan_neural(checker, start, goal, neural.load_native(None), seed=1, obstacles=boxes)
+    # simpnet.plan asks for neural.DEFAULT_PROPOSALS per call; the core's own default is 1.
+    assert _core.NeuralPlannerOptions().proposals == 1 and neural.DEFAULT_PROPOSALS == 4
+    result = _core.plan_neural(checker, start, goal, neural.load_native(None), seed=1, obstacles=boxes,
+                               proposals=neural.DEFAULT_PROPOSALS)
     np.testing.assert_array_equal(result.path, native_plan.path)
 
 

@@ -313,14 +313,15 @@ def test_network_sees_the_obstacles_it_is_given_padded(tmp_path, open_checker):
     # The paper's view of its workspaces (furniture hidden) is the caller's explicit choice.
     paper_view = simpnet.workspaces.network_boxes(open_checker.scene)
     r = neural.plan_neural(open_checker, arm(-1.0), arm(-0.8), planner="mpnet", model=s,
-                           try_direct=False, obstacles=paper_view)
+                           try_direct=False, obstacles=paper_view, proposals=1)
     assert r.success
     assert module.seen.tolist() == [4.0, 7.0]  # 4 table objects, furniture hidden, 7 slots
     # By default the network sees every obstacle: a user box named like furniture is not hidden.
     scene = simpnet.Scene()
     scene.add_box([2.0, 2.0, 0.5], [0.1, 0.1, 0.1], name="wall")
     checker = simpnet.CollisionChecker(simpnet.Robot.ur5e(), scene)
-    neural.plan_neural(checker, arm(-1.0), arm(-0.8), planner="mpnet", model=s, try_direct=False)
+    neural.plan_neural(checker, arm(-1.0), arm(-0.8), planner="mpnet", model=s, try_direct=False,
+                       proposals=1)
     assert module.seen.tolist() == [1.0, 7.0]
     # A shape the network cannot read is an error, not silently left out.
     scene.add_cylinder([2.0, -2.0, 0.5], 0.1, 0.3)

@@ -95,3 +95,31 @@ def test_plan_cli_writes_the_trajectory_csv(tmp_path):
     assert np.allclose(data[-1, 1:7], [1.2, -1.2, 1.2, -1.57, -1.57, 0.3])
     again = subprocess.run(cmd, capture_output=True, text=True)
     assert again.returncode == 2 and "--trajectory" in again.stderr  # no overwrite without --force
+
+
+def test_show_plots_a_trajectory_csv(tmp_path, robot, solved):
+    # plan --trajectory's CSV reads back exactly, and `simpnet show --trajectory` plots it.
+    from typer.testing import CliRunner
+
+    from simpnet import viz
+    from simpnet.cli import app
+    from simpnet.trajectory import Trajectory
+
+    result, _ = solved
+    traj = result.trajectory()
+    csv_file = traj.save_csv(tmp_path / "traj.csv", robot.joint_names)
+    back, names = Trajectory.load_csv(csv_file)
+    assert names == list(robot.joint_names)
+    for field in ("t", "q", "qd", "qdd"):
+        np.testing.assert_array_equal(getattr(back, field), getattr(traj, field))
+    png = viz.plot_trajectory(traj, tmp_path / "direct.png", joint_names=robot.joint_names)
+    assert png.stat().st_size > 10_000
+    res = CliRunner().invoke(app, ["show", "--trajectory", str(csv_file), "--output", str(tmp_path / "t.png")])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "t.png").stat().st_size > 10_000
+    bad = tmp_path / "bad.csv"
+    bad.write_text("a,b\n1,2\n")
+    with pytest.raises(ValueError, match="not a trajectory CSV"):
+        Trajectory.load_csv(bad)
+    res = CliRunner().invoke(app, ["show", "--trajectory", str(csv_file)])  # no --output .png
+    assert res.exit_code != 0 and "--trajectory" in str(res.exception)

@@ -35,7 +35,9 @@ struct NeuralPlannerOptions {
   bool fallback = false;
   double fallback_time = 1.0;
   /// Proposals per sampler call (batch k, 1..kMaxProposals). With k > 1 the planner keeps the
-  /// valid proposal nearest the target (the first proposal when none is valid).
+  /// valid proposal nearest the target (the first proposal when none is valid). 1 here, the
+  /// paper's algorithm and what any sampler callback handles; simpnet.plan asks the shipped
+  /// samplers (batch-capable) for 4, by measurement (README, "proposals").
   int proposals = 1;
   /// The largest batch `proposals` accepts: the sampler's input buffers grow with it (10**6
   /// would mean about 10 GB), and past a few dozen extra proposals stop paying.

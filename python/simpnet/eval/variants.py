@@ -52,11 +52,13 @@ ANYTIME_VARIANT = f"{BUDGET_PLANNER}-anytime"
 def _variants() -> dict[str, Variant]:
     label = {name: REGISTRY[name].label for name in (*NEURAL_PLANNERS, *PAPER_CLASSICAL)}
     budget = BUDGET_PLANNER
-    variants = [Variant(name, label[name], name, "neural") for name in NEURAL_PLANNERS]
+    # The paper's planner draws one proposal per network call (the library's default is 4).
+    one = (("proposals", 1),)
+    variants = [Variant(name, label[name], name, "neural", one) for name in NEURAL_PLANNERS]
     variants.append(Variant(f"{budget}-hybrid", f"{label[budget]} hybrid", budget, "neural",
-                            (("fallback", True),)))
+                            (("fallback", True),) + one))
     variants.append(Variant(ANYTIME_VARIANT, f"{label[budget]} anytime", budget, "neural",
-                            (("anytime", True),)))
+                            (("anytime", True),) + one))
     variants += [Variant(name, label[name], name, "simpnet-mean") for name in PAPER_CLASSICAL]
     variants += [Variant(name + FIXED_SUFFIX, f"{label[name]} (fixed)", name, "fixed")
                  for name in PAPER_CLASSICAL]

@@ -5,6 +5,7 @@ Everything draws the robot from its link primitives (``Robot.link_shapes`` posed
 green, the goal pose red, the tool-point trace purple, the obstacles blue and the furniture
 (table slabs, wall) grey.
 
+- :func:`plot_trajectory`: a PNG of a timed trajectory (positions, velocities, accelerations).
 - :func:`plot_plan` / :func:`plot_joints`: PNGs with matplotlib's Agg canvas (pyplot and the
   global backend are left alone).
 - :func:`animate_plan`: a GIF (Pillow) or MP4 (ffmpeg on PATH) of the motion.
@@ -26,7 +27,7 @@ import numpy as np
 
 from simpnet.viz.animation import animate_plan
 from simpnet.viz.html import export_html, read_html_data, scene_data
-from simpnet.viz.static import plot_joints, plot_plan
+from simpnet.viz.static import plot_joints, plot_plan, plot_trajectory
 
 __all__ = [
     "animate_plan",
@@ -34,6 +35,7 @@ __all__ = [
     "export_html",
     "load_path",
     "plot_joints",
+    "plot_trajectory",
     "plot_plan",
     "read_html_data",
     "scene_data",

@@ -142,6 +142,46 @@ def plot_plan(scene: Any, path: Any, out_png: str | os.PathLike, *, robot: Any =
     return out
 
 
+def plot_trajectory(trajectory: Any, out_png: str | os.PathLike, *, joint_names: Any = None,
+                    title: str | None = None, size: tuple[float, float] = (7.0, 7.5)) -> Path:
+    """Write a PNG of a :class:`simpnet.trajectory.Trajectory`: positions, velocities and
+    accelerations against time, one line per joint, the limits dashed where the trajectory
+    knows them.
+
+    Returns:
+        The path of the written PNG.
+    """
+    for field in ("t", "q", "qd", "qdd"):
+        if not hasattr(trajectory, field):
+            raise ValueError(f"trajectory: expected a simpnet.trajectory.Trajectory, got {type(trajectory).__name__}")
+    t = np.asarray(trajectory.t, dtype=float)
+    dof = np.asarray(trajectory.q).shape[1]
+    out = geo.output_file(out_png, (".png",), "out_png")
+    names = list(joint_names) if joint_names is not None else [f"joint {j}" for j in range(dof)]
+    fig = new_figure(size)
+    rows = (("q", "position [rad]", None), ("qd", "velocity [rad/s]", "max_velocity"),
+            ("qdd", "acceleration [rad/s²]", "max_acceleration"))
+    for k, (field, label, limit) in enumerate(rows):
+        ax = fig.add_subplot(3, 1, k + 1)
+        values = np.asarray(getattr(trajectory, field), dtype=float)
+        for j in range(dof):
+            line, = ax.plot(t, values[:, j], lw=1.3, label=names[j] if j < len(names) else f"joint {j}")
+            bound = np.asarray(getattr(trajectory, limit), dtype=float)[j] if limit else np.nan
+            if np.isfinite(bound):
+                ax.axhline(bound, color=line.get_color(), lw=0.7, ls="--")
+                ax.axhline(-bound, color=line.get_color(), lw=0.7, ls="--")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        if k == 0:
+            ax.legend(fontsize=7, ncol=3, loc="best")
+            if title:
+                ax.set_title(str(title))
+    ax.set_xlabel("time [s]")
+    fig.tight_layout()
+    fig.savefig(out, dpi=_DPI)
+    return out
+
+
 def plot_joints(path: Any, out_png: str | os.PathLike, *, robot: Any = None,
                 title: str | None = None, size: tuple[float, float] = (7.0, 3.6)) -> Path:
     """Write a PNG of the joint angles over the path, one line per joint.
