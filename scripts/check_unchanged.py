@@ -1,9 +1,11 @@
-"""Behaviour-unchanged check (run with OMP_NUM_THREADS=1, from the repository root): re-plan the first N queries of paper-suite environments exactly as
-the stored evaluation did (same seeds, options, TorchScript backend) and compare each run's
-status, cost and collision-check count (the count only on the fcl backend, whose motion order
-the stored runs used) with the OMPL log the old code wrote. The stored logs hold
-the cost as it was defined then (joint differences wrapped into [-pi, pi)), so the new path's
-cost is compared under that old definition (``wrapped_cost``); anytime mode stays off.
+"""Behaviour-unchanged check (run with OMP_NUM_THREADS=1, from the repository root): re-plan the
+first N queries of paper-suite environments exactly as the stored evaluation in results/paper
+did (same seeds, options, TorchScript backend) and compare each run's status, cost and
+collision-check count with the OMPL log it wrote. The cost is compared under the definition the
+stored runs used (their records' cost_definition; runs from before it existed wrapped joint
+differences into [-pi, pi)); the check count only when re-planning on the backend the stored
+runs used (results/paper/config.json), since the backends test a motion's states in different
+orders (same verdicts, another number of states before a collision).
 Usage: check_unchanged.py [N=10] [BACKEND=spheres|fcl] (the collision backend to re-plan with)."""
 import sys
 from pathlib import Path
@@ -45,6 +47,12 @@ def parse(log):
     return out
 
 
+import json
+
+stored = json.loads(Path("results/paper/config.json").read_text())
+STORED_CHECKER = stored["config"].get("checker", "fcl")
+with open("results/paper/runs.jsonl") as f:
+    WRAPPED = json.loads(f.readline()).get("cost_definition") is None
 suite = load_suite("paper")
 same = diff = 0
 for env_name, variant, planner in [("complex-seen", "simpnet", "simpnet"), ("simple-unseen", "simpnet", "simpnet"),
@@ -65,12 +73,10 @@ for env_name, variant, planner in [("complex-seen", "simpnet", "simpnet"), ("sim
         else:
             r = simpnet.plan(start, goal, checker, "rrt-connect", time_limit=1.0, seed=seed, resolution=0.01)
         old = log[q]
-        # The stored runs checked motions with FCL, one state at a time in bisection order; the
-        # spheres backend tests a motion's states in rake order, 8 at a time, so a colliding
-        # motion stops after another number of states: with it the counts are not compared.
-        same_checks = BACKEND != "fcl" or str(int(r.stats["collision_checks"])) == old["collision checks"]
+        same_checks = BACKEND != STORED_CHECKER or str(int(r.stats["collision_checks"])) == old["collision checks"]
+        cost = wrapped_cost(r.path) if (r.success and WRAPPED) else r.cost
         ok = ((old["status"] == "6") == r.success and same_checks
-              and (not r.success or abs(wrapped_cost(r.path) - float(old["solution length"])) < 1e-9))
+              and (not r.success or abs(cost - float(old["solution length"])) < 1e-9))
         same += ok
         diff += not ok
         if not ok:
