@@ -324,7 +324,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
     commands = [command] if isinstance(command, str) else list(command or [])
     if not commands:
         commands = [default_command(r["config"]) for r in reports]
-    commit = git_commit(short=True)
+    # The commit the evaluation ran on (recorded before it wrote its results), else today's.
+    commit = reports[0]["config"].get("commit") or git_commit(short=True)
     out = [f"# {title}", "",
            "Produced by (from the repository root, with the shipped models in `models/`):", "", "```"]
     out += commands + ["```", ""]

@@ -30,7 +30,7 @@ import numpy as np
 from simpnet import _pool
 from simpnet._atomic import atomic_write_text
 from simpnet._paths import file_name, inside
-from simpnet._provenance import cpu_name, sha256_file
+from simpnet._provenance import cpu_name, git_commit, sha256_file
 from simpnet.eval import jobs as job_runner
 from simpnet.eval.jobs import Job
 from simpnet.eval.records import (CONFIG_FILE, RUNS_FILE, drop_torn_tail, load_runs, run_key, signature,
@@ -204,6 +204,9 @@ class _Evaluation:
                 "models": {f"{p}-{fam}": m for (p, fam), m in self.models.items()}, "notes": self.notes,
                 "host": socket.gethostname(), "platform": platform.platform(), "cpu": cpu_name(),
                 "cpu_count": os.cpu_count(),
+                # Read before this call writes anything: the results it rewrites are tracked
+                # files, so the repository is "dirty" by the time the report is written.
+                "commit": git_commit(short=True),
                 "started": time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(self.started)),
                 "environments": [_env_meta(env) for env in self.suite.environments],
                 "budget_fallback": []}
