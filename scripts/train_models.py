@@ -25,7 +25,9 @@ CARD_QUERIES = 50
 CARD_WORKSPACES = (1000, 1001)
 
 
-def planning_check(model: Path, planner: str, families: list[str]) -> dict:
+def planning_check(model: Path, planner: str, families: list[str], commit: str | None = None) -> dict:
+    """The card's planning check; ``commit``: the code it ran on (read before this command
+    rewrote any tracked file; default: now)."""
     import numpy as np
 
     import simpnet
@@ -52,7 +54,7 @@ def planning_check(model: Path, planner: str, families: list[str]) -> dict:
     from simpnet._provenance import git_commit
 
     return {"queries": len(rows), "workspace_seeds": list(CARD_WORKSPACES), "families": families,
-            "checker": checker.backend, "commit": git_commit(short=True),
+            "checker": checker.backend, "commit": commit or git_commit(short=True),
             "success": float(np.mean([r["success"] for r in rows])),
             "success_fine_0.01": float(np.mean([r["fine"] for r in rows])),
             "hard_queries": len(hard),
@@ -116,13 +118,16 @@ def card(name: str, info: dict) -> str:
 
 def recheck(names: list[str]) -> int:
     """The planning check of each shipped model again; its json and card rewritten."""
+    from simpnet._provenance import git_commit
+
+    commit = git_commit(short=True)  # before the first card is rewritten
     for name in names:
         card_json = ROOT / "models" / f"{name}.json"
         info = json.loads(card_json.read_text())
         config = __import__("tomllib").loads((ROOT / "configs" / f"{name}.toml").read_text())
         print(f"+ planning check of models/{name}.pt", flush=True)
         info["planning"] = planning_check(ROOT / "models" / f"{name}.pt", info["meta"]["planner"],
-                                          config["data"]["families"])
+                                          config["data"]["families"], commit)
         info["planning"]["rechecked"] = True
         card_json.write_text(json.dumps(info, indent=1, default=str) + "\n")
         (ROOT / "models" / f"{name}.md").write_text(card(name, info))
