@@ -40,6 +40,17 @@ def batch(robot, size, boxes_per_sample, seed):
     return q, goal, boxes, np.stack([np.sin(nxt), np.cos(nxt)], -1)
 
 
+def tensor(a):
+    return torch.tensor(np.asarray(a), dtype=torch.float32)
+
+
+def inputs(robot, q, goal, boxes, feature_kind):
+    """The sampler's inputs (node features, q, goal, boxes, mask) for states q towards goal."""
+    features = (tensor(node_features_batch(robot, q, goal, feature_kind)) if feature_kind != "none"
+                else torch.zeros(len(q), robot.dof, 0))
+    return features, tensor(q), tensor(goal), tensor(boxes), torch.ones(boxes.shape[:2], dtype=torch.bool)
+
+
 def model_config(name, **overrides):
     values = tomllib.loads((ROOT / "configs" / f"{name}.toml").read_text())["model"]
     return ModelConfig(**{**values, **overrides})
@@ -48,16 +59,13 @@ def model_config(name, **overrides):
 def run(robot, data, config, steps, lr, drop_last_dropout=False):
     torch.manual_seed(0)
     q, goal, boxes, target = data
-    t = lambda a: torch.tensor(np.asarray(a), dtype=torch.float32)  # noqa: E731
     model = build_model(config, robot.dof, boxes.shape[1])
     if drop_last_dropout:  # MPNet's net: ..., Linear, PReLU, Dropout, Linear -> no last Dropout
         layers = list(model.net)
         assert isinstance(layers[-2], nn.Dropout)
         model.net = nn.Sequential(*(layers[:-2] + layers[-1:]))
-    kind = config.feature_kind
-    features = t(node_features_batch(robot, q, goal, kind)) if kind != "none" else torch.zeros(len(q), robot.dof, 0)
-    args = (features, t(q), t(goal), t(boxes), torch.ones(boxes.shape[:2], dtype=torch.bool))
-    target = t(target)
+    args = inputs(robot, q, goal, boxes, config.feature_kind)
+    target = tensor(target)
     optimiser = torch.optim.Adam(model.parameters(), lr=lr)
     model.train()
     curve, start = [], time.perf_counter()
@@ -80,16 +88,12 @@ def joint_swap_sensitivity(robot, data, config):
     tell joint 0's angle from joint 1's."""
     torch.manual_seed(0)
     q, goal, boxes, _ = data
-    t = lambda a: torch.tensor(np.asarray(a), dtype=torch.float32)  # noqa: E731
     model = build_model(config, robot.dof, boxes.shape[1]).eval()
-    kind = config.feature_kind
     swap = [1, 0] + list(range(2, robot.dof))
 
     def out(qq, gg):
-        features = (t(node_features_batch(robot, qq, gg, kind)) if kind != "none"
-                    else torch.zeros(len(qq), robot.dof, 0))
         with torch.no_grad():
-            return model.sincos(features, t(qq), t(gg), t(boxes), torch.ones(boxes.shape[:2], dtype=torch.bool))
+            return model.sincos(*inputs(robot, qq, gg, boxes, config.feature_kind))
 
     base = out(q, goal)
     swapped = out(q[:, swap], goal[:, swap])

@@ -118,13 +118,15 @@ def card(name: str, info: dict) -> str:
 
 def recheck(names: list[str]) -> int:
     """The planning check of each shipped model again; its json and card rewritten."""
+    import tomllib
+
     from simpnet._provenance import git_commit
 
     commit = git_commit(short=True)  # before the first card is rewritten
     for name in names:
         card_json = ROOT / "models" / f"{name}.json"
         info = json.loads(card_json.read_text())
-        config = __import__("tomllib").loads((ROOT / "configs" / f"{name}.toml").read_text())
+        config = tomllib.loads((ROOT / "configs" / f"{name}.toml").read_text())
         print(f"+ planning check of models/{name}.pt", flush=True)
         info["planning"] = planning_check(ROOT / "models" / f"{name}.pt", info["meta"]["planner"],
                                           config["data"]["families"], commit)

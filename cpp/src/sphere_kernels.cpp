@@ -217,6 +217,16 @@ inline unsigned lanes_touching(const float* x, const float* y, const float* z, f
   return pack(hit);
 }
 
+/// Bit k set when lane k's sphere a (centre ax[k], ay[k], az[k], radius ar) touches lane k's
+/// sphere b: one vectorised loop over the kBatch lanes, then the verdicts packed.
+inline unsigned lanes_spheres_touch(const float* ax, const float* ay, const float* az, float ar,
+                                    const float* bx, const float* by, const float* bz, float br) {
+  alignas(32) int hit[kBatch];
+  for (int k = 0; k < kBatch; ++k)
+    hit[k] = -static_cast<int>(spheres_touch(ax[k], ay[k], az[k], ar, bx[k], by[k], bz[k], br));
+  return pack(hit);
+}
+
 /// The lanes of `open` in which a sphere of link l touches one of the n obstacles of one type
 /// (padding entries, index < 0, skipped): per obstacle the link's bound first, then its spheres.
 template <typename Touch>
@@ -319,20 +329,14 @@ unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count)
   }
   for (std::size_t pair = 0; pair < m.pair_a.size() && bad != all; ++pair) {
     const int a = m.pair_a[pair], b = m.pair_b[pair];
-    const float ra = m.bound_radius[a], rb = m.bound_radius[b];
     const int la = a * kBatch, lb = b * kBatch;
-    alignas(32) int hit[kBatch];
-    for (int k = 0; k < kBatch; ++k)
-      hit[k] = -static_cast<int>(spheres_touch(p.lx[la + k], p.ly[la + k], p.lz[la + k], ra,
-                                               p.lx[lb + k], p.ly[lb + k], p.lz[lb + k], rb));
-    unsigned near = pack(hit) & all & ~bad;
+    unsigned near = lanes_spheres_touch(&p.lx[la], &p.ly[la], &p.lz[la], m.bound_radius[a], &p.lx[lb],
+                                        &p.ly[lb], &p.lz[lb], m.bound_radius[b]) & all & ~bad;
     for (int sa = m.first[a]; sa < m.first[a + 1] && near; ++sa)
       for (int sb = m.first[b]; sb < m.first[b + 1] && near; ++sb) {
         const int ka = sa * kBatch, kb = sb * kBatch;
-        for (int k = 0; k < kBatch; ++k)
-          hit[k] = -static_cast<int>(spheres_touch(p.x[ka + k], p.y[ka + k], p.z[ka + k], m.radius[sa],
-                                                   p.x[kb + k], p.y[kb + k], p.z[kb + k], m.radius[sb]));
-        const unsigned touching = pack(hit) & near;
+        const unsigned touching = lanes_spheres_touch(&p.x[ka], &p.y[ka], &p.z[ka], m.radius[sa], &p.x[kb],
+                                                      &p.y[kb], &p.z[kb], m.radius[sb]) & near;
         bad |= touching;
         near &= ~touching;
       }

@@ -11,6 +11,8 @@ import numpy as np
 
 #: The workspace families (SPEC section 2).
 FAMILIES = ("simple", "complex")
+#: The collision backends of CollisionChecker (the core refuses any other name).
+COLLISION_BACKENDS = ("spheres", "fcl")
 
 
 def _wrap(delta: np.ndarray) -> np.ndarray:
@@ -21,6 +23,14 @@ def _family(family: Any, name: str = "family") -> str:
     if family not in FAMILIES or not isinstance(family, str):
         raise ValueError(f"{name}: expected one of {FAMILIES}, got {family!r}")
     return family
+
+
+def _collision_backend(value: Any, name: str) -> str:
+    """``value`` if it names a collision backend, else ValueError naming ``name``: settings that
+    are stored (evaluation, data set) are checked when made, not when a checker is built."""
+    if value not in COLLISION_BACKENDS or not isinstance(value, str):
+        raise ValueError(f"{name}: expected one of {', '.join(COLLISION_BACKENDS)}, got {value!r}")
+    return value
 
 
 def _seed(seed: Any, name: str = "seed") -> int:

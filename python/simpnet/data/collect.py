@@ -23,6 +23,7 @@ import numpy as np
 
 from simpnet import _core, _pool, robot_spec, workspaces
 from simpnet._provenance import seed_hash, sha256_file
+from simpnet._validate import _collision_backend
 from simpnet.data import shards as shard_io
 
 FORMAT = "simpnet.dataset"
@@ -80,8 +81,7 @@ class CollectConfig:
             raise ValueError(f"oracle.planner: unknown planner {self.oracle.planner!r}")
         if not (1 <= self.oracle.min_iterations <= self.oracle.max_iterations) or not self.oracle.time_limit > 0:
             raise ValueError("oracle: expected 1 <= min_iterations <= max_iterations and time_limit > 0")
-        if self.oracle.checker not in ("spheres", "fcl"):
-            raise ValueError(f"oracle.checker: expected 'spheres' or 'fcl', got {self.oracle.checker!r}")
+        _collision_backend(self.oracle.checker, "oracle.checker")
 
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)

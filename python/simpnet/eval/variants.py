@@ -13,6 +13,7 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any, Sequence
 
+from simpnet._validate import _collision_backend
 from simpnet.eval.paper import PAPER_PLANNER
 from simpnet.neural import replan_resolutions_for
 from simpnet.planners import NEURAL_PLANNERS, REGISTRY
@@ -87,9 +88,6 @@ def select_variants(planners: Sequence[str] | None, quick: bool, anytime: bool =
     return [v for v in VARIANTS if v in chosen]
 
 
-CHECKERS = ("spheres", "fcl")
-
-
 @dataclass(frozen=True)
 class EvalConfig:
     """Settings of one evaluation; runs made with other settings are not reused on resume.
@@ -115,8 +113,7 @@ class EvalConfig:
     checker: str = "spheres"
 
     def __post_init__(self) -> None:
-        if self.checker not in CHECKERS:
-            raise ValueError(f"checker: expected one of {', '.join(CHECKERS)}, got {self.checker!r}")
+        _collision_backend(self.checker, "checker")
         for name in ("plan_resolution", "validate_resolution", "neural_time_limit", "fixed_budget",
                      "min_budget"):
             value = getattr(self, name)

@@ -79,7 +79,7 @@ def show(scene: Any, path: Any = None, output: str | os.PathLike | None = None, 
     from simpnet.viz import _geometry as geo
 
     robot = geo.resolve_robot(robot)
-    geo.ArmGeometry(robot, geometry)  # checks `geometry` before anything is served or written
+    geo.check_geometry(geometry)  # before anything is served or written
     q = np.zeros((1, robot.dof)) if path is None else geo.as_path(path, robot.dof)
     if output is None:
         serve(scene, q, robot=robot, host=host, port=port, geometry=geometry)

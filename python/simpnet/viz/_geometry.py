@@ -231,6 +231,13 @@ def obstacle_meshes(scene: Any) -> list[tuple[dict[str, Any], Mesh]]:
 ARM_GEOMETRIES = ("primitives", "spheres")
 
 
+def check_geometry(geometry: Any) -> str:
+    """``geometry`` if it names a way to draw the arm (:data:`ARM_GEOMETRIES`), else ValueError."""
+    if geometry not in ARM_GEOMETRIES:
+        raise ValueError(f"geometry: expected one of {', '.join(ARM_GEOMETRIES)}, got {geometry!r}")
+    return geometry
+
+
 class ArmGeometry:
     """The robot as meshes in its link frames, posed by ``link_frames``: its link primitives
     (``geometry="primitives"``) or the collision spheres the "spheres" backend tests
@@ -241,8 +248,7 @@ class ArmGeometry:
     """
 
     def __init__(self, robot: Any, geometry: str = "primitives"):
-        if geometry not in ARM_GEOMETRIES:
-            raise ValueError(f"geometry: expected one of {', '.join(ARM_GEOMETRIES)}, got {geometry!r}")
+        check_geometry(geometry)
         self.robot = robot
         self.link_names = list(robot.link_names)
         # (link index, mesh in link frame)
