@@ -5,7 +5,7 @@
 // land under the table, a pocket no path leaves), and MotionBenchMaker-like scenes
 // (mbm_like_scenes.h), one uniform query per scene.
 // Writes median/p90 plan time, solved share and the check counts as JSON.
-//   bench_spheres_planners [--queries N] [--out FILE]
+//   bench_spheres_planners [--queries N] [--out FILE] [--backends spheres,fcl]
 #include <simpnet/simpnet.h>
 
 #include <algorithm>
@@ -106,10 +106,24 @@ Summary run(const simpnet::Robot& robot, const std::vector<Query>& queries, cons
 int main(int argc, char** argv) {
   int n = 40;
   std::string out_path = "bench_spheres_planners.json";
+  std::vector<std::string> backends = {"spheres", "fcl"};
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--queries") n = std::stoi(argv[i + 1]);
     else if (key == "--out") out_path = argv[i + 1];
+    else if (key == "--backends") {
+      backends.clear();
+      std::string list = argv[i + 1];
+      for (std::size_t at = 0, end; at <= list.size(); at = end + 1) {
+        end = std::min(list.find(',', at), list.size());
+        const std::string name = list.substr(at, end - at);
+        if (name != "spheres" && name != "fcl") {
+          std::fprintf(stderr, "--backends: expected a comma list of spheres, fcl; got %s\n", argv[i + 1]);
+          return 2;
+        }
+        backends.push_back(name);
+      }
+    }
     else { std::fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
   }
   const simpnet::Robot robot = simpnet::Robot::ur5e();
@@ -131,7 +145,7 @@ int main(int argc, char** argv) {
       << "  \"results\": [\n";
   bool first = true;
   for (const auto& [family, queries] : families)
-    for (const std::string backend : {"spheres", "fcl"}) {
+    for (const std::string& backend : backends) {
       const Summary s = run(robot, queries, backend);
       char line[512];
       std::snprintf(line, sizeof line,

@@ -29,11 +29,16 @@ class CollisionBackend {
   /// Whether posed state `i` touches no obstacle / no non-skipped link pair.
   virtual bool scene_free(BackendScratch& scratch, int i) const = 0;
   virtual bool self_free(BackendScratch& scratch, int i) const = 0;
-  /// The posed states (bit i: state i of `count`) that scene_free and self_free must decide;
-  /// every other one is valid. A backend with a cheap conservative screen of the whole batch
-  /// overrides this; the default sends every state to the full tests.
-  virtual unsigned suspects(BackendScratch& /*scratch*/, int count) const {
-    return count >= 32 ? ~0u : (1u << count) - 1;
+  /// A screen of the posed batch (bit i: state i of `count`): `invalid`, the states already
+  /// proven in collision; `suspects`, those scene_free and self_free must decide; every other
+  /// state is valid. A backend with a cheap conservative screen of the whole batch overrides
+  /// this; the default sends every state to the full tests.
+  struct Screen {
+    unsigned suspects = 0;
+    unsigned invalid = 0;
+  };
+  virtual Screen screen(BackendScratch& /*scratch*/, int count) const {
+    return {count >= 32 ? ~0u : (1u << count) - 1, 0u};
   }
 };
 

@@ -78,11 +78,13 @@ struct CollisionChecker::Impl {
     return true;
   }
 
-  /// State i of the posed batch: counted, then obstacles, then self (only when `suspect`: the
-  /// backend's screen of the batch cleared the others).
-  bool posed_valid(Context& c, int i, bool suspect = true) const {
+  /// State i of the posed batch: counted, then decided by the backend's screen of the batch
+  /// or, for its suspects, by the obstacle then the self tests.
+  bool posed_valid(Context& c, int i, const detail::CollisionBackend::Screen& screen = {~0u, 0u}) const {
     state_checks.fetch_add(1, std::memory_order_relaxed);
-    return !suspect || (backend->scene_free(*c.backend, i) && backend->self_free(*c.backend, i));
+    if ((screen.invalid >> i) & 1u) return false;
+    return !((screen.suspects >> i) & 1u) ||
+           (backend->scene_free(*c.backend, i) && backend->self_free(*c.backend, i));
   }
 
   bool valid(Context& c, const double* q) const {
@@ -105,9 +107,9 @@ struct CollisionChecker::Impl {
       for (int j = 0; j < dof; ++j) q[j] = a[j] + t * (b[j] - a[j]);
     }
     backend->pose(*c.backend, c.states.data(), count);
-    const unsigned suspects = backend->suspects(*c.backend, count);
+    const auto screen = backend->screen(*c.backend, count);
     for (int i = 0; i < count; ++i)
-      if (!posed_valid(c, i, (suspects >> i) & 1u)) return false;
+      if (!posed_valid(c, i, screen)) return false;
     return true;
   }
 
@@ -208,8 +210,8 @@ std::vector<bool> CollisionChecker::is_valid_batch(const RowMatrix& qs) const {
                 context->states.data() + static_cast<std::size_t>(i) * dof);
     if (count == 0) return;
     impl.backend->pose(*context->backend, context->states.data(), count);
-    const unsigned suspects = impl.backend->suspects(*context->backend, count);
-    for (int i = 0; i < count; ++i) out[rows[i]] = impl.posed_valid(*context, i, (suspects >> i) & 1u);
+    const auto screen = impl.backend->screen(*context->backend, count);
+    for (int i = 0; i < count; ++i) out[rows[i]] = impl.posed_valid(*context, i, screen);
     rows.clear();
   };
   for (Eigen::Index r = 0; r < qs.rows(); ++r) {

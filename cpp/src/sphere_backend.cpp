@@ -216,12 +216,11 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
   return o;
 }
 
-/// Scratch of one check: the posed spheres, the batch's states and, for the exact
+/// Scratch of one check: the posed spheres and link frames and, for the exact
 /// confirmations, the link frames of one state, the robot primitives' bounds in it and their
 /// FCL objects (posed only when a filter cannot decide).
 struct SphereScratch : BackendScratch {
   spheres::Posed posed;
-  std::vector<double> states;  ///< kBatch x dof, as posed
   std::vector<Eigen::Isometry3d> frames;
   std::vector<double> raw_frames;  ///< links x 12, as spheres::link_frames writes them
   int frames_of = -1;  ///< the state `frames` and `bounds` hold, -1: none
@@ -259,7 +258,6 @@ class SphereBackend final : public CollisionBackend {
   std::unique_ptr<BackendScratch> make_scratch() const override {
     auto scratch = std::make_unique<SphereScratch>();
     scratch->posed.resize(model_, obstacles_);
-    scratch->states.resize(static_cast<std::size_t>(spheres::kBatch) * model_.dof);
     scratch->frames.resize(model_.links);
     scratch->raw_frames.resize(12 * static_cast<std::size_t>(model_.links));
     for (const auto& prim : robot_.impl().primitives)
@@ -271,7 +269,6 @@ class SphereBackend final : public CollisionBackend {
 
   void pose(BackendScratch& scratch, const double* states, int count) const override {
     auto& c = static_cast<SphereScratch&>(scratch);
-    std::copy(states, states + static_cast<std::size_t>(count) * model_.dof, c.states.begin());
     c.frames_of = -1;
     spheres::pose(model_, states, count, c.posed);
   }
@@ -282,10 +279,13 @@ class SphereBackend final : public CollisionBackend {
     return spheres::scene_free(model_, obstacles_, c.posed, i, query.confirm());
   }
 
-  unsigned suspects(BackendScratch& scratch, int count) const override {
+  Screen screen(BackendScratch& scratch, int count) const override {
     auto& c = static_cast<SphereScratch&>(scratch);
-    if (count == 1) return 1;  // one state: the per-state tests are as cheap as the screen
-    return spheres::suspects(model_, obstacles_, c.posed, count);
+    if (count == 1) return {1u, 0u};  // one state: the per-state tests are as cheap as the screen
+    Query query{this, &c};
+    Screen out;
+    out.suspects = spheres::suspects(model_, obstacles_, c.posed, count, query.confirm(), &out.invalid);
+    return out;
   }
 
   bool self_free(BackendScratch& scratch, int i) const override {
@@ -308,12 +308,12 @@ class SphereBackend final : public CollisionBackend {
     }
   };
 
-  /// Link frames of state i (computed once per state, by the kernels' kinematics, which agrees
-  /// with Robot::link_frames to rounding; the primitives' bounds and FCL objects are then
-  /// posed on first use).
+  /// Link frames of state i (as the kernels' kinematics posed them, which agrees with
+  /// Robot::link_frames to rounding; the primitives' bounds and FCL objects are then posed on
+  /// first use).
   void pose_state(SphereScratch& c, int i) const {
     if (c.frames_of == i) return;
-    spheres::link_frames(model_, c.states.data() + static_cast<std::size_t>(i) * model_.dof, c.raw_frames.data());
+    spheres::link_frames(model_, c.posed, i, c.raw_frames.data());
     for (int l = 0; l < model_.links; ++l) {
       const double* f = &c.raw_frames[12 * static_cast<std::size_t>(l)];
       Eigen::Matrix3d r;

@@ -22,7 +22,8 @@ constexpr double kPiOver2Lo = 6.07710050650619224932e-11;
 constexpr double kFastAngleLimit = 1e4;
 
 /// sin and cos of x, |x| <= kFastAngleLimit, to about 1e-13: range reduction to
-/// [-pi/4, pi/4] and Taylor polynomials, branch-free so that a loop over lanes vectorises.
+/// [-pi/4, pi/4] and Taylor polynomials, branch-free and in doubles only (the quadrant too), so
+/// that a loop over lanes vectorises.
 inline void sincos_fast(double x, double& s, double& c) {
   const double k = std::floor(x * kTwoOverPi + 0.5);
   const double r = (x - k * kPiOver2Hi) - k * kPiOver2Lo;
@@ -33,11 +34,15 @@ inline void sincos_fast(double x, double& s, double& c) {
   const double cp =
       1 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
           r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600.0))))));
-  const long long quadrant = static_cast<long long>(k) & 3;
-  const double ss = (quadrant & 1) ? cp : sp;
-  const double cc = (quadrant & 1) ? sp : cp;
-  s = (quadrant & 2) ? -ss : ss;
-  c = ((quadrant + 1) & 2) ? -cc : cc;
+  // The quadrant's bits as 0.0 or 1.0, and the selections as arithmetic: GCC vectorises
+  // floor and fused multiply-adds, not a branch on the quadrant.
+  const double quadrant = k - 4 * std::floor(k * 0.25);  // 0, 1, 2 or 3, exactly
+  const double odd = quadrant - 2 * std::floor(quadrant * 0.5);
+  const double next = quadrant + 1 - 4 * std::floor((quadrant + 1) * 0.25);
+  const double ss = sp + odd * (cp - sp);
+  const double cc = cp + odd * (sp - cp);
+  s = ss * (1 - 2 * std::floor(quadrant * 0.5));
+  c = cc * (1 - 2 * std::floor(next * 0.5));
 }
 
 /// Frames of W lanes: rotation row-major f[0..8][lane], translation f[9..11][lane].
@@ -50,47 +55,62 @@ struct Frames {
 /// point s of lane k at x[s * kBatch + k]. All W lanes are written (lanes past the batch's
 /// count hold a copy of its last state).
 template <int W>
-void place(const Frames<W>& F, const std::vector<double>& local, int first, int last,
+void place(const float (&f)[12][W], const std::vector<double>& local, int first, int last,
            std::vector<float>& x, std::vector<float>& y, std::vector<float>& z) {
-  const auto& f = F.f;
+  float* __restrict px = x.data();
+  float* __restrict py = y.data();
+  float* __restrict pz = z.data();
   for (int s = first; s < last; ++s) {
-    const double* c = &local[3 * s];
+    const float c0 = static_cast<float>(local[3 * s]), c1 = static_cast<float>(local[3 * s + 1]),
+                c2 = static_cast<float>(local[3 * s + 2]);
     for (int k = 0; k < W; ++k) {
       const int at = s * kBatch + k;
-      x[at] = static_cast<float>(f[0][k] * c[0] + f[1][k] * c[1] + f[2][k] * c[2] + f[9][k]);
-      y[at] = static_cast<float>(f[3][k] * c[0] + f[4][k] * c[1] + f[5][k] * c[2] + f[10][k]);
-      z[at] = static_cast<float>(f[6][k] * c[0] + f[7][k] * c[1] + f[8][k] * c[2] + f[11][k]);
+      px[at] = f[0][k] * c0 + f[1][k] * c1 + f[2][k] * c2 + f[9][k];
+      py[at] = f[3][k] * c0 + f[4][k] * c1 + f[5][k] * c2 + f[10][k];
+      pz[at] = f[6][k] * c0 + f[7][k] * c1 + f[8][k] * c2 + f[11][k];
     }
   }
 }
 
 template <int W>
 void emit(const Model& m, int link, const Frames<W>& F, Posed& out) {
+  float f[12][W];  // the sphere centres are float: placed by a float frame (in the margin)
+  for (int e = 0; e < 12; ++e)
+    for (int k = 0; k < W; ++k) {
+      out.frames[(12 * link + e) * kBatch + k] = F.f[e][k];
+      f[e][k] = static_cast<float>(F.f[e][k]);
+    }
   const double* b = &m.bound_local[3 * link];
   for (int k = 0; k < W; ++k) {
-    const auto& f = F.f;
     const int at = link * kBatch + k;
-    out.lx[at] = static_cast<float>(f[0][k] * b[0] + f[1][k] * b[1] + f[2][k] * b[2] + f[9][k]);
-    out.ly[at] = static_cast<float>(f[3][k] * b[0] + f[4][k] * b[1] + f[5][k] * b[2] + f[10][k]);
-    out.lz[at] = static_cast<float>(f[6][k] * b[0] + f[7][k] * b[1] + f[8][k] * b[2] + f[11][k]);
+    out.lx[at] = static_cast<float>(F.f[0][k] * b[0] + F.f[1][k] * b[1] + F.f[2][k] * b[2] + F.f[9][k]);
+    out.ly[at] = static_cast<float>(F.f[3][k] * b[0] + F.f[4][k] * b[1] + F.f[5][k] * b[2] + F.f[10][k]);
+    out.lz[at] = static_cast<float>(F.f[6][k] * b[0] + F.f[7][k] * b[1] + F.f[8][k] * b[2] + F.f[11][k]);
   }
-  place(F, m.local, m.first[link], m.first[link + 1], out.x, out.y, out.z);
-  place(F, m.inner_local, m.inner_first[link], m.inner_first[link + 1], out.ix, out.iy, out.iz);
+  place(f, m.local, m.first[link], m.first[link + 1], out.x, out.y, out.z);
 }
 
-/// Forward kinematics of `count` states in W lanes; each link's frames go to `out`'s spheres
-/// (when non-null) and to `frames` (lane 0 only, 12 per link, when non-null).
+/// Inner sphere t (of link l) of posed state i, world frame: placed on demand, since only the
+/// confirmation of a reported contact reads inner spheres.
+struct Point {
+  float x, y, z;
+};
+inline Point inner_centre(const Model& m, const Posed& p, int i, int l, int t) {
+  const double* c = &m.inner_local[3 * t];
+  const auto f = [&p, i, l](int e) { return p.frames[(12 * l + e) * kBatch + i]; };
+  return {static_cast<float>(f(0) * c[0] + f(1) * c[1] + f(2) * c[2] + f(9)),
+          static_cast<float>(f(3) * c[0] + f(4) * c[1] + f(5) * c[2] + f(10)),
+          static_cast<float>(f(6) * c[0] + f(7) * c[1] + f(8) * c[2] + f(11))};
+}
+
+/// Forward kinematics of `count` states in W lanes; each link's frame, spheres and bound go to
+/// `out`.
 template <int W>
-void pose_lanes(const Model& m, const double* states, int count, Posed* out, double* frames) {
+void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
   Frames<W> F;
   for (int e = 0; e < 12; ++e)
     for (int k = 0; k < W; ++k) F.f[e][k] = (e == 0 || e == 4 || e == 8) ? 1.0 : 0.0;
-  const auto done = [&](int link) {
-    if (out) emit(m, link, F, *out);
-    if (frames)
-      for (int e = 0; e < 12; ++e) frames[12 * link + e] = F.f[e][0];
-  };
-  done(0);
+  emit(m, 0, F, out);
   double q[W] = {}, s[W] = {}, c[W] = {};
   double M[12][W];
   for (std::size_t seg_index = 0; seg_index < m.segments.size(); ++seg_index) {
@@ -129,7 +149,7 @@ void pose_lanes(const Model& m, const double* states, int count, Posed* out, dou
                         F.f[3 * r + 2][k] * M[11][k] + F.f[9 + r][k];
     }
     F = G;
-    done(static_cast<int>(seg_index) + 1);
+    emit(m, static_cast<int>(seg_index) + 1, F, out);
   }
 }
 
@@ -179,9 +199,10 @@ bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vect
     for (int s = m.first[l]; s < m.first[l + 1]; ++s)
       if (touch(k, p.x[s * kBatch + i], p.y[s * kBatch + i], p.z[s * kBatch + i], m.radius[s])) {
         if (!confirm.scene) return true;
-        for (int t = m.inner_first[l]; t < m.inner_first[l + 1]; ++t)
-          if (touch(k, p.ix[t * kBatch + i], p.iy[t * kBatch + i], p.iz[t * kBatch + i], m.inner_radius[t]))
-            return true;  // certain
+        for (int t = m.inner_first[l]; t < m.inner_first[l + 1]; ++t) {
+          const Point c = inner_centre(m, p, i, l, t);
+          if (touch(k, c.x, c.y, c.z, m.inner_radius[t])) return true;  // certain
+        }
         if (confirm.scene(confirm.context, i, l, index[k])) return true;
         break;  // denied: the next obstacle
       }
@@ -251,20 +272,20 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   const std::size_t l = static_cast<std::size_t>(kBatch) * m.links;
   x.assign(n, 0.f), y.assign(n, 0.f), z.assign(n, 0.f);
   lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
-  const std::size_t in = static_cast<std::size_t>(kBatch) * m.inner();
-  ix.assign(in, 0.f), iy.assign(in, 0.f), iz.assign(in, 0.f);
+  frames.assign(static_cast<std::size_t>(12) * l, 0.0);
   hits.assign(std::max({o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
 }
 
 void pose(const Model& m, const double* states, int count, Posed& out) {
   if (count == 1)
-    pose_lanes<1>(m, states, 1, &out, nullptr);
+    pose_lanes<1>(m, states, 1, out);
   else
-    pose_lanes<kBatch>(m, states, count, &out, nullptr);
+    pose_lanes<kBatch>(m, states, count, out);
 }
 
-void link_frames(const Model& m, const double* state, double* frames) {
-  pose_lanes<1>(m, state, 1, nullptr, frames);
+void link_frames(const Model& m, const Posed& p, int i, double* frames) {
+  for (int l = 0; l < m.links; ++l)
+    for (int e = 0; e < 12; ++e) frames[12 * l + e] = p.frames[(12 * l + e) * kBatch + i];
 }
 
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm) {
@@ -302,21 +323,24 @@ bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm) {
     }
     if (!touch) continue;
     if (!confirm.self) return false;
-    for (int ta = m.inner_first[a]; ta < m.inner_first[a + 1]; ++ta)
+    for (int ta = m.inner_first[a]; ta < m.inner_first[a + 1]; ++ta) {
+      const Point ca = inner_centre(m, p, i, a, ta);
       for (int tb = m.inner_first[b]; tb < m.inner_first[b + 1]; ++tb) {
-        const int ka = ta * kBatch + i, kb = tb * kBatch + i;
-        if (spheres_touch(p.ix[ka], p.iy[ka], p.iz[ka], m.inner_radius[ta], p.ix[kb], p.iy[kb],
-                          p.iz[kb], m.inner_radius[tb]))
+        const Point cb = inner_centre(m, p, i, b, tb);
+        if (spheres_touch(ca.x, ca.y, ca.z, m.inner_radius[ta], cb.x, cb.y, cb.z, m.inner_radius[tb]))
           return false;  // certain
       }
+    }
     if (confirm.self(confirm.context, i, a, b)) return false;
   }
   return true;
 }
 
-unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count) {
+unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count, const Confirm& confirm,
+                  unsigned* invalid) {
   const unsigned all = (1u << count) - 1;  // count <= kBatch < 32
-  if (m.static_scene_hit) return all;
+  *invalid = 0;
+  if (m.static_scene_hit) return *invalid = all;
   const auto box = [&o](int k, float x, float y, float z, float r) { return box_touch(o, k, x, y, z, r * r); };
   const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_touch(o, k, x, y, z, r * r); };
   const auto ball = [&o](int k, float x, float y, float z, float r) { return ball_touch(o, k, x, y, z, r); };
@@ -337,11 +361,19 @@ unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count)
         const int ka = sa * kBatch, kb = sb * kBatch;
         const unsigned touching = lanes_spheres_touch(&p.x[ka], &p.y[ka], &p.z[ka], m.radius[sa], &p.x[kb],
                                                       &p.y[kb], &p.z[kb], m.radius[sb]) & near;
-        bad |= touching;
-        near &= ~touching;
+        near &= ~touching;  // this pair is decided in those states, one way or the other
+        if (!confirm.self) {
+          bad |= touching;
+          continue;
+        }
+        for (unsigned open = touching; open; open &= open - 1) {
+          const int i = __builtin_ctz(open);
+          if (confirm.self(confirm.context, i, a, b)) *invalid |= 1u << i;
+        }
+        bad |= *invalid;
       }
   }
-  return bad & all;
+  return bad & ~*invalid & all;
 }
 
 }  // namespace simpnet::detail::spheres

@@ -72,7 +72,9 @@ struct Obstacles {
 struct Posed {
   std::vector<float> x, y, z;     ///< kBatch x spheres
   std::vector<float> lx, ly, lz;  ///< kBatch x links (the link bounds)
-  std::vector<float> ix, iy, iz;  ///< kBatch x inner spheres
+  /// Link frames of the batch, double: frames[(12 * l + e) * kBatch + i] is element e (the
+  /// rotation row-major, then the translation) of link l's frame in state i.
+  std::vector<double> frames;
   std::vector<int> hits;          ///< per obstacle of one type: touched by the link bound
   void resize(const Model& m, const Obstacles& o);
 };
@@ -89,9 +91,9 @@ struct Confirm {
 
 /// Poses `count` (1..kBatch) states, row-major, dof each. Allocation-free.
 void pose(const Model& m, const double* states, int count, Posed& out);
-/// The world frame of every link of one state (dof doubles): 12 doubles per link, the rotation
-/// row-major then the translation; the same kinematics pose() uses. Allocation-free.
-void link_frames(const Model& m, const double* state, double* frames);
+/// The world frame of every link of posed state i: 12 doubles per link, the rotation row-major
+/// then the translation, as pose() computed them.
+void link_frames(const Model& m, const Posed& p, int i, double* frames);
 /// Whether posed state i touches no obstacle: each link's bound first, then its spheres.
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm);
 /// Whether posed state i has no touching sphere pair on the checked link pairs.
@@ -99,7 +101,12 @@ bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm);
 /// The states of the posed batch (bit i: state i of `count`) in which some sphere touches an
 /// obstacle or a sphere of a checked link pair: one pass over the whole batch, every test
 /// vectorised across its states. A state whose bit is clear is valid (the cover is
-/// conservative); one whose bit is set is decided by scene_free and self_free.
-unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count);
+/// conservative); one whose bit is set is decided by scene_free and self_free. A link pair
+/// whose spheres touch in some state is put to `confirm.self` (when set) at once: a contact it
+/// denies does not make the state a suspect (link pairs whose covers overlap in most states,
+/// such as a wrist's first and last links, would otherwise send most states to the per-state
+/// tests), and one it confirms sets the state's bit in `*invalid`, which needs no more tests.
+unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count, const Confirm& confirm,
+                  unsigned* invalid);
 
 }  // namespace simpnet::detail::spheres
