@@ -30,16 +30,22 @@ def worker_pid(_: int) -> int:
 
 
 def test_follow_up_jobs_run_after_the_results_they_wait_for():
+    # Job j readies j + 10 once its result is in (two generations), however the pool groups
+    # the results into batches: the workers' timing decides that, not this test.
     seen: list[int] = []
-    queued = [[10, 11], [], [12]]
+    issued: set[int] = set()
 
     def follow_up():
-        return queued.pop(0) if seen and queued else []
+        ready = [j + 10 for j in seen if j < 20 and j + 10 not in issued]
+        issued.update(ready)
+        return ready
 
     for job, result in _pool.run_jobs(square, [1, 2, 3], 2, follow_up=follow_up):
         assert result == job * job
+        if job > 10:
+            assert job - 10 in seen, f"follow-up {job} ran before the result it waits for"
         seen.append(job)
-    assert sorted(seen) == [1, 2, 3, 10, 11, 12]
+    assert sorted(seen) == [1, 2, 3, 11, 12, 13, 21, 22, 23]
 
 
 def test_a_failing_job_ends_the_pool_at_once():

@@ -231,9 +231,12 @@ def test_checker_from_8_threads_equals_one_thread(world):
     assert added >= THREADS * (len(qs) + 400)
 
 
-def _runs_beside_python(call) -> float:
-    """Runs `call` in a thread while this thread counts; returns the share of the call's wall
-    time during which this thread made progress (about 0 if the call held the GIL)."""
+def _longest_stall(call) -> float:
+    """Runs `call` in a thread while this thread keeps waking up; returns the longest time this
+    thread could not run during the call, as a share of the call's wall time: near 1 if the call
+    held the GIL throughout, small if it released it (then only the scheduler delays this
+    thread, by milliseconds even on a loaded machine, and Python code in the call hands the GIL
+    over every switch interval)."""
     stamps: list[float] = []
     window: list[float] = []
     done = threading.Event()
@@ -251,8 +254,8 @@ def _runs_beside_python(call) -> float:
         time.sleep(0.0005)
     thread.join()
     t0, t1 = window
-    inside = [t for t in stamps if t0 < t < t1]
-    return (inside[-1] - inside[0]) / (t1 - t0) if len(inside) >= 2 else 0.0
+    moments = [t0] + [t for t in stamps if t0 < t < t1] + [t1]
+    return max(b - a for a, b in zip(moments, moments[1:])) / (t1 - t0)
 
 
 def test_the_gil_is_released_around_cpp_work(world):
@@ -269,5 +272,5 @@ def test_the_gil_is_released_around_cpp_work(world):
                                   for _ in range(2)],
     }
     for name, call in calls.items():
-        share = _runs_beside_python(call)
-        assert share > 0.25, f"{name}: Python ran during only {share:.0%} of the call (GIL held?)"
+        stall = _longest_stall(call)
+        assert stall < 0.5, f"{name}: Python could not run for {stall:.0%} of the call at a stretch (GIL held?)"
