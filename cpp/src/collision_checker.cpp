@@ -96,15 +96,18 @@ struct CollisionChecker::Impl {
     return posed_valid(c, 0);
   }
 
-  /// Interior states k (of 1..n-1, t = k / n) listed in `ks`: posed together, tested in order,
-  /// stopping at the first invalid one.
+  /// States k (of 0..n, t = k / n; k = n is b exactly) listed in `ks`: posed together, tested
+  /// in order, stopping at the first invalid one.
   bool batch_valid(Context& c, const double* a, const double* b, int n, const int* ks,
                    int count) const {
     const int dof = robot.dof();
     for (int i = 0; i < count; ++i) {
       const double t = static_cast<double>(ks[i]) / n;
       double* q = c.states.data() + static_cast<std::size_t>(i) * dof;
-      for (int j = 0; j < dof; ++j) q[j] = a[j] + t * (b[j] - a[j]);
+      if (ks[i] == n)
+        std::copy(b, b + dof, q);
+      else
+        for (int j = 0; j < dof; ++j) q[j] = a[j] + t * (b[j] - a[j]);
     }
     backend->pose(*c.backend, c.states.data(), count);
     const auto screen = backend->screen(*c.backend, count);
@@ -118,46 +121,59 @@ struct CollisionChecker::Impl {
   /// deadline or on an interrupt the motion is reported not valid, never falsely valid.
   bool motion_valid(Context& c, const double* a, const double* b, double resolution) const {
     motion_checks.fetch_add(1, std::memory_order_relaxed);
-    const int dof = robot.dof();
-    // Ends first: a valid end is inside the bounds, so the step count below stays finite even
-    // when an end is far out (e.g. a sampler's wild proposal). Interior states lie between two
-    // in-bounds ends, so inside the (box) bounds too.
-    if (!valid(c, a) || !valid(c, b)) return false;
+    // Ends first: ends inside the bounds keep the step count finite even when a sampler's
+    // proposal is wild. Interior states lie between two in-bounds ends, so inside the (box)
+    // bounds too.
+    if (width > 1 && in_bounds(a) && in_bounds(b)) return rake_valid(c, a, b, resolution);
+    if (!valid(c, a) || !valid(c, b)) return false;  // here when an end is out of bounds too
+    // One state at a time: bisection order, odd multiples of each stride, coarse to fine.
+    const int n = steps(a, b, resolution);
+    int stride = 1;
+    while (stride * 2 < n) stride *= 2;
+    int tested = 0;
+    for (; stride >= 1; stride /= 2)
+      for (int k = stride; k < n; k += 2 * stride) {
+        if (!batch_valid(c, a, b, n, &k, 1)) return false;
+        if (++tested % kStopPollStates == 0 && stop_requested()) return false;
+      }
+    return true;
+  }
+
+  int steps(const double* a, const double* b, double resolution) const {
     double sq = 0;
-    for (int j = 0; j < dof; ++j) sq += (b[j] - a[j]) * (b[j] - a[j]);
-    const int n = segment_steps(std::sqrt(sq), resolution);
-    if (n < 2) return true;
+    for (int j = 0; j < robot.dof(); ++j) sq += (b[j] - a[j]) * (b[j] - a[j]);
+    return segment_steps(std::sqrt(sq), resolution);
+  }
+
+  /// A batching backend's motion check, both ends in bounds: the ends, then the interior in
+  /// rake order, packed `width` states to a batch (the ends share the first). Rake order: the
+  /// n - 1 interior states split into `width` runs of `run` states; pass r takes the r-th state
+  /// of every run, so each batch samples the whole segment. States are tested, and counted, in
+  /// this order up to the first invalid one, as one at a time would.
+  bool rake_valid(Context& c, const double* a, const double* b, double resolution) const {
     constexpr int kMaxWidth = 64;
-    int ks[kMaxWidth];
-    if (width == 1) {  // bisection order: odd multiples of each stride, coarse to fine
-      int stride = 1;
-      while (stride * 2 < n) stride *= 2;
-      int tested = 0;
-      for (; stride >= 1; stride /= 2)
-        for (int k = stride; k < n; k += 2 * stride) {
-          ks[0] = k;
-          if (!batch_valid(c, a, b, n, ks, 1)) return false;
-          if (++tested % kStopPollStates == 0 && stop_requested()) return false;
-        }
-      return true;
-    }
-    // Rake order: the n - 1 interior states split into `width` runs of `run` states; batch r
-    // tests the r-th state of every run, so each batch samples the whole segment.
+    const int n = steps(a, b, resolution);
+    const int lanes = width < kMaxWidth ? width : kMaxWidth;  // >= 2
     const int interior = n - 1;
-    const int lanes = width < kMaxWidth ? width : kMaxWidth;
-    const int run = (interior + lanes - 1) / lanes;
+    const int run = interior > 0 ? (interior + lanes - 1) / lanes : 0;
+    int ks[kMaxWidth];
+    int count = 0, batches = 0;
+    ks[count++] = 0;
+    ks[count++] = n;
     for (int r = 0; r < run; ++r) {
       // Within a run, middle first, then the rest: offsets r' = (r + run/2) mod run.
       const int offset = (r + run / 2) % run;
-      int count = 0;
       for (int lane = 0; lane < lanes; ++lane) {
         const int k = 1 + lane * run + offset;
-        if (k < n) ks[count++] = k;
+        if (k >= n) continue;
+        ks[count++] = k;
+        if (count < lanes) continue;
+        if (!batch_valid(c, a, b, n, ks, count)) return false;
+        count = 0;
+        if (++batches % kStopPollStates == 0 && stop_requested()) return false;
       }
-      if (count > 0 && !batch_valid(c, a, b, n, ks, count)) return false;
-      if ((r + 1) % kStopPollStates == 0 && stop_requested()) return false;
     }
-    return true;
+    return count == 0 || batch_valid(c, a, b, n, ks, count);
   }
 };
 

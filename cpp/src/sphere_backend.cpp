@@ -222,8 +222,9 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
 struct SphereScratch : BackendScratch {
   spheres::Posed posed;
   std::vector<Eigen::Isometry3d> frames;
-  std::vector<double> raw_frames;  ///< links x 12, as spheres::link_frames writes them
   int frames_of = -1;  ///< the state `frames` and `bounds` hold, -1: none
+  /// Per link, for the state frames_of: `frames` holds its frame.
+  std::vector<unsigned char> frame_set;
   std::vector<PrimitiveBound> bounds;                          ///< per robot primitive
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> parts;  ///< per robot primitive
   /// Per primitive, for the state frames_of: bit 0 `bounds`, bit 1 `parts` posed.
@@ -259,7 +260,7 @@ class SphereBackend final : public CollisionBackend {
     auto scratch = std::make_unique<SphereScratch>();
     scratch->posed.resize(model_, obstacles_);
     scratch->frames.resize(model_.links);
-    scratch->raw_frames.resize(12 * static_cast<std::size_t>(model_.links));
+    scratch->frame_set.assign(model_.links, 0);
     for (const auto& prim : robot_.impl().primitives)
       scratch->parts.push_back(std::make_unique<fcl::CollisionObjectd>(prim.geometry));
     scratch->bounds.resize(scratch->parts.size());
@@ -308,27 +309,34 @@ class SphereBackend final : public CollisionBackend {
     }
   };
 
-  /// Link frames of state i (as the kernels' kinematics posed them, which agrees with
-  /// Robot::link_frames to rounding; the primitives' bounds and FCL objects are then posed on
-  /// first use).
+  /// Makes state i the one whose link frames, primitive bounds and FCL objects are posed (on
+  /// first use, from the frames the kernels' kinematics computed, which agree with
+  /// Robot::link_frames to rounding).
   void pose_state(SphereScratch& c, int i) const {
     if (c.frames_of == i) return;
-    spheres::link_frames(model_, c.posed, i, c.raw_frames.data());
-    for (int l = 0; l < model_.links; ++l) {
-      const double* f = &c.raw_frames[12 * static_cast<std::size_t>(l)];
+    std::fill(c.frame_set.begin(), c.frame_set.end(), 0);
+    std::fill(c.posed_flags.begin(), c.posed_flags.end(), 0);
+    c.frames_of = i;
+  }
+
+  /// Link l's frame in the state pose_state() last took.
+  const Eigen::Isometry3d& frame(SphereScratch& c, int l) const {
+    if (!c.frame_set[l]) {
+      double f[12];
+      spheres::link_frame(c.posed, c.frames_of, l, f);
       Eigen::Matrix3d r;
       r << f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8];
       c.frames[l].linear() = r;
       c.frames[l].translation() = Eigen::Vector3d(f[9], f[10], f[11]);
+      c.frame_set[l] = 1;
     }
-    std::fill(c.posed_flags.begin(), c.posed_flags.end(), 0);
-    c.frames_of = i;
+    return c.frames[l];
   }
 
   /// Primitive p's bound, posed for the state pose_state() last took.
   const PrimitiveBound& bound(SphereScratch& c, int p) const {
     if (!(c.posed_flags[p] & 1)) {
-      c.bounds[p] = transformed(part_bounds_[p], c.frames[robot_.impl().primitives[p].link]);
+      c.bounds[p] = transformed(part_bounds_[p], frame(c, robot_.impl().primitives[p].link));
       c.posed_flags[p] |= 1;
     }
     return c.bounds[p];
@@ -338,7 +346,7 @@ class SphereBackend final : public CollisionBackend {
   const fcl::CollisionObjectd& part(SphereScratch& c, int p) const {
     if (!(c.posed_flags[p] & 2)) {
       const auto& prim = robot_.impl().primitives[p];
-      const Eigen::Isometry3d pose = c.frames[prim.link] * prim.origin;
+      const Eigen::Isometry3d pose = frame(c, prim.link) * prim.origin;
       c.parts[p]->setTransform(pose.linear(), pose.translation());
       c.parts[p]->computeAABB();
       c.posed_flags[p] |= 2;

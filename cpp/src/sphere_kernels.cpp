@@ -283,9 +283,8 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
     pose_lanes<kBatch>(m, states, count, out);
 }
 
-void link_frames(const Model& m, const Posed& p, int i, double* frames) {
-  for (int l = 0; l < m.links; ++l)
-    for (int e = 0; e < 12; ++e) frames[12 * l + e] = p.frames[(12 * l + e) * kBatch + i];
+void link_frame(const Posed& p, int i, int l, double* frame) {
+  for (int e = 0; e < 12; ++e) frame[e] = p.frames[(12 * l + e) * kBatch + i];
 }
 
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm) {

@@ -91,9 +91,9 @@ struct Confirm {
 
 /// Poses `count` (1..kBatch) states, row-major, dof each. Allocation-free.
 void pose(const Model& m, const double* states, int count, Posed& out);
-/// The world frame of every link of posed state i: 12 doubles per link, the rotation row-major
-/// then the translation, as pose() computed them.
-void link_frames(const Model& m, const Posed& p, int i, double* frames);
+/// The world frame of link l in posed state i, as pose() computed it: 12 doubles, the rotation
+/// row-major then the translation.
+void link_frame(const Posed& p, int i, int l, double* frame);
 /// Whether posed state i touches no obstacle: each link's bound first, then its spheres.
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm);
 /// Whether posed state i has no touching sphere pair on the checked link pairs.
