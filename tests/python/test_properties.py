@@ -13,6 +13,7 @@ derandomized so CI sees the same examples every run.
 
 from __future__ import annotations
 
+import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -231,28 +232,35 @@ def test_checker_from_8_threads_equals_one_thread(world):
     assert added >= THREADS * (len(qs) + 400)
 
 
-def _longest_stall(call) -> float:
-    """Runs `call` in a thread while this thread keeps waking up; returns the longest time this
-    thread could not run during the call, as a share of the call's wall time: near 1 if the call
-    held the GIL throughout, small if it released it (then only the scheduler delays this
-    thread, by milliseconds even on a loaded machine, and Python code in the call hands the GIL
-    over every switch interval)."""
+def _longest_stall(call, seconds: float = 0.3) -> float:
+    """Runs `call` over and over for `seconds` in a thread while this thread keeps waking up;
+    returns the longest time this thread could not run, as a share of that time. The switch
+    interval is raised meanwhile, so the calling thread hands the GIL over only where its C++
+    work releases it: near 1 if the calls hold it, small if they release it (then only the
+    scheduler delays this thread, by milliseconds even on a loaded machine), however short
+    each call is."""
     stamps: list[float] = []
     window: list[float] = []
     done = threading.Event()
 
     def worker():
         window.append(time.perf_counter())
-        call()
+        while time.perf_counter() - window[0] < seconds:
+            call()
         window.append(time.perf_counter())
         done.set()
 
-    thread = threading.Thread(target=worker)
-    thread.start()
-    while not done.is_set():
-        stamps.append(time.perf_counter())
-        time.sleep(0.0005)
-    thread.join()
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(10.0)
+    try:
+        thread = threading.Thread(target=worker)
+        thread.start()
+        while not done.is_set():
+            stamps.append(time.perf_counter())
+            time.sleep(0.0005)
+        thread.join()
+    finally:
+        sys.setswitchinterval(interval)
     t0, t1 = window
     moments = [t0] + [t for t in stamps if t0 < t < t1] + [t1]
     return max(b - a for a, b in zip(moments, moments[1:])) / (t1 - t0)
