@@ -3,7 +3,8 @@ in a table): each network, built from its shipped config, trains on one fixed ba
 synthetic samples (random UR5e states and goals, the next waypoint a 0.3 rad capped step
 towards the goal, random boxes) with Adam; a network that cannot drive this loss down cannot
 learn the real data either. Each kind runs with its config's dropout and with dropout 0
-(and MPNet also with SPEC's no-dropout last hidden layer and with dropout 0.1). Also, per
+(and MPNet also as shipped before, with dropout after its last hidden layer, with dropout 0.1
+and at half width). Also, per
 kind at initialisation (dropout off): how much the output changes when the angles (and goals)
 of joints 0 and 1 are swapped, against how much it changes between unrelated inputs; a network
 whose output ignores which joint holds which angle cannot predict per-joint steps. Writes JSON.
@@ -56,14 +57,10 @@ def model_config(name, **overrides):
     return ModelConfig(**{**values, **overrides})
 
 
-def run(robot, data, config, steps, lr, drop_last_dropout=False):
+def run(robot, data, config, steps, lr):
     torch.manual_seed(0)
     q, goal, boxes, target = data
     model = build_model(config, robot.dof, boxes.shape[1])
-    if drop_last_dropout:  # MPNet's net: ..., Linear, PReLU, Dropout, Linear -> no last Dropout
-        layers = list(model.net)
-        assert isinstance(layers[-2], nn.Dropout)
-        model.net = nn.Sequential(*(layers[:-2] + layers[-1:]))
     args = inputs(robot, q, goal, boxes, config.feature_kind)
     target = tensor(target)
     optimiser = torch.optim.Adam(model.parameters(), lr=lr)
@@ -112,22 +109,25 @@ def main():
     torch.set_num_threads(1)
     robot = simpnet.Robot.ur5e()
     data = batch(robot, args.batch, 7, seed=0)
+    spec = {"mpnet_width_multiplier": 1.0, "mpnet_last_dropout": False}  # SPEC section 4's PNet
     cases = [
-        ("simpnet", "simpnet-complex", {}, False),
-        ("simpnet, dropout 0", "simpnet-complex", {"dropout": 0.0}, False),
-        ("mpnet", "mpnet-complex", {}, False),
-        ("mpnet, dropout 0", "mpnet-complex", {"dropout": 0.0}, False),
-        ("mpnet, no dropout on the last hidden layer (SPEC)", "mpnet-complex", {}, True),
-        ("mpnet, dropout 0.1, none on the last hidden layer", "mpnet-complex", {"dropout": 0.1}, True),
-        ("kg-planner", "kg-planner-complex", {}, False),
-        ("kg-planner, dropout 0", "kg-planner-complex", {"dropout": 0.0}, False),
+        ("simpnet", "simpnet-complex", {}),
+        ("simpnet, dropout 0", "simpnet-complex", {"dropout": 0.0}),
+        ("mpnet (SPEC: full widths, no dropout on the last hidden layer)", "mpnet-complex", spec),
+        ("mpnet, dropout after every hidden layer, half widths (shipped before)", "mpnet-complex",
+         {"mpnet_width_multiplier": 0.5, "mpnet_last_dropout": True}),
+        ("mpnet, dropout 0", "mpnet-complex", {**spec, "dropout": 0.0}),
+        ("mpnet, dropout 0.1, none on the last hidden layer", "mpnet-complex", {**spec, "dropout": 0.1}),
+        ("mpnet at half widths (SPEC otherwise)", "mpnet-complex", {**spec, "mpnet_width_multiplier": 0.5}),
+        ("kg-planner", "kg-planner-complex", {}),
+        ("kg-planner, dropout 0", "kg-planner-complex", {"dropout": 0.0}),
     ]
     results = {"steps": args.steps, "batch": args.batch, "lr": args.lr, "load_average": os.getloadavg(),
                "runs": {}}
-    for label, config_name, overrides, drop_last in cases:
+    for label, config_name, overrides in cases:
         if args.only not in label:
             continue
-        r = run(robot, data, model_config(config_name, **overrides), args.steps, args.lr, drop_last)
+        r = run(robot, data, model_config(config_name, **overrides), args.steps, args.lr)
         results["runs"][label] = r
         print(f"{label:55s} first {r['first_loss']:.4f} train {r['last_train_loss']:.4f} "
               f"eval {r['eval_loss_no_dropout']:.4f} ({r['seconds']} s)", flush=True)

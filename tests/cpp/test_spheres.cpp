@@ -254,6 +254,34 @@ TEST(SphereBackend, CountersMatchTheStatesOfAFreeMotion) {
   EXPECT_EQ(c.counters().state_checks, 0u);
 }
 
+TEST(SphereBackend, MotionsTestTheirEndsFirstLikeTheExactBackend) {
+  // The spheres backend poses a motion's ends in one batch with its interior; it still tests
+  // and counts them first, as the FCL backend does one state at a time.
+  std::mt19937 rng(5);
+  const Scene scene = bench::complex_workspace();
+  const CollisionChecker fast(ur5e(), scene, "spheres"), exact(ur5e(), scene, "fcl");
+  Config free_state, colliding;
+  bool have_free = false, have_colliding = false;
+  while (!have_free || !have_colliding) {
+    const Config q = random_config(rng, ur5e());
+    if (exact.is_valid(q)) free_state = q, have_free = true;
+    else colliding = q, have_colliding = true;
+  }
+  Config out_of_bounds = free_state;
+  out_of_bounds[0] = 100;
+  struct Case {
+    Config a, b;
+    std::uint64_t states;  // counted: the ends up to the first invalid one
+  };
+  for (const Case& k : {Case{colliding, free_state, 1}, Case{free_state, colliding, 2},
+                        Case{out_of_bounds, free_state, 1}, Case{free_state, out_of_bounds, 2}})
+    for (const CollisionChecker* c : {&fast, &exact}) {
+      const_cast<CollisionChecker*>(c)->reset_counters();
+      EXPECT_FALSE(c->check_motion(k.a, k.b, 0.01)) << c->backend();
+      EXPECT_EQ(c->counters().state_checks, k.states) << c->backend();
+    }
+}
+
 TEST(SphereBackend, BatchAgreesWithSingleStates) {
   std::mt19937 rng(31);
   const CollisionChecker c(ur5e(), bench::complex_workspace(), "spheres");

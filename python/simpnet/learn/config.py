@@ -63,8 +63,12 @@ class ModelConfig:
     head_hidden: tuple[int, ...] = (64,)
     dropout: float = 0.5
     #: MPNet: hidden widths = round(MPNET_WIDTHS * multiplier). 1.0 is the original network
-    #: (about 4.4 M parameters, 18 MB in float32); the default 0.5 (1.37 M) gives a 5.5 MB file.
-    mpnet_width_multiplier: float = 0.5
+    #: (SPEC section 4: about 4.4 M parameters, 18 MB in float32); 0.5 (1.37 M, 5.5 MB) is what
+    #: the models shipped before the fair-baseline fix used.
+    mpnet_width_multiplier: float = 1.0
+    #: MPNet: Dropout after the last hidden layer too. False is the original PNet (SPEC section 4);
+    #: True only rebuilds the networks shipped before that fix.
+    mpnet_last_dropout: bool = False
     #: KG-Planner: GCN layers and their width.
     kg_layers: int = 10
     kg_width: int = 64

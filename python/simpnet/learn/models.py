@@ -26,12 +26,17 @@ from simpnet.planners import REGISTRY
 from simpnet.learn.features import feature_count
 
 
-def mlp(d_in: int, hidden: tuple[int, ...] | list[int], d_out: int, dropout: float) -> nn.Sequential:
-    """Linear layers d_in -> hidden... -> d_out; PReLU then Dropout after each hidden layer."""
+def mlp(d_in: int, hidden: tuple[int, ...] | list[int], d_out: int, dropout: float,
+        last_dropout: bool = True) -> nn.Sequential:
+    """Linear layers d_in -> hidden... -> d_out; PReLU then Dropout after each hidden layer (the
+    last hidden layer without Dropout when ``last_dropout`` is false: then a Linear follows its
+    PReLU directly in the Sequential, which is how the native engine reads it)."""
     layers: list[nn.Module] = []
     width = d_in
-    for h in hidden:
-        layers += [nn.Linear(width, h), nn.PReLU(), nn.Dropout(dropout)]
+    for k, h in enumerate(hidden):
+        layers += [nn.Linear(width, h), nn.PReLU()]
+        if last_dropout or k + 1 < len(hidden):
+            layers.append(nn.Dropout(dropout))
         width = h
     layers.append(nn.Linear(width, d_out))
     return nn.Sequential(*layers)
@@ -195,12 +200,15 @@ class SIMPNet(SamplerBase):
 
 
 class MPNet(SamplerBase):
-    """MPNet: a deep PReLU + dropout MLP on [concat workspace encoding, sin/cos q, sin/cos q_target]."""
+    """MPNet: a deep PReLU + dropout MLP on [concat workspace encoding, sin/cos q, sin/cos q_target].
+    As the MPNet authors' PNet, its last hidden layer carries no dropout (SPEC section 4), unless
+    ``config.mpnet_last_dropout`` (the networks shipped before that fix)."""
 
     def __init__(self, config: ModelConfig, dof: int, max_obstacles: int):
         super().__init__(dof, 0, max_obstacles)
         self.encoder = ConcatObstacleEncoder(max_obstacles, dof, config.d_node, config.concat_hidden, config.dropout)
-        self.net = mlp(dof * config.d_node + 4 * dof, config.mpnet_widths, 2 * dof, config.dropout)
+        self.net = mlp(dof * config.d_node + 4 * dof, config.mpnet_widths, 2 * dof, config.dropout,
+                       last_dropout=config.mpnet_last_dropout)
 
     def sincos(self, node_features: Tensor, q: Tensor, q_target: Tensor, obstacles: Tensor,
                obstacle_mask: Tensor) -> Tensor:
