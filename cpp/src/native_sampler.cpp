@@ -170,6 +170,7 @@ struct Dense {
   RowMatrixF weight_t;
   Eigen::VectorXf bias;
   Eigen::VectorXf alpha;  // PReLU slopes (1 or out) of a hidden layer; empty for the last
+  bool dropout = false;   // a hidden layer followed by Dropout
 
   static Dense take(TensorSet& t, const std::string& prefix, int in = -1) {
     Dense d;
@@ -187,13 +188,14 @@ struct Dense {
 };
 
 // models.mlp: Linear, then PReLU and Dropout after every hidden layer (Sequential indices 3k,
-// 3k+1, 3k+2), a last Linear.
+// 3k+1, 3k+2), a last Linear. A hidden layer without Dropout (MPNet's last, as the original
+// PNet) shows as its PReLU followed directly by the next Linear.
 struct Mlp {
   std::vector<Dense> layers;
 
   static Mlp take(TensorSet& t, const std::string& prefix, int in, int out) {
     Mlp m;
-    for (int k = 0;; k += 3) {
+    for (int k = 0;;) {
       Dense d = Dense::take(t, prefix + "." + std::to_string(k), m.layers.empty() ? in : m.layers.back().out);
       const std::string prelu = prefix + "." + std::to_string(k + 1) + ".weight";
       const bool hidden = t.has(prelu);
@@ -203,10 +205,12 @@ struct Mlp {
           t.fail("tensor '" + prelu + "' has " + std::to_string(a.shape[0]) + " slopes, expected 1 or " +
                  std::to_string(d.out));
         d.alpha = Eigen::Map<const Eigen::VectorXf>(a.data.data(), a.shape[0]);
+        d.dropout = !t.has(prefix + "." + std::to_string(k + 2) + ".weight");
       }
       m.layers.push_back(std::move(d));
       if (!hidden) break;
       if (m.layers.size() > 64) t.fail("'" + prefix + "': more than 64 layers");
+      k += m.layers.back().dropout ? 3 : 2;
     }
     if (out >= 0 && m.layers.back().out != out)
       t.fail("'" + prefix + "' outputs " + std::to_string(m.layers.back().out) + " values, expected " +
@@ -240,7 +244,8 @@ struct Mlp {
     }
   }
   static void activate(const Dense& d, int rows, float* v, int ld, const Dropout& dropout) {
-    native::activate(rows, d.out, v, ld, d.alpha.data(), static_cast<int>(d.alpha.size()), dropout.rng, dropout.keep);
+    native::activate(rows, d.out, v, ld, d.alpha.data(), static_cast<int>(d.alpha.size()),
+                     d.dropout ? dropout.rng : nullptr, dropout.keep);
   }
 };
 
