@@ -133,4 +133,48 @@ py::array_t<double> to_numpy(const RowMatrix& m) {
   return out;
 }
 
+std::map<std::string, std::string> to_package_dirs(const py::object& package_dirs) {
+  std::map<std::string, std::string> out;
+  if (package_dirs.is_none()) return out;
+  if (!py::isinstance<py::dict>(package_dirs) &&
+      !py::isinstance(package_dirs, py::module_::import("collections.abc").attr("Mapping")))
+    throw std::invalid_argument("package_dirs: expected a mapping {package name: folder}, got " +
+                                type_name(package_dirs));
+  const py::object fspath = py::module_::import("os").attr("fspath");
+  for (const auto& item : package_dirs.attr("items")()) {
+    const auto pair = item.cast<py::tuple>();
+    if (!py::isinstance<py::str>(pair[0]))
+      throw std::invalid_argument("package_dirs: expected str package names, got " +
+                                  type_name(pair[0]));
+    if (!py::isinstance<py::str>(pair[1]) && !py::hasattr(pair[1], "__fspath__"))
+      throw std::invalid_argument("package_dirs: package '" + pair[0].cast<std::string>() +
+                                  "': expected a folder path, got " + type_name(pair[1]));
+    out[pair[0].cast<std::string>()] = py::str(fspath(pair[1])).cast<std::string>();
+  }
+  return out;
+}
+
+Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> to_index_matrix(
+    const py::handle& obj, int cols, const char* name) {
+  if (obj.is_none()) throw py::value_error(std::string(name) + ": expected an array of integers, got None");
+  py::array raw;
+  try {
+    raw = py::module_::import("numpy").attr("asarray")(obj);
+  } catch (py::error_already_set&) {
+    throw py::value_error(std::string(name) + ": expected an array of integers");
+  }
+  if (raw.ndim() != 2 || raw.shape(1) != cols)
+    throw py::value_error(std::string(name) + ": expected shape (M, " + std::to_string(cols) + "), got " +
+                          shape_of(raw));
+  const char kind = raw.dtype().kind();
+  if (raw.size() > 0 && kind != 'i' && kind != 'u')
+    throw py::value_error(std::string(name) + ": expected integers, got dtype " + std::string(py::str(raw.dtype())));
+  if (kind == 'u' && raw.size() > 0 &&
+      raw.attr("max")().cast<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX))
+    throw py::value_error(std::string(name) + ": an index is beyond int64 range");
+  const auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
+  using Indices = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  return Eigen::Map<const Indices>(a.data(), a.shape(0), a.shape(1));
+}
+
 }  // namespace simpnet::bindings

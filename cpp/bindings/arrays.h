@@ -3,6 +3,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,6 +47,12 @@ std::string shape_of(const py::array& a);
 std::string type_name(const py::handle& obj);
 /// A str, or None (""): ValueError naming `name` otherwise.
 std::string to_name(const py::handle& obj, const char* name);
+/// An (N, cols) array of integers (int or numpy integer dtype; floats refused, never rounded)
+/// as int64: ValueError naming `name` otherwise. Range checks stay with the C++ function.
+Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> to_index_matrix(
+    const py::handle& obj, int cols, const char* name);
+/// The package_dirs argument: None or a mapping {package name: folder (str or os.PathLike)}.
+std::map<std::string, std::string> to_package_dirs(const py::object& package_dirs);
 /// An (x, y, z, w) quaternion or None (identity).
 Eigen::Quaterniond to_quat_xyzw(const py::handle& obj, const char* name);
 

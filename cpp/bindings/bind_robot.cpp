@@ -50,28 +50,6 @@ py::dict shape_dict(const Shape& s, const char* pose_key) {
   return d;
 }
 
-/// The package_dirs argument: None or a mapping {package name: folder (str or os.PathLike)}.
-PackageDirs to_package_dirs(const py::object& package_dirs) {
-  PackageDirs out;
-  if (package_dirs.is_none()) return out;
-  if (!py::isinstance<py::dict>(package_dirs) &&
-      !py::isinstance(package_dirs, py::module_::import("collections.abc").attr("Mapping")))
-    throw std::invalid_argument("package_dirs: expected a mapping {package name: folder}, got " +
-                                type_name(package_dirs));
-  const py::object fspath = py::module_::import("os").attr("fspath");
-  for (const auto& item : package_dirs.attr("items")()) {
-    const auto pair = item.cast<py::tuple>();
-    if (!py::isinstance<py::str>(pair[0]))
-      throw std::invalid_argument("package_dirs: expected str package names, got " +
-                                  type_name(pair[0]));
-    if (!py::isinstance<py::str>(pair[1]) && !py::hasattr(pair[1], "__fspath__"))
-      throw std::invalid_argument("package_dirs: package '" + pair[0].cast<std::string>() +
-                                  "': expected a folder path, got " + type_name(pair[1]));
-    out[pair[0].cast<std::string>()] = py::str(fspath(pair[1])).cast<std::string>();
-  }
-  return out;
-}
-
 /// The srdf argument: None (""), a path (str or os.PathLike) or SRDF text (a str starting
 /// with '<'); the core tells text from a path.
 std::string to_srdf(const py::object& srdf) {

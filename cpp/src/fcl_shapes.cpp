@@ -16,7 +16,8 @@ std::shared_ptr<fcl::CollisionGeometryd> make_bvh(const TriangleMesh& mesh) {
   if (model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh.vertices.size())) !=
           fcl::BVH_OK ||
       model->addSubModel(mesh.vertices, triangles) != fcl::BVH_OK || model->endModel() != fcl::BVH_OK)
-    throw std::invalid_argument("mesh file '" + mesh.file + "': FCL could not build its BVH");
+    throw std::invalid_argument((mesh.file.empty() ? std::string("a mesh") : "mesh file '" + mesh.file + "'") +
+                                ": FCL could not build its BVH");
   model->computeLocalAABB();
   return model;
 }

@@ -69,6 +69,7 @@ PrimitiveBound local_bound(const fcl::CollisionGeometryd& geometry) {
         c.radius = std::sqrt(half.squaredNorm() - half[k] * half[k]);
         bound.obb.center = centre;
         bound.obb.half = half;
+        bound.is_mesh = true;
       }
       break;
   }
@@ -125,7 +126,8 @@ bool capsule_may_touch_box(const Capsule& c, const Obb& box) {
 }
 
 bool certainly_touch(const PrimitiveBound& x, const PrimitiveBound& y) {
-  if (!std::isfinite(x.capsule.radius)) return false;  // unknown shape: no segment inside it
+  // An unknown shape or a mesh: no segment known to lie inside it.
+  if (!std::isfinite(x.capsule.radius) || x.is_mesh) return false;
   // The segment test is conservative towards "hit" only through its 1e-12 guard, far below
   // the margin the box was shrunk by.
   if (y.is_box) return finite(y.obb) && segment_may_hit_box(x.capsule.a, x.capsule.b, y.obb, -kFilterMargin);

@@ -37,6 +37,9 @@ struct PrimitiveBound {
   Obb obb;
   bool is_box = false;
   bool is_sphere = false;
+  /// A mesh: the capsule's segment need not lie inside it (an L's bounding-box mid-line runs
+  /// through empty space), so it never makes a contact certain.
+  bool is_mesh = false;
 };
 
 /// The bound of an FCL primitive in its own frame (box, cylinder and sphere known; a mesh gets

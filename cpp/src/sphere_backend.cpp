@@ -2,7 +2,8 @@
 // collision spheres, sphere_model.h) and a Scene, with the rounding margins that keep float32
 // conservative, and serves CollisionChecker through the CollisionBackend interface. Its
 // verdicts are FCL's: a sphere contact counts only when an inner sphere makes it certain or FCL
-// confirms it on the exact primitives.
+// confirms it on the exact primitives. A mesh obstacle is screened as its bounding box, and each
+// contact with it is confirmed against its triangles (FCL BVH).
 #include <algorithm>
 #include <cmath>
 
@@ -156,10 +157,23 @@ void pad(const std::vector<std::vector<float>*>& fields, const std::vector<float
     for (std::size_t f = 0; f < fields.size(); ++f) fields[f]->push_back(fill[f]);
 }
 
+/// The box that holds mesh obstacle `ob`'s triangles: its mesh-frame bounds, posed. Centre
+/// (world frame) and half extents; the orientation is the obstacle's.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> mesh_box(const Obstacle& ob) {
+  const auto [lo, hi] = mesh_bounds(*ob.mesh);
+  return {ob.pose() * ((lo + hi) / 2), (hi - lo) / 2};
+}
+
 /// The rounding margin of obstacle `ob` (its sizes grow by it in the kernels' arrays).
 double obstacle_margin(const Obstacle& ob) {
-  const double extent = std::max({ob.size.maxCoeff(), ob.radius, ob.length});
-  return kRelativeMargin * (1 + ob.center.cwiseAbs().maxCoeff() + extent);
+  double extent = std::max({ob.size.maxCoeff(), ob.radius, ob.length});
+  double center = ob.center.cwiseAbs().maxCoeff();
+  if (ob.type == Shape::Type::Mesh) {
+    const auto [box_center, half] = mesh_box(ob);
+    extent = 2 * half.maxCoeff();
+    center = std::max(center, box_center.cwiseAbs().maxCoeff());
+  }
+  return kRelativeMargin * (1 + center + extent);
 }
 
 double max_obstacle_margin(const Scene& scene) {
@@ -176,16 +190,20 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
     const double margin = obstacle_margin(ob);
     const auto f = [](double v) { return static_cast<float>(v); };
     switch (ob.type) {
-      case Shape::Type::Box: {
-        o.bx.push_back(f(ob.center.x())), o.by.push_back(f(ob.center.y())), o.bz.push_back(f(ob.center.z()));
+      case Shape::Type::Box:
+      case Shape::Type::Mesh: {  // a mesh: its bound, a box that is not solid
+        const bool solid = ob.type == Shape::Type::Box;
+        const auto [center, half] = solid ? std::pair{ob.center, Eigen::Vector3d(ob.size / 2)} : mesh_box(ob);
+        o.bx.push_back(f(center.x())), o.by.push_back(f(center.y())), o.bz.push_back(f(center.z()));
         const Eigen::Matrix3d to_box = rotation.transpose();
         std::vector<float>* rows[9] = {&o.r00, &o.r01, &o.r02, &o.r10, &o.r11, &o.r12, &o.r20, &o.r21, &o.r22};
         for (int r = 0; r < 3; ++r)
           for (int c = 0; c < 3; ++c) rows[3 * r + c]->push_back(f(to_box(r, c)));
-        o.hx.push_back(f(ob.size.x() / 2 + margin));
-        o.hy.push_back(f(ob.size.y() / 2 + margin));
-        o.hz.push_back(f(ob.size.z() / 2 + margin));
+        o.hx.push_back(f(half.x() + margin));
+        o.hy.push_back(f(half.y() + margin));
+        o.hz.push_back(f(half.z() + margin));
         o.box_index.push_back(static_cast<int>(index));
+        o.box_solid.push_back(solid);
         break;
       }
       case Shape::Type::Cylinder: {
@@ -202,8 +220,6 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
         o.sr.push_back(f(ob.radius + margin));
         o.sphere_index.push_back(static_cast<int>(index));
         break;
-      case Shape::Type::Mesh:
-        throw std::logic_error("spheres backend: scene obstacles are boxes, cylinders or spheres");
     }
   }
   pad({&o.bx, &o.by, &o.bz, &o.r00, &o.r01, &o.r02, &o.r10, &o.r11, &o.r12, &o.r20, &o.r21, &o.r22,
@@ -213,6 +229,7 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
   pad({&o.sx, &o.sy, &o.sz, &o.sr}, {kFar, kFar, kFar, 0});
   for (auto* index : {&o.box_index, &o.cylinder_index, &o.sphere_index})
     while (index->size() % spheres::kLanes != 0) index->push_back(-1);
+  o.box_solid.resize(o.box_index.size(), 1);
   return o;
 }
 

@@ -179,13 +179,29 @@ inline bool ball_touch(const Obstacles& o, int i, float x, float y, float z, flo
   return dx * dx + dy * dy + dz * dz <= reach * reach;
 }
 
+/// The one place that lists the obstacle types: visit(n, index, solid, touch) for each type with
+/// entries, in the order boxes (mesh bounds among them), cylinders, spheres, until a visit
+/// returns true (then true). touch(k, x, y, z, r): whether the sphere (x, y, z, r) touches
+/// entry k; index: the scene index per entry; solid: per entry, whether an inner sphere's
+/// contact with it is certain (nullptr: every entry).
+template <typename Visit>
+bool any_type(const Obstacles& o, Visit visit) {
+  const auto box = [&o](int k, float x, float y, float z, float r) { return box_touch(o, k, x, y, z, r * r); };
+  const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_touch(o, k, x, y, z, r * r); };
+  const auto ball = [&o](int k, float x, float y, float z, float r) { return ball_touch(o, k, x, y, z, r); };
+  return (o.boxes() && visit(o.boxes(), o.box_index, o.box_solid.data(), box)) ||
+         (o.cylinders() && visit(o.cylinders(), o.cylinder_index, nullptr, cylinder)) ||
+         (o.spheres() && visit(o.spheres(), o.sphere_index, nullptr, ball));
+}
+
 /// Link l's spheres against the obstacles of one type: the bound against all of them in one
 /// vectorised pass (no early exit: a few vector steps), then each sphere against only those the
-/// bound touched; a sphere contact with obstacle k counts once `confirm` (if any) confirms it.
+/// bound touched; a sphere contact with obstacle k counts once an inner sphere makes it certain
+/// (solid entries only) or `confirm` (if any) confirms it.
 template <typename Touch>
 bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vector<int>& hits,
-                  float r_bound, const std::vector<int>& index, const Confirm& confirm,
-                  Touch touch) {
+                  float r_bound, const std::vector<int>& index, const char* solid,
+                  const Confirm& confirm, Touch touch) {
   const int at = l * kBatch + i;
   const float bx = p.lx[at], by = p.ly[at], bz = p.lz[at];
   int any = 0;
@@ -199,7 +215,7 @@ bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vect
     for (int s = m.first[l]; s < m.first[l + 1]; ++s)
       if (touch(k, p.x[s * kBatch + i], p.y[s * kBatch + i], p.z[s * kBatch + i], m.radius[s])) {
         if (!confirm.scene) return true;
-        for (int t = m.inner_first[l]; t < m.inner_first[l + 1]; ++t) {
+        for (int t = m.inner_first[l]; (!solid || solid[k]) && t < m.inner_first[l + 1]; ++t) {
           const Point c = inner_centre(m, p, i, l, t);
           if (touch(k, c.x, c.y, c.z, m.inner_radius[t])) return true;  // certain
         }
@@ -289,17 +305,13 @@ void link_frame(const Posed& p, int i, int l, double* frame) {
 
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm) {
   if (m.static_scene_hit) return false;
-  const auto box = [&o](int k, float x, float y, float z, float r) { return box_touch(o, k, x, y, z, r * r); };
-  const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_touch(o, k, x, y, z, r * r); };
-  const auto ball = [&o](int k, float x, float y, float z, float r) { return ball_touch(o, k, x, y, z, r); };
   for (int l = 0; l < m.links; ++l) {
     if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
     const float rb = m.bound_radius[l];
-    if ((o.boxes() && link_touches(m, p, i, l, o.boxes(), p.hits, rb, o.box_index, confirm, box)) ||
-        (o.cylinders() &&
-         link_touches(m, p, i, l, o.cylinders(), p.hits, rb, o.cylinder_index, confirm, cylinder)) ||
-        (o.spheres() && link_touches(m, p, i, l, o.spheres(), p.hits, rb, o.sphere_index, confirm, ball)))
-      return false;
+    const auto touches = [&](int n, const std::vector<int>& index, const char* solid, auto touch) {
+      return link_touches(m, p, i, l, n, p.hits, rb, index, solid, confirm, touch);
+    };
+    if (any_type(o, touches)) return false;
   }
   return true;
 }
@@ -340,15 +352,14 @@ unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count,
   const unsigned all = (1u << count) - 1;  // count <= kBatch < 32
   *invalid = 0;
   if (m.static_scene_hit) return *invalid = all;
-  const auto box = [&o](int k, float x, float y, float z, float r) { return box_touch(o, k, x, y, z, r * r); };
-  const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_touch(o, k, x, y, z, r * r); };
-  const auto ball = [&o](int k, float x, float y, float z, float r) { return ball_touch(o, k, x, y, z, r); };
   unsigned bad = 0;
   for (int l = 0; l < m.links && bad != all; ++l) {
     if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
-    bad |= link_lanes(m, p, l, o.boxes(), o.box_index, all & ~bad, box);
-    bad |= link_lanes(m, p, l, o.cylinders(), o.cylinder_index, all & ~bad, cylinder);
-    bad |= link_lanes(m, p, l, o.spheres(), o.sphere_index, all & ~bad, ball);
+    // A conservative screen: a mesh's bound counts as the box it is (suspects are decided exactly).
+    any_type(o, [&](int n, const std::vector<int>& index, const char* /*solid*/, auto touch) {
+      bad |= link_lanes(m, p, l, n, index, all & ~bad, touch);
+      return bad == all;
+    });
   }
   for (std::size_t pair = 0; pair < m.pair_a.size() && bad != all; ++pair) {
     const int a = m.pair_a[pair], b = m.pair_b[pair];

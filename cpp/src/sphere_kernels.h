@@ -51,10 +51,15 @@ struct Model {
 };
 
 /// Obstacles by type, one float array per field, each padded to a multiple of kLanes; sizes
-/// already grown by their rounding margin.
+/// already grown by their rounding margin. A mesh obstacle is screened as its bounding box
+/// (oriented, in the mesh frame) among the boxes, marked not solid: a sphere inside that box
+/// may miss every triangle, so each of its contacts goes to the exact confirmation.
 struct Obstacles {
   // boxes: centre, world->box rotation rows, half extents
   std::vector<float> bx, by, bz, r00, r01, r02, r10, r11, r12, r20, r21, r22, hx, hy, hz;
+  /// Per box entry: 1 a box (an inner sphere touching it makes a contact certain), 0 a mesh's
+  /// bound (never certain). Padding: 1.
+  std::vector<char> box_solid;
   // cylinders: centre, unit axis, half length, radius
   std::vector<float> cx, cy, cz, ax, ay, az, chl, cr;
   // spheres: centre, radius

@@ -60,7 +60,9 @@ struct NeuralPlannerOptions {
   /// and the fallback's seed. Unset: a random seed.
   std::optional<unsigned> seed;
   /// Boxes the sampler sees, rows [cx, cy, cz, L, W, H]. Unset: every box of the checker's
-  /// scene (Scene::boxes()). Collision checking always uses the whole scene.
+  /// scene (Scene::boxes()); a scene with a mesh obstacle then throws std::invalid_argument
+  /// naming `obstacles` (the networks read boxes: say what they should see, e.g. the mesh's
+  /// bounding box). Collision checking always uses the whole scene.
   std::optional<RowMatrix> obstacles;
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // One collision shape (box, cylinder, sphere or triangle mesh) posed in a parent frame: a robot
-// link's collision shapes (in the link frame) and a scene's obstacles (in the world frame, boxes,
-// cylinders and spheres only) are both this.
+// link's collision shapes (in the link frame) and a scene's obstacles (in the world frame) are both
+// this.
 #include <memory>
 
 #include "simpnet/mesh.h"
