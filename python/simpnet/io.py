@@ -6,13 +6,18 @@ problem sets) write it: one mapping per message, field names as in the ``.msg`` 
 Scenes (``load_moveit_scene``): ``world.collision_objects``, each with ``primitives`` of type
 BOX (1), SPHERE (2) or CYLINDER (3) (the number or the name), ``dimensions`` as
 ``shape_msgs/SolidPrimitive`` defines them (BOX_X, BOX_Y, BOX_Z; SPHERE_RADIUS;
-CYLINDER_HEIGHT, CYLINDER_RADIUS, axis = local z), ``primitive_poses`` composed with the
-object's ``pose`` (the field MoveIt 1.1+ and MoveIt 2 have; absent = identity). An all-zero
-quaternion is the identity, as MoveIt reads it. Frames: only the planning frame is supported
-(``header.frame_id`` empty, ``world``, ``/world``, or the ``planning_frame`` argument);
-anything else is a ValueError naming the object. Not supported, and refused rather than
-dropped: meshes, planes, cones and prisms, octomaps, objects attached to the robot, and the
-REMOVE / MOVE operations. A key the message does not define is a ValueError naming it; the
+CYLINDER_HEIGHT, CYLINDER_RADIUS, axis = local z), and ``meshes`` as ``shape_msgs/Mesh``
+defines them (``vertices``: geometry_msgs/Point ``{x, y, z}``, or ``[x, y, z]``;
+``triangles``: ``{vertex_indices: [i, j, k]}``), each becoming a mesh obstacle that collides
+with its triangles. ``primitive_poses`` and ``mesh_poses`` (one per shape) are composed with
+the object's ``pose`` (the field MoveIt 1.1+ and MoveIt 2 have; absent = identity). An
+all-zero quaternion is the identity, as MoveIt reads it. Frames: only the planning frame is
+supported (``header.frame_id`` empty, ``world``, ``/world``, or the ``planning_frame``
+argument); anything else is a ValueError naming the object. A malformed mesh (an index out of
+range, a triangle without 3 indices, a vertex without 3 coordinates, no triangles, a pose
+count that differs from the mesh count) is a ValueError naming the object and the field. Not
+supported, and refused rather than dropped: planes, cones and prisms, octomaps, objects
+attached to the robot, and the REMOVE / MOVE operations. A key the message does not define is a ValueError naming it; the
 fields it defines that say nothing about obstacles (robot_state's joint values, colours,
 allowed collision matrix, padding, ...) are ignored.
 
@@ -45,6 +50,8 @@ _FIELDS = {
                         "mesh_poses", "planes", "plane_poses", "subframe_names", "subframe_poses",
                         "operation"},
     "SolidPrimitive": {"type", "dimensions", "polygon"},
+    "Mesh": {"triangles", "vertices"},
+    "MeshTriangle": {"vertex_indices"},
     "Pose": {"position", "orientation"},
     "Point": {"x", "y", "z"},
     "Quaternion": {"x", "y", "z", "w"},
@@ -169,17 +176,21 @@ def _add_object(scene: _core.Scene, obj: Any, where: str, frames: set[str]) -> N
     if op not in ("ADD", "APPEND"):
         raise ValueError(f"{where}: operation {operation!r} ({op}) is not supported; expected ADD "
                          "(0) or APPEND (2) in a scene file")
-    for field in ("meshes", "planes"):
-        if _list(msg.get(field), f"{where}.{field}"):
-            raise ValueError(f"{where}: has {field}, which are not supported yet (only BOX, SPHERE "
-                             "and CYLINDER primitives)")
-    primitives = _list(msg.get("primitives"), f"{where}.primitives")
-    poses = _list(msg.get("primitive_poses"), f"{where}.primitive_poses")
-    if len(poses) != len(primitives):
-        raise ValueError(f"{where}: {len(primitives)} primitives but {len(poses)} primitive_poses; "
-                         "expected one pose per primitive")
+    if _list(msg.get("planes"), f"{where}.planes"):
+        raise ValueError(f"{where}: has planes, which are not supported (only BOX, SPHERE and "
+                         "CYLINDER primitives and meshes)")
+    shapes = {}
+    for field, poses_field in (("primitives", "primitive_poses"), ("meshes", "mesh_poses")):
+        items = _list(msg.get(field), f"{where}.{field}")
+        poses = _list(msg.get(poses_field), f"{where}.{poses_field}")
+        if len(poses) != len(items):
+            raise ValueError(f"{where}: {len(items)} {field} but {len(poses)} {poses_field}; "
+                             f"expected one pose per {field[:-1]}")
+        shapes[field] = list(zip(items, poses))
     object_p, object_r = _pose(msg.get("pose"), f"{where}.pose")
-    for k, (prim, pose) in enumerate(zip(primitives, poses)):
+    primitives = shapes["primitives"]
+    n_shapes = len(primitives) + len(shapes["meshes"])
+    for k, (prim, pose) in enumerate(primitives):
         at = f"{where}.primitives[{k}]"
         pm = _message(prim, "SolidPrimitive", at)
         kind = _primitive_type(pm.get("type"), f"{at}.type")
@@ -187,7 +198,7 @@ def _add_object(scene: _core.Scene, obj: Any, where: str, frames: set[str]) -> N
         p, r = _pose(pose, f"{where}.primitive_poses[{k}]")
         center = object_p + object_r @ p
         rotation = object_r @ r
-        part = name if len(primitives) == 1 else f"{name}/{k}"
+        part = name if n_shapes == 1 else f"{name}/{k}"
         expected = {"BOX": 3, "SPHERE": 1, "CYLINDER": 2}.get(kind)
         if expected is None:
             raise ValueError(f"{at}: {kind} primitives are not supported (only BOX, SPHERE, CYLINDER)")
@@ -199,13 +210,53 @@ def _add_object(scene: _core.Scene, obj: Any, where: str, frames: set[str]) -> N
             scene.add_sphere(center, dims[0], part)
         else:  # CYLINDER_HEIGHT = 0, CYLINDER_RADIUS = 1
             scene.add_cylinder(center, dims[1], dims[0], _quat_xyzw(rotation), part)
+    for k, (mesh, pose) in enumerate(shapes["meshes"]):
+        p, r = _pose(pose, f"{where}.mesh_poses[{k}]")
+        vertices, triangles = _mesh(mesh, f"{where}.meshes[{k}]")
+        part = name if n_shapes == 1 else f"{name}/{len(primitives) + k}"
+        try:
+            scene.add_mesh(vertices, triangles, object_p + object_r @ p, _quat_xyzw(object_r @ r), part)
+        except ValueError as err:
+            raise ValueError(f"{where}.meshes[{k}]: {err}") from None
+
+
+def _mesh(value: Any, where: str) -> tuple[np.ndarray, np.ndarray]:
+    """(vertices (n, 3), triangles (m, 3)) of a shape_msgs/Mesh, every index checked."""
+    msg = _message(value, "Mesh", where)
+    vertices = []
+    for v, point in enumerate(_list(msg.get("vertices"), f"{where}.vertices")):
+        at = f"{where}.vertices[{v}]"
+        if isinstance(point, list):
+            if len(point) != 3:
+                raise ValueError(f"{at}: expected a Point {{x, y, z}} or [x, y, z], got {len(point)} values")
+            vertices.append([_number(c, at) for c in point])
+        else:
+            p = _message(point, "Point", at)
+            vertices.append([_number(p.get(c, 0.0), f"{at}.{c}") for c in "xyz"])
+    triangles = []
+    for t, triangle in enumerate(_list(msg.get("triangles"), f"{where}.triangles")):
+        at = f"{where}.triangles[{t}].vertex_indices"
+        if not isinstance(triangle, list):  # a MeshTriangle; a bare [i, j, k] is read too
+            triangle = _message(triangle, "MeshTriangle", f"{where}.triangles[{t}]").get("vertex_indices")
+        indices = _list(triangle, at)
+        if len(indices) != 3:
+            raise ValueError(f"{at}: expected 3 vertex indices, got {len(indices)}")
+        for i in indices:
+            if isinstance(i, bool) or not isinstance(i, int) or not 0 <= i < len(vertices):
+                raise ValueError(f"{at}: expected indices in [0, {len(vertices)}) (the vertices "
+                                 f"given), got {i!r}")
+        triangles.append(indices)
+    if not triangles:
+        raise ValueError(f"{where}.triangles: expected at least one triangle")
+    return (np.asarray(vertices, dtype=np.float64).reshape(-1, 3),
+            np.asarray(triangles, dtype=np.int64).reshape(-1, 3))
 
 
 def load_moveit_scene(path: str | os.PathLike, planning_frame: str | None = None) -> _core.Scene:
     """The obstacles of a ``moveit_msgs/PlanningScene`` YAML file as a ``Scene`` (module
     docstring: what is read, what is refused). ``planning_frame``: a frame id accepted besides
     "", "world" and "/world" (e.g. the robot's base link). Object ``id``s name the obstacles
-    (``id/k`` for the k-th primitive of an object with several)."""
+    (``id/k`` for the k-th shape of an object with several: its primitives, then its meshes)."""
     data = _read_yaml(path, "PlanningScene")
     where = str(path)
     msg = _message(data, "PlanningScene", where)

@@ -23,11 +23,16 @@ _MAX_OBSTACLES = 100_000
 #: typo such as "quat" must not silently give an axis-aligned box).
 _KEYS = {"box": {"type", "name", "center", "size", "quat_xyzw"},
          "cylinder": {"type", "name", "center", "radius", "length", "quat_xyzw"},
-         "sphere": {"type", "name", "center", "radius"}}
+         "sphere": {"type", "name", "center", "radius"},
+         "mesh": {"type", "name", "center", "quat_xyzw", "vertices", "triangles"}}
 
 
 class _SceneJson:
-    """Obstacles of a workspace: boxes, cylinders and spheres in the world frame.
+    """Obstacles of a workspace: boxes, cylinders, spheres and triangle meshes in the world frame.
+
+    A mesh obstacle's JSON form holds its triangles inline (``vertices`` [[x, y, z], ...] in the
+    mesh frame, ``triangles`` [[i, j, k], ...], with ``center`` and ``quat_xyzw``), so a saved
+    scene needs no mesh file; files written before meshes existed load unchanged.
 
     ``to_dict``/``from_dict`` and ``save``/``load`` give a versioned JSON form; ``save`` writes
     atomically (a temporary file, then a rename), so an interrupted save never leaves a
@@ -64,9 +69,9 @@ class _SceneJson:
             if extra:
                 raise ValueError(f"{where}: unknown keys {sorted(map(str, extra))} for a {kind} "
                                  f"(expected {', '.join(sorted(_KEYS[kind]))})")
-            for key in ("center", "size", "quat_xyzw"):
+            for key in ("center", "size", "quat_xyzw", "vertices"):
                 if _has_bool(ob.get(key)):
-                    raise ValueError(f"{where}['{key}']: expected numbers, got {ob[key]!r}")
+                    raise ValueError(f"{where}['{key}']: expected numbers, got {repr(ob[key])[:80]}")
             name = ob.get("name")
             if name is not None and not isinstance(name, str):
                 raise ValueError(f"{where}['name']: expected a string")
@@ -79,8 +84,11 @@ class _SceneJson:
                                        ob.get("quat_xyzw"), name)
                 elif kind == "sphere":
                     scene.add_sphere(ob["center"], _number(ob["radius"], where, "radius"), name)
+                elif kind == "mesh":
+                    scene.add_mesh(ob["vertices"], ob["triangles"], ob["center"], ob.get("quat_xyzw"), name)
                 else:
-                    raise ValueError(f"{where}['type']: expected 'box', 'cylinder' or 'sphere', got {kind!r}")
+                    raise ValueError(f"{where}['type']: expected 'box', 'cylinder', 'sphere' or 'mesh', "
+                                     f"got {kind!r}")
             except KeyError as missing:
                 raise ValueError(f"{where}: missing key {missing}") from None
             except (ValueError, TypeError) as err:
@@ -106,7 +114,7 @@ class _SceneJson:
         kinds: dict[str, int] = {}
         for ob in self.obstacles:
             kinds[ob["type"]] = kinds.get(ob["type"], 0) + 1
-        parts = ", ".join(f"{n} {k}{'es' if k == 'box' and n != 1 else 's' if n != 1 else ''}"
+        parts = ", ".join(f"{n} {k}{'es' if k in ('box', 'mesh') and n != 1 else 's' if n != 1 else ''}"
                           for k, n in kinds.items())
         return f"<simpnet.Scene {parts or 'empty'}>"
 
