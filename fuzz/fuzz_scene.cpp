@@ -1,11 +1,12 @@
-// libFuzzer harness: Scene::add_box/add_cylinder/add_sphere with arbitrary doubles (NaN, inf,
-// zero, negative, huge), then a checker over the scene. Bad values must raise
+// libFuzzer harness: Scene::add_box/add_cylinder/add_sphere/add_mesh with arbitrary doubles (NaN,
+// inf, zero, negative, huge) and mesh indices, then a checker of each backend over the scene. Bad values must raise
 // std::invalid_argument; a scene that builds must be checkable (no crash, no sanitizer report).
 #include <simpnet/collision_checker.h>
 #include <simpnet/resources.h>
 #include <simpnet/robot.h>
 #include <simpnet/scene.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -34,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ++data, --size;
     const Eigen::Vector3d center(next(data, size), next(data, size), next(data, size));
     try {
-      switch (kind % 3) {
+      switch (kind % 4) {
         case 0: {
           const Eigen::Vector3d extent(next(data, size), next(data, size), next(data, size));
           const Eigen::Quaterniond q(next(data, size), next(data, size), next(data, size), next(data, size));
@@ -46,18 +47,30 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           scene.add_cylinder(center, radius, length);
           break;
         }
-        default: scene.add_sphere(center, next(data, size));
+        case 2: scene.add_sphere(center, next(data, size)); break;
+        default: {  // 4 vertices, 2 triangles with indices from the input (some out of range)
+          simpnet::RowMatrix vertices(4, 3);
+          for (int v = 0; v < 12; ++v) vertices(v / 3, v % 3) = next(data, size);
+          simpnet::TriangleIndices triangles(2, 3);
+          for (int t = 0; t < 6; ++t) {
+            const double index = next(data, size);  // cast only what fits: no UB on NaN, 1e300
+            triangles(t / 3, t % 3) = std::abs(index) < 1e18 ? static_cast<std::int64_t>(index) : -1;
+          }
+          scene.add_mesh(vertices, triangles, center);
+        }
       }
     } catch (const std::invalid_argument&) {
       // The documented error for a bad obstacle.
     }
   }
-  const simpnet::CollisionChecker checker(robot, scene);
   simpnet::Config q(6), r(6);
   q << 0.0, -1.2, 1.2, -1.57, -1.57, 0.0;
   r << 1.0, -1.0, 1.0, -1.5, -1.5, 0.5;
-  checker.is_valid(q);
-  checker.check_motion(q, r, 0.1);
+  for (const char* backend : {"spheres", "fcl"}) {
+    const simpnet::CollisionChecker checker(robot, scene, backend);
+    checker.is_valid(q);
+    checker.check_motion(q, r, 0.1);
+  }
   scene.boxes();
   return 0;
 }

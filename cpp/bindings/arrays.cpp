@@ -8,15 +8,25 @@ std::string shape_of(const py::array& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
+namespace {
+
+/// numpy.asarray(obj); ValueError "`name`: expected an array of `what`" for None or what numpy
+/// cannot read.
+py::array numpy_array(const py::handle& obj, const char* name, const char* what) {
+  if (obj.is_none())
+    throw py::value_error(std::string(name) + ": expected an array of " + what + ", got None");
+  try {
+    return py::module_::import("numpy").attr("asarray")(obj);
+  } catch (py::error_already_set&) {
+    throw py::value_error(std::string(name) + ": expected an array of " + what);
+  }
+}
+
+}  // namespace
+
 py::array_t<double, py::array::c_style | py::array::forcecast> as_array(const py::handle& obj,
                                                                         const char* name) {
-  if (obj.is_none()) throw py::value_error(std::string(name) + ": expected an array of numbers, got None");
-  py::array raw;
-  try {
-    raw = py::module_::import("numpy").attr("asarray")(obj);
-  } catch (py::error_already_set&) {
-    throw py::value_error(std::string(name) + ": expected an array of numbers");
-  }
+  const py::array raw = numpy_array(obj, name, "numbers");
   const char kind = raw.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b')
     throw py::value_error(std::string(name) + ": expected an array of numbers, got dtype " +
@@ -156,13 +166,7 @@ std::map<std::string, std::string> to_package_dirs(const py::object& package_dir
 
 Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> to_index_matrix(
     const py::handle& obj, int cols, const char* name) {
-  if (obj.is_none()) throw py::value_error(std::string(name) + ": expected an array of integers, got None");
-  py::array raw;
-  try {
-    raw = py::module_::import("numpy").attr("asarray")(obj);
-  } catch (py::error_already_set&) {
-    throw py::value_error(std::string(name) + ": expected an array of integers");
-  }
+  const py::array raw = numpy_array(obj, name, "integers");
   if (raw.ndim() != 2 || raw.shape(1) != cols)
     throw py::value_error(std::string(name) + ": expected shape (M, " + std::to_string(cols) + "), got " +
                           shape_of(raw));
