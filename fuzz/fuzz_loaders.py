@@ -172,6 +172,7 @@ def write_corpus(root: str | os.PathLike, targets: list[str] | None = None) -> d
     scene_obj.add_box([0.5, 0, 0.1], [0.2, 0.3, 0.2], [0, 0, 0.3, 0.95], name="crate")
     scene_obj.add_cylinder([0, 0.5, 0.3], 0.05, 0.4)
     scene_obj.add_sphere([0.3, -0.4, 0.5], 0.1)
+    scene_obj.add_mesh([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]], [[0, 1, 2], [0, 1, 3]], [0.2, 0.2, 0.2])
     scene_text = json.dumps(scene_obj.to_dict())
     qs = workspaces.make_query_set(robot, "simple", 0, n=2)
     env = suites.Environment("simple-seen", qs, "simple")

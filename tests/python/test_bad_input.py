@@ -384,7 +384,7 @@ CASES = [
     ("scene-obstacles-type", lambda c: simpnet.Scene.from_dict({"obstacles": {}}), ValueError, r"data\['obstacles'\]: expected a list"),
     ("scene-hostile-count", lambda c: simpnet.Scene.from_dict({"obstacles": [None] * 100_001}), ValueError, "at most 100000"),
     ("scene-obstacle-type", lambda c: simpnet.Scene.from_dict(scene_dict(type="cone", center=[0, 0, 0])), ValueError,
-     r"\['type'\]: expected 'box', 'cylinder' or 'sphere'"),
+     r"\['type'\]: expected 'box', 'cylinder', 'sphere' or 'mesh'"),
     ("scene-missing-key", lambda c: simpnet.Scene.from_dict(scene_dict(type="box", center=[0, 0, 0])), ValueError, "missing key 'size'"),
     ("scene-negative-box", lambda c: simpnet.Scene.from_dict(scene_dict(type="box", center=[0, 0, 0], size=[1, -1, 1])), ValueError,
      r"obstacles'\]\[0\]: size: expected"),
