@@ -22,7 +22,7 @@ endforeach()
 # escaped exception or a 20 s input fails them. Longer runs by hand: fuzz/README.md.
 enable_testing()
 set(SIMPNET_FUZZ_RUNS_URDF 20000 CACHE STRING "Inputs fuzz_urdf_short tries (about 5 s)")
-set(SIMPNET_FUZZ_RUNS_SCENE 5000 CACHE STRING "Inputs fuzz_scene_short tries (about 15 s)")
+set(SIMPNET_FUZZ_RUNS_SCENE 5000 CACHE STRING "Inputs fuzz_scene_short tries (about 50 s: both backends)")
 foreach(harness urdf scene)
   string(TOUPPER ${harness} upper)
   set(scratch "${CMAKE_CURRENT_BINARY_DIR}/corpus-${harness}")

@@ -35,7 +35,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ++data, --size;
     const Eigen::Vector3d center(next(data, size), next(data, size), next(data, size));
     try {
-      switch (kind % 4) {
+      // Kind bytes >= 0xF0 add a mesh; below, kind % 3 picks a primitive, as before meshes (the
+      // corpus's regression inputs keep their meaning).
+      switch (kind >= 0xF0 ? 3 : kind % 3) {
         case 0: {
           const Eigen::Vector3d extent(next(data, size), next(data, size), next(data, size));
           const Eigen::Quaterniond q(next(data, size), next(data, size), next(data, size), next(data, size));
