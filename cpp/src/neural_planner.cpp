@@ -194,12 +194,16 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
                        Sampler& sampler, const NeuralPlannerOptions& options) {
   PlanCall call(checker, start, goal, options.time_limit);
   validate(options);
+  // Without `obstacles`, the sampler reads the scene's boxes: every obstacle must be one, axis
+  // aligned (a cylinder, sphere, mesh or rotated box would be dropped or misread silently).
   if (!options.obstacles)
     for (const auto& o : checker.scene().obstacles())
-      if (o.type == Obstacle::Type::Mesh)
-        throw std::invalid_argument("obstacles: the scene's obstacle '" + o.name +
-                                    "' is a mesh, but the sampler reads boxes only; pass "
-                                    "obstacles (rows [cx, cy, cz, L, W, H]) to say what it sees");
+      if (o.type != Obstacle::Type::Box || !o.axis_aligned())
+        throw std::invalid_argument(
+            "obstacles: the scene's obstacle '" + o.name + "' is a " +
+            (o.type == Obstacle::Type::Box ? std::string("rotated box") : std::string(type_name(o.type))) +
+            ", but the sampler reads axis-aligned boxes only; pass obstacles (rows [cx, cy, cz, L, W, H]) "
+            "to say what it sees");
   const RowMatrix boxes = options.obstacles ? *options.obstacles : checker.scene().boxes();
   NeuralSearch search(checker, sampler, options, boxes.rows() > 0 ? boxes : RowMatrix(0, 6),
                       call.deadline());

@@ -26,6 +26,7 @@ from simpnet.eval import ompl_log
 from simpnet.io import load_moveit_request, load_moveit_scene
 from simpnet.planning import plan
 from simpnet.queries import is_hard
+from simpnet.scene import box_rows
 
 __all__ = ["moveit_problems", "run_moveit_bench"]
 
@@ -66,15 +67,22 @@ def run_moveit_bench(directory: str | Path, planners: Sequence[str], robot: _cor
     """Plan every problem of ``directory`` with every planner; write the OMPL log to ``out``.
     ``backend``: the collision checker's ("fcl" or "spheres"). Returns the run records (one per
     planner and problem)."""
-    for name in planners:
-        registry.spec(name)  # ValueError for an unknown planner, before any work
+    neural = [name for name in planners if registry.spec(name).neural]  # unknown: ValueError
     problems = moveit_problems(directory)
+    # Every problem loads, and a neural planner can read every scene, before any planning: a bad
+    # file fails the run at once instead of after the problems before it.
+    loaded = []
+    for number, scene_file, request_file in problems:
+        scene = load_moveit_scene(scene_file, planning_frame=planning_frame or robot.base_link)
+        if neural:
+            box_rows(scene, argument=f"--moveit {scene_file.name}",
+                     hint=f"; the neural planners ({', '.join(neural)}) read no other shape: bench "
+                          "this folder with classical planners only")
+        loaded.append((number, scene, load_moveit_request(request_file, robot)))
     began = time.perf_counter()
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     records: list[dict[str, Any]] = []
-    for number, scene_file, request_file in problems:
-        scene = load_moveit_scene(scene_file, planning_frame=planning_frame or robot.base_link)
-        start, goal = load_moveit_request(request_file, robot)
+    for number, scene, (start, goal) in loaded:
         checker = _core.CollisionChecker(robot, scene, backend)
         hard = is_hard(checker, start, goal, resolution)
         for index, name in enumerate(planners):

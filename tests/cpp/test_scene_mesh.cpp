@@ -278,6 +278,21 @@ TEST(SceneMesh, TheNeuralPlannerRefusesAMeshItIsNotToldHowToSee) {
     EXPECT_NE(std::string(e.what()).find("obstacles: the scene's obstacle 'ell' is a mesh"), std::string::npos)
         << e.what();
   }
+  // Nor does it drop or misread any other shape the networks do not read.
+  Scene shapes;
+  shapes.add_cylinder({0.5, 0.5, 0.3}, 0.05, 0.3, Eigen::Quaterniond::Identity(), "post");
+  Scene rotated;
+  rotated.add_box({0.5, 0.5, 0.3}, {0.1, 0.1, 0.1}, Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
+                  "tilted");
+  for (const auto& [bad, expected] : {std::pair{shapes, "'post' is a cylinder"}, std::pair{rotated, "'tilted' is a rotated box"}}) {
+    const CollisionChecker c(ur5e(), bad, "fcl");
+    try {
+      plan_neural(c, arm(0.3), arm(0.5), sampler, options);
+      ADD_FAILURE() << "no error for " << expected;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -185,3 +185,20 @@ def test_bench_moveit_writes_an_ompl_log(tmp_path, moveit_dir):
     bad = subprocess.run([sys.executable, "-m", "simpnet.cli", "bench", "--robot", "x.urdf"],
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "--moveit" in bad.stderr
+
+
+def test_bench_moveit_refuses_a_scene_a_neural_planner_cannot_read_before_planning(tmp_path, moveit_dir):
+    # The fixture's scene holds a cylinder; the networks read axis-aligned boxes only. The run
+    # stops before any problem is planned (no log), with an error naming the file.
+    problems = tmp_path / "problems"
+    problems.mkdir()
+    for name in ("scene0001.yaml", "request0001.yaml"):
+        shutil.copy(moveit_dir / name, problems / name)
+    log = tmp_path / "moveit.log"
+    proc = subprocess.run([sys.executable, "-m", "simpnet.cli", "bench", "--moveit", str(problems),
+                           "--planner", "rrt-connect", "--planner", "simpnet", "--out", str(log)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2, proc.stderr
+    assert "scene0001.yaml" in proc.stderr and "axis-aligned boxes only" in proc.stderr
+    assert "classical planners only" in proc.stderr
+    assert not log.exists()
