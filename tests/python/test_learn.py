@@ -229,7 +229,8 @@ def trained(tmp_path_factory, data_root):
 def test_export_file(trained, robot, name):
     result, path = trained[name]
     kind, encoder = KINDS[KIND_IDS.index(name)]
-    assert path.is_file() and path.stat().st_size < 8 * 2**20
+    # MPNet defaults to SPEC's full-width PNet (about 18 MB); the others stay small.
+    assert path.is_file() and path.stat().st_size < (20 if kind == "mpnet" else 8) * 2**20
     meta = read_metadata(path)
     contract = meta["simpnet"]
     assert contract["planner"] == kind and contract["obstacle_encoder"] == encoder
@@ -346,10 +347,16 @@ def test_ddp_two_processes_gloo(tmp_path, data_root):
 
 
 def test_parameter_counts_and_sizes():
-    """Default sizes for the UR5e (complex family: 7 concat slots) stay well under 8 MB."""
+    """Default sizes for the UR5e (complex family: 7 concat slots): MPNet is SPEC's full-width
+    PNet (about 4.4 M parameters, 18 MB); the others stay well under 8 MB."""
     for kind, encoder in KINDS:
         model = build_model(ModelConfig(kind=kind, obstacle_encoder=encoder), 6, 7)
-        assert parameter_count(model) * 4 < 6 * 2**20
+        if kind == "mpnet":
+            assert 4.2e6 < parameter_count(model) < 4.6e6
+            assert not isinstance(model.net[-2], torch.nn.Dropout)  # none after the last hidden layer
+            assert isinstance(model.net[-4], torch.nn.Dropout)
+        else:
+            assert parameter_count(model) * 4 < 6 * 2**20
 
 
 def _tensorboard_scalars(log_dir):
