@@ -15,11 +15,11 @@ constexpr int kWideCols = 128;
 
 // always_inline: inlined into each target clone of linear(), so compiled for its instruction set.
 template <int R, int kCols>
-__attribute__((always_inline)) inline void block(int in, int out, const float* x, int ldx, const float* weight_t, const float* bias,
-                  float* y, int ldy, int o, int cols) {
+__attribute__((always_inline)) inline void block(int in, int out, const float* x, int ldx, const float* weight_t,
+                                                 const float* const* bias, float* y, int ldy, int o, int cols) {
   float acc[R][kCols];
   for (int r = 0; r < R; ++r)
-    for (int c = 0; c < kCols; ++c) acc[r][c] = c < cols ? bias[o + c] : 0.0f;
+    for (int c = 0; c < kCols; ++c) acc[r][c] = c < cols ? bias[r][o + c] : 0.0f;
   if (cols == kCols) {
     for (int i = 0; i < in; ++i) {
       const float* w = weight_t + static_cast<long>(i) * out + o;
@@ -40,20 +40,37 @@ __attribute__((always_inline)) inline void block(int in, int out, const float* x
   for (int r = 0; r < R; ++r) std::memcpy(y + static_cast<long>(r) * ldy + o, acc[r], sizeof(float) * cols);
 }
 
+
+// The portable path: AVX2+FMA or baseline clones.
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void linear_portable(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
+                     const float* bias, int bias_period, float* y, int ldy) {
+  auto bias_row = [&](int r) { return bias + static_cast<long>(r % bias_period) * out; };
+  int r = 0;
+  for (; r + kRows <= rows; r += kRows) {
+    const float* b[kRows];
+    for (int k = 0; k < kRows; ++k) b[k] = bias_row(r + k);
+    for (int o = 0; o < out; o += kCols)
+      block<kRows, kCols>(in, out, x + static_cast<long>(r) * ldx, ldx, weight_t, b,
+                          y + static_cast<long>(r) * ldy, ldy, o, out - o < kCols ? out - o : kCols);
+  }
+  for (; r < rows; ++r) {
+    const float* b[1] = {bias_row(r)};
+    for (int o = 0; o < out; o += kWideCols)
+      block<1, kWideCols>(in, out, x + static_cast<long>(r) * ldx, ldx, weight_t, b,
+                          y + static_cast<long>(r) * ldy, ldy, o, out - o < kWideCols ? out - o : kWideCols);
+  }
+}
+
 }  // namespace
 
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-void linear(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
-            const float* bias, float* y, int ldy) {
-  int r = 0;
-  for (; r + kRows <= rows; r += kRows)
-    for (int o = 0; o < out; o += kCols)
-      block<kRows, kCols>(in, out, x + static_cast<long>(r) * ldx, ldx, weight_t, bias,
-                   y + static_cast<long>(r) * ldy, ldy, o, out - o < kCols ? out - o : kCols);
-  for (; r < rows; ++r)
-    for (int o = 0; o < out; o += kWideCols)
-      block<1, kWideCols>(in, out, x + static_cast<long>(r) * ldx, ldx, weight_t, bias,
-                          y + static_cast<long>(r) * ldy, ldy, o, out - o < kWideCols ? out - o : kWideCols);
+void linear(int rows, int in, int out, const float* x, int ldx, const float* weight_t, const float* bias,
+            float* y, int ldy, int bias_period, bool sparse_x) {
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512)
+    detail::linear_avx512(rows, in, out, x, ldx, weight_t, bias, bias_period, y, ldy, sparse_x);
+  else
+    linear_portable(rows, in, out, x, ldx, weight_t, bias, bias_period, y, ldy);
 }
 
 DropoutRng::DropoutRng(std::uint64_t seed) {
@@ -102,6 +119,20 @@ void activate(int rows, int cols, float* v, int ld, const float* alpha, int alph
         row[c] = u < threshold ? row[c] * scale : 0.0f;
       }
       rng->counter_ += static_cast<std::uint32_t>(cols);
+    }
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+void gather(int rows, int width, const int* start, const int* col, const float* weight, const float* src, int lds,
+            float* dst, int ldd) {
+  for (int i = 0; i < rows; ++i) {
+    float* d = dst + static_cast<long>(i) * ldd;
+    for (int c = 0; c < width; ++c) d[c] = 0.0f;
+    for (int e = start[i]; e < start[i + 1]; ++e) {
+      const float w = weight[e];
+      const float* s = src + static_cast<long>(col[e]) * lds;
+      for (int c = 0; c < width; ++c) d[c] += w * s[c];
     }
   }
 }

@@ -1,19 +1,29 @@
 #pragma once
 // The dense kernels of the native sampler engine (native_sampler.cpp). Private to the core.
 //
-// Built in a translation unit of their own with GCC target clones (AVX-512, AVX2+FMA, baseline),
-// chosen at load time by the CPU: the library itself is compiled for baseline x86-64 (wheels run
-// anywhere), where Eigen's SSE2 products are 3-5x slower at these sizes. That unit includes no
-// Eigen header, so no Eigen template is instantiated with two instruction sets.
+// Chosen at load time by the CPU: AVX-512 intrinsics (native_linear_avx512.cpp) where the CPU has
+// AVX-512F, else GCC target clones (AVX2+FMA, baseline) of portable loops: the library itself is
+// compiled for baseline x86-64 (wheels run anywhere), where Eigen's SSE2 products are 3-5x
+// slower at these sizes. These units include no Eigen header, so no Eigen template is
+// instantiated with two instruction sets.
 #include <cstdint>
 
 namespace simpnet::native {
 
-/// y[r, o] = bias[o] + sum_i x[r, i] * weight_t[i, o] for r < rows, o < out: a linear layer with
-/// its weights stored transposed (in x out, row-major). x has row stride ldx, y ldy (floats).
-/// Allocates nothing; x and y must not overlap.
+/// y[r, o] = bias[r % bias_period][o] + sum_i x[r, i] * weight_t[i, o] for r < rows, o < out: a
+/// linear layer with its weights stored transposed (in x out, row-major) and bias_period rows of
+/// biases (out each; 1 = the usual layer, dof = a per-joint bias). x has row stride ldx, y ldy
+/// (floats). `sparse_x` says x's rows hold many exact zeros (after dropout or ReLU): the AVX-512
+/// path then skips them where that pays (native_linear_avx512.cpp). Allocates nothing; x and y
+/// must not overlap; bias must not be null.
 void linear(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
-            const float* bias, float* y, int ldy);
+            const float* bias, float* y, int ldy, int bias_period = 1, bool sparse_x = false);
+
+namespace detail {
+/// The AVX-512 path of linear(); only on a CPU with AVX-512F.
+void linear_avx512(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
+                   const float* bias, int bias_period, float* y, int ldy, bool sparse_x);
+}  // namespace detail
 
 /// The dropout masks of one sampler call: a counter-based stream (element k is a hash of the
 /// seed-derived key and k), so masks are drawn 8-16 at a time; the same seed gives the same
@@ -29,5 +39,19 @@ struct DropoutRng {
 /// nn.Dropout in training mode).
 void activate(int rows, int cols, float* v, int ld, const float* alpha, int alpha_count,
               DropoutRng* rng, float keep);
+
+/// dst row i (stride ldd, width floats) = sum over e in [start[i], start[i + 1]) of
+/// weight[e] * src row col[e] (stride lds): a sparse (CSR) matrix times dense rows. dst must not
+/// overlap the source rows it reads.
+void gather(int rows, int width, const int* start, const int* col, const float* weight, const float* src, int lds,
+            float* dst, int ldd);
+
+/// Cross-attention of `nodes` node rows to `tokens` token rows (width d), in place on f (stride
+/// ldf): score_j = query_i . keys_j (query already scaled and projected onto the keys; masked
+/// tokens -1e9), w = softmax(score) * mask, f_i = LayerNorm(f_i + sum_j w_j values_j) (eps 1e-5).
+/// mask: `tokens` bytes, null = every token real. `scores` holds `tokens` floats of scratch.
+void attend(int nodes, int tokens, int d, const float* query, int ldq, const float* keys, const float* values,
+            const std::uint8_t* mask, float* f, int ldf, const float* ln_weight, const float* ln_bias,
+            float* scores);
 
 }  // namespace simpnet::native
