@@ -1,16 +1,19 @@
 """Native vs TorchScript sampler backends: the sampler call from Python, planning throughput
 with 1 and 2 threads, and the planner's proposals K.
 
-    python bench/bench_native.py [--queries 20] [--out bench/results/native.json]
+    python bench/bench_native.py [--queries 20] [--backends native torchscript] [--out bench/results/native.json]
 
 Plans seeded hard queries of unseen complex workspaces with planner="simpnet" (the shipped
-model), per backend; threads share one CollisionChecker per workspace. Writes JSON.
+model), per backend; threads share one CollisionChecker per workspace. Writes JSON, with the
+load average before and after (the machine may be shared: throughput over threads is only as
+good as the cores that were free).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -35,6 +38,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--queries", type=int, default=20)
     ap.add_argument("--calls", type=int, default=300)
+    ap.add_argument("--backends", nargs="+", choices=("native", "torchscript"), default=["native", "torchscript"])
     ap.add_argument("--out", type=Path, default=Path("bench/results/native.json"))
     args = ap.parse_args()
     import torch
@@ -45,7 +49,8 @@ def main() -> None:
     ts = neural.load_sampler(model, "simpnet")
     native = neural.load_native(model, "simpnet")
     out: dict = {"commit": subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True,
-                                          text=True).stdout.strip(), "model": str(model), "call_us": {}}
+                                          text=True).stdout.strip(), "model": str(model), "call_us": {},
+                "load_average_before": os.getloadavg()}
     scene = workspaces.generate("complex", 1000)
     boxes = workspaces.network_boxes(scene)
     for batch in (1, 16):
@@ -75,11 +80,12 @@ def main() -> None:
         return {"plans_per_s": len(results) / wall, "success": float(np.mean([r.success for r in results])),
                 "median_time_s": float(np.median([r.planning_time for r in results]))}
 
-    out["planning"] = {b: {f"threads{t}": run(b, t) for t in (1, 2)} for b in ("native", "torchscript")}
+    out["planning"] = {b: {f"threads{t}": run(b, t) for t in (1, 2)} for b in args.backends}
     for b in out["planning"]:
         p = out["planning"][b]
         p["speedup_2_threads"] = p["threads2"]["plans_per_s"] / p["threads1"]["plans_per_s"]
     out["proposals"] = {f"k{k}": run("native", 1, k) for k in (1, 2, 4, 8, 16)}
+    out["load_average_after"] = os.getloadavg()
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(out, indent=1))
     print(json.dumps(out, indent=1))

@@ -12,15 +12,20 @@ namespace {
 
 constexpr int kParts = 16;
 
+// The 16 partial sums added as a tree (vector shuffles), not one after another.
+__attribute__((always_inline)) inline float reduce(float* part) {
+  for (int w = kParts / 2; w >= 1; w /= 2)
+    for (int l = 0; l < w; ++l) part[l] += part[l + w];
+  return part[0];
+}
+
 __attribute__((always_inline)) inline float dot(const float* a, const float* b, int n) {
   float part[kParts] = {};
   int c = 0;
   for (; c + kParts <= n; c += kParts)
     for (int l = 0; l < kParts; ++l) part[l] += a[c + l] * b[c + l];
-  float s = 0.0f;
-  for (; c < n; ++c) s += a[c] * b[c];
-  for (int l = 0; l < kParts; ++l) s += part[l];
-  return s;
+  for (int l = 0; c < n; ++c, ++l) part[l] += a[c] * b[c];
+  return reduce(part);
 }
 
 __attribute__((always_inline)) inline float sum(const float* a, int n) {
@@ -28,10 +33,8 @@ __attribute__((always_inline)) inline float sum(const float* a, int n) {
   int c = 0;
   for (; c + kParts <= n; c += kParts)
     for (int l = 0; l < kParts; ++l) part[l] += a[c + l];
-  float s = 0.0f;
-  for (; c < n; ++c) s += a[c];
-  for (int l = 0; l < kParts; ++l) s += part[l];
-  return s;
+  for (int l = 0; c < n; ++c, ++l) part[l] += a[c];
+  return reduce(part);
 }
 
 }  // namespace

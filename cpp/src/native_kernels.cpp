@@ -92,35 +92,67 @@ __attribute__((always_inline)) inline std::uint32_t mix(std::uint32_t x) {
   x ^= x >> 16;
   return x;
 }
+
+__attribute__((always_inline)) inline std::uint32_t draw(const DropoutRng& rng, std::uint32_t k) {
+  return mix(mix(k * 0x9E3779B9u ^ rng.key_lo_) ^ rng.key_hi_);
+}
+
+// One row: PReLU (slope(c)), then dropout 0.5 in the same pass. One hash gives the keep bits of
+// 32 units (bit c % 32 of word c / 32): exact Bernoulli(1/2) draws at a 32nd of the hashing.
+template <class Slope>
+__attribute__((always_inline)) inline void activate_half(float* row, int cols, Slope slope, std::uint32_t first_word,
+                                                         const DropoutRng& rng) {
+  for (int c0 = 0; c0 < cols; c0 += 32) {
+    const std::uint32_t word = draw(rng, first_word + static_cast<std::uint32_t>(c0 / 32));
+    float* part = row + c0;
+    const int n = cols - c0 < 32 ? cols - c0 : 32;
+    for (int c = 0; c < n; ++c) {
+      const float v = part[c] >= 0.0f ? part[c] : slope(c0 + c) * part[c];
+      part[c] = (word >> c) & 1u ? v * 2.0f : 0.0f;
+    }
+  }
+}
+
+// One row: PReLU, then (rng non-null) dropout with any keep: unit k of the call's stream is
+// kept when its hash's top 24 bits fall below keep * 2^24 (keep to 2^-24).
+template <class Slope>
+__attribute__((always_inline)) inline void activate_any(float* row, int cols, Slope slope, const DropoutRng* rng,
+                                                        std::uint32_t first, float keep) {
+  for (int c = 0; c < cols; ++c) row[c] = row[c] >= 0.0f ? row[c] : slope(c) * row[c];
+  if (rng == nullptr) return;
+  const float scale = 1.0f / keep;
+  const std::uint32_t threshold = static_cast<std::uint32_t>(static_cast<double>(keep) * 16777216.0);
+  for (int c = 0; c < cols; ++c)
+    row[c] = (draw(*rng, first + static_cast<std::uint32_t>(c)) >> 8) < threshold ? row[c] * scale : 0.0f;
+}
+
+template <class Slope>
+__attribute__((always_inline)) inline void activate_rows(int rows, int cols, float* v, int ld, Slope slope,
+                                                         DropoutRng* rng, float keep) {
+  const bool half = rng != nullptr && keep == 0.5f;
+  const std::uint32_t per_row = half ? static_cast<std::uint32_t>((cols + 31) / 32) : static_cast<std::uint32_t>(cols);
+  for (int r = 0; r < rows; ++r) {
+    float* row = v + static_cast<long>(r) * ld;
+    const std::uint32_t first = rng != nullptr ? rng->counter_ + static_cast<std::uint32_t>(r) * per_row : 0;
+    if (half)
+      activate_half(row, cols, slope, first, *rng);
+    else
+      activate_any(row, cols, slope, rng, first, keep);
+  }
+  if (rng != nullptr) rng->counter_ += static_cast<std::uint32_t>(rows) * per_row;
+}
+
 }  // namespace
 
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void activate(int rows, int cols, float* v, int ld, const float* alpha, int alpha_count,
               DropoutRng* rng, float keep) {
-  const float scale = 1.0f / keep;
-  // keep as a 24-bit threshold: P(u < threshold) = keep (to 2^-24) for u uniform in [0, 2^24).
-  const std::uint32_t threshold = static_cast<std::uint32_t>(static_cast<double>(keep) * 16777216.0);
-  for (int r = 0; r < rows; ++r) {
-    float* row = v + static_cast<long>(r) * ld;
-    if (alpha == nullptr) {
-      for (int c = 0; c < cols; ++c) row[c] = row[c] >= 0.0f ? row[c] : 0.0f;
-    } else if (alpha_count == 1) {
-      const float a = alpha[0];
-      for (int c = 0; c < cols; ++c) row[c] = row[c] >= 0.0f ? row[c] : a * row[c];
-    } else {
-      for (int c = 0; c < cols; ++c) row[c] = row[c] >= 0.0f ? row[c] : alpha[c] * row[c];
-    }
-    if (rng != nullptr) {
-      // Counter-based: element k of the call's stream is kept when hash(key, k) < threshold, so
-      // the loop has no serial dependency and vectorises.
-      const std::uint32_t base = rng->counter_, lo = rng->key_lo_, hi = rng->key_hi_;
-      for (int c = 0; c < cols; ++c) {
-        const std::uint32_t u = mix(mix((base + static_cast<std::uint32_t>(c)) * 0x9E3779B9u ^ lo) ^ hi) >> 8;
-        row[c] = u < threshold ? row[c] * scale : 0.0f;
-      }
-      rng->counter_ += static_cast<std::uint32_t>(cols);
-    }
-  }
+  if (alpha == nullptr)
+    activate_rows(rows, cols, v, ld, [](int) { return 0.0f; }, rng, keep);
+  else if (alpha_count == 1)
+    activate_rows(rows, cols, v, ld, [a = alpha[0]](int) { return a; }, rng, keep);
+  else
+    activate_rows(rows, cols, v, ld, [alpha](int c) { return alpha[c]; }, rng, keep);
 }
 
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))

@@ -25,9 +25,10 @@ void linear_avx512(int rows, int in, int out, const float* x, int ldx, const flo
                    const float* bias, int bias_period, float* y, int ldy, bool sparse_x);
 }  // namespace detail
 
-/// The dropout masks of one sampler call: a counter-based stream (element k is a hash of the
+/// The dropout masks of one sampler call: a counter-based stream (word k is a hash of the
 /// seed-derived key and k), so masks are drawn 8-16 at a time; the same seed gives the same
-/// masks whatever the instruction set.
+/// masks whatever the instruction set. Dropout 0.5 takes 32 keep bits from each word, any other
+/// probability one word per unit (a 24-bit threshold).
 struct DropoutRng {
   explicit DropoutRng(std::uint64_t seed);
   std::uint32_t key_lo_ = 0, key_hi_ = 0, counter_ = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace simpnet::native {
@@ -126,6 +127,21 @@ void Mlp::run(int rows, const float* x, int ldx, float* y, int ldy, float* scrat
     src = dst;
     ld_src = ld_dst;
   }
+}
+
+void Mlp::run_shared_input(int rows, const float* x, int ldx, float* y, int ldy, float* scratch,
+                           const Dropout& dropout) const {
+  const Dense& first = layers.front();
+  bool alike = rows > 1 && layers.size() > 1 && first.bias_period == 1;
+  for (int r = 1; alike && r < rows; ++r)
+    alike = std::memcmp(x, x + static_cast<std::size_t>(r) * ldx, sizeof(float) * first.in) == 0;
+  if (!alike) return run(rows, x, ldx, y, ldy, scratch, dropout);
+  // The first layer's output in scratch's second half (run() with begin 1 writes the first).
+  float* h = scratch + static_cast<std::size_t>(rows) * max_width();
+  first.apply(1, x, ldx, h, first.out);
+  for (int r = 1; r < rows; ++r) std::memcpy(h + static_cast<std::size_t>(r) * first.out, h, sizeof(float) * first.out);
+  if (first.activated()) activate(first, rows, h, first.out, dropout);
+  run(rows, h, first.out, y, ldy, scratch, dropout, 1, -1, first.activated() && dropout.on());
 }
 
 float* Arena::take(std::size_t floats) {

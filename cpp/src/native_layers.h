@@ -87,6 +87,11 @@ struct Mlp {
   /// x itself is the output of a dropout (the first layer may skip its zeros).
   void run(int rows, const float* x, int ldx, float* y, int ldy, float* scratch, const Dropout& dropout,
            int begin = 0, int end = -1, bool sparse_x = false) const;
+  /// run() where x's rows are often equal (the planner asks B proposals for the same boxes):
+  /// then the first layer is computed once and copied to every row before its activation and
+  /// dropout (drawn per row as ever): the same sums as run().
+  void run_shared_input(int rows, const float* x, int ldx, float* y, int ldy, float* scratch,
+                        const Dropout& dropout) const;
   static void activate(const Dense& d, int rows, float* v, int ld, const Dropout& dropout) {
     native::activate(rows, d.out, v, ld, d.alpha.data(), static_cast<int>(d.alpha.size()), dropout.rng,
                      dropout.keep);

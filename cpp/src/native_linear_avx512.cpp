@@ -8,10 +8,8 @@
 //   loaded once per MR rows;
 // - a sparse row kernel for an input row with exact zeros (what dropout and ReLU leave): only
 //   the nonzero inputs' weight rows are read and multiplied. Skipping x_i = 0 is exact (weights
-//   are finite, checked at load): 0 * w adds nothing. Used where it wins: one row (the weights
-//   are streamed from L2 once either way, half of them with dropout 0.5), or weights small enough
-//   to stay in L1 (a 64 x 64 layer), where it halves (dropout) or quarters (ReLU + dropout) the
-//   multiply-adds.
+//   are finite, checked at load): 0 * w adds nothing. Used for one or two rows, where the layer
+//   is bound by streaming its weights from L2 and dropout 0.5 halves what is read.
 #include <immintrin.h>
 
 #include <algorithm>
@@ -28,8 +26,10 @@ namespace {
 constexpr int kLanes = 16;
 // Inputs gathered per pass of the sparse kernel (its index buffer lives on the stack).
 constexpr int kSparseChunk = 1024;
-// Weights at most this large (bytes) stay in L1 across the rows of a call.
-constexpr long kL1Weights = 32 * 1024;
+// Up to this many rows the sparse kernel beats the tiles (measured on AVX-512, 64 x 64 to
+// 256 x 384 layers at half the inputs zero: one row 2.1x faster; 96 rows 0.7x, the tiles
+// sharing each weight load between 6 rows).
+constexpr int kSparseRows = 2;
 
 SIMPNET_AVX512 inline __mmask16 tail_mask(int cols) {
   return cols >= kLanes ? static_cast<__mmask16>(0xFFFF) : static_cast<__mmask16>((1u << cols) - 1u);
@@ -162,7 +162,7 @@ SIMPNET_AVX512 void sparse_row(int in, int out, const float* x, const float* w, 
       const __mmask16 valid = tail_mask(n - i);
       const __m512 xv = _mm512_maskz_loadu_ps(valid, x + i0 + i);
       const __mmask16 nonzero = _mm512_mask_cmp_ps_mask(valid, xv, _mm512_setzero_ps(), _CMP_NEQ_UQ);
-      _mm512_storeu_si512(idx + count, _mm512_maskz_compress_epi32(nonzero, lane));
+      _mm512_mask_compressstoreu_epi32(idx + count, nonzero, lane);
       count += __builtin_popcount(nonzero);
     }
     for (int o = 0; o < out; o += 16 * kLanes) {
@@ -178,7 +178,7 @@ SIMPNET_AVX512 void sparse_row(int in, int out, const float* x, const float* w, 
 SIMPNET_AVX512 void linear_avx512(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
                                   const float* bias, int bias_period, float* y, int ldy, bool sparse_x) {
   auto bias_row = [&](int r) { return bias + static_cast<long>(r % bias_period) * out; };
-  if (sparse_x && (rows == 1 || static_cast<long>(in) * out * 4 <= kL1Weights)) {
+  if (sparse_x && rows <= kSparseRows) {
     for (int r = 0; r < rows; ++r)
       sparse_row(in, out, x + static_cast<long>(r) * ldx, weight_t, bias_row(r), y + static_cast<long>(r) * ldy);
     return;

@@ -32,7 +32,7 @@ class MpNetNetwork : public Network {
     float* sincos = arena.take(static_cast<std::size_t>(b) * 2 * n);
     float* scratch = arena.take(2 * static_cast<std::size_t>(b) * max_width_);
     norm_.boxes(q, slots_, boxes);
-    encoder_.run(b, boxes, 6 * slots_, x, width, scratch, dropout);
+    encoder_.run_shared_input(b, boxes, 6 * slots_, x, width, scratch, dropout);
     for (int r = 0; r < b; ++r) {
       float* row = x + static_cast<std::size_t>(r) * width + enc;
       for (int j = 0; j < n; ++j) {

@@ -161,7 +161,7 @@ class SimpNetNetwork : public Network {
     if (tokens_encoder_)
       encoder_.run(b * m, u.boxes, 6, u.tok, d, u.scratch, dropout);
     else
-      encoder_.run(b, u.boxes, 6 * m, u.tok, n * d, u.scratch, dropout);
+      encoder_.run_shared_input(b, u.boxes, 6 * m, u.tok, n * d, u.scratch, dropout);
     if (t > 0) value_.apply(b * t, u.tok, d, u.val, d);
 
     // Cross-attention, residual, LayerNorm, in place on f.
