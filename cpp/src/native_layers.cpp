@@ -65,12 +65,13 @@ Dense Dense::compose(const Dense& first, const Dense& second) {
                      second.bias.row(second.bias_period > 1 ? p : 0).cast<double>())
                         .cast<float>();
   d.alpha = second.alpha;
+  d.dropout = second.dropout;
   return d;
 }
 
 Mlp Mlp::take(TensorSet& t, const std::string& prefix, int in, int out) {
   Mlp m;
-  for (int k = 0;; k += 3) {
+  for (int k = 0;;) {
     Dense d = Dense::take(t, prefix + "." + std::to_string(k), m.layers.empty() ? in : m.layers.back().out);
     const std::string prelu = prefix + "." + std::to_string(k + 1) + ".weight";
     const bool hidden = t.has(prelu);
@@ -80,10 +81,12 @@ Mlp Mlp::take(TensorSet& t, const std::string& prefix, int in, int out) {
         t.fail("tensor '" + prelu + "' has " + std::to_string(a.shape[0]) + " slopes, expected 1 or " +
                std::to_string(d.out));
       d.alpha = Eigen::Map<const Eigen::VectorXf>(a.data.data(), a.shape[0]);
+      d.dropout = !t.has(prefix + "." + std::to_string(k + 2) + ".weight");
     }
     m.layers.push_back(std::move(d));
     if (!hidden) break;
     if (m.layers.size() > 64) t.fail("'" + prefix + "': more than 64 layers");
+    k += m.layers.back().dropout ? 3 : 2;
   }
   if (out >= 0 && m.layers.back().out != out)
     t.fail("'" + prefix + "' outputs " + std::to_string(m.layers.back().out) + " values, expected " +
@@ -123,7 +126,7 @@ void Mlp::run(int rows, const float* x, int ldx, float* y, int ldy, float* scrat
     const int ld_dst = last ? ldy : d.out;
     d.apply(rows, src, ld_src, dst, ld_dst, sparse);
     if (d.activated()) activate(d, rows, dst, ld_dst, dropout);
-    sparse = d.activated() && dropout.on();
+    sparse = d.dropped(dropout);
     src = dst;
     ld_src = ld_dst;
   }
@@ -141,7 +144,7 @@ void Mlp::run_shared_input(int rows, const float* x, int ldx, float* y, int ldy,
   first.apply(1, x, ldx, h, first.out);
   for (int r = 1; r < rows; ++r) std::memcpy(h + static_cast<std::size_t>(r) * first.out, h, sizeof(float) * first.out);
   if (first.activated()) activate(first, rows, h, first.out, dropout);
-  run(rows, h, first.out, y, ldy, scratch, dropout, 1, -1, first.activated() && dropout.on());
+  run(rows, h, first.out, y, ldy, scratch, dropout, 1, -1, first.dropped(dropout));
 }
 
 float* Arena::take(std::size_t floats) {

@@ -56,20 +56,25 @@ struct Dense {
   RowMatrixF weight_t;    // in x out
   RowMatrixF bias;        // bias_period x out
   Eigen::VectorXf alpha;  // PReLU slopes (1 or out) of a hidden layer; empty: no activation
+  bool dropout = false;   // a hidden layer followed by Dropout
 
   static Dense take(TensorSet& t, const std::string& prefix, int in = -1);
   /// `second` after `first` (first without activation) as one layer: x W1 W2 + (b1 W2 + b2),
-  /// computed in double; the result keeps second's activation.
+  /// computed in double; the result keeps second's activation and dropout.
   static Dense compose(const Dense& first, const Dense& second);
   bool activated() const { return alpha.size() > 0; }
+  /// Whether this layer's output holds dropout's zeros (when dropout is on).
+  bool dropped(const Dropout& d) const { return activated() && dropout && d.on(); }
   /// Rows x in (stride ldx) -> rows x out (stride ldy); `sparse_x`: see native::linear.
   void apply(int rows, const float* x, int ldx, float* y, int ldy, bool sparse_x = false) const {
     native::linear(rows, in, out, x, ldx, weight_t.data(), bias.data(), y, ldy, bias_period, sparse_x);
   }
 };
 
-// A chain of Dense layers, each activated one followed by PReLU and dropout (models.mlp:
-// Linear, then PReLU and Dropout after every hidden layer, a last Linear).
+// A chain of Dense layers, each activated one followed by PReLU and (where the module has it)
+// dropout (models.mlp: Linear, then PReLU and Dropout after every hidden layer, a last Linear;
+// a hidden layer without Dropout, MPNet's last as the original PNet, shows as its PReLU followed
+// directly by the next Linear).
 struct Mlp {
   std::vector<Dense> layers;
 
@@ -83,7 +88,7 @@ struct Mlp {
   void fold_linear_pairs();
 
   /// Layers [begin, end) on rows x (stride ldx) into y (stride ldy); activated layers are
-  /// followed by PReLU and dropout. `scratch` holds 2 * rows * max_width() floats. `sparse_x`:
+  /// followed by PReLU and their dropout. `scratch` holds 2 * rows * max_width() floats. `sparse_x`:
   /// x itself is the output of a dropout (the first layer may skip its zeros).
   void run(int rows, const float* x, int ldx, float* y, int ldy, float* scratch, const Dropout& dropout,
            int begin = 0, int end = -1, bool sparse_x = false) const;
@@ -92,9 +97,9 @@ struct Mlp {
   /// dropout (drawn per row as ever): the same sums as run().
   void run_shared_input(int rows, const float* x, int ldx, float* y, int ldy, float* scratch,
                         const Dropout& dropout) const;
-  static void activate(const Dense& d, int rows, float* v, int ld, const Dropout& dropout) {
-    native::activate(rows, d.out, v, ld, d.alpha.data(), static_cast<int>(d.alpha.size()), dropout.rng,
-                     dropout.keep);
+  static void activate(const Dense& d, int rows, float* v, int ld, const Dropout& dropout, int cols = -1) {
+    native::activate(rows, cols < 0 ? d.out : cols, v, ld, d.alpha.data(), static_cast<int>(d.alpha.size()),
+                     d.dropout ? dropout.rng : nullptr, dropout.keep);
   }
 };
 

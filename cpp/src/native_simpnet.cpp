@@ -80,6 +80,7 @@ class SimpNetNetwork : public Network {
       pair_.bias = RowMatrixF::Zero(1, 2 * h_);
       pair_.bias.leftCols(h_) = first.bias;
       pair_.alpha = first.alpha;
+      pair_.dropout = first.dropout;
       edge_mid_.layers.assign(phi_e.layers.begin() + 1, phi_e.layers.end() - 1);
     }
 
@@ -88,7 +89,8 @@ class SimpNetNetwork : public Network {
     const Dense& v0 = phi_v.layers.front();
     const Eigen::MatrixXd v0_msg = v0.weight_t.bottomRows(d_).cast<double>();
     Dense update;
-    update.in = d_ + hw_, update.out = v0.out, update.bias_period = dof_, update.alpha = v0.alpha;
+    update.in = d_ + hw_, update.out = v0.out, update.bias_period = dof_, update.alpha = v0.alpha,
+    update.dropout = v0.dropout;
     update.weight_t.resize(d_ + hw_, v0.out);
     update.weight_t << v0.weight_t.topRows(d_), (e_last.weight_t.cast<double>() * v0_msg).cast<float>();
     const Eigen::RowVectorXd message_bias = e_last.bias.cast<double>() * v0_msg;
@@ -153,7 +155,7 @@ class SimpNetNetwork : public Network {
       node_out_.apply(bn, u.x, features_, u.fq, ld);
     } else {
       node_hidden_.run(bn, u.x, features_, u.h, node_hidden_.out(), u.scratch, dropout);
-      node_out_.apply(bn, u.h, node_hidden_.out(), u.fq, ld, dropout.on());
+      node_out_.apply(bn, u.h, node_hidden_.out(), u.fq, ld, node_hidden_.layers.back().dropped(dropout));
     }
 
     // Obstacle tokens (the concat MLP's (B, dof * d) output is already (B, dof, d)), values.
@@ -188,10 +190,9 @@ class SimpNetNetwork : public Network {
           for (int v = 0; v < h_; ++v) pair[v] = a[v] + c[v];
         }
       }
-      native::activate(bn * 3, h_, u.pairs, h_, pair_.alpha.data(), static_cast<int>(pair_.alpha.size()), dropout.rng,
-                       dropout.keep);
+      Mlp::activate(pair_, bn * 3, u.pairs, h_, dropout, h_);
       if (!edge_mid_.layers.empty())
-        edge_mid_.run(bn * 3, u.pairs, h_, u.hidden, hw_, u.scratch, dropout, 0, -1, dropout.on());
+        edge_mid_.run(bn * 3, u.pairs, h_, u.hidden, hw_, u.scratch, dropout, 0, -1, pair_.dropped(dropout));
       for (int r = 0; r < bn; ++r) {
         const int i = r % n;
         float* sum = u.fq + static_cast<std::size_t>(r) * ld + d;
