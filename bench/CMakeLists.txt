@@ -30,6 +30,8 @@ endfunction()
 simpnet_add_benchmark(bench_core)
 simpnet_add_benchmark(bench_neural)
 simpnet_add_benchmark(bench_native)
+# bench_native also times the engine's private kernels (cpp/src/native_kernels.h).
+target_include_directories(bench_native PRIVATE "${PROJECT_SOURCE_DIR}/cpp/src")
 
 # A Python benchmark script bench/<name>.py run by `ctest -L bench` (CI size: its ARGN), writing
 # <name>.json in the build directory; only when the build knows the Python that has simpnet

@@ -1,7 +1,10 @@
 // The native sampler engine's call (NativeSampler::propose) per shipped model and batch size,
 // dropout on (the planner's sampler), inputs of the SPEC's complex workspace. Counters:
-// median_us (median of per-call wall times) and us_per_row (median / batch).
+// median_us (median of per-call wall times) and us_per_row (median / batch). Beside them, the
+// engine's linear layer on the models' shapes and the core's float32 FMA peak (GFLOP/s
+// counters): the floor the sampler times are measured against (docs/native_format.md).
 #include <benchmark/benchmark.h>
+#include <immintrin.h>
 
 #include <simpnet/native_sampler.h>
 
@@ -12,6 +15,7 @@
 #include <vector>
 
 #include "complex_workspace.h"
+#include "native_kernels.h"
 
 namespace {
 
@@ -49,7 +53,47 @@ void propose(benchmark::State& state, const std::string& name) {
   state.counters["batch"] = batch;
 }
 
+// native::linear on rows x in -> out, half the inputs zero when `sparse` (a dropout's output).
+void linear(benchmark::State& state, int rows, int in, int out, bool sparse) {
+  std::vector<float> x(static_cast<std::size_t>(rows) * in), w(static_cast<std::size_t>(in) * out), b(out, 0.1f),
+      y(static_cast<std::size_t>(rows) * out);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = sparse && i % 2 ? 0.0f : 0.001f * static_cast<float>(i % 97);
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] = 0.001f * static_cast<float>(i % 89) - 0.04f;
+  for (auto _ : state) {
+    simpnet::native::linear(rows, in, out, x.data(), in, w.data(), b.data(), y.data(), out, 1, sparse);
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.counters["dense_gflops"] = benchmark::Counter(2.0 * rows * in * out / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// 24 independent AVX-512 FMA chains: one core's float32 peak.
+__attribute__((target("avx512f,fma"))) void fma_peak(benchmark::State& state) {
+  if (!__builtin_cpu_supports("avx512f")) return state.SkipWithError("no AVX-512F on this CPU");
+  __m512 a[24];
+  for (int i = 0; i < 24; ++i) a[i] = _mm512_set1_ps(1.0f + 1e-7f * i);
+  const __m512 m = _mm512_set1_ps(0.9999999f), c = _mm512_set1_ps(1e-7f);
+  constexpr int kSteps = 1000;
+  for (auto _ : state) {
+    for (int k = 0; k < kSteps; ++k) {
+#pragma GCC unroll 24
+      for (int i = 0; i < 24; ++i) a[i] = _mm512_fmadd_ps(a[i], m, c);
+    }
+    benchmark::DoNotOptimize(a);
+  }
+  state.counters["gflops"] = benchmark::Counter(kSteps * 24.0 * 16 * 2 / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void register_all() {
+  benchmark::RegisterBenchmark("FmaPeak/avx512", fma_peak);
+  struct Shape {
+    const char* name;
+    int rows, in, out;
+    bool sparse;
+  };
+  for (const Shape& s : {Shape{"encoder_b16_256x256", 16, 256, 256, false}, Shape{"encoder_b16_256x384", 16, 256, 384, false},
+                         Shape{"node_b16_96x64x128", 96, 64, 128, false}, Shape{"edge_b16_288x64x64", 288, 64, 64, false},
+                         Shape{"encoder_b1_256x256", 1, 256, 256, false}, Shape{"encoder_b1_256x256_dropout", 1, 256, 256, true}})
+    benchmark::RegisterBenchmark((std::string("NativeLinear/") + s.name).c_str(), linear, s.rows, s.in, s.out, s.sparse);
   for (const char* name : {"simpnet", "simpnet-simple", "simpnet-complex", "simpnet-relaxedfk-complex",
                            "mpnet-complex", "kg-planner-complex"})
     benchmark::RegisterBenchmark((std::string("NativeSampler/") + name).c_str(), propose, std::string(name))
