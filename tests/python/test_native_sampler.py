@@ -123,24 +123,30 @@ def test_shipped_model_matches_torchscript_without_dropout(name, robot):
         assert_head_parity(engine(*args), ts.module, args, atol=2e-5)
 
 
-@pytest.mark.parametrize("name", ["simpnet", "simpnet-relaxedfk-complex", "mpnet-simple", "kg-planner-complex"])
-def test_shipped_model_has_torchscripts_output_distribution_with_dropout(name):
-    ts = TorchSampler(MODELS / f"{name}.pt", dropout=True)
-    engine = _core.NativeSampler(str(MODELS / f"{name}.simpnet"), dropout=True)
+def assert_same_distribution(module, engine, n_obs: int, label: str) -> None:
+    """The engine with dropout draws from the module's (training mode) output distribution, per
+    joint, on 3 inputs repeated 4000 times (two-sample KS)."""
     draws = 4000
     # Bonferroni over 3 inputs x 6 outputs at a family-wise 1e-3: per test alpha 5.6e-5,
     # critical D = sqrt(-ln(alpha / 2) / 2) * sqrt(2 / draws) = 0.051.
     critical = math.sqrt(-math.log(1e-3 / 18 / 2) / 2) * math.sqrt(2 / draws)
     for k in range(3):
-        one = inputs(ts.module, 1, ts.max_obstacles or 5, seed=100 + k)
+        one = inputs(module, 1, n_obs, seed=100 + k)
         args = [np.repeat(a, draws, axis=0) for a in one]
         torch.manual_seed(k)
-        expected = torch_out(ts.module, args)
+        expected = torch_out(module, args)
         got = engine(*args, seed=k)
         assert np.unique(got[:, 0]).size > 50  # dropout really samples
         for j in range(engine.dof):
             d = ks_statistic(got[:, j], expected[:, j])
-            assert d < critical, f"{name} input {k} joint {j}: KS D = {d:.3f} >= {critical:.3f}"
+            assert d < critical, f"{label} input {k} joint {j}: KS D = {d:.3f} >= {critical:.3f}"
+
+
+@pytest.mark.parametrize("name", ["simpnet", "simpnet-relaxedfk-complex", "mpnet-simple", "kg-planner-complex"])
+def test_shipped_model_has_torchscripts_output_distribution_with_dropout(name):
+    ts = TorchSampler(MODELS / f"{name}.pt", dropout=True)
+    engine = _core.NativeSampler(str(MODELS / f"{name}.simpnet"), dropout=True)
+    assert_same_distribution(ts.module, engine, ts.max_obstacles or 5, name)
 
 
 ARCHITECTURES = [
@@ -184,6 +190,18 @@ def test_every_architecture_matches_torch(config, tmp_path):
             args[4][:3] = False  # rows with no real box at all
             args[3][:3] = 0.0
         assert_head_parity(engine(*args, seed=0), model, args)
+
+
+@pytest.mark.parametrize("config", ARCHITECTURES, ids=lambda c: f"{c.kind}-{c.obstacle_encoder}")
+def test_every_architecture_has_torchs_output_distribution_with_dropout(config, tmp_path):
+    """Dropout where the module has it and nowhere else (MPNet's last hidden layer has none), the
+    engine's rewrites (split, folded and shared layers) drawing the module's distribution."""
+    model = randomised(config).train()
+    meta = SamplerMetadata(planner=config.kind, feature_kind=config.feature_kind, dof=6, robot="ur5e",
+                           obstacle_encoder=config.obstacle_encoder, max_obstacles=int(model.max_obstacles))
+    path = native.write_native(tmp_path / "m.simpnet", model.state_dict(), meta.to_dict(), config.dropout)
+    engine = _core.NativeSampler(str(path), dropout=True)
+    assert_same_distribution(model, engine, model.max_obstacles or 4, f"{config.kind}-{config.obstacle_encoder}")
 
 
 def test_seeded_calls_are_reproducible_and_dropout_off_ignores_the_seed():
