@@ -309,6 +309,7 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
              fixed_budget: Optional[float] = typer.Option(None, help="Fixed classical budget (s)."),
              seed: Optional[int] = typer.Option(None, help="Base seed of every plan."),
              checker: str = typer.Option("spheres", help="Collision backend of every planner and the re-check: spheres | fcl."),
+             sampler_backend: str = typer.Option("auto", help="Neural planners' sampler: auto (native where the model's .simpnet file is) | native | torchscript."),
              anytime: bool = typer.Option(False, help="Also run SIMPNet in anytime mode (simpnet-anytime)."),
              doc: Optional[Path] = typer.Option(None, help="Also write the results document here."),
              make_suites: Optional[Path] = typer.Option(None, metavar="DIR",
@@ -325,7 +326,7 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
             typer.echo(path)
         return
     given = {"plan_resolution": plan_resolution, "validate_resolution": validate_resolution,
-             "checker": checker,
+             "checker": checker, "sampler": sampler_backend,
              "neural_time_limit": neural_time_limit, "fixed_budget": fixed_budget, "seed": seed}
     config = evaluation.EvalConfig(**{k: v for k, v in given.items() if v is not None})
     run_dir = _resumable(lambda: evaluation.run_eval(

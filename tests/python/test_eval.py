@@ -512,3 +512,32 @@ def test_old_records_are_rescored_from_their_paths(tmp_path):
     a, b = load_runs(tmp_path)
     assert a["cost"] == pytest.approx(4.96) and a["cost_rescored"] and a["cost_definition"] == "unwrapped-l2"
     assert b["cost"] is None and "cost_rescored" not in b
+
+
+def test_both_sampler_backends_run_and_are_recorded(tiny_suite, models_dir, tmp_path):
+    # The neural planners' sampler backend is a setting (recorded per run, in the results
+    # header and in the command that reproduces it). The default, auto, is simpnet.plan's rule:
+    # native where the model's .simpnet file exists (this fixture's TorchScript models have none).
+    assert ev.EvalConfig().sampler == "auto"
+    kwargs = dict(planners=["simpnet"], progress=False, workers=0, models_dir=models_dir)
+    runs, dirs = {}, {}
+    with pytest.raises(ValueError, match="sampler: 'native' needs"):  # before any run
+        ev.run_eval(tiny_suite, out_dir=tmp_path / "x", **kwargs, config=ev.EvalConfig(sampler="native"))
+    shipped = Path(__file__).resolve().parents[2] / "models"  # .pt and .simpnet files
+    for b, folder in (("native", shipped), ("torchscript", models_dir)):
+        dirs[b] = ev.run_eval(tiny_suite, out_dir=tmp_path / b, **{**kwargs, "models_dir": folder},
+                              config=ev.EvalConfig(neural_time_limit=0.5, sampler=b))
+        runs[b] = current_runs(dirs[b])
+    auto = current_runs(ev.run_eval(tiny_suite, out_dir=tmp_path / "auto", **kwargs,
+                                    config=ev.EvalConfig(neural_time_limit=0.5)))
+    assert {r["sampler"] for r in auto} == {"torchscript"}
+    key = lambda r: (r["environment"], r["query"])  # noqa: E731
+    assert len(runs["native"]) == len(runs["torchscript"]) == 6
+    for a, b in zip(sorted(runs["native"], key=key), sorted(runs["torchscript"], key=key)):
+        assert (a["sampler"], b["sampler"]) == ("native", "torchscript")
+        assert a["status"] != "error" and b["status"] != "error", (a.get("error"), b.get("error"))
+    doc = ev.write_results_doc([dirs["torchscript"]], tmp_path / "results.md")
+    assert "sampler backend of the neural planners: torchscript" in doc.read_text()
+    assert "--sampler-backend torchscript" in ev.report.default_command(ev.report.load_report(dirs["torchscript"])["config"])
+    with pytest.raises(ValueError, match="sampler"):
+        ev.EvalConfig(sampler="onnx")

@@ -47,6 +47,9 @@ class Job:
     validate_resolution: float
     budget: str
     checker: str = "spheres"
+    #: The neural planners' sampler backend: "native" or "torchscript" (EvalConfig.sampler, with
+    #: "auto" resolved for this job's model).
+    sampler: str = "native"
     #: The robot (simpnet.robot_spec: a shipped name or an absolute URDF path) and its SRDF.
     robot: str = "ur5e"
     srdf: str = ""
@@ -129,7 +132,10 @@ def _outcome(result: Any, checker: _core.CollisionChecker, start: list[float], g
 def run_job(job: Job) -> list[dict[str, Any]]:
     """Plan the job's queries; one record per query, in order."""
     checker = _checker(job.env, job.checker, job.robot, job.srdf)
-    model = _sampler(job.model) if job.model else None
+    # Native: the model file itself (plan loads and caches its .simpnet engine); TorchScript: a
+    # TorchSampler this process keeps.
+    model = (job.model if job.sampler == "native" else _sampler(job.model)) if job.model else None
+    backend = job.sampler if job.model else None
     records = []
     for index, start, goal, hard, in_all in job.queries:
         seed = plan_seed(job.seed, job.suite, job.env, index, job.variant)
@@ -137,13 +143,13 @@ def run_job(job: Job) -> list[dict[str, Any]]:
             "format": RUN_FORMAT, "suite": job.suite, "environment": job.env, "query": index,
             "hard": hard, "in_all": in_all, "variant": job.variant, "planner": job.planner, "budget": job.budget,
             "time_limit": job.time_limit, "seed": seed, "model": job.model, "model_sha": job.model_sha,
-            "checker": job.checker,
+            "checker": job.checker, "sampler": job.sampler if job.model else None,
         }
         wall = time.perf_counter()
         cpu = time.process_time()  # this process's CPU time: wall >> cpu means CPU contention
         try:
             result = plan(np.asarray(start), np.asarray(goal), checker, planner=job.planner,
-                          model=model, time_limit=job.time_limit, seed=seed, **job.options)
+                          model=model, backend=backend, time_limit=job.time_limit, seed=seed, **job.options)
         except Exception as err:  # noqa: BLE001 - see _failed
             record.update(_failed(err, wall, cpu))
         else:

@@ -304,8 +304,18 @@ def default_command(config: dict[str, Any]) -> str:
         parts.append("--quick")
     parts += [f"--plan-resolution {c['plan_resolution']:g}",
               f"--validate-resolution {c['validate_resolution']:g}",
-              f"--checker {c.get('checker', 'fcl')}"]
+              f"--checker {c.get('checker', 'fcl')}",
+              f"--sampler-backend {c.get('sampler', 'torchscript')}"]
     return " ".join(parts)
+
+
+#: How the results header names each EvalConfig.sampler setting.
+_SAMPLER_TEXT = {
+    "auto": "auto (the core's native engine where a model's .simpnet file exists, else the "
+            "TorchScript file called back in Python; each run records its backend)",
+    "native": "native (the core's float32 engine on each model's .simpnet file)",
+    "torchscript": "torchscript (each model's TorchScript file called back in Python)",
+}
 
 
 def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.PathLike = "docs/results.md",
@@ -334,7 +344,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
     out += [f"Commit {commit or 'unknown'}; machine: {first.get('cpu', '?')}, {first.get('cpu_count')} "
             f"cores, {first.get('workers')} worker processes (one plan per core at a time); "
             f"{first.get('platform', '')}; collision backend: {c.get('checker', 'fcl')} (every "
-            "planner and the re-check).", "",
+            f"planner and the re-check); sampler backend of the neural planners: "
+            f"{_SAMPLER_TEXT.get(c.get('sampler', 'torchscript'), c.get('sampler'))}.", "",
             "## Protocol and decisions", "",
             "- Problems: the saved suites in `suites/` (JSON; `simpnet.eval.make_suites` rebuilds them "
             "byte for byte). Every planner plans the identical queries with the identical collision checker.",
@@ -361,8 +372,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "those drawn after it until there are at least 100 per environment.",
             f"- Seeds: each plan's seed is a hash of (seed {c['seed']}, suite, environment, query, "
             "planner), so results do not depend on scheduling. The paper's figures were measured in "
-            "Python with ROS/MoveIt on an i7-1355U laptop; ours in C++ (OMPL 1.5, FCL, TorchScript "
-            "samplers on CPU), so the time ratio compares implementations as much as machines.", ""]
+            "Python with ROS/MoveIt on an i7-1355U laptop; ours in C++ (OMPL 1.5, FCL, samplers on "
+            "CPU), so the time ratio compares implementations as much as machines.", ""]
     for rep in reports:
         cfg = rep["config"]
         suite = cfg["fingerprint"]["suite"] + (" (quick)" if cfg.get("quick") else "")

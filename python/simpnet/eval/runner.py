@@ -39,6 +39,7 @@ from simpnet.eval.report import write_report
 from simpnet.eval.suites import Environment, Suite, load_suite
 from simpnet.eval.variants import BUDGET_PLANNER, QUICK_QUERIES, VARIANTS, EvalConfig, select_variants
 from simpnet.neural import declared_metadata
+from simpnet.neural import native_path
 from simpnet.planners import find_model
 from simpnet.robot_spec import check_robot, load_robot, resolve_spec
 from simpnet.workspaces import network_boxes
@@ -190,12 +191,21 @@ class _Evaluation:
                     continue
                 path = find_model(v.planner, env.model_family, self.models_dir)
                 models[(v.planner, env.model_family)] = None if path is None else (str(path), sha256_file(path))
+                if path is not None and self.config.sampler == "native" and not native_path(path).is_file():
+                    raise ValueError(f"sampler: 'native' needs {native_path(path)} beside {path} (simpnet "
+                                     "native MODEL.pt writes it); or use the 'torchscript' or 'auto' backend")
                 if path is None:
                     where = f" in {self.models_dir}" if self.models_dir else ""
                     self.notes.append(f"{v.planner}: no model for the {env.model_family} family "
                                       f"({v.planner}-{env.model_family}.pt not found{where}); its "
                                       f"variants were skipped in the {env.model_family} environments")
         return models
+
+    def _sampler_backend(self, model: tuple[str, str] | None) -> str:
+        """The sampler backend of a neural job on ``model`` ("auto": native where its file is)."""
+        if self.config.sampler != "auto":
+            return self.config.sampler
+        return "native" if model is not None and native_path(model[0]).is_file() else "torchscript"
 
     def _new_header(self) -> dict[str, Any]:
         return {"format": "simpnet.eval.config", "fingerprint": self.fingerprint,
@@ -257,7 +267,8 @@ class _Evaluation:
                     model=model[0] if model else None, model_sha=model[1] if model else None,
                     queries=todo[k:k + config.chunk_size], seed=config.seed,
                     validate_resolution=config.validate_resolution, budget=v.budget,
-                    checker=config.checker, robot=self.robot[0], srdf=self.robot[1])
+                    checker=config.checker, sampler=self._sampler_backend(model), robot=self.robot[0],
+                    srdf=self.robot[1])
                 for k in range(0, len(todo), config.chunk_size)]
         return jobs, len(todo)
 

@@ -15,7 +15,7 @@ from typing import Any, Sequence
 
 from simpnet._validate import _collision_backend
 from simpnet.eval.paper import PAPER_PLANNER
-from simpnet.neural import replan_resolutions_for
+from simpnet.neural import BACKENDS as SAMPLER_BACKENDS, replan_resolutions_for
 from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
 __all__ = ["ANYTIME_VARIANT", "DEFAULT_VARIANTS", "QUICK_QUERIES", "QUICK_VARIANTS", "VARIANTS", "EvalConfig", "Variant",
@@ -100,7 +100,11 @@ class EvalConfig:
     "-1s" classical variants' time limit (s). ``min_budget``: floor (s) of the budget rule's
     time limit. ``seed``: base of every plan's seed. ``chunk_size``: queries per job.
     ``checker``: the collision backend every planner plans on and the evaluator re-checks with
-    ("spheres" or "fcl"; the same verdicts, README "Collision backends").
+    ("spheres" or "fcl"; the same verdicts, README "Collision backends"). ``sampler``: the
+    neural planners' sampler backend: "native" (the core's engine on the model's ``.simpnet``
+    file), "torchscript" (the TorchScript file called back in Python; any user network) or
+    "auto" (``simpnet.plan``'s rule: native where the ``.simpnet`` file exists). The same
+    networks; dropout is drawn from different streams. Each run records the backend it used.
     """
 
     plan_resolution: float = 0.01
@@ -111,9 +115,12 @@ class EvalConfig:
     seed: int = 0
     chunk_size: int = 5
     checker: str = "spheres"
+    sampler: str = "auto"
 
     def __post_init__(self) -> None:
         _collision_backend(self.checker, "checker")
+        if self.sampler not in ("auto", *SAMPLER_BACKENDS):
+            raise ValueError(f"sampler: expected 'auto' or one of {SAMPLER_BACKENDS}, got {self.sampler!r}")
         for name in ("plan_resolution", "validate_resolution", "neural_time_limit", "fixed_budget",
                      "min_budget"):
             value = getattr(self, name)
