@@ -341,11 +341,12 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
     out += commands + ["```", ""]
     first = reports[0]["config"]
     c = first["config"]
+    samplers = {r["config"]["config"].get("sampler", "torchscript") for r in reports}
     out += [f"Commit {commit or 'unknown'}; machine: {first.get('cpu', '?')}, {first.get('cpu_count')} "
             f"cores, {first.get('workers')} worker processes (one plan per core at a time); "
             f"{first.get('platform', '')}; collision backend: {c.get('checker', 'fcl')} (every "
             f"planner and the re-check); sampler backend of the neural planners: "
-            f"{_SAMPLER_TEXT.get(c.get('sampler', 'torchscript'), c.get('sampler'))}.", "",
+            f"{_SAMPLER_TEXT.get(c.get('sampler', 'torchscript'), c.get('sampler')) if len(samplers) == 1 else 'per section below'}.", "",
             "## Protocol and decisions", "",
             "- Problems: the saved suites in `suites/` (JSON; `simpnet.eval.make_suites` rebuilds them "
             "byte for byte). Every planner plans the identical queries with the identical collision checker.",
@@ -382,9 +383,12 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
         resumed = (f" over {len(invocations)} invocations (each later one planned again only the runs whose "
                    "model file, by sha256, or time limit had changed, and reused the rest)"
                    if len(invocations) > 1 else "")
-        out += [f"## Suite {suite}", "",
+        sampler = cfg["config"].get("sampler", "torchscript")
+        heading = f"## Suite {suite}" + (f", sampler backend {sampler}" if len(reports) > 1 else "")
+        out += [heading, "",
                 f"{rep['runs']} runs, {seconds / 60:.1f} min of wall time on this machine{resumed} "
-                f"({len(cfg['environments'])} environments, variants: {', '.join(cfg['variants'])}).", ""]
+                f"({len(cfg['environments'])} environments, variants: {', '.join(cfg['variants'])}; "
+                f"sampler backend of the neural planners: {_SAMPLER_TEXT.get(sampler, sampler)}).", ""]
         ratio = rep.get("wall_over_cpu")
         if ratio is not None:
             out += [f"Planning wall time / CPU time of the planning processes, over all runs: {ratio:.2f} "
