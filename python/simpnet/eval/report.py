@@ -386,7 +386,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
         sampler = cfg["config"].get("sampler", "torchscript")
         heading = f"## Suite {suite}" + (f", sampler backend {sampler}" if len(reports) > 1 else "")
         out += [heading, "",
-                f"{rep['runs']} runs, {seconds / 60:.1f} min of wall time on this machine{resumed} "
+                f"{rep['runs']} runs at commit {cfg.get('commit') or 'unknown'}, {seconds / 60:.1f} min of "
+                f"wall time on this machine{resumed} "
                 f"({len(cfg['environments'])} environments, variants: {', '.join(cfg['variants'])}; "
                 f"sampler backend of the neural planners: {_SAMPLER_TEXT.get(sampler, sampler)}).", ""]
         ratio = rep.get("wall_over_cpu")
