@@ -41,6 +41,11 @@ __attribute__((always_inline)) inline float sum(const float* a, int n) {
   return reduce(part);
 }
 
+}  // namespace
+
+// External linkage on purpose: a clone resolver of an internal function runs while the
+// library is relocated, before a sanitizer's runtime is up (ThreadSanitizer builds crashed).
+namespace detail {
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 void attend_portable(int nodes, int tokens, int d, const float* query, int ldq, const float* keys, const float* values,
             const std::uint8_t* mask, float* f, int ldf, const float* ln_weight, const float* ln_bias,
@@ -70,6 +75,9 @@ void attend_portable(int nodes, int tokens, int d, const float* query, int ldq, 
     for (int c = 0; c < d; ++c) fi[c] = fi[c] * inv * ln_weight[c] + ln_bias[c];
   }
 }
+}  // namespace detail
+
+namespace {
 
 #define SIMPNET_AVX512 __attribute__((target("avx512f,fma")))
 // GCC 12's _mm512_reduce_add_ps starts from an _mm256_undefined_pd() and warns about it.
@@ -152,8 +160,13 @@ void attend(int nodes, int tokens, int d, const float* query, int ldq, const flo
             const std::uint8_t* mask, float* f, int ldf, const float* ln_weight, const float* ln_bias,
             float* scores) {
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  (avx512 ? attend_avx512 : attend_portable)(nodes, tokens, d, query, ldq, keys, values, mask, f, ldf, ln_weight,
-                                             ln_bias, scores);
+  // Called, never taken by address: the address of a clone dispatcher is resolved while the
+  // library loads, before a sanitizer's runtime is up (ThreadSanitizer builds crashed).
+  if (avx512)
+    attend_avx512(nodes, tokens, d, query, ldq, keys, values, mask, f, ldf, ln_weight, ln_bias, scores);
+  else
+    detail::attend_portable(nodes, tokens, d, query, ldq, keys, values, mask, f, ldf, ln_weight, ln_bias,
+                            scores);
 }
 
 }  // namespace simpnet::native

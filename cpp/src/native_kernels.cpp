@@ -41,7 +41,12 @@ __attribute__((always_inline)) inline void block(int in, int out, const float* x
 }
 
 
-// The portable path: AVX2+FMA or baseline clones.
+}  // namespace
+
+// The portable path: AVX2+FMA or baseline clones. External linkage on purpose: a clone
+// resolver of an internal function runs while the library is relocated, before a sanitizer's
+// runtime is up (ThreadSanitizer builds crashed at load).
+namespace detail {
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 void linear_portable(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
                      const float* bias, int bias_period, float* y, int ldy) {
@@ -61,8 +66,7 @@ void linear_portable(int rows, int in, int out, const float* x, int ldx, const f
                           y + static_cast<long>(r) * ldy, ldy, o, out - o < kWideCols ? out - o : kWideCols);
   }
 }
-
-}  // namespace
+}  // namespace detail
 
 void linear(int rows, int in, int out, const float* x, int ldx, const float* weight_t, const float* bias,
             float* y, int ldy, int bias_period, bool sparse_x) {
@@ -70,7 +74,7 @@ void linear(int rows, int in, int out, const float* x, int ldx, const float* wei
   if (avx512)
     detail::linear_avx512(rows, in, out, x, ldx, weight_t, bias, bias_period, y, ldy, sparse_x);
   else
-    linear_portable(rows, in, out, x, ldx, weight_t, bias, bias_period, y, ldy);
+    detail::linear_portable(rows, in, out, x, ldx, weight_t, bias, bias_period, y, ldy);
 }
 
 DropoutRng::DropoutRng(std::uint64_t seed) {
