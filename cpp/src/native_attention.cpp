@@ -46,7 +46,7 @@ __attribute__((always_inline)) inline float sum(const float* a, int n) {
 // External linkage on purpose: a clone resolver of an internal function runs while the
 // library is relocated, before a sanitizer's runtime is up (ThreadSanitizer builds crashed).
 namespace detail {
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+SIMPNET_CLONES("arch=x86-64-v3", "default")
 void attend_portable(int nodes, int tokens, int d, const float* query, int ldq, const float* keys, const float* values,
             const std::uint8_t* mask, float* f, int ldf, const float* ln_weight, const float* ln_bias,
             float* scores) {

@@ -47,7 +47,7 @@ __attribute__((always_inline)) inline void block(int in, int out, const float* x
 // resolver of an internal function runs while the library is relocated, before a sanitizer's
 // runtime is up (ThreadSanitizer builds crashed at load).
 namespace detail {
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+SIMPNET_CLONES("arch=x86-64-v3", "default")
 void linear_portable(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
                      const float* bias, int bias_period, float* y, int ldy) {
   auto bias_row = [&](int r) { return bias + static_cast<long>(r % bias_period) * out; };
@@ -148,7 +148,7 @@ __attribute__((always_inline)) inline void activate_rows(int rows, int cols, flo
 
 }  // namespace
 
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+SIMPNET_CLONES("arch=x86-64-v4", "arch=x86-64-v3", "default")
 void activate(int rows, int cols, float* v, int ld, const float* alpha, int alpha_count,
               DropoutRng* rng, float keep) {
   if (alpha == nullptr)
@@ -159,7 +159,7 @@ void activate(int rows, int cols, float* v, int ld, const float* alpha, int alph
     activate_rows(rows, cols, v, ld, [alpha](int c) { return alpha[c]; }, rng, keep);
 }
 
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+SIMPNET_CLONES("arch=x86-64-v4", "arch=x86-64-v3", "default")
 void gather(int rows, int width, const int* start, const int* col, const float* weight, const float* src, int lds,
             float* dst, int ldd) {
   for (int i = 0; i < rows; ++i) {

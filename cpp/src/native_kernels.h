@@ -8,6 +8,23 @@
 // instantiated with two instruction sets.
 #include <cstdint>
 
+// CPU-dispatched clones of a kernel (GCC/clang target_clones: an IFUNC resolver picks one at
+// load). Sanitizer builds get the baseline version only: their runtimes start after the loader
+// has run IFUNC resolvers of a statically linked or address-taken clone, and the resolvers
+// then crash (the TSan test binary and the libFuzzer targets did).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SIMPNET_NO_CLONES 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SIMPNET_NO_CLONES 1
+#endif
+#endif
+#ifdef SIMPNET_NO_CLONES
+#define SIMPNET_CLONES(...)
+#else
+#define SIMPNET_CLONES(...) __attribute__((target_clones(__VA_ARGS__)))
+#endif
+
 namespace simpnet::native {
 
 /// y[r, o] = bias[r % bias_period][o] + sum_i x[r, i] * weight_t[i, o] for r < rows, o < out: a
