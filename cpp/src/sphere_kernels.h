@@ -47,7 +47,6 @@ struct Model {
   std::vector<char> moves;
   bool static_scene_hit = false;
   int spheres() const { return first.empty() ? 0 : first.back(); }
-  int inner() const { return inner_first.empty() ? 0 : inner_first.back(); }
 };
 
 /// Obstacles by type, one float array per field, each padded to a multiple of kLanes; sizes
