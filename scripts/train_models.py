@@ -25,9 +25,10 @@ CARD_QUERIES = 50
 CARD_WORKSPACES = (1000, 1001)
 
 
-def planning_check(model: Path, planner: str, families: list[str], commit: str | None = None) -> dict:
-    """The card's planning check; ``commit``: the code it ran on (read before this command
-    rewrote any tracked file; default: now)."""
+def planning_check(model: Path, planner: str, families: list[str], commit: str | None = None,
+                   queries: int = CARD_QUERIES) -> dict:
+    """The card's planning check (``queries`` in all); ``commit``: the code it ran on (read
+    before this command rewrote any tracked file; default: now)."""
     import numpy as np
 
     import simpnet
@@ -35,15 +36,15 @@ def planning_check(model: Path, planner: str, families: list[str], commit: str |
 
     robot = simpnet.Robot.ur5e()
     rows = []
-    per = CARD_QUERIES // (len(families) * len(CARD_WORKSPACES))
+    per = queries // (len(families) * len(CARD_WORKSPACES))
     for family in families:
         for seed in CARD_WORKSPACES:
             scene = workspaces.generate(family, seed)
             checker = simpnet.CollisionChecker(robot, scene)  # the default backend
-            queries = workspaces.sample_queries(robot, scene, per, seed=seed, checker=checker)
-            hard = workspaces.hard_mask(checker, queries)
+            pairs = workspaces.sample_queries(robot, scene, per, seed=seed, checker=checker)
+            hard = workspaces.hard_mask(checker, pairs)
             seen = workspaces.network_boxes(scene)  # the paper's view: furniture hidden
-            for i, (start, goal) in enumerate(queries):
+            for i, (start, goal) in enumerate(pairs):
                 r = simpnet.plan(start, goal, checker, planner=planner, model=str(model),
                                  time_limit=5.0, seed=i, obstacles=seen)
                 rows.append({"family": family, "hard": bool(hard[i]), "success": r.success,

@@ -107,10 +107,16 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
             workers: Optional[int] = typer.Option(None, help="Worker processes (default: all cores)."),
             backend: str = typer.Option("process", help="process | serial | ray (RAY_ADDRESS joins a cluster)."),
             overwrite: bool = typer.Option(False, help="Replace a data set collected with other settings."),
+            learner: Optional[Path] = typer.Option(None, help="DAgger: a model file; each query is planned "
+                                                   "by it first (pure neural, paper mode) and only its "
+                                                   "failures get oracle paths. --paths then counts queries."),
+            learner_time_limit: float = typer.Option(5.0, help="DAgger: the model's time limit per query (s)."),
+            learner_anytime: bool = typer.Option(False, help="DAgger: plan anytime, not in paper mode."),
             robot_urdf: Optional[str] = _robot_option(),
             srdf: Optional[Path] = _srdf_option()) -> None:
     """Collect the oracle training data set (sharded, resumable: rerun to continue)."""
     from simpnet.data.collect import CollectConfig, OracleConfig, collect as run_collect
+    from simpnet.data.dagger import LearnerConfig
 
     defaults = OracleConfig()
     oracle = OracleConfig(planner=planner,
@@ -120,11 +126,15 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
                           simplify=simplify, checker=checker)
     config = CollectConfig(families=tuple(families), workspace_seeds=tuple(range(workspaces_)),
                            paths_per_workspace=paths, shard_size=shard_size, seed=seed, oracle=oracle,
-                           robot=robot_urdf or "", srdf=str(srdf) if srdf else "")
+                           robot=robot_urdf or "", srdf=str(srdf) if srdf else "",
+                           learner=LearnerConfig(str(learner) if learner else "", learner_time_limit,
+                                                 learner_anytime))
     manifest = _resumable(lambda: run_collect(config, out, workers=workers, backend=backend,
                                               overwrite=overwrite), "shards")
     typer.echo(f"{manifest['paths']} paths in {len(manifest['shards'])} shards at {out} "
                f"({manifest['last_run_seconds']:.1f} s this run)")
+    if learner:
+        typer.echo(f"learner: {manifest['learner_failures']} of {manifest['learner_queries']} queries failed")
 
 
 @app.command()

@@ -25,6 +25,7 @@ from simpnet import _core, _pool, robot_spec, workspaces
 from simpnet._provenance import seed_hash, sha256_file
 from simpnet._validate import _collision_backend
 from simpnet.data import shards as shard_io
+from simpnet.data.dagger import Learner, LearnerConfig
 
 FORMAT = "simpnet.dataset"
 
@@ -58,6 +59,9 @@ class CollectConfig:
     #: absolute); ``srdf`` an SRDF path or "" (its self-collision pairs computed instead).
     robot: str = robot_spec.DEFAULT_ROBOT
     srdf: str = ""
+    #: DAgger (simpnet.data.dagger): with a model, ``paths_per_workspace`` counts the queries
+    #: the model plans, and a shard keeps the oracle's paths of the queries the model failed.
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "robot", robot_spec.resolve_spec(self.robot, "robot"))
@@ -91,12 +95,15 @@ class CollectConfig:
         for key, default in (("robot", robot_spec.DEFAULT_ROBOT), ("srdf", "")):
             if d[key] == default:
                 del d[key]
+        if not self.learner.model:  # plain collections keep their digest
+            del d["learner"]
         return d
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> "CollectConfig":
         d = dict(d)
         d["oracle"] = OracleConfig(**d.get("oracle", {}))
+        d["learner"] = LearnerConfig(**d.get("learner", {}))
         d["families"] = tuple(d["families"])
         d["workspace_seeds"] = tuple(int(s) for s in d["workspace_seeds"])
         return cls(**d)
@@ -106,6 +113,8 @@ class CollectConfig:
         if "robot" in d or "srdf" in d:  # the files' contents, not only their paths
             d["robot_sha256"] = sha256_file(robot_spec.urdf_file(self.robot))
             d["srdf_sha256"] = sha256_file(self.srdf) if self.srdf else ""
+        if self.learner.model:
+            d["learner"] = self.learner.digest_fields()
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
     def load_robot(self) -> _core.Robot:
@@ -135,6 +144,8 @@ def plan_shards(config: CollectConfig) -> list[ShardSpec]:
 
 
 def _query_seed(config: CollectConfig, spec: ShardSpec) -> int:
+    if config.learner.model:  # a stream of its own: not the queries of a base data set's seed
+        return seed_hash(config.seed, "learner", spec.family, spec.workspace_seed, spec.index)
     return seed_hash(config.seed, spec.family, spec.workspace_seed, spec.index)
 
 
@@ -146,37 +157,59 @@ def run_shard(config: CollectConfig, spec: ShardSpec, out: Path,
     oracle = config.oracle
     checker = _core.CollisionChecker(robot, scene, oracle.checker)
     qseed = _query_seed(config, spec)
-    paths, queries, attempted = [], [], 0
-    # Failed queries are replaced by the next candidates of the same seeded stream.
+    learner = Learner(config.learner, checker, scene) if config.learner.model else None
+    paths, queries, attempted, learner_failures = [], [], 0, 0
+
+    def done() -> bool:  # n_paths counts oracle paths, or with a learner the queries it plans
+        return (attempted if learner else len(paths)) == spec.n_paths
+
+    # Failed oracle queries are replaced by the next candidates of the same seeded stream.
     n_candidates = spec.n_paths
-    while len(paths) < spec.n_paths:
+    while not done():
         n_candidates *= 2
         candidates = workspaces.sample_queries(robot, scene, n_candidates, qseed, checker=checker)
         for start, goal in candidates[attempted:]:
-            result = _core.plan_classical(
-                checker, start, goal, planner=oracle.planner, time_limit=oracle.time_limit,
-                seed=(qseed + attempted) % 2**32, resolution=oracle.resolution,
-                simplify=oracle.simplify, range=oracle.range, max_iterations=oracle.max_iterations,
-                min_iterations=oracle.min_iterations)
+            seed = (qseed + attempted) % 2**32
             attempted += 1
-            if result.success:
-                paths.append(result.path)
-                queries.append((start, goal))
-                if progress:
-                    progress(1)
-                if len(paths) == spec.n_paths:
-                    break
+            if learner is None or not learner.solves(start, goal, seed):
+                learner_failures += learner is not None
+                result = _core.plan_classical(
+                    checker, start, goal, planner=oracle.planner, time_limit=oracle.time_limit,
+                    seed=seed, resolution=oracle.resolution, simplify=oracle.simplify,
+                    range=oracle.range, max_iterations=oracle.max_iterations,
+                    min_iterations=oracle.min_iterations)
+                if result.success:
+                    paths.append(result.path)
+                    queries.append((start, goal))
+                    if progress and not learner:
+                        progress(1)
+            if progress and learner:
+                progress(1)
+            if done():
+                break
         if attempted > 20 * spec.n_paths + 100:
             raise RuntimeError(f"shard {spec.file}: the oracle solved only {len(paths)} of "
                                f"{attempted} queries; raise oracle.max_iterations")
     meta = {"family": spec.family, "workspace_seed": spec.workspace_seed, "index": spec.index,
             "config_digest": config.digest(), "robot": robot.name}
-    sha = shard_io.write_shard(out / "shards" / spec.file, paths=paths, queries=np.asarray(queries),
-                               attempted=attempted, boxes=workspaces.network_boxes(scene),
+    if learner:
+        meta["learner_failures"] = learner_failures
+    sha = shard_io.write_shard(out / "shards" / spec.file, paths=paths,
+                               queries=np.asarray(queries).reshape(-1, 2, robot.dof), attempted=attempted,
+                               boxes=workspaces.network_boxes(scene),
                                scene_json=json.dumps(scene.to_dict()), meta=meta)
-    return {"file": spec.file, "family": spec.family, "workspace_seed": spec.workspace_seed,
-            "index": spec.index, "paths": len(paths), "attempted": attempted,
-            "waypoints": int(sum(len(p) for p in paths)), "sha256": sha}
+    return _entry(spec, paths, attempted, meta, sha)
+
+
+def _entry(spec: ShardSpec, paths: list[np.ndarray], attempted: int, meta: dict[str, Any],
+           sha: str) -> dict[str, Any]:
+    """A shard's manifest entry; a learner shard's also counts the model's failures."""
+    entry = {"file": spec.file, "family": spec.family, "workspace_seed": spec.workspace_seed,
+             "index": spec.index, "paths": len(paths), "attempted": attempted,
+             "waypoints": int(sum(len(p) for p in paths)), "sha256": sha}
+    if "learner_failures" in meta:
+        entry["learner_failures"] = int(meta["learner_failures"])
+    return entry
 
 
 def _existing_entry(config: CollectConfig, spec: ShardSpec, out: Path) -> dict[str, Any] | None:
@@ -188,11 +221,10 @@ def _existing_entry(config: CollectConfig, spec: ShardSpec, out: Path) -> dict[s
         shard = shard_io.read_shard(path)
     except ValueError:
         return None
-    if shard.meta.get("config_digest") != config.digest() or len(shard.paths) != spec.n_paths:
+    finished = shard.attempted if config.learner.model else len(shard.paths)
+    if shard.meta.get("config_digest") != config.digest() or finished != spec.n_paths:
         return None
-    return {"file": spec.file, "family": spec.family, "workspace_seed": spec.workspace_seed,
-            "index": spec.index, "paths": len(shard.paths), "attempted": shard.attempted,
-            "waypoints": int(sum(len(p) for p in shard.paths)), "sha256": sha256_file(path)}
+    return _entry(spec, shard.paths, shard.attempted, shard.meta, sha256_file(path))
 
 
 def _worker(args: tuple[dict[str, Any], ShardSpec, str]) -> dict[str, Any]:
@@ -208,6 +240,17 @@ def _results(jobs: list[tuple[dict[str, Any], ShardSpec, str]], workers: int,
     run = _pool.ray_jobs if backend == "ray" else _pool.run_jobs
     for _, entry in run(_worker, jobs, workers):
         yield entry
+
+
+def _learner_totals(config: CollectConfig, entries: Iterable[dict[str, Any]]) -> dict[str, Any]:
+    """A learner data set's manifest figures: queries the model planned, and its failures."""
+    if not config.learner.model:
+        return {}
+    entries = list(entries)
+    queries = sum(e["attempted"] for e in entries)
+    failures = sum(e["learner_failures"] for e in entries)
+    return {"learner_queries": queries, "learner_failures": failures,
+            "learner_success": 1.0 - failures / queries if queries else None}
 
 
 def _drop_temporary_files(out: Path) -> None:
@@ -256,6 +299,7 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
         manifest = {"format": FORMAT, "version": shard_io.SHARD_VERSION, "config": config.to_dict(),
                     "config_digest": config.digest(), "robot": robot, "complete": complete,
                     "paths": sum(e["paths"] for e in entries.values()),
+                    **_learner_totals(config, entries.values()),
                     "shards": [entries[s.file] for s in specs if s.file in entries],
                     "last_run_seconds": round(seconds, 3)}
         shard_io.write_manifest(out, manifest)
@@ -266,7 +310,8 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
     start = time.perf_counter()
     from tqdm import tqdm
 
-    bar = tqdm(total=total, initial=total - sum(s.n_paths for s in todo), unit="path",
+    bar = tqdm(total=total, initial=total - sum(s.n_paths for s in todo),
+               unit="query" if config.learner.model else "path",
                desc="collect", disable=not progress, smoothing=0.05)
     out.mkdir(parents=True, exist_ok=True)
     write_manifest(not todo, 0.0)
@@ -279,7 +324,7 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
             jobs = [(config.to_dict(), spec, str(out)) for spec in todo]
             for entry in _results(jobs, workers, backend):
                 entries[entry["file"]] = entry
-                bar.update(entry["paths"])
+                bar.update(entry["attempted"] if config.learner.model else entry["paths"])
                 write_manifest(False, time.perf_counter() - start)
     except BaseException:
         _drop_temporary_files(out)  # the workers are gone: what they were writing is no data

@@ -107,6 +107,9 @@ class DataConfig:
     #: Data set folder (manifest.json + shards/). Empty: only allowed with smoke=True, which
     #: then writes a small synthetic data set (random paths, not collision-checked).
     root: str = ""
+    #: More data sets of the same robot whose paths join root's (e.g. DAgger rounds, ``simpnet
+    #: collect --learner``); the same families, split and sample rules apply to all.
+    extra_roots: tuple[str, ...] = ()
     #: Families to train on; empty = every family in the data set.
     families: tuple[str, ...] = ()
     #: The robot (simpnet.robot_spec): "" = the robot the data set records (``simpnet collect
@@ -128,6 +131,9 @@ class DataConfig:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "families", tuple(str(f) for f in self.families))
+        object.__setattr__(self, "extra_roots", tuple(str(r) for r in self.extra_roots))
+        if self.extra_roots and not self.root:
+            raise ValueError("data.extra_roots: expected data.root to be set too")
         if self.split not in ("path", "shard"):
             raise ValueError(f"data.split: expected 'path' or 'shard', got {self.split!r}")
         if not 0.0 <= self.val_fraction < 1.0:

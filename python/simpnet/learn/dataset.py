@@ -101,19 +101,40 @@ def manifest_hash(root: str | Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
+def data_hash(config: DataConfig) -> str:
+    """sha256 of the data set's manifest.json; with extra roots, of the manifests' hashes in
+    order (so adding a DAgger round gives a new hash, and a checkpoint of other data is not
+    resumed)."""
+    hashes = [manifest_hash(config.root)]
+    for i, extra in enumerate(config.extra_roots):
+        try:
+            hashes.append(manifest_hash(extra))
+        except FileNotFoundError as err:
+            raise FileNotFoundError(str(err).replace("data.root", f"data.extra_roots[{i}]")) from None
+        if dataset_robot(extra) != dataset_robot(config.root):
+            raise ValueError(f"data.extra_roots[{i}]: '{extra}' was collected with another robot "
+                             f"than data.root '{config.root}'")
+    return hashes[0] if len(hashes) == 1 else hashlib.sha256(",".join(hashes).encode()).hexdigest()
+
+
+def _iter_roots(config: DataConfig, families: tuple[str, ...] | None):
+    for root in (config.root, *config.extra_roots):
+        yield from shard_io.iter_paths(Path(root), families)
+
+
 def load_dataset(config: DataConfig, feature_kind: str, robot: _core.Robot, *, split_seed: int = 0) -> Dataset:
-    """Read the shards under ``config.root``, build samples, split train/validation, compute
-    the z-score statistics on the training split."""
+    """Read the shards under ``config.root`` (then ``config.extra_roots``), build samples,
+    split train/validation, compute the z-score statistics on the training split."""
     feature_count(feature_kind)
     root = Path(config.root)
-    data_hash = manifest_hash(root)
+    digest = data_hash(config)
     families = tuple(config.families) or None
     # Per path: its shard and its waypoints; the first max_paths paths in manifest order.
     shard_boxes: list[np.ndarray] = []
     path_shard: list[int] = []
     paths: list[np.ndarray] = []
     seen_families: list[str] = []
-    for s, entry in enumerate(shard_io.iter_paths(root, families)):
+    for s, entry in enumerate(_iter_roots(config, families)):
         if entry.family not in seen_families:
             seen_families.append(entry.family)
         shard_boxes.append(np.asarray(entry.boxes, dtype=np.float64).reshape(-1, 6))
@@ -164,7 +185,7 @@ def load_dataset(config: DataConfig, feature_kind: str, robot: _core.Robot, *, s
     val = all_samples.subset(torch.nonzero(is_val).squeeze(1))
     return Dataset(train=train, val=val, dof=robot.dof, robot_name=robot.name,
                    joint_names=list(robot.joint_names), feature_kind=feature_kind, max_obstacles=n_obs,
-                   data_hash=data_hash, families=seen_families,
+                   data_hash=digest, families=seen_families,
                    n_paths=(int((~val_path).sum()), int(val_path.sum())), stats=compute_stats(train))
 
 
