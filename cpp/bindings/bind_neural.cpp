@@ -136,6 +136,9 @@ struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
       .field("fallback", &NeuralPlannerOptions::fallback,
              "Hybrid: OMPL RRTConnect joins what the network cannot.")
       .field("fallback_time", &NeuralPlannerOptions::fallback_time, "Seconds per fallback call (> 0).")
+      .field("simplify", &NeuralPlannerOptions::simplify,
+             "Shorten a solved (non-direct) path with OMPL's PathSimplifier (simplify_path) in the "
+             "time left; off = the paper's algorithm.")
       .field("anytime", &NeuralPlannerOptions::anytime,
              "Restart after the last replanning round fails, until the time limit (SPEC 5.7); "
              "False: the paper's fixed rounds.")

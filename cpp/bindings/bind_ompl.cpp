@@ -70,6 +70,26 @@ solutions do not count), "invalid_start"/"invalid_goal" (an end in collision or 
 or "failed". stats: collision_checks, motion_checks, samples, iterations, simplified (0/1),
 simplify_time and the planner's own progress counters. ValueError for wrong shapes or NaN
 (naming the argument), a goal outside the bounds, an unknown planner or a bad option.)doc");
+
+  m.def(
+      "simplify_path",
+      [](const CollisionChecker& checker, const py::object& path, double resolution, double time_limit,
+         std::optional<unsigned> seed) {
+        const RowMatrix p = to_matrix(path, checker.robot().dof(), "path", 2);
+        return to_numpy(interruptible([&] { return simplify_path(checker, p, resolution, time_limit, seed); }));
+      },
+      py::arg("checker"), py::arg("path"), py::arg("resolution") = 0.05, py::arg("time_limit") = 1.0,
+      py::arg("seed") = py::none(),
+      R"doc(
+simplify_path(checker, path, resolution=0.05, time_limit=1.0, seed=None) -> (n, dof) array
+
+Shorten `path` ((n >= 2, dof)) with OMPL's PathSimplifier, the routine plan_classical runs on
+its solutions (shortcuts, B-spline smoothing, vertex reduction, repeated while they help), each
+edit checked with `checker` at `resolution`, for at most `time_limit` seconds (one pass at
+least; the GIL is released). Returns the simplified path when it passes check_path at
+`resolution` and its cost (simpnet.path_cost) is not larger, else the input; the ends stay
+exactly. `seed` makes it reproducible. ValueError naming the argument for a bad shape, NaN,
+time_limit <= 0 or a resolution below 1e-4.)doc");
 }
 
 }  // namespace simpnet::bindings

@@ -1,6 +1,7 @@
 #include "simpnet/neural_planner.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -211,7 +212,8 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
                                       {"replans", 0}, {"direct", 0}, {"fallback_used", 0},
                                       {"fallback_calls", 0}, {"sampler_error", 0},
                                       {"sampler_time", 0}, {"restarts", 0},
-                                      {"restarts_from_partial", 0}};
+                                      {"restarts_from_partial", 0}, {"simplified", 0},
+                                      {"simplify_time", 0}};
   double replans = 0, fallback_used = 0, fallback_calls = 0;
   int restarts = 0, restarts_from_partial = 0;
   auto finish = [&](PlanStatus status, const std::vector<Config>& path = {}) {
@@ -356,7 +358,18 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
       }
     }
     switch (end) {
-      case End::Solved: return finish(PlanStatus::Solved, path);
+      case End::Solved:
+        if (options.simplify) {
+          // OMPL's simplifier on the whole path, in the time left (one pass at least).
+          const auto begin = std::chrono::steady_clock::now();
+          const unsigned seed = static_cast<unsigned>(search.draw_seed());
+          Path shorter = simplify_path(checker, to_path(path), options.resolution,
+                                       std::max(deadline.remaining(), 1e-3), seed);
+          stats["simplify_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+          stats["simplified"] = path_cost(shorter) < path_cost(to_path(path)) ? 1 : 0;
+          path = to_waypoints(shorter);
+        }
+        return finish(PlanStatus::Solved, path);
       case End::Timeout: return finish(PlanStatus::Timeout);
       case End::Failed: break;
     }

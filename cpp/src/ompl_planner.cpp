@@ -519,15 +519,14 @@ std::map<std::string, double> progress_stats(const PlannerHandle& handle, const 
 /// OMPL's PathSimplifier in the time left (at least one pass); the simplified path replaces
 /// `*path` only when it passes the full check. Records simplified / simplify_time.
 void simplify(const CollisionChecker& checker, const Problem& problem, const ClassicalPlannerOptions& options,
-              const PlanCall& call, og::PathGeometric& geometric, const Config& start, const Config& goal,
+              double seconds, og::PathGeometric& geometric, const Config& start, const Config& goal,
               Path* path, std::map<std::string, double>* stats) {
   const auto simplify_start = std::chrono::steady_clock::now();
   SeededSimplifier simplifier(problem.si);
   if (options.seed) simplifier.seed(stream_seed(*options.seed, kSimplifierStream));
   // OMPL's own routine (shortcuts, B-spline smoothing, vertex reduction, repeated while it
   // helps) in the time left; at least one pass even when the budget is spent.
-  simplifier.simplify(geometric,
-                      ob::timedPlannerTerminationCondition(std::max(0.0, call.deadline().remaining())),
+  simplifier.simplify(geometric, ob::timedPlannerTerminationCondition(std::max(0.0, seconds)),
                       /*atLeastOnce=*/true);
   (*stats)["simplify_time"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - simplify_start).count();
@@ -577,13 +576,43 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
   }
   og::PathGeometric geometric(*problem.pdef->getSolutionPath()->as<og::PathGeometric>());
   Path path = to_path(geometric, checker.robot().dof());
-  if (options.simplify) simplify(checker, problem, options, call, geometric, start, goal, &path, &stats);
+  if (options.simplify)
+    simplify(checker, problem, options, call.deadline().remaining(), geometric, start, goal, &path, &stats);
   throw_if_interrupted();
   path.row(0) = start.transpose();
   path.row(path.rows() - 1) = goal.transpose();
   if (path.rows() < 2 || (stats["simplified"] == 0 && !checker.check_path(path, options.resolution)))
     return call.finish(PlanStatus::Failed, Path(), std::move(stats));
   return call.finish(PlanStatus::Solved, std::move(path), std::move(stats));
+}
+
+Path simplify_path(const CollisionChecker& checker, const Path& path, double resolution, double time_limit,
+                   std::optional<unsigned> seed) {
+  const int dof = checker.robot().dof();
+  if (path.rows() < 2 || path.cols() != dof)
+    throw std::invalid_argument("path: expected shape (n >= 2, " + std::to_string(dof) + "), got (" +
+                                std::to_string(path.rows()) + ", " + std::to_string(path.cols()) + ")");
+  if (!path.allFinite()) throw std::invalid_argument("path: expected finite values (NaN or inf given)");
+  check_positive(time_limit, "time_limit");
+  check_resolution(resolution, "resolution");
+  ClassicalPlannerOptions options;
+  options.resolution = resolution;
+  options.seed = seed;
+  // The simplifier's own time limit ends it, not a caller's plan deadline (inside a plan call,
+  // a motion check past the deadline would read as a collision).
+  const DeadlineScope no_deadline(nullptr);
+  const Config start = path.row(0).transpose(), goal = path.row(path.rows() - 1).transpose();
+  Problem problem = make_problem(checker, start, goal, options, /*optimizing=*/false);
+  og::PathGeometric geometric(problem.si);
+  ob::ScopedState<> state(problem.space);
+  for (Eigen::Index i = 0; i < path.rows(); ++i) {
+    for (int j = 0; j < dof; ++j) state[j] = path(i, j);
+    geometric.append(state.get());
+  }
+  Path out = path;
+  std::map<std::string, double> stats;
+  simplify(checker, problem, options, time_limit, geometric, start, goal, &out, &stats);
+  return path_cost(out) <= path_cost(path) ? out : path;
 }
 
 }  // namespace simpnet

@@ -15,6 +15,7 @@ from simpnet._core import (
     path_cost,
     path_length,
     segment_steps,
+    simplify_path,
     wrap_angle,
 )
 from simpnet.planning import PLANNERS, plan
@@ -38,6 +39,7 @@ __all__ = [
     "path_cost",
     "path_length",
     "plan",
+    "simplify_path",
     "segment_steps",
     "wrap_angle",
 ]

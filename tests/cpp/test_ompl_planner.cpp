@@ -105,6 +105,24 @@ TEST_F(OmplPlanner, SameSeedSamePathInOneProcess) {
   EXPECT_TRUE(same_bytes(first.path, again.path));
 }
 
+TEST_F(OmplPlanner, SimplifyPathShortensAndKeepsTheEndsAndValidity) {
+  ClassicalPlannerOptions options;
+  options.seed = 5;
+  options.simplify = false;
+  options.resolution = 0.01;
+  const PlanResult raw = plan_classical(*checker_, start_, goal_, options);
+  ASSERT_TRUE(raw.success());
+  const Path a = simplify_path(*checker_, raw.path, 0.01, 1.0, 9u);
+  EXPECT_LT(path_cost(a), raw.cost);
+  EXPECT_TRUE(checker_->check_path(a, 0.01));
+  EXPECT_TRUE(a.row(0) == raw.path.row(0));
+  EXPECT_TRUE(a.row(a.rows() - 1) == raw.path.row(raw.path.rows() - 1));
+  EXPECT_TRUE(same_bytes(a, simplify_path(*checker_, raw.path, 0.01, 1.0, 9u)));
+  EXPECT_THROW(simplify_path(*checker_, raw.path.topRows(1)), std::invalid_argument);
+  EXPECT_THROW(simplify_path(*checker_, raw.path, 0.01, 0.0), std::invalid_argument);
+  EXPECT_THROW(simplify_path(*checker_, raw.path, 0.0, 1.0), std::invalid_argument);
+}
+
 TEST_F(OmplPlanner, ConcurrentCallsMatchSequentialOnes) {
   std::vector<PlanResult> sequential, parallel(4);
   ClassicalPlannerOptions options;

@@ -234,3 +234,29 @@ def test_options_struct():
         "rrt-connect", 5.0, None, 0.05, True, 0.0, 0)
     options.seed = 3
     assert options.seed == 3 and "rrt-connect" in repr(options)
+
+
+def test_simplify_path_shortens_a_valid_path_and_keeps_it_valid(checker):
+    r = simpnet.plan(START, GOAL, checker, planner="rrt-connect", seed=4, simplify=False, resolution=0.01)
+    assert r.success
+    short = simpnet.simplify_path(checker, r.path, resolution=0.01, time_limit=1.0, seed=2)
+    assert simpnet.path_cost(short) < r.cost and checker.check_path(short, 0.01)
+    np.testing.assert_array_equal(short[0], START)
+    np.testing.assert_array_equal(short[-1], GOAL)
+    # Seeded: the same call gives the same path.
+    np.testing.assert_array_equal(short, simpnet.simplify_path(checker, r.path, 0.01, 1.0, seed=2))
+    # The direct segment cannot get shorter: it comes back as it was.
+    free = np.array([[0.0, -1.5, 1.0, -1.0, 1.0, 0.0], [0.1, -1.5, 1.0, -1.0, 1.0, 0.0]])
+    np.testing.assert_array_equal(simpnet.simplify_path(checker, free, 0.01, 0.1, seed=1), free)
+
+
+def test_simplify_path_bad_input(checker):
+    good = np.array([START, GOAL])
+    for path, message in [(START[None], "path"), (np.zeros((3, 5)), "path"),
+                          (np.array([START, [np.nan] * 6]), "path")]:
+        with pytest.raises(ValueError, match=message):
+            simpnet.simplify_path(checker, path)
+    with pytest.raises(ValueError, match="time_limit"):
+        simpnet.simplify_path(checker, good, time_limit=0.0)
+    with pytest.raises(ValueError, match="resolution"):
+        simpnet.simplify_path(checker, good, resolution=0.0)

@@ -374,6 +374,21 @@ def test_fallback_joins_what_the_network_cannot(tmp_path, pillar_checker):
     assert pillar_checker.check_path(r.path, 0.05)
 
 
+def test_simplify_shortens_solved_paths_and_keeps_them_valid(tmp_path, pillar_checker):
+    model = save(tmp_path, NoisyStep())
+    shortened = 0
+    for seed in range(4):
+        kwargs = dict(model=model, seed=seed, try_direct=False, backend="torchscript")
+        plain = neural.plan_neural(pillar_checker, arm(-1.0), arm(1.0), **kwargs)
+        short = neural.plan_neural(pillar_checker, arm(-1.0), arm(1.0), simplify=True, **kwargs)
+        assert plain.success and short.success and plain.stats["simplified"] == 0
+        assert short.stats["simplify_time"] > 0 and pillar_checker.check_path(short.path, 0.05)
+        assert short.cost <= plain.cost + 1e-12
+        np.testing.assert_array_equal(short.path[[0, -1]], plain.path[[0, -1]])
+        shortened += short.stats["simplified"] == 1 and short.cost < plain.cost
+    assert shortened >= 2
+
+
 @pytest.mark.parametrize("module, code, text", [
     (ReturnsNaN(), 2, "non-finite"), (WrongShape(), 3, "shape"), (Raises(), 1, "boom from the module")])
 def test_bad_modules_give_a_clean_failure(tmp_path, open_checker, caplog, module, code, text):

@@ -34,6 +34,11 @@ struct NeuralPlannerOptions {
   /// hybrid episode that still fails restarts like a pure one.
   bool fallback = false;
   double fallback_time = 1.0;
+  /// Shorten a solved path (one the network or the fallback had to build: not the direct
+  /// segment) with OMPL's PathSimplifier, as plan_classical does its solutions
+  /// (simplify_path: every edit checked at `resolution`), in the time left of the budget, one
+  /// pass at least. Off: the paper's algorithm, whose only shortening is the lazy contraction.
+  bool simplify = false;
   /// Proposals per sampler call (batch k, 1..kMaxProposals). With k > 1 the planner keeps the
   /// valid proposal nearest the target (the first proposal when none is valid). 1 here, the
   /// paper's algorithm and what any sampler callback handles; simpnet.plan asks the shipped

@@ -80,4 +80,17 @@ void validate(const ClassicalPlannerOptions& options);
 PlanResult plan_classical(const CollisionChecker& checker, const Config& start, const Config& goal,
                           const ClassicalPlannerOptions& options = {});
 
+/// OMPL's PathSimplifier on any path: what plan_classical runs on its solutions (shortcuts,
+/// B-spline smoothing, vertex reduction, repeated while they help), every edit checked by
+/// `checker` at `resolution`, for at most `time_limit` seconds (one pass at least). Returns the
+/// simplified path when it passes CollisionChecker::check_path at `resolution` and its
+/// path_cost is not larger, else `path` unchanged; the ends stay exactly where they were.
+/// A path that is not valid to begin with comes back unchanged or valid. `seed` makes it
+/// reproducible (unset: OMPL's process-wide seeding). Throws std::invalid_argument (naming the
+/// argument) for fewer than 2 rows, a column count other than the robot's dof, non-finite
+/// values, time_limit not > 0 or resolution below kMinResolution. Thread-safe like
+/// plan_classical.
+Path simplify_path(const CollisionChecker& checker, const Path& path, double resolution = 0.05,
+                   double time_limit = 1.0, std::optional<unsigned> seed = std::nullopt);
+
 }  // namespace simpnet
