@@ -60,6 +60,9 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--check-queries", type=int, default=200, help="planning check queries (unseen)")
     parser.add_argument("--config", type=Path, default=None, help="training config (default configs/<name>.toml)")
     parser.add_argument("--work", type=Path, default=ROOT, help="folder for data/dagger and runs")
+    parser.add_argument("--ship", action="store_true",
+                        help="export the last round's model to MODELS/<name>.pt with its card")
+    parser.add_argument("--models", type=Path, default=ROOT / "models", help="where --ship writes (MODELS)")
     args = parser.parse_args(argv)
     if args.rounds < 1 or args.queries < 1:
         parser.error("--rounds and --queries: expected >= 1")
@@ -78,7 +81,10 @@ def main(argv: list[str]) -> int:
     summary_dir.mkdir(parents=True, exist_ok=True)
     rounds, extra = [], []
     check = train_models.planning_check(model, config.model.kind, families, queries=args.check_queries)
-    rounds.append({"round": 0, "model": _rel(model, work), "planning": check})
+    rounds.append({"round": 0, "model": _rel(model, work), "planning": check, "paths_added": 0})
+    card_json = model.with_suffix(".json")  # the base model's card figures, when it has one
+    if card_json.is_file():
+        rounds[0]["best_val_loss"] = json.loads(card_json.read_text())["train"]["best_val_loss"]
     for r in range(1, args.rounds + 2):
         collected = _collect(args.name, r, model, families, args.queries, Path(config.data.root),
                              args.workers, work)
@@ -92,14 +98,23 @@ def main(argv: list[str]) -> int:
         print(f"+ train {args.name} with {len(extra)} DAgger round(s) into {out_dir}", flush=True)
         start = time.perf_counter()
         result = train(round_config)
+        wall = time.perf_counter() - start
         model = export(result.best_checkpoint, out_dir / "model.pt", overwrite=True)
         rounds.append({"round": r, "model": _rel(model, work), "extra_roots": [_rel(e, work) for e in extra],
+                       "paths_added": collected["paths_added"],
                        "n_train": result.n_train, "best_val_loss": result.best_val_loss,
-                       "epochs": len(result.history), "train_wall_s": time.perf_counter() - start,
+                       "epochs": len(result.history), "train_wall_s": wall,
                        "planning": train_models.planning_check(model, config.model.kind, families,
                                                                queries=args.check_queries)})
         (summary_dir / "dagger.json").write_text(json.dumps(rounds, indent=1) + "\n")
     (summary_dir / "dagger.json").write_text(json.dumps(rounds, indent=1) + "\n")
+    if args.ship:
+        shipped = export(result.best_checkpoint, args.models / f"{args.name}.pt", overwrite=True)
+        data = {"root": config.data.root, "families": families, "extra_roots": rounds[-1]["extra_roots"]}
+        info = train_models.train_info(data, result, shipped, [{"epochs": result.epochs_run, "wall_time_s": wall}], 1)
+        shown = " ".join(a for a in argv if a not in ("--ship", args.name))
+        info["dagger"] = {"args": shown, "check_queries": args.check_queries, "rounds": rounds}
+        train_models.write_card(args.name, info, args.models, min(train_models.CARD_QUERIES, args.check_queries))
     for row in rounds:
         nxt, p = row["next_queries"], row["planning"]
         print(f"round {row['round']}: training-workspace queries solved {100 * nxt['learner_success']:.1f} % "

@@ -13,7 +13,6 @@ share a 2-core machine.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import sys
@@ -72,13 +71,18 @@ def card(name: str, info: dict) -> str:
         f"A `{m['planner']}` sampler ({m['feature_kind']} node features, `{m['obstacle_encoder']}` "
         f"obstacle encoder, {m['max_obstacles']} box slots) for the {m['robot']} ({m['dof']} joints).", "",
         "## Data",
-        f"- Oracle data set `{t['data_root']}` (manifest sha256 `{t['data_hash']}`), families: "
+        f"- Oracle data set `{t['data_root']}`"
+        + (f" and the DAgger rounds' failures `{'`, `'.join(t['extra_roots'])}`" if t.get("extra_roots") else "")
+        + f" (data hash `{t['data_hash']}`), families: "
         f"{', '.join(t['families'])}; {t['n_train']} training / {t['n_val']} validation samples "
         "(waypoint t, last waypoint, boxes) -> waypoint t+1, paths and reversed paths, split by path.",
         "- Collected with `simpnet collect --out data/oracle` (the default settings: RRT* oracle, "
-        "see the data set manifest).", "",
+        "see the data set manifest)"
+        + ("; the rounds with `simpnet collect --learner` (docs/data.md)." if t.get("extra_roots") else "."), "",
         "## Command",
-        f"```\npython scripts/train_models.py {name}\n# = simpnet train configs/{name}.toml --export models/{name}.pt, then this card\n```", "",
+        f"```\npython scripts/train_models.py {name}\n# = simpnet train configs/{name}.toml --export models/{name}.pt, then this card\n"
+        + (f"python scripts/dagger.py {name} {info['dagger']['args']}\n# the DAgger rounds from that model; "
+           "the last round's model is this file\n" if "dagger" in info else "") + "```", "",
         "## Training",
         f"- Epochs run: {t['epochs']} (best epoch {t['best_epoch'] + 1}, early stopping patience from the config), "
         f"wall time {t['wall_time_s']:.0f} s on this machine's CPU ({t['threads']} thread(s)), "
@@ -91,6 +95,17 @@ def card(name: str, info: dict) -> str:
         f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}.",
         f"- Parameters: {t['parameters']}; file size {info['file_bytes'] / 1e6:.2f} MB; git commit {t['commit']}.",
         "- No GPU was lent to this task: trained on CPU, sized to fit (see the config for epochs).", "",
+        *([] if "dagger" not in info else [
+            "## DAgger rounds",
+            "Each round's model planned fresh seeded queries in the training workspaces (pure neural, "
+            "paper mode); the oracle's paths of its failures were added and the model retrained from "
+            "scratch. Unseen: the planning check below on " + str(info["dagger"]["check_queries"]) + " queries.", "",
+            "| round | paths added | training-workspace queries solved | unseen solved | best val loss |",
+            "|---|---|---|---|---|",
+            *[f"| {r['round']} | {r.get('paths_added', 0)} | {100 * r['next_queries']['learner_success']:.1f} % "
+              f"of {r['next_queries']['queries']} | {100 * r['planning']['success']:.1f} % | "
+              + (f"{r['best_val_loss']:.5f}" if r.get("best_val_loss") is not None else "") + " |"
+              for r in info["dagger"]["rounds"]], ""]),
         "## Planning check",
         f"{p['queries']} queries in unseen workspaces (seeds {', '.join(map(str, p['workspace_seeds']))}) "
         f"of the {', '.join(p['families'])} family, pure neural mode (no fallback), time limit 5 s, "
@@ -143,7 +158,7 @@ def main(names: list[str]) -> int:
 
     import torch
 
-    from simpnet.learn import export, read_metadata, train
+    from simpnet.learn import export, train
 
     threads = int(os.environ.get("SIMPNET_TRAIN_THREADS", "1"))
     torch.set_num_threads(threads)
@@ -156,7 +171,7 @@ def main(names: list[str]) -> int:
         earlier = json.loads(card_json.read_text())["train"] if card_json.is_file() else {}
         start = time.perf_counter()
         result = train(config_path)
-        export(result.best_checkpoint, out)
+        export(result.best_checkpoint, out, overwrite=True)  # the shipped file it replaces is in git
         wall = time.perf_counter() - start
         # A run that resumed a checkpoint: its card counts the earlier run's epochs and time too.
         runs = [{"epochs": result.epochs_run, "wall_time_s": wall}]
@@ -166,22 +181,38 @@ def main(names: list[str]) -> int:
             if sum(r["epochs"] or 0 for r in before) != resumed or any(r["wall_time_s"] is None for r in before):
                 raise SystemExit(f"{name}: resumed {resumed} epochs that models/{name}.json does not account for")
             runs = before + runs
-        meta = read_metadata(out)
-        manifest = ROOT / config["data"]["root"] / "manifest.json"
-        info = {"meta": meta["simpnet"],
-                "train": {"data_root": config["data"]["root"], "families": config["data"]["families"],
-                          "data_hash": hashlib.sha256(manifest.read_bytes()).hexdigest()[:16],
-                          "n_train": result.n_train, "n_val": result.n_val,
-                          "epochs": len(result.history), "best_epoch": result.best_epoch,
-                          "best_val_loss": result.best_val_loss, "stopped_early": result.stopped_early,
-                          "wall_time_s": sum(r["wall_time_s"] for r in runs), "runs": runs, "threads": threads, "samples_per_s": result.samples_per_s,
-                          "parameters": result.parameters, "commit": meta["training"].get("git_commit")},
-                "file_bytes": out.stat().st_size}
-        info["planning"] = planning_check(out, meta["simpnet"]["planner"], config["data"]["families"])
-        (ROOT / "models" / f"{name}.json").write_text(json.dumps(info, indent=1, default=str) + "\n")
-        (ROOT / "models" / f"{name}.md").write_text(card(name, info))
-        print(json.dumps(info["planning"]), flush=True)
+        write_card(name, train_info(config["data"], result, out, runs, threads))
     return 0
+
+
+def train_info(data: dict, result, out: Path, runs: list[dict], threads: int) -> dict:
+    """A card's record of a training run exported to ``out`` (``data``: the config's [data])."""
+    from simpnet.learn import read_metadata
+
+    meta = read_metadata(out)
+    extra = list(data.get("extra_roots", []))
+    digest = meta["training"]["training_data_hash"]  # what the checkpoint was trained on
+    info = {"meta": meta["simpnet"],
+            "train": {"data_root": data["root"], "families": data["families"], "data_hash": digest[:16],
+                      "n_train": result.n_train, "n_val": result.n_val,
+                      "epochs": len(result.history), "best_epoch": result.best_epoch,
+                      "best_val_loss": result.best_val_loss, "stopped_early": result.stopped_early,
+                      "wall_time_s": sum(r["wall_time_s"] for r in runs), "runs": runs, "threads": threads,
+                      "samples_per_s": result.samples_per_s,
+                      "parameters": result.parameters, "commit": meta["training"].get("git_commit")},
+            "file_bytes": out.stat().st_size}
+    if extra:
+        info["train"]["extra_roots"] = extra
+    return info
+
+
+def write_card(name: str, info: dict, models: Path = ROOT / "models", queries: int = CARD_QUERIES) -> None:
+    """The card's planning check of models/<name>.pt, then models/<name>.json and .md."""
+    info["planning"] = planning_check(models / f"{name}.pt", info["meta"]["planner"], info["train"]["families"],
+                                      queries=queries)
+    (models / f"{name}.json").write_text(json.dumps(info, indent=1, default=str) + "\n")
+    (models / f"{name}.md").write_text(card(name, info))
+    print(json.dumps(info["planning"]), flush=True)
 
 
 if __name__ == "__main__":

@@ -158,7 +158,8 @@ def test_dagger_script_runs_a_round_end_to_end(base_root, tmp_path):
     base = export(train(config, out_dir=tmp_path / "base-run").best_checkpoint, tmp_path / "base.pt")
     run = subprocess.run([sys.executable, str(ROOT / "scripts" / "dagger.py"), "tiny", "--config", str(config),
                           "--base", str(base), "--work", str(tmp_path), "--rounds", "1", "--queries", "2",
-                          "--workers", "1", "--check-queries", "4"], capture_output=True, text=True, timeout=600)
+                          "--workers", "1", "--check-queries", "4", "--ship", "--models", str(tmp_path)],
+                         capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr[-3000:]
     rounds = json.loads((tmp_path / "runs" / "tiny-dagger" / "dagger.json").read_text())
     assert [r["round"] for r in rounds] == [0, 1]
@@ -167,3 +168,9 @@ def test_dagger_script_runs_a_round_end_to_end(base_root, tmp_path):
         assert r["next_queries"]["queries"] == 2 and r["planning"]["queries"] == 4
     assert rounds[1]["next_queries"]["data"] == "data/dagger/tiny/round-2"
     assert "round 1: training-workspace queries solved" in run.stdout
+    # --ship: the last round's model with its card, which names both commands and the rounds.
+    card = (tmp_path / "tiny.md").read_text()
+    info = json.loads((tmp_path / "tiny.json").read_text())
+    assert (tmp_path / "tiny.pt").is_file() and (tmp_path / "tiny.simpnet").is_file()
+    assert info["train"]["extra_roots"] == ["data/dagger/tiny/round-1"] and len(info["dagger"]["rounds"]) == 2
+    assert "## DAgger rounds" in card and "python scripts/dagger.py tiny" in card and "--ship" not in card
