@@ -99,7 +99,8 @@ def card(name: str, info: dict) -> str:
             "## DAgger rounds",
             "Each round's model planned fresh seeded queries in the training workspaces (pure neural, "
             "paper mode); the oracle's paths of its failures were added and the model retrained from "
-            "scratch. Unseen: the planning check below on " + str(info["dagger"]["check_queries"]) + " queries.", "",
+            "scratch. Unseen solved: the planning check's rule (below) with " + str(info["dagger"]["check_queries"])
+            + " queries.", "",
             "| round | paths added | training-workspace queries solved | unseen solved | best val loss |",
             "|---|---|---|---|---|",
             *[f"| {r['round']} | {r.get('paths_added', 0)} | {100 * r['next_queries']['learner_success']:.1f} % "
