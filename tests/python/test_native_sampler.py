@@ -65,15 +65,32 @@ def torch_out(module, args: list[np.ndarray]) -> np.ndarray:
 
 def assert_head_parity(angles: np.ndarray, module, args: list[np.ndarray],
                        angles_where_longer_than: float | None = None, atol: float = PARITY_ATOL,
-                       angle_atol: float = PARITY_ATOL) -> None:
+                       angle_atol: float = PARITY_ATOL, module64=None) -> None:
     """The engine's angles are atan2 of a (sin, cos) head within 1e-5 of the module's: the angle
     error times the head's length (the distance moved on its circle) is below 1e-5; and, where
-    the head is longer than ``angles_where_longer_than``, the angle error itself."""
+    the head is longer than ``angles_where_longer_than``, the angle error itself.
+
+    ``module64``: the same network in float64. Float32 rounding of the module itself can reach the
+    limit (measured on the DAgger-trained simpnet-complex: TorchScript up to 1.05e-5 from its
+    float64 run, the engine at most 3.8e-6; one of 60,000 values 1.03e-5 apart). A value off by
+    that much passes when the engine is within the same limits of the float64 run, and such
+    values stay rare (under 0.1 %)."""
     with torch.no_grad():
         head = module.sincos(*[torch.from_numpy(a) for a in args]).numpy()
         expected = module(*[torch.from_numpy(a) for a in args]).numpy()
     error = angle_error(angles, expected)
     length = np.hypot(head[..., 0], head[..., 1])
+    long = length >= (angles_where_longer_than if angles_where_longer_than is not None else np.inf)
+    off = (error * length >= atol) | (long & (error >= angle_atol))
+    if module64 is not None and off.any():
+        with torch.no_grad():
+            exact = module64(*[torch.from_numpy(a).double() if a.dtype != bool else torch.from_numpy(a)
+                               for a in args]).numpy()
+        engine_off = angle_error(angles.astype(np.float64), exact)
+        np.testing.assert_array_less((engine_off * length)[off], atol)
+        np.testing.assert_array_less(engine_off[off & long], angle_atol)
+        assert off.mean() < 1e-3, f"{off.sum()} of {off.size} values off: more than float32 rounding"
+        error = np.where(off, 0.0, error)
     np.testing.assert_array_less(error * length, atol)
     if angles_where_longer_than is not None:
         np.testing.assert_array_less(error[length >= angles_where_longer_than], angle_atol)
@@ -115,9 +132,11 @@ def test_shipped_model_matches_torchscript_without_dropout(name, robot):
     engine = _core.NativeSampler(str(MODELS / f"{name}.simpnet"), dropout=False)
     assert (engine.planner, engine.feature_kind, engine.dof, engine.max_obstacles) == (
         ts.metadata.planner, ts.metadata.feature_kind, ts.metadata.dof, ts.metadata.max_obstacles)
+    module64 = _jit(torch.jit.load, str(MODELS / f"{name}.pt"), map_location="cpu").double().eval()
     for chunk in range(PARITY_INPUTS // 1000):
         assert_head_parity(engine(*(args := planner_inputs(ts.metadata, robot, 1000, seed=chunk))), ts.module, args,
-                           angles_where_longer_than=0.5, angle_atol=PARITY_ATOL if name.startswith("simpnet") else 2e-5)
+                           angles_where_longer_than=0.5, angle_atol=PARITY_ATOL if name.startswith("simpnet") else 2e-5,
+                           module64=module64)
     for chunk in range(2):
         args = inputs(ts.module, 1000, ts.max_obstacles or 7, seed=chunk)
         assert_head_parity(engine(*args), ts.module, args, atol=2e-5)
