@@ -88,11 +88,11 @@ def main(argv: list[str]) -> int:
     for r in range(1, args.rounds + 2):
         collected = _collect(args.name, r, model, families, args.queries, Path(config.data.root),
                              args.workers, work)
+        data_path = collected.pop("data_path")
         rounds[-1]["next_queries"] = collected  # how the model of this round does on fresh queries
         if r == args.rounds + 1:
-            collected.pop("data_path")
             break
-        extra.append(collected.pop("data_path"))
+        extra.append(data_path)
         out_dir = work / "runs" / f"{args.name}-dagger-r{r}"
         round_config = config.replace(data={"extra_roots": list(extra)}, out_dir=str(out_dir))
         print(f"+ train {args.name} with {len(extra)} DAgger round(s) into {out_dir}", flush=True)

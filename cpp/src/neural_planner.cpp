@@ -1,7 +1,6 @@
 #include "simpnet/neural_planner.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -360,14 +359,11 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     switch (end) {
       case End::Solved:
         if (options.simplify) {
-          // OMPL's simplifier on the whole path, in the time left (one pass at least).
-          const auto begin = std::chrono::steady_clock::now();
+          // OMPL's simplifier on the whole path, in the time left (one pass at least); it
+          // records "simplified" and "simplify_time".
           const unsigned seed = static_cast<unsigned>(search.draw_seed());
-          Path shorter = simplify_path(checker, to_path(path), options.resolution,
-                                       std::max(deadline.remaining(), 1e-3), seed);
-          stats["simplify_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-          stats["simplified"] = path_cost(shorter) < path_cost(to_path(path)) ? 1 : 0;
-          path = to_waypoints(shorter);
+          path = to_waypoints(simplify_path(checker, to_path(path), options.resolution,
+                                            std::max(deadline.remaining(), 1e-3), seed, &stats));
         }
         return finish(PlanStatus::Solved, path);
       case End::Timeout: return finish(PlanStatus::Timeout);

@@ -587,7 +587,7 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
 }
 
 Path simplify_path(const CollisionChecker& checker, const Path& path, double resolution, double time_limit,
-                   std::optional<unsigned> seed) {
+                   std::optional<unsigned> seed, std::map<std::string, double>* stats) {
   const int dof = checker.robot().dof();
   if (path.rows() < 2 || path.cols() != dof)
     throw std::invalid_argument("path: expected shape (n >= 2, " + std::to_string(dof) + "), got (" +
@@ -610,9 +610,14 @@ Path simplify_path(const CollisionChecker& checker, const Path& path, double res
     geometric.append(state.get());
   }
   Path out = path;
-  std::map<std::string, double> stats;
-  simplify(checker, problem, options, time_limit, geometric, start, goal, &out, &stats);
-  return path_cost(out) <= path_cost(path) ? out : path;
+  std::map<std::string, double> own;
+  if (!stats) stats = &own;
+  simplify(checker, problem, options, time_limit, geometric, start, goal, &out, stats);
+  if ((*stats)["simplified"] == 0 || path_cost(out) > path_cost(path)) {
+    (*stats)["simplified"] = 0;
+    return path;
+  }
+  return out;
 }
 
 }  // namespace simpnet

@@ -86,11 +86,13 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
 /// simplified path when it passes CollisionChecker::check_path at `resolution` and its
 /// path_cost is not larger, else `path` unchanged; the ends stay exactly where they were.
 /// A path that is not valid to begin with comes back unchanged or valid. `seed` makes it
-/// reproducible (unset: OMPL's process-wide seeding). Throws std::invalid_argument (naming the
-/// argument) for fewer than 2 rows, a column count other than the robot's dof, non-finite
-/// values, time_limit not > 0 or resolution below kMinResolution. Thread-safe like
-/// plan_classical.
+/// reproducible (unset: OMPL's process-wide seeding). `stats`, when given, receives
+/// "simplified" (1 when the simplified path is returned, else 0) and "simplify_time" (s), as in
+/// plan_classical's stats. Throws std::invalid_argument (naming the argument) for fewer than 2
+/// rows, a column count other than the robot's dof, non-finite values, time_limit not > 0 or
+/// resolution below kMinResolution. Thread-safe like plan_classical.
 Path simplify_path(const CollisionChecker& checker, const Path& path, double resolution = 0.05,
-                   double time_limit = 1.0, std::optional<unsigned> seed = std::nullopt);
+                   double time_limit = 1.0, std::optional<unsigned> seed = std::nullopt,
+                   std::map<std::string, double>* stats = nullptr);
 
 }  // namespace simpnet

@@ -106,12 +106,13 @@ def data_hash(config: DataConfig) -> str:
     order (so adding a DAgger round gives a new hash, and a checkpoint of other data is not
     resumed)."""
     hashes = [manifest_hash(config.root)]
+    robot = dataset_robot(config.root) if config.extra_roots else None
     for i, extra in enumerate(config.extra_roots):
         try:
             hashes.append(manifest_hash(extra))
         except FileNotFoundError as err:
             raise FileNotFoundError(str(err).replace("data.root", f"data.extra_roots[{i}]")) from None
-        if dataset_robot(extra) != dataset_robot(config.root):
+        if dataset_robot(extra) != robot:
             raise ValueError(f"data.extra_roots[{i}]: '{extra}' was collected with another robot "
                              f"than data.root '{config.root}'")
     return hashes[0] if len(hashes) == 1 else hashlib.sha256(",".join(hashes).encode()).hexdigest()
