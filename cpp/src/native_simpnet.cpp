@@ -11,6 +11,8 @@
 // - phi_e's last layer (no activation after it) commutes with the sum over the edges:
 //   sum_j e_ij (W g_ij + b) = W sum_j e_ij g_ij + deg_i b, and then folds into phi_v's first
 //   layer; phi_v's last layer folds into the head's first (Mlp::fold_linear_pairs).
+// - Every message-passing layer (phi_e, phi_v, then message_layers.<k>.phi_e/phi_v when the
+//   model has more than one) is such a stage; the last one's update runs on into the head.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -43,8 +45,12 @@ class SimpNetNetwork : public Network {
       if (l->out != d_) t.fail("attention projections must be " + std::to_string(d_) + " wide");
     norm_weight_ = Eigen::Map<const Eigen::VectorXf>(t.take("attention.norm.weight", {d_}).data.data(), d_);
     norm_bias_ = Eigen::Map<const Eigen::VectorXf>(t.take("attention.norm.bias", {d_}).data.data(), d_);
-    const Mlp phi_e = Mlp::take(t, "phi_e", 2 * d_, d_);
-    const Mlp phi_v = Mlp::take(t, "phi_v", 2 * d_, d_);
+    std::vector<std::pair<Mlp, Mlp>> layers;
+    layers.emplace_back(Mlp::take(t, "phi_e", 2 * d_, d_), Mlp::take(t, "phi_v", 2 * d_, d_));
+    for (int k = 0; t.has("message_layers." + std::to_string(k) + ".phi_e.0.weight"); ++k) {
+      const std::string prefix = "message_layers." + std::to_string(k) + ".";
+      layers.emplace_back(Mlp::take(t, prefix + "phi_e", 2 * d_, d_), Mlp::take(t, prefix + "phi_v", 2 * d_, d_));
+    }
     const Mlp head = Mlp::take(t, "head", d_, 2);
     const Tensor& e = t.take("edge_mask", {dof_, 3});
     edge_mask_ = Eigen::Map<const Eigen::VectorXf>(e.data.data(), dof_ * 3);
@@ -67,31 +73,58 @@ class SimpNetNetwork : public Network {
       node_out_.bias.row(i) << f_bias.cast<float>(), (f_bias * m + query_bias).cast<float>();
     }
 
-    // Message stage: phi_e's first layer split per node, its middle layers per edge.
-    split_ = phi_e.layers.size() > 1;
-    const Dense& e_last = phi_e.layers.back();
-    hw_ = e_last.in;
-    if (split_) {
-      const Dense& first = phi_e.layers.front();
-      h_ = first.out;
-      pair_.in = d_, pair_.out = 2 * h_;
-      pair_.weight_t.resize(d_, 2 * h_);
-      pair_.weight_t << first.weight_t.topRows(d_), first.weight_t.bottomRows(d_);
-      pair_.bias = RowMatrixF::Zero(1, 2 * h_);
-      pair_.bias.leftCols(h_) = first.bias;
-      pair_.alpha = first.alpha;
-      pair_.dropout = first.dropout;
-      edge_mid_.layers.assign(phi_e.layers.begin() + 1, phi_e.layers.end() - 1);
+    ld_fq_ = 2 * d_;
+    max_width_ = 2 * d_;
+    for (std::size_t k = 0; k < layers.size(); ++k) {
+      stages_.push_back(make_stage(layers[k].first, layers[k].second));
+      if (k + 1 == layers.size())
+        stages_.back().post.layers.insert(stages_.back().post.layers.end(), head.layers.begin(), head.layers.end());
+      Stage& st = stages_.back();
+      st.post.fold_linear_pairs();
+      ld_fq_ = std::max(ld_fq_, d_ + st.hw);
+      max_width_ = std::max({max_width_, 2 * st.h, st.hw, st.post.max_width()});
+      if (!st.edge_mid.layers.empty()) max_width_ = std::max(max_width_, st.edge_mid.max_width());
+      max_h_ = std::max(max_h_, st.h), max_hw_ = std::max(max_hw_, st.hw);
+      any_mid_ = any_mid_ || !st.edge_mid.layers.empty();
     }
+    for (const Mlp* l : {&node_hidden_, &encoder_})
+      if (!l->layers.empty()) max_width_ = std::max(max_width_, l->max_width());
+  }
 
-    // Update and head: [f | sum_j e_ij g_ij] -> phi_v's first layer with phi_e's last folded in
-    // (bias b_v + deg_i b_e W_b per joint), the rest of phi_v, the head; linear pairs folded.
+  // One message-passing layer: phi_e's first layer split per node (pair), its middle layers per
+  // edge, and [f | sum_j e_ij g_ij] -> phi_v (its first layer with phi_e's last folded in),
+  // then (the last stage) the head.
+  struct Stage {
+    bool split = false;
+    int h = 0, hw = 0;
+    Dense pair;
+    Mlp edge_mid, post;
+  };
+
+  Stage make_stage(const Mlp& phi_e, const Mlp& phi_v) const {
+    Stage st;
+    st.split = phi_e.layers.size() > 1;
+    const Dense& e_last = phi_e.layers.back();
+    st.hw = e_last.in;
+    if (st.split) {
+      const Dense& first = phi_e.layers.front();
+      st.h = first.out;
+      st.pair.in = d_, st.pair.out = 2 * st.h;
+      st.pair.weight_t.resize(d_, 2 * st.h);
+      st.pair.weight_t << first.weight_t.topRows(d_), first.weight_t.bottomRows(d_);
+      st.pair.bias = RowMatrixF::Zero(1, 2 * st.h);
+      st.pair.bias.leftCols(st.h) = first.bias;
+      st.pair.alpha = first.alpha;
+      st.pair.dropout = first.dropout;
+      st.edge_mid.layers.assign(phi_e.layers.begin() + 1, phi_e.layers.end() - 1);
+    }
+    // phi_v's first layer with phi_e's last folded in (bias b_v + deg_i b_e W_b per joint).
     const Dense& v0 = phi_v.layers.front();
     const Eigen::MatrixXd v0_msg = v0.weight_t.bottomRows(d_).cast<double>();
     Dense update;
-    update.in = d_ + hw_, update.out = v0.out, update.bias_period = dof_, update.alpha = v0.alpha,
+    update.in = d_ + st.hw, update.out = v0.out, update.bias_period = dof_, update.alpha = v0.alpha,
     update.dropout = v0.dropout;
-    update.weight_t.resize(d_ + hw_, v0.out);
+    update.weight_t.resize(d_ + st.hw, v0.out);
     update.weight_t << v0.weight_t.topRows(d_), (e_last.weight_t.cast<double>() * v0_msg).cast<float>();
     const Eigen::RowVectorXd message_bias = e_last.bias.cast<double>() * v0_msg;
     update.bias.resize(dof_, v0.out);
@@ -99,15 +132,59 @@ class SimpNetNetwork : public Network {
       const double degree = edge_mask_[3 * i] + edge_mask_[3 * i + 1] + edge_mask_[3 * i + 2];
       update.bias.row(i) = (v0.bias.cast<double>() + degree * message_bias).cast<float>();
     }
-    post_.layers.push_back(std::move(update));
-    post_.layers.insert(post_.layers.end(), phi_v.layers.begin() + 1, phi_v.layers.end());
-    post_.layers.insert(post_.layers.end(), head.layers.begin(), head.layers.end());
-    post_.fold_linear_pairs();
+    st.post.layers.push_back(std::move(update));
+    st.post.layers.insert(st.post.layers.end(), phi_v.layers.begin() + 1, phi_v.layers.end());
+    return st;
+  }
 
-    ld_fq_ = d_ + std::max(d_, hw_);
-    max_width_ = std::max({2 * h_, hw_, 2 * d_});
-    for (const Mlp* l : {&node_hidden_, &encoder_, &edge_mid_, &post_})
-      if (!l->layers.empty()) max_width_ = std::max(max_width_, l->max_width());
+  // Messages over the chain (j in i-1, i, i+1, rolled): g_ij per edge, their e-weighted sum
+  // per node into f's columns [d, d + hw) (row stride ld) beside f.
+  template <class Bufs>
+  void messages(const Stage& st, int bn, float* f, int ld, const Bufs& u, const Dropout& dropout) const {
+    const int n = dof_, d = d_, h = st.h, hw = st.hw;
+    if (st.split) {
+      const float* hidden = st.edge_mid.layers.empty() ? u.pairs : u.hidden;
+      st.pair.apply(bn, f, ld, u.p, 2 * h);
+      for (int r = 0; r < bn; ++r) {
+        const int i = r % n, base = r - i;
+        const int nb[3] = {base + (i + n - 1) % n, r, base + (i + 1) % n};
+        const float* a = u.p + static_cast<std::size_t>(r) * 2 * h;
+        for (int k = 0; k < 3; ++k) {
+          float* pair = u.pairs + (static_cast<std::size_t>(r) * 3 + k) * h;
+          const float* c = u.p + static_cast<std::size_t>(nb[k]) * 2 * h + h;
+          for (int v = 0; v < h; ++v) pair[v] = a[v] + c[v];
+        }
+      }
+      Mlp::activate(st.pair, bn * 3, u.pairs, h, dropout, h);
+      if (!st.edge_mid.layers.empty())
+        st.edge_mid.run(bn * 3, u.pairs, h, u.hidden, hw, u.scratch, dropout, 0, -1, st.pair.dropped(dropout));
+      for (int r = 0; r < bn; ++r) {
+        const int i = r % n;
+        float* sum = f + static_cast<std::size_t>(r) * ld + d;
+        std::fill(sum, sum + hw, 0.0f);
+        for (int k = 0; k < 3; ++k) {
+          const float e = edge_mask_[3 * i + k];
+          if (e == 0.0f) continue;
+          const float* g = hidden + (static_cast<std::size_t>(r) * 3 + k) * hw;
+          for (int v = 0; v < hw; ++v) sum[v] += e * g[v];
+        }
+      }
+    } else {
+      // phi_e is one layer: g_ij = [f_i, f_j], so the sum is [deg_i f_i, sum_j e_ij f_j].
+      for (int r = 0; r < bn; ++r) {
+        const int i = r % n, base = r - i;
+        const int nb[3] = {base + (i + n - 1) % n, r, base + (i + 1) % n};
+        const float* fi = f + static_cast<std::size_t>(r) * ld;
+        float* sum = f + static_cast<std::size_t>(r) * ld + d;
+        std::fill(sum, sum + 2 * d, 0.0f);
+        for (int k = 0; k < 3; ++k) {
+          const float e = edge_mask_[3 * i + k];
+          if (e == 0.0f) continue;
+          const float* fj = f + static_cast<std::size_t>(nb[k]) * ld;
+          for (int v = 0; v < d; ++v) sum[v] += e * fi[v], sum[d + v] += e * fj[v];
+        }
+      }
+    }
   }
 
   int tokens(const PassShape& s) const { return tokens_encoder_ ? s.obstacles : dof_; }
@@ -115,7 +192,7 @@ class SimpNetNetwork : public Network {
 
   // The forward pass's buffers, taken in one place for both sizing and running.
   struct Buffers {
-    float *x, *h, *fq, *boxes, *tok, *val, *scores, *p, *pairs, *hidden, *sincos, *scratch;
+    float *x, *h, *fq, *next, *boxes, *tok, *val, *scores, *p, *pairs, *hidden, *sincos, *scratch;
   };
   template <class Take>
   Buffers layout(const PassShape& s, Take take) const {
@@ -124,10 +201,10 @@ class SimpNetNetwork : public Network {
     Buffers u;
     u.x = take(bn * features_);
     u.h = take(node_hidden_.layers.empty() ? 0 : bn * node_hidden_.out());
-    u.fq = take(bn * ld_fq_), u.boxes = take(b * m * 6), u.tok = take(b * t * d), u.val = take(b * t * d);
+    u.fq = take(bn * ld_fq_), u.next = take(stages_.size() > 1 ? bn * ld_fq_ : 0), u.boxes = take(b * m * 6), u.tok = take(b * t * d), u.val = take(b * t * d);
     u.scores = take(std::max<std::size_t>(t, 1));
-    u.p = take(split_ ? bn * 2 * h_ : 0), u.pairs = take(split_ ? bn * 3 * h_ : 0);
-    u.hidden = edge_mid_.layers.empty() ? u.pairs : take(bn * 3 * hw_);
+    u.p = take(bn * 2 * max_h_), u.pairs = take(bn * 3 * max_h_);
+    u.hidden = any_mid_ ? take(bn * 3 * max_hw_) : nullptr;
     u.sincos = take(bn * 2), u.scratch = take(2 * rows * max_width_);
     return u;
   }
@@ -175,54 +252,19 @@ class SimpNetNetwork : public Network {
                      norm_bias_.data(), u.scores);
     }
 
-    // Messages over the chain (j in i-1, i, i+1, rolled): g_ij per edge, their e-weighted sum
-    // per node into fq's columns [d, d + hw) beside f.
-    const float* hidden = u.hidden;
-    if (split_) {
-      pair_.apply(bn, u.fq, ld, u.p, 2 * h_);
-      for (int r = 0; r < bn; ++r) {
-        const int i = r % n, base = r - i;
-        const int nb[3] = {base + (i + n - 1) % n, r, base + (i + 1) % n};
-        const float* a = u.p + static_cast<std::size_t>(r) * 2 * h_;
-        for (int k = 0; k < 3; ++k) {
-          float* pair = u.pairs + (static_cast<std::size_t>(r) * 3 + k) * h_;
-          const float* c = u.p + static_cast<std::size_t>(nb[k]) * 2 * h_ + h_;
-          for (int v = 0; v < h_; ++v) pair[v] = a[v] + c[v];
-        }
-      }
-      Mlp::activate(pair_, bn * 3, u.pairs, h_, dropout, h_);
-      if (!edge_mid_.layers.empty())
-        edge_mid_.run(bn * 3, u.pairs, h_, u.hidden, hw_, u.scratch, dropout, 0, -1, pair_.dropped(dropout));
-      for (int r = 0; r < bn; ++r) {
-        const int i = r % n;
-        float* sum = u.fq + static_cast<std::size_t>(r) * ld + d;
-        std::fill(sum, sum + hw_, 0.0f);
-        for (int k = 0; k < 3; ++k) {
-          const float e = edge_mask_[3 * i + k];
-          if (e == 0.0f) continue;
-          const float* g = hidden + (static_cast<std::size_t>(r) * 3 + k) * hw_;
-          for (int v = 0; v < hw_; ++v) sum[v] += e * g[v];
-        }
-      }
-    } else {
-      // phi_e is one layer: g_ij = [f_i, f_j], so the sum is [deg_i f_i, sum_j e_ij f_j].
-      for (int r = 0; r < bn; ++r) {
-        const int i = r % n, base = r - i;
-        const int nb[3] = {base + (i + n - 1) % n, r, base + (i + 1) % n};
-        const float* fi = u.fq + static_cast<std::size_t>(r) * ld;
-        float* sum = u.fq + static_cast<std::size_t>(r) * ld + d;
-        std::fill(sum, sum + 2 * d, 0.0f);
-        for (int k = 0; k < 3; ++k) {
-          const float e = edge_mask_[3 * i + k];
-          if (e == 0.0f) continue;
-          const float* fj = u.fq + static_cast<std::size_t>(nb[k]) * ld;
-          for (int v = 0; v < d; ++v) sum[v] += e * fi[v], sum[d + v] += e * fj[v];
-        }
+    // Message passing, stage by stage on f (fq's first d columns); the last stage ends in the head.
+    float* f = u.fq;
+    float* next = u.next;
+    for (std::size_t k = 0; k < stages_.size(); ++k) {
+      const Stage& st = stages_[k];
+      messages(st, bn, f, ld, u, dropout);
+      if (k + 1 < stages_.size()) {
+        st.post.run(bn, f, ld, next, ld, u.scratch, dropout);
+        std::swap(f, next);
+      } else {
+        st.post.run(bn, f, ld, u.sincos, 2, u.scratch, dropout);
       }
     }
-
-    // Update, head, angles.
-    post_.run(bn, u.fq, ld, u.sincos, 2, u.scratch, dropout);
     write_angles(bn, u.sincos, out);
   }
 
@@ -230,11 +272,12 @@ class SimpNetNetwork : public Network {
   int dof_, features_, d_ = 0;
   bool tokens_encoder_;
   int slots_;
-  bool split_ = false;
-  int h_ = 0, hw_ = 0, ld_fq_ = 0, max_width_ = 0;
+  int ld_fq_ = 0, max_width_ = 0, max_h_ = 0, max_hw_ = 0;
+  bool any_mid_ = false;
   Normalisation norm_;
-  Mlp node_hidden_, encoder_, edge_mid_, post_;
-  Dense node_out_, value_, pair_;
+  Mlp node_hidden_, encoder_;
+  std::vector<Stage> stages_;
+  Dense node_out_, value_;
   Eigen::VectorXf norm_weight_, norm_bias_, edge_mask_;
 };
 

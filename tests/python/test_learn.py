@@ -88,6 +88,12 @@ def test_config_round_trip_and_errors(tmp_path):
     with pytest.raises(FileNotFoundError):
         Config.load(tmp_path / "missing.toml")
     assert ModelConfig(mpnet_width_multiplier=0.5).mpnet_widths[0] == 640
+    for bad in (0, 9, 1.5, True):
+        with pytest.raises(ValueError, match="model.mp_layers"):
+            ModelConfig(mp_layers=bad)
+    for bad in (0.0, -0.5, 1.5):
+        with pytest.raises(ValueError, match="data.shard_fraction"):
+            DataConfig(root="x", shard_fraction=bad)
 
 
 # --- data set -------------------------------------------------------------------------------
@@ -122,6 +128,20 @@ def test_dataset_samples_and_split(robot, data_root):
     assert len(no_reverse.train) == sum(len(p) - 1 for p in paths) and len(no_reverse.val) == 0
 
 
+def test_shard_fraction_keeps_every_shards_first_paths(robot, data_root):
+    """The data-size ablation: every shard (so every workspace) keeps the first share of its paths."""
+    from simpnet.data.shards import iter_paths
+
+    shards = [entry.paths for entry in iter_paths(data_root)]
+    half = load_dataset(DataConfig(root=str(data_root), shard_fraction=0.5, val_fraction=0.0,
+                                   reverse_paths=False), "none", robot)
+    kept = [p for paths in shards for p in paths[:round(len(paths) * 0.5)]]
+    assert half.n_paths[0] == len(kept) < sum(map(len, shards))
+    assert len(half.train) == sum(len(p) - 1 for p in kept)
+    assert sorted(set(half.train.shard.tolist())) == list(range(len(shards)))  # no shard dropped
+    np.testing.assert_allclose(half.train.q[0].numpy(), kept[0][0], atol=1e-6)
+
+
 def test_dataset_errors(tmp_path, robot, seven_urdf, data_root):
     with pytest.raises(FileNotFoundError):
         load_dataset(DataConfig(root=str(tmp_path)), "full", robot)
@@ -145,6 +165,25 @@ def test_models_script_and_shapes(kind, encoder, dof):
     assert out.shape == (5, dof) and out.dtype == torch.float32
     assert torch.all(out.abs() <= math.pi) and torch.isfinite(out).all()
     assert model.sincos(*inputs).shape == (5, dof, 2)
+
+
+def test_message_passing_layers():
+    """mp_layers stacks further phi_e/phi_v pairs after the paper's one layer, whose state_dict
+    names stay those of the shipped files."""
+    one = build_model(ModelConfig(), 6, 7)
+    two = build_model(ModelConfig(mp_layers=2), 6, 7)
+    assert not any(k.startswith("message_layers") for k in one.state_dict())
+    layer = parameter_count(one.phi_e) + parameter_count(one.phi_v)
+    assert parameter_count(two) == parameter_count(one) + layer
+    assert parity_check(two, torch.jit.script(two)) <= 1e-5
+    # The second layer reads its neighbours' first-layer output: node 0 now sees node 2.
+    torch.manual_seed(0)
+    inputs = random_inputs(two.eval(), 1, 7, torch.Generator().manual_seed(1))
+    moved = [t.clone() for t in inputs]
+    moved[0][0, 2] += 1.0
+    for model, sees in ((one.eval(), False), (two, True)):
+        changed = not torch.allclose(model.sincos(*inputs)[0, 0], model.sincos(*moved)[0, 0])
+        assert changed == sees
 
 
 def test_parity_check_catches_differences():

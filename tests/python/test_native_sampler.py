@@ -175,7 +175,15 @@ ARCHITECTURES = [
                 concat_hidden=(40,), max_obstacles=3),
     ModelConfig(kind="mpnet", mpnet_width_multiplier=0.05, d_node=8, max_obstacles=2),
     ModelConfig(kind="kg-planner", kg_layers=3, kg_width=20),
+    # Several message-passing layers: split phi_e (one hidden layer, then two), and one-layer phi_e.
+    ModelConfig(kind="simpnet", obstacle_encoder="concat", mp_layers=2, max_obstacles=4),
+    ModelConfig(kind="simpnet-relaxedfk", obstacle_encoder="tokens", mp_layers=3, edge_hidden=(48, 32)),
+    ModelConfig(kind="simpnet", obstacle_encoder="tokens", mp_layers=2, edge_hidden=(), d_node=24),
 ]
+
+
+def architecture_id(config: ModelConfig) -> str:
+    return f"{config.kind}-{config.obstacle_encoder}" + (f"-mp{config.mp_layers}" if config.mp_layers > 1 else "")
 
 
 def randomised(config: ModelConfig, dof: int = 6):
@@ -195,7 +203,7 @@ def randomised(config: ModelConfig, dof: int = 6):
     return model
 
 
-@pytest.mark.parametrize("config", ARCHITECTURES, ids=lambda c: f"{c.kind}-{c.obstacle_encoder}")
+@pytest.mark.parametrize("config", ARCHITECTURES, ids=architecture_id)
 def test_every_architecture_matches_torch(config, tmp_path):
     model = randomised(config).eval()
     meta = SamplerMetadata(planner=config.kind, feature_kind=config.feature_kind, dof=6, robot="ur5e",
@@ -211,7 +219,7 @@ def test_every_architecture_matches_torch(config, tmp_path):
         assert_head_parity(engine(*args, seed=0), model, args)
 
 
-@pytest.mark.parametrize("config", ARCHITECTURES, ids=lambda c: f"{c.kind}-{c.obstacle_encoder}")
+@pytest.mark.parametrize("config", ARCHITECTURES, ids=architecture_id)
 def test_every_architecture_has_torchs_output_distribution_with_dropout(config, tmp_path):
     """Dropout where the module has it and nowhere else (MPNet's last hidden layer has none), the
     engine's rewrites (split, folded and shared layers) drawing the module's distribution."""

@@ -34,6 +34,8 @@ except ImportError:  # pragma: no cover - Python 3.10
 
 #: The planner kinds a model can be trained for: the neural planners of the registry.
 PLANNER_KINDS = NEURAL_PLANNERS
+#: Settings added after trained checkpoints existed, with their defaults (Config.model_digest).
+LATER_SETTINGS = {("model", "mp_layers"): 1, ("data", "shard_fraction"): 1.0}
 #: MPNet's original hidden widths (before ModelConfig.mpnet_width_multiplier).
 MPNET_WIDTHS = (1280, 1024, 896, 768, 512, 384, 256, 256, 128, 64, 32)
 
@@ -59,6 +61,9 @@ class ModelConfig:
     #: Hidden widths of the message MLP phi_e and the update MLP phi_v.
     edge_hidden: tuple[int, ...] = (64,)
     update_hidden: tuple[int, ...] = (64,)
+    #: SIMPNet: message-passing layers over the kinematic chain (1 = the paper; each further
+    #: layer has its own phi_e and phi_v and widens each node's view by one joint each way).
+    mp_layers: int = 1
     #: Hidden widths of the per-node (sin, cos) head.
     head_hidden: tuple[int, ...] = (64,)
     dropout: float = 0.5
@@ -88,6 +93,8 @@ class ModelConfig:
             object.__setattr__(self, name, value)
         if self.max_obstacles < 0 or self.d_node < 1 or self.kg_layers < 1 or self.kg_width < 1:
             raise ValueError("model: expected max_obstacles >= 0 and d_node, kg_layers, kg_width >= 1")
+        if isinstance(self.mp_layers, bool) or not isinstance(self.mp_layers, int) or not 1 <= self.mp_layers <= 8:
+            raise ValueError(f"model.mp_layers: expected an integer in [1, 8], got {self.mp_layers!r}")
         if not 0.0 <= self.dropout < 1.0:
             raise ValueError(f"model.dropout: expected a probability in [0, 1), got {self.dropout}")
         if not self.mpnet_width_multiplier > 0:
@@ -124,6 +131,9 @@ class DataConfig:
     reverse_paths: bool = True
     #: Use only the first max_paths paths (manifest order); 0 = all.
     max_paths: int = 0
+    #: Use the first round(shard_fraction * n) of each shard's n paths, so every workspace keeps
+    #: its share (the data-size ablation); 1 = all. Applied before max_paths.
+    shard_fraction: float = 1.0
     #: Split every path segment longer than this (rad, joint-space L2) into equal steps before
     #: making samples (simpnet.interpolate_path), so the network also learns bounded steps
     #: rather than only the oracle's few long shortcuts; 0 = the oracle's waypoints as they are.
@@ -140,6 +150,8 @@ class DataConfig:
             raise ValueError(f"data.val_fraction: expected a fraction in [0, 1), got {self.val_fraction}")
         if self.max_paths < 0:
             raise ValueError("data.max_paths: expected >= 0")
+        if not 0.0 < self.shard_fraction <= 1.0:
+            raise ValueError(f"data.shard_fraction: expected a fraction in (0, 1], got {self.shard_fraction}")
         if not self.max_step >= 0:
             raise ValueError(f"data.max_step: expected >= 0 (0 = off), got {self.max_step}")
 
@@ -234,6 +246,11 @@ class Config:
     def model_digest(self) -> str:
         """Hash of the settings a checkpoint's weights depend on (model + data + seed)."""
         d = self.to_dict()
+        # Settings added after checkpoints existed count only away from their defaults, so those
+        # checkpoints still resume.
+        for (section, name), default in LATER_SETTINGS.items():
+            if d[section].get(name) == default:
+                del d[section][name]
         keep = {"model": d["model"], "data": {k: v for k, v in d["data"].items()},
                 "seed": d["train"]["seed"], "batch_size": d["train"]["batch_size"], "lr": d["train"]["lr"]}
         return hashlib.sha256(json.dumps(keep, sort_keys=True).encode()).hexdigest()[:16]

@@ -130,7 +130,8 @@ def load_dataset(config: DataConfig, feature_kind: str, robot: _core.Robot, *, s
     root = Path(config.root)
     digest = data_hash(config)
     families = tuple(config.families) or None
-    # Per path: its shard and its waypoints; the first max_paths paths in manifest order.
+    # Per path: its shard and its waypoints; each shard's first shard_fraction of its paths, then
+    # the first max_paths paths in manifest order.
     shard_boxes: list[np.ndarray] = []
     path_shard: list[int] = []
     paths: list[np.ndarray] = []
@@ -139,7 +140,9 @@ def load_dataset(config: DataConfig, feature_kind: str, robot: _core.Robot, *, s
         if entry.family not in seen_families:
             seen_families.append(entry.family)
         shard_boxes.append(np.asarray(entry.boxes, dtype=np.float64).reshape(-1, 6))
-        for p in entry.paths:
+        kept = entry.paths if config.shard_fraction == 1.0 else \
+            entry.paths[:int(round(len(entry.paths) * config.shard_fraction))]
+        for p in kept:
             if p.shape[1] != robot.dof:
                 raise ValueError(f"data.robot: the data set has {p.shape[1]}-joint paths but robot "
                                  f"'{robot.name}' has {robot.dof} joints")

@@ -150,10 +150,38 @@ class CrossAttention(nn.Module):
         return self.norm(nodes + torch.bmm(attn, self.value(tokens)))
 
 
+def edge_pairs(f: Tensor) -> Tensor:
+    """(B, dof, d) nodes -> (B, dof, 3, 2d): [f_i, f_j] for j in i-1, i, i+1 (rolled; the ends'
+    missing neighbours are masked by the edge mask)."""
+    neighbours = torch.stack([torch.roll(f, 1, dims=1), f, torch.roll(f, -1, dims=1)], dim=2)
+    return torch.cat([f.unsqueeze(2).expand_as(neighbours), neighbours], dim=-1)
+
+
+def update_input(f: Tensor, messages: Tensor, edge_mask: Tensor) -> Tensor:
+    """[f_i, sum_j e_ij m_ij]: phi_v's input from the nodes and their (B, dof, 3, d) messages."""
+    return torch.cat([f, (messages * edge_mask.unsqueeze(-1)).sum(dim=2)], dim=-1)
+
+
+class MessageLayer(nn.Module):
+    """A message-passing layer after SIMPNet's first (ModelConfig.mp_layers > 1): its own phi_e
+    and phi_v, the first layer's rule."""
+
+    def __init__(self, config: ModelConfig):
+        super().__init__()
+        d = config.d_node
+        self.phi_e = mlp(2 * d, config.edge_hidden, d, config.dropout)
+        self.phi_v = mlp(2 * d, config.update_hidden, d, config.dropout)
+
+    def forward(self, f: Tensor, edge_mask: Tensor) -> Tensor:
+        return self.phi_v(update_input(f, self.phi_e(edge_pairs(f)), edge_mask))
+
+
 class SIMPNet(SamplerBase):
     """SIMPNet (and RelaxedFK-SIMPNet, by its node features): per-node MLP + joint embedding,
-    cross-attention to the obstacle tokens, one message-passing layer over the kinematic chain
-    (sum over neighbours i-1, i, i+1), per-node (sin, cos) head."""
+    cross-attention to the obstacle tokens, message passing over the kinematic chain (sum over
+    neighbours i-1, i, i+1; one layer as the paper, ``config.mp_layers`` in all), per-node
+    (sin, cos) head. The first layer's MLPs are ``phi_e`` and ``phi_v``; further layers are
+    ``message_layers``."""
 
     def __init__(self, config: ModelConfig, dof: int, max_obstacles: int):
         n_features = feature_count(config.feature_kind)
@@ -170,6 +198,7 @@ class SIMPNet(SamplerBase):
         self.attention = CrossAttention(d)
         self.phi_e = mlp(2 * d, config.edge_hidden, d, config.dropout)
         self.phi_v = mlp(2 * d, config.update_hidden, d, config.dropout)
+        self.message_layers = nn.ModuleList([MessageLayer(config) for _ in range(config.mp_layers - 1)])
         self.head = mlp(d, config.head_hidden, 2, config.dropout)
         # Neighbour slots per node: previous joint, itself, next joint (1 = the edge exists).
         edges = torch.ones(dof, 3)
@@ -190,12 +219,9 @@ class SIMPNet(SamplerBase):
             token_mask = torch.ones(tokens.shape[:2], dtype=torch.bool, device=tokens.device)
         f = self.attention(f, tokens, token_mask)
         # Message passing: m_ij = phi_e([f_i, f_j]) for j in {i-1, i, i+1}, summed where the edge exists.
-        prev = torch.roll(f, 1, dims=1)
-        nxt = torch.roll(f, -1, dims=1)
-        neighbours = torch.stack([prev, f, nxt], dim=2)                   # (B, dof, 3, d)
-        pairs = torch.cat([f.unsqueeze(2).expand_as(neighbours), neighbours], dim=-1)
-        messages = self.phi_e(pairs) * self.edge_mask.unsqueeze(-1)
-        f = self.phi_v(torch.cat([f, messages.sum(dim=2)], dim=-1))
+        f = self.phi_v(update_input(f, self.phi_e(edge_pairs(f)), self.edge_mask))
+        for layer in self.message_layers:
+            f = layer(f, self.edge_mask)
         return self.head(f)                                               # (B, dof, 2)
 
 
@@ -297,5 +323,5 @@ def box_corners(boxes: Tensor) -> Tensor:
     return boxes[..., None, :3] + boxes[..., None, 3:] * offsets
 
 
-__all__: List[str] = ["SIMPNet", "MPNet", "KGPlanner", "SamplerBase", "build_model", "mlp",
+__all__: List[str] = ["SIMPNet", "MessageLayer", "MPNet", "KGPlanner", "SamplerBase", "build_model", "mlp",
                       "parameter_count", "box_corners", "MODEL_CLASSES"]
