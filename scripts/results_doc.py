@@ -23,8 +23,66 @@ COMMANDS = [
 #: The complex-family models compared by their cards, and what each varies.
 CARDS = [("simpnet-complex", "SIMPNet (shipped: concat encoder)"),
          ("simpnet-tokens-complex", "SIMPNet, tokens obstacle encoder"),
+         ("simpnet-complex-mp2", "SIMPNet, 2 message-passing layers"),
+         ("simpnet-complex-half", "SIMPNet, half the paths of every workspace"),
          ("simpnet-relaxedfk-complex", "RelaxedFK (no forward kinematics)"),
          ("mpnet-complex", "MPNet"), ("kg-planner-complex", "KG-Planner")]
+
+
+#: The ablations of SIMPNet on one data set (the oracle's, before DAgger), each against round 0
+#: of simpnet-complex's DAgger run: the same config and data as the shipped model's first round.
+ABLATIONS = [("simpnet-tokens-complex", "obstacle encoder: tokens (concat)"),
+             ("simpnet-complex-mp2", "message-passing layers: 2 (1)"),
+             ("simpnet-complex-half", "data: 500 paths per workspace (1,000)")]
+
+
+def ablation_section() -> list[str]:
+    base = json.loads((ROOT / "models" / "simpnet-complex.json").read_text()).get("dagger")
+    if not base:
+        return []
+    r0 = base["rounds"][0]
+    rows = [("simpnet-complex, DAgger round 0", "the paper's settings (concat, 1 layer, all paths)", None,
+             r0["best_val_loss"], r0["planning"])]
+    for name, what in ABLATIONS:
+        path = ROOT / "models" / f"{name}.json"
+        if path.is_file():
+            info = json.loads(path.read_text())
+            rows.append((f"[{name}](../models/{name}.md)", what, info["train"]["n_train"],
+                         info["train"]["best_val_loss"], info["planning"]))
+    out = ["### Ablations of SIMPNet (one data set)", "",
+           "Each row changes one setting of round 0 (the oracle data set `data/oracle`, complex family, the "
+           "same training config otherwise; the value in brackets is round 0's). Planning check: the cards' "
+           "rule (unseen complex workspaces 1000 and 1001, pure neural mode, 5 s, spheres) with the number "
+           "of queries shown; round 0's from `scripts/dagger.py`. Validation losses are on each run's own "
+           "seeded 10 % of paths. A 200-query success has a standard error of about 3 points.", "",
+           "| model | varies | training samples | best val MSE | unseen solved | hard solved | median T |",
+           "|---|---|---|---|---|---|---|"]
+    for label, what, n_train, loss, p in rows:
+        hard = f"{100 * p['hard_success']:.1f} % of {p['hard_queries']}" if p.get("hard_success") is not None else ""
+        out.append(f"| {label} | {what} | {n_train if n_train is not None else ''} | {loss:.5f} | "
+                   f"{100 * p['success']:.1f} % of {p['queries']} | {hard} | {p['median_time'] * 1e3:.1f} ms |")
+    return out + ["", *tool_point_note(), ""]
+
+
+def tool_point_note(states: int = 1000) -> list[str]:
+    """Why the tool-point node ablation is not trained on the UR5e: measured on random states."""
+    import numpy as np
+
+    import simpnet
+
+    robot = simpnet.Robot.ur5e()
+    q = np.random.default_rng(0).uniform(-np.pi, np.pi, (states, robot.dof))
+    x = robot.joint_positions_batch(q).reshape(states, robot.dof, 3)
+    tip = np.stack([robot.ee_position(row) for row in q])
+    gap = float(np.abs(tip - x[:, -1]).max())
+    spread = [float(np.ptp(x[:, i], axis=0).max()) for i in range(robot.dof)]
+    fixed = [i for i, v in enumerate(spread) if v < 1e-9]
+    return [f"Tool-point node: not trained. On the UR5e as shipped (no gripper), the tool point (`{robot.tip_link}`) "
+            f"is node {robot.dof - 1}'s position, the last joint's origin: at most {gap:.1e} m apart over {states} "
+            "random states, so a tool-point node would repeat node "
+            f"{robot.dof - 1}. The node positions that never move are those of joints {fixed} (the base and "
+            "shoulder origins lie on the first axis). A robot with a tool beyond its last joint (the Panda's hand) "
+            "would give the ablation something to test; no Panda data set is collected."]
 
 
 def card_section() -> list[str]:
@@ -61,7 +119,7 @@ def card_section() -> list[str]:
             out.append(f"| {r['round']} | {r.get('paths_added', 0)} | {100 * n['learner_success']:.1f} % of "
                        f"{n['queries']} | {100 * p['success']:.1f} % | {p['median_time'] * 1e3:.1f} ms | {loss} |")
         out.append("")
-    return out
+    return out + ablation_section()
 
 
 if __name__ == "__main__":

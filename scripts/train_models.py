@@ -2,6 +2,7 @@
 
     python scripts/train_models.py simpnet-complex simpnet-simple ...   # names of configs/*.toml
     python scripts/train_models.py --recheck simpnet-complex ...          # only the planning check
+    python scripts/train_models.py --check-queries 200 ...                # a larger planning check
 
 For each name: what `simpnet train configs/<name>.toml --export models/<name>.pt` does, then the planning
 check of the card (50 queries in unseen workspaces of the model's families, pure neural mode),
@@ -66,6 +67,7 @@ def planning_check(model: Path, planner: str, families: list[str], commit: str |
 
 def card(name: str, info: dict) -> str:
     m, t, p = info["meta"], info["train"], info["planning"]
+    check_flag = f" --check-queries {p['queries']}" if p["queries"] != CARD_QUERIES else ""
     lines = [
         f"# {name}", "",
         f"A `{m['planner']}` sampler ({m['feature_kind']} node features, `{m['obstacle_encoder']}` "
@@ -128,12 +130,13 @@ def card(name: str, info: dict) -> str:
                "its output hardly depends on which joint holds which angle (joint-swap sensitivity 0.006 "
                "trained, against 0.48 for SIMPNet): goal and obstacle nodes joined to every joint, ten GCN "
                "layers and mean pooling smooth the joints together, so it cannot predict per-joint steps.")]),
-        "", f"Measured by `python scripts/train_models.py{' --recheck' if p.get('rechecked') else ''} {name}` "
+        "", f"Measured by `python scripts/train_models.py{' --recheck' if p.get('rechecked') else ''}"
+        f"{check_flag} {name}` "
         f"on this machine; raw figures in `models/{name}.json`.", ""]
     return "\n".join(lines)
 
 
-def recheck(names: list[str]) -> int:
+def recheck(names: list[str], queries: int = CARD_QUERIES) -> int:
     """The planning check of each shipped model again; its json and card rewritten."""
     import tomllib
 
@@ -146,7 +149,7 @@ def recheck(names: list[str]) -> int:
         config = tomllib.loads((ROOT / "configs" / f"{name}.toml").read_text())
         print(f"+ planning check of models/{name}.pt", flush=True)
         info["planning"] = planning_check(ROOT / "models" / f"{name}.pt", info["meta"]["planner"],
-                                          config["data"]["families"], commit)
+                                          config["data"]["families"], commit, queries)
         info["planning"]["rechecked"] = True
         card_json.write_text(json.dumps(info, indent=1, default=str) + "\n")
         (ROOT / "models" / f"{name}.md").write_text(card(name, info))
@@ -154,7 +157,7 @@ def recheck(names: list[str]) -> int:
     return 0
 
 
-def main(names: list[str]) -> int:
+def main(names: list[str], queries: int = CARD_QUERIES) -> int:
     import tomllib
 
     import torch
@@ -182,7 +185,7 @@ def main(names: list[str]) -> int:
             if sum(r["epochs"] or 0 for r in before) != resumed or any(r["wall_time_s"] is None for r in before):
                 raise SystemExit(f"{name}: resumed {resumed} epochs that models/{name}.json does not account for")
             runs = before + runs
-        write_card(name, train_info(config["data"], result, out, runs, threads))
+        write_card(name, train_info(config["data"], result, out, runs, threads), queries=queries)
     return 0
 
 
@@ -217,6 +220,14 @@ def write_card(name: str, info: dict, models: Path = ROOT / "models", queries: i
 
 
 if __name__ == "__main__":
-    if sys.argv[1:2] == ["--recheck"]:
-        sys.exit(recheck(sys.argv[2:]))
-    sys.exit(main(sys.argv[1:]))
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    parser.add_argument("names", nargs="+", help="names of configs/*.toml")
+    parser.add_argument("--recheck", action="store_true", help="only the planning check of the shipped model")
+    parser.add_argument("--check-queries", type=int, default=CARD_QUERIES,
+                        help=f"queries of the card's planning check (default {CARD_QUERIES}; a multiple of 2)")
+    args = parser.parse_args()
+    if args.check_queries < 2 or args.check_queries % 2:
+        parser.error(f"--check-queries: expected an even number >= 2, got {args.check_queries}")
+    sys.exit((recheck if args.recheck else main)(args.names, args.check_queries))

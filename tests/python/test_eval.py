@@ -308,6 +308,22 @@ def test_interrupted_file_resumes(tiny_suite, tmp_path):
         (e, q) for e in ("simple-seen", "complex-unseen") for q in range(3))
 
 
+def test_the_commit_is_read_before_a_fresh_run_removes_the_old_runs(tiny_suite, tmp_path, monkeypatch):
+    """resume=False removes runs.jsonl, which may be a tracked file: the header's commit must be
+    read before, or a clean checkout would be recorded as "+dirty"."""
+    from simpnet.eval import runner
+
+    kwargs = dict(planners=["rrt-connect-1s"], out_dir=tmp_path, workers=0, progress=False,
+                  config=ev.EvalConfig(fixed_budget=0.3), report=False)
+    run_dir = ev.run_eval(tiny_suite, **kwargs)
+    seen = []
+    monkeypatch.setattr(runner, "git_commit",
+                        lambda short=False: seen.append((run_dir / "runs.jsonl").is_file()) or "abc1234")
+    ev.run_eval(tiny_suite, resume=False, **kwargs)
+    assert seen == [True]
+    assert json.loads((run_dir / "config.json").read_text())["commit"] == "abc1234"
+
+
 def test_seeds_do_not_depend_on_scheduling(tiny_suite, tmp_path):
     kwargs = dict(planners=["rrt-connect-1s"], progress=False, config=ev.EvalConfig(fixed_budget=5.0),
                   report=False)

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import hashlib
+import os
+from pathlib import Path
 
 import pytest
 
@@ -47,3 +49,29 @@ def test_a_link_out_of_the_folder_is_refused(tmp_path):
     (tmp_path / "root" / "link").symlink_to(tmp_path)
     with pytest.raises(ValueError, match="leads outside"):
         _paths.inside(tmp_path / "root", "link", "field")
+
+
+def test_docs_link_only_files_the_repository_tracks():
+    """Every relative link in the tracked Markdown (README, docs/, models/ cards) names a file or
+    folder the repository holds: nothing an output folder wrote and .gitignore keeps out."""
+    import re
+    import subprocess
+
+    root = Path(__file__).resolve().parents[2]
+    try:
+        listed = subprocess.run(["git", "ls-files"], cwd=root, capture_output=True, text=True,
+                                timeout=30, check=True).stdout.split("\n")
+    except (OSError, subprocess.SubprocessError):
+        pytest.skip("not a git checkout")
+    tracked = {p for p in listed if p}
+    folders = {str(Path(p).parent) for p in tracked} | {str(q) for p in tracked for q in Path(p).parents}
+    broken = []
+    for doc in sorted(p for p in tracked if p.endswith(".md")):
+        text = (root / doc).read_text(encoding="utf-8")
+        for target in re.findall(r"\]\(([^)\s]+)\)", text):
+            if re.match(r"^[a-z]+:", target) or target.startswith("#"):
+                continue
+            rel = os.path.normpath(Path(doc).parent / target.split("#", 1)[0])
+            if rel not in tracked and rel not in folders:
+                broken.append(f"{doc}: {target}")
+    assert not broken, broken

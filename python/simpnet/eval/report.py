@@ -409,7 +409,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
                 out += [text.replace("## ", "### ", 1).replace("\n### ", "\n#### "), ""]
         if run_dir is not None:
             rel = Path(os.path.relpath(run_dir, path.parent))
-            out += [f"Files: [all runs]({rel / RUNS_FILE}), [OMPL benchmark log]"
+            # runs.jsonl is not linked: it is large and not kept in the repository (.gitignore).
+            out += [f"Files: `{rel / RUNS_FILE}` (every run, written by the command above), [OMPL benchmark log]"
                     f"({rel / rep['files'].get('ompl_log', '')}) (`ompl_benchmark_statistics "
                     f"{rep['files'].get('ompl_log', '')} -d benchmark.db`, then Planner Arena), "
                     f"[CSV tables]({rel}).", ""]

@@ -154,6 +154,9 @@ class _Evaluation:
         self.config_path = self.run_dir / CONFIG_FILE
         self.runs_path = self.run_dir / RUNS_FILE
         self.fingerprint = {"suite": suite.name, "suite_sha256": suite.digest(), **config.fingerprint()}
+        # Read before this call writes or removes anything: the results it rewrites may be tracked
+        # files, which would make the repository "dirty" by the time the header is written.
+        self.commit = git_commit(short=True)
         self.old_header = self._previous_header(resume)
         if not resume:
             self.runs_path.unlink(missing_ok=True)
@@ -214,9 +217,7 @@ class _Evaluation:
                 "models": {f"{p}-{fam}": m for (p, fam), m in self.models.items()}, "notes": self.notes,
                 "host": socket.gethostname(), "platform": platform.platform(), "cpu": cpu_name(),
                 "cpu_count": os.cpu_count(),
-                # Read before this call writes anything: the results it rewrites are tracked
-                # files, so the repository is "dirty" by the time the report is written.
-                "commit": git_commit(short=True),
+                "commit": self.commit,
                 "started": time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(self.started)),
                 "environments": [_env_meta(env) for env in self.suite.environments],
                 "budget_fallback": []}
