@@ -467,6 +467,22 @@ def test_anytime_variant_plans_until_its_limit(tiny_suite, models_dir, tmp_path)
     assert all(r["stats"]["restarts"] >= 1 for r in anytime if not r["stats"]["direct"])
 
 
+def test_anytime_runs_where_simpnet_runs_and_table_iii_reports_both(paper_suite, models_dir, tmp_path):
+    """An environment that lists only SIMPNet (Table III's) also runs its anytime variant."""
+    sub = paper_suite.subset(3)
+    four = sub.environment("complex-unseen-4obs")
+    assert four.planners == ("simpnet",)
+    suite = ev.Suite("tiny3", "test", [four]).save(tmp_path / "tiny3.json")
+    run_dir = ev.run_eval(suite, planners=["simpnet", "rrt-connect-1s"], anytime=True, out_dir=tmp_path,
+                          workers=0, models_dir=models_dir, progress=False,
+                          config=ev.EvalConfig(neural_time_limit=0.3, fixed_budget=0.2))
+    assert {r["variant"] for r in current_runs(run_dir)} == {"simpnet", "simpnet-anytime"}
+    table = (run_dir / "table3.md").read_text()
+    assert "S all, anytime (%)" in table and "not run" not in table
+    row = json.loads((run_dir / "results.json").read_text())["tables"]["table3"][0]
+    assert 0 <= row["S_anytime"] <= 100 and row["n"] == 3
+
+
 def test_ray_backend_gives_the_same_runs(tiny_suite, tmp_path):
     ray = pytest.importorskip("ray")
     kwargs = dict(planners=["rrt-connect-1s"], progress=False, config=ev.EvalConfig(fixed_budget=5.0),

@@ -21,7 +21,7 @@ from simpnet.eval import figures, ompl_log
 from simpnet.eval.metrics import SUBSETS, summarize
 from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S, PAPER_TABLE3_S, paper_figure
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
-from simpnet.eval.variants import VARIANTS
+from simpnet.eval.variants import ANYTIME_VARIANT, VARIANTS, runs_here
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
 
@@ -74,7 +74,7 @@ def _skipped(config: dict[str, Any], env: dict[str, Any], variant: str) -> str |
 
 
 def _env_variants(config: dict[str, Any], env: dict[str, Any]) -> list[str]:
-    return [v for v in config["variants"] if env["planners"] is None or v in env["planners"]]
+    return [v for v in config["variants"] if runs_here(v, env["planners"])]
 
 
 def _csv(rows: list[dict[str, Any]], columns: Sequence[str]) -> str:
@@ -178,28 +178,40 @@ def _table2(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[
 
 def _table3(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[dict[str, Any]]]:
     envs = sorted((e for e in config["environments"] if "III" in e["tables"]), key=lambda e: e["n_objects"])
+    # The anytime variant beside the paper mode, where it ran (simpnet eval --anytime).
+    anytime = ANYTIME_VARIANT in config["variants"]
+    extra = " S all, anytime (%) | S hard, anytime (%) |" if anytime else ""
     md = ["## Table III: the complex-trained SIMPNet by obstacle count", "",
-          "| Obstacles | Environment | S all (%) | S hard (%) | T (s) | Queries (hard) | Paper S |",
-          "|" + "---|" * 7]
+          "| Obstacles | Environment | S all (%) | S hard (%) | T (s) | Queries (hard) | Paper S |" + extra,
+          "|" + "---|" * (9 if anytime else 7)]
     rows = []
     for env in envs:
+        more, late_s = "", {}
+        if anytime:
+            late = summary.get(env["name"], {}).get(ANYTIME_VARIANT)
+            if late and late["all"]["n"]:
+                late_s = {"S_anytime": late["all"]["S"], "S_hard_anytime": late["hard"]["S"]}
+                more = f" {_num(late_s['S_anytime'], 1)} | {_num(late_s['S_hard_anytime'], 1)} |"
+            else:
+                more = " not run | |"
         stats = summary.get(env["name"], {}).get(PAPER_PLANNER)
         paper = PAPER_TABLE3_S.get(env["n_objects"])
         if stats is None or stats["all"]["n"] == 0:
             note = _skipped(config, env, PAPER_PLANNER) or "not run"
             md.append(f"| {env['n_objects']} | {env['name']} | {note} | | | {env.get('n_all', env['n_queries'])} "
-                      f"({env['n_hard']}) | {_num(paper, 0)} |")
+                      f"({env['n_hard']}) | {_num(paper, 0)} |" + more)
             rows.append({"n_objects": env["n_objects"], "environment": env["name"], "note": note,
-                         "paper_S": paper})
+                         "paper_S": paper, **late_s})
             continue
         a, h = stats["all"], stats["hard"]
         md.append(f"| {env['n_objects']} | {env['name']} | {_num(a['S'], 1)} | {_num(h['S'], 1)} | "
-                  f"{_pm(a['T_mean'], a['T_std'], _time)} | {a['n']} ({h['n']}) | {_num(paper, 0)} |")
+                  f"{_pm(a['T_mean'], a['T_std'], _time)} | {a['n']} ({h['n']}) | {_num(paper, 0)} |" + more)
         rows.append({"n_objects": env["n_objects"], "environment": env["name"], "n": a["n"],
                      "n_hard": h["n"], "S": a["S"], "S_hard": h["S"], "T_mean": a["T_mean"],
-                     "T_std": a["T_std"], "note": None, "paper_S": paper})
+                     "T_std": a["T_std"], "note": None, "paper_S": paper, **late_s})
     md.append("")
-    columns = ["n_objects", "environment", "n", "n_hard", "S", "S_hard", "T_mean", "T_std", "note", "paper_S"]
+    columns = ["n_objects", "environment", "n", "n_hard", "S", "S_hard", "T_mean", "T_std", "note", "paper_S",
+               *(["S_anytime", "S_hard_anytime"] if anytime else [])]
     return "\n".join(md), [{k: r.get(k) for k in columns} for r in rows]
 
 

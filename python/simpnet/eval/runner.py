@@ -37,7 +37,8 @@ from simpnet.eval.records import (CONFIG_FILE, RUNS_FILE, drop_torn_tail, load_r
                                   write_records)
 from simpnet.eval.report import write_report
 from simpnet.eval.suites import Environment, Suite, load_suite
-from simpnet.eval.variants import BUDGET_PLANNER, QUICK_QUERIES, VARIANTS, EvalConfig, select_variants
+from simpnet.eval.variants import (BUDGET_PLANNER, QUICK_QUERIES, VARIANTS, EvalConfig, runs_here,
+                                   select_variants)
 from simpnet.neural import declared_metadata
 from simpnet.neural import native_path
 from simpnet.planners import find_model
@@ -132,7 +133,7 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
 
 
 def _env_variants(env: Environment, variants: list[str]) -> list[str]:
-    return [v for v in variants if env.planners is None or v in env.planners]
+    return [v for v in variants if runs_here(v, env.planners)]
 
 
 class _Evaluation:

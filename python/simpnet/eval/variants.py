@@ -76,6 +76,15 @@ QUICK_VARIANTS = (BUDGET_PLANNER, *PAPER_CLASSICAL)
 QUICK_QUERIES = 5
 
 
+def runs_here(variant: str, planners: Sequence[str] | None) -> bool:
+    """Whether ``variant`` runs in an environment whose suite lists ``planners`` (None: every
+    variant). The anytime variant runs wherever SIMPNet's paper mode does: it is that planner
+    using its time limit (so Table III reports both)."""
+    if planners is None or variant in planners:
+        return True
+    return variant == ANYTIME_VARIANT and BUDGET_PLANNER in planners
+
+
 def select_variants(planners: Sequence[str] | None, quick: bool, anytime: bool = False) -> list[str]:
     """The variant ids to run, in table order, without duplicates (``anytime``: plus
     :data:`ANYTIME_VARIANT`); ValueError naming ``planners`` for an unknown id or none at all."""
