@@ -85,6 +85,32 @@ def tool_point_note(states: int = 1000) -> list[str]:
             "would give the ablation something to test; no Panda data set is collected."]
 
 
+#: The variants whose paths are compared with Bi-RRT's (1 s) query by query.
+COST_VARIANTS = ["simpnet", "simpnet-anytime", "simpnet-hybrid", "informed-rrt-star-1s"]
+
+
+def cost_section(run_dir: str = "results/paper", reference: str = "rrt-connect-1s") -> list[str]:
+    from simpnet.eval.metrics import cost_ratios
+    from simpnet.eval.records import load_runs
+    from simpnet.eval.variants import VARIANTS
+
+    records = load_runs(ROOT / run_dir)
+    out = [f"## Path cost against {VARIANTS[reference].label} ({reference}), query by query", "",
+           f"From `{run_dir}/runs.jsonl` (the paper suite above): for each query both solved, the variant's "
+           f"cost over {reference}'s (unwrapped joint-space L2 of the returned paths, both simplified as their "
+           "planners return them); the median over those queries, their count, and the share at or below 0.8.",
+           "", "| environment | variant | hard: median ratio (queries) | hard: share <= 0.8 | all: median ratio (queries) |",
+           "|---|---|---|---|---|"]
+    for variant in COST_VARIANTS:
+        ratios = cost_ratios(records, variant, reference)
+        for env, subsets in ratios.items():
+            h, a = subsets.get("hard"), subsets.get("all")
+            out.append(f"| {env} | {VARIANTS[variant].label} | "
+                       + (f"{h['median']:.3f} ({h['n']}) | {100 * h['share_at_most_0.8']:.0f} %" if h else " | ")
+                       + " | " + (f"{a['median']:.3f} ({a['n']})" if a else "") + " |")
+    return out + [""]
+
+
 def card_section() -> list[str]:
     rows, dagger = [], None
     for name, what in CARDS:
@@ -125,5 +151,5 @@ def card_section() -> list[str]:
 if __name__ == "__main__":
     doc = ev.write_results_doc(["results/paper", "results/torchscript/paper"], "docs/results.md",
                                command=COMMANDS)
-    Path(doc).write_text(Path(doc).read_text().rstrip("\n") + "\n\n" + "\n".join(card_section()))
+    Path(doc).write_text(Path(doc).read_text().rstrip("\n") + "\n\n" + "\n".join(cost_section() + card_section()))
     print(doc)

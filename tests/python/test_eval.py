@@ -573,3 +573,21 @@ def test_both_sampler_backends_run_and_are_recorded(tiny_suite, models_dir, tmp_
     assert "--sampler-backend torchscript" in ev.report.default_command(ev.report.load_report(dirs["torchscript"])["config"])
     with pytest.raises(ValueError, match="sampler"):
         ev.EvalConfig(sampler="onnx")
+
+
+def test_cost_ratios_compare_the_same_queries():
+    from simpnet.eval.metrics import cost_ratios
+
+    def run(variant, query, cost, hard=True, in_all=True):
+        return {"environment": "e", "query": query, "variant": variant, "solved": cost is not None,
+                "cost": cost, "hard": hard, "in_all": in_all}
+
+    records = [run("a", 0, 4.0), run("b", 0, 5.0),      # 0.8
+               run("a", 1, 6.0), run("b", 1, 4.0),      # 1.5
+               run("a", 2, 2.0), run("b", 2, None),     # b failed: not compared
+               run("a", 3, 3.0, hard=False), run("b", 3, 3.0, hard=False),  # 1.0, "all" only
+               run("a", 4, 1.0, in_all=False), run("b", 4, 2.0, in_all=False)]  # 0.5, "hard" only
+    got = cost_ratios(records, "a", "b")["e"]
+    assert got["hard"]["n"] == 3 and got["hard"]["median"] == pytest.approx(0.8)
+    assert got["hard"]["share_at_most_0.8"] == pytest.approx(2 / 3)
+    assert got["all"]["n"] == 3 and got["all"]["median"] == pytest.approx(1.0)

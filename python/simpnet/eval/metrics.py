@@ -23,7 +23,7 @@ from typing import Any, Iterable
 
 import numpy as np
 
-__all__ = ["SUBSETS", "in_all", "summarize", "subset_stats"]
+__all__ = ["SUBSETS", "cost_ratios", "in_all", "summarize", "subset_stats"]
 
 SUBSETS = ("all", "hard")
 
@@ -79,3 +79,25 @@ def summarize(records: Iterable[dict[str, Any]]) -> dict[str, dict[str, dict[str
         out.setdefault(env, {})[variant] = {
             "all": subset_stats([r for r in rs if in_all(r)]), "hard": subset_stats([r for r in rs if r["hard"]])}
     return out
+
+
+def cost_ratios(records: Iterable[dict[str, Any]], variant: str, reference: str) -> dict[str, dict[str, Any]]:
+    """Per environment and subset: the median over queries of ``variant``'s cost / ``reference``'s
+    cost, on the queries both solved (the per-query comparison of the same problems), with the
+    count and the share at or below 0.8."""
+    by: dict[tuple[str, int], dict[str, dict[str, Any]]] = {}
+    for r in records:
+        if r["variant"] in (variant, reference):
+            by.setdefault((r["environment"], r["query"]), {})[r["variant"]] = r
+    ratios: dict[str, dict[str, list[float]]] = {}
+    for (env, _), pair in sorted(by.items()):
+        a, b = pair.get(variant), pair.get(reference)
+        if a is None or b is None or not (a["solved"] and b["solved"]) or not b["cost"]:
+            continue
+        for subset, member in (("all", in_all(a)), ("hard", bool(a["hard"]))):
+            if member:
+                ratios.setdefault(env, {}).setdefault(subset, []).append(float(a["cost"]) / float(b["cost"]))
+    return {env: {subset: {"n": len(v), "median": float(np.median(v)),
+                           "share_at_most_0.8": float(np.mean(np.asarray(v) <= 0.8))}
+                  for subset, v in subsets.items()} for env, subsets in ratios.items()}
+
