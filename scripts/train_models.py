@@ -183,7 +183,10 @@ def main(names: list[str], queries: int = CARD_QUERIES) -> int:
         if resumed:
             before = earlier.get("runs") or [{"epochs": earlier.get("epochs"), "wall_time_s": earlier.get("wall_time_s")}]
             if sum(r["epochs"] or 0 for r in before) != resumed or any(r["wall_time_s"] is None for r in before):
-                raise SystemExit(f"{name}: resumed {resumed} epochs that models/{name}.json does not account for")
+                # The card is another run's (or none was written): the resumed epochs' own times,
+                # from the checkpoint's history (training epochs only, without loading the data).
+                before = [{"epochs": resumed, "wall_time_s": sum(h["epoch_time_s"] for h in result.history[:resumed]),
+                           "from": "checkpoint history"}]
             runs = before + runs
         write_card(name, train_info(config["data"], result, out, runs, threads), queries=queries)
     return 0
