@@ -33,7 +33,8 @@ CARDS = [("simpnet-complex", "SIMPNet (shipped: concat encoder)"),
 #: of simpnet-complex's DAgger run: the same config and data as the shipped model's first round.
 ABLATIONS = [("simpnet-tokens-complex", "obstacle encoder: tokens (concat)"),
              ("simpnet-complex-mp2", "message-passing layers: 2 (1)"),
-             ("simpnet-complex-half", "data: 500 paths per workspace (1,000)")]
+             ("simpnet-complex-half", "data: 500 paths per workspace (1,000)"),
+             ("simpnet-complex-seed1", "training seed: 1 (0), the run-to-run noise")]
 
 
 def ablation_section() -> list[str]:
