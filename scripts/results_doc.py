@@ -62,7 +62,26 @@ def ablation_section() -> list[str]:
         hard = f"{100 * p['hard_success']:.1f} % of {p['hard_queries']}" if p.get("hard_success") is not None else ""
         out.append(f"| {label} | {what} | {n_train if n_train is not None else ''} | {loss:.5f} | "
                    f"{100 * p['success']:.1f} % of {p['queries']} | {hard} | {p['median_time'] * 1e3:.1f} ms |")
+    seed = next((r for r in rows if "seed1" in r[0]), None)
+    if seed is not None:
+        out += ["", seed_reading(rows[0], seed, [r for r in rows[1:] if r is not seed])]
     return out + ["", *tool_point_note(), ""]
+
+
+def seed_reading(base: tuple, seed: tuple, others: list[tuple]) -> str:
+    """What the seed row says about the others (rows: label, varies, n_train, loss, planning)."""
+    loss_gap = abs(seed[3] - base[3])
+    success_gap = 100 * abs(seed[4]["success"] - base[4]["success"])
+    name = lambda label: label.split("]")[0].lstrip("[")  # noqa: E731
+    wider = [name(r[0]) for r in others if 100 * abs(r[4]["success"] - base[4]["success"]) > success_gap]
+    loss_out = [f"{name(r[0])} ({r[3] - base[3]:+.5f})" for r in others if abs(r[3] - base[3]) > loss_gap]
+    return (f"Reading: the two seeds of the same settings differ by {loss_gap:.5f} in validation MSE and "
+            f"{success_gap:.1f} points in unseen success. "
+            + (f"Success differs by more for {', '.join(wider)}. " if wider
+               else "No ablation's success differs from round 0's by more than that. ")
+            + (f"Validation MSE differs by more for {', '.join(loss_out)}. " if loss_out else "")
+            + "One run per setting cannot rank these settings by planning success, so the shipped default stays "
+            "the paper's (concat encoder, one message-passing layer, all paths).")
 
 
 def tool_point_note(states: int = 1000) -> list[str]:
