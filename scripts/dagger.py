@@ -64,6 +64,9 @@ def main(argv: list[str]) -> int:
                         help="export the last round's model to MODELS/<name>.pt with its card")
     parser.add_argument("--models", type=Path, default=ROOT / "models", help="where --ship writes (MODELS)")
     args = parser.parse_args(argv)
+    from simpnet._provenance import git_commit
+
+    commit = git_commit(short=True)  # before --ship writes the shipped (tracked) model files
     if args.rounds < 1 or args.queries < 1:
         parser.error("--rounds and --queries: expected >= 1")
 
@@ -114,7 +117,8 @@ def main(argv: list[str]) -> int:
         info = train_models.train_info(data, result, shipped, [{"epochs": result.epochs_run, "wall_time_s": wall}], 1)
         shown = " ".join(a for a in argv if a not in ("--ship", args.name))
         info["dagger"] = {"args": shown, "check_queries": args.check_queries, "rounds": rounds}
-        train_models.write_card(args.name, info, args.models, min(train_models.CARD_QUERIES, args.check_queries))
+        train_models.write_card(args.name, info, args.models, min(train_models.CARD_QUERIES, args.check_queries),
+                                commit=commit)
     for row in rounds:
         nxt, p = row["next_queries"], row["planning"]
         print(f"round {row['round']}: training-workspace queries solved {100 * nxt['learner_success']:.1f} % "

@@ -94,7 +94,9 @@ def card(name: str, info: dict) -> str:
            if len(t.get("runs", [])) > 1 else "") + ".",
         "- Training curves: TensorBoard event files in `runs/" + name + "/tensorboard` "
         "(`tensorboard --logdir runs`), the same scalars in `runs/" + name + "/metrics.jsonl`.",
-        f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}.",
+        f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}"
+        + (f" at the last epoch: it stopped at the config's epoch cap, still improving, not by early stopping."
+           if not t.get("stopped_early", True) and t["best_epoch"] + 1 == t["epochs"] else "."),
         f"- Parameters: {t['parameters']}; file size {info['file_bytes'] / 1e6:.2f} MB; git commit {t['commit']}.",
         "- No GPU was lent to this task: trained on CPU, sized to fit (see the config for epochs).", "",
         *([] if "dagger" not in info else [
@@ -120,16 +122,13 @@ def card(name: str, info: dict) -> str:
         f"- Planning time mean {p['mean_time'] * 1e3:.0f} ms, median {p['median_time'] * 1e3:.0f} ms; "
         + (f"mean cost {p['mean_cost']:.2f} (unwrapped joint-space L2)." if p["mean_cost"] is not None
            else "no successes."),
-        *([] if m["planner"] not in ("mpnet", "kg-planner") else [
+        *([] if m["planner"] != "kg-planner" else [
             "", "## Why its validation loss is high",
             "It is far above SIMPNet's on the same data. `docs/baselines.md` shows why, by a one-batch "
             "overfit check and a joint-swap test (`python scripts/overfit_check.py`): "
-            + ("with dropout 0.5 after its ten hidden layers this network does not fit even one batch in "
-               "400 steps (0.44; without dropout 0.29, and 0.06 after 2,000 steps), so it predicts the mean."
-               if m["planner"] == "mpnet" else
-               "its output hardly depends on which joint holds which angle (joint-swap sensitivity 0.006 "
-               "trained, against 0.48 for SIMPNet): goal and obstacle nodes joined to every joint, ten GCN "
-               "layers and mean pooling smooth the joints together, so it cannot predict per-joint steps.")]),
+            "its output hardly depends on which joint holds which angle (joint-swap sensitivity 0.006 "
+            "trained, against 0.48 for SIMPNet): goal and obstacle nodes joined to every joint, ten GCN "
+            "layers and mean pooling smooth the joints together, so it cannot predict per-joint steps."]),
         "", f"Measured by `python scripts/train_models.py{' --recheck' if p.get('rechecked') else ''}"
         f"{check_flag} {name}` "
         f"on this machine; raw figures in `models/{name}.json`.", ""]
@@ -164,8 +163,11 @@ def main(names: list[str], queries: int = CARD_QUERIES) -> int:
 
     from simpnet.learn import export, train
 
+    from simpnet._provenance import git_commit
+
     threads = int(os.environ.get("SIMPNET_TRAIN_THREADS", "1"))
     torch.set_num_threads(threads)
+    commit = git_commit(short=True)  # before this command writes a shipped (tracked) model file
     for name in names:
         config_path = ROOT / "configs" / f"{name}.toml"
         config = tomllib.loads(config_path.read_text())
@@ -188,7 +190,7 @@ def main(names: list[str], queries: int = CARD_QUERIES) -> int:
                 before = [{"epochs": resumed, "wall_time_s": sum(h["epoch_time_s"] for h in result.history[:resumed]),
                            "from": "checkpoint history"}]
             runs = before + runs
-        write_card(name, train_info(config["data"], result, out, runs, threads), queries=queries)
+        write_card(name, train_info(config["data"], result, out, runs, threads), queries=queries, commit=commit)
     return 0
 
 
@@ -213,10 +215,12 @@ def train_info(data: dict, result, out: Path, runs: list[dict], threads: int) ->
     return info
 
 
-def write_card(name: str, info: dict, models: Path = ROOT / "models", queries: int = CARD_QUERIES) -> None:
-    """The card's planning check of models/<name>.pt, then models/<name>.json and .md."""
+def write_card(name: str, info: dict, models: Path = ROOT / "models", queries: int = CARD_QUERIES,
+               commit: str | None = None) -> None:
+    """The card's planning check of models/<name>.pt, then models/<name>.json and .md; ``commit``:
+    the code the check runs on, read before the new model files were written (default: now)."""
     info["planning"] = planning_check(models / f"{name}.pt", info["meta"]["planner"], info["train"]["families"],
-                                      queries=queries)
+                                      commit=commit, queries=queries)
     (models / f"{name}.json").write_text(json.dumps(info, indent=1, default=str) + "\n")
     (models / f"{name}.md").write_text(card(name, info))
     print(json.dumps(info["planning"]), flush=True)
