@@ -12,16 +12,25 @@ from pathlib import Path
 __all__ = ["cpu_name", "git_commit", "seed_hash", "sha256_file"]
 
 
-def git_commit(short: bool = False) -> str | None:
-    """HEAD of the repository this package lives in (abbreviated with ``short``), "+dirty"
-    appended for local changes to tracked files; None when git or the repository is absent."""
-    here = Path(__file__).resolve().parent
+#: Top-level folders whose changes do not make a checkout "+dirty": the outputs the project's
+#: commands rewrite (evaluation results) and the prose, neither an input to what is measured.
+#: So a second evaluation run after a first one (which rewrites tracked results) is still clean.
+NOT_INPUTS = ("results", "docs")
+
+
+def git_commit(short: bool = False, where: str | os.PathLike | None = None) -> str | None:
+    """HEAD of the repository this package lives in (or ``where``; abbreviated with ``short``),
+    "+dirty" appended for local changes to tracked files outside :data:`NOT_INPUTS`; None when
+    git or the repository is absent."""
+    here = Path(where) if where is not None else Path(__file__).resolve().parent
     rev = ["git", "rev-parse", *(["--short"] if short else []), "HEAD"]
+    status = ["git", "status", "--porcelain", "--untracked-files=no", "--", ":/",
+              *(f":(top,exclude){folder}" for folder in NOT_INPUTS)]
     try:
         commit = subprocess.run(rev, cwd=here, capture_output=True, text=True, timeout=10,
                                 check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
-                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(status, cwd=here, capture_output=True, text=True, timeout=10,
+                               check=True).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return None
     return commit + ("+dirty" if dirty else "") if commit else None

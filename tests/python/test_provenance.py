@@ -32,6 +32,28 @@ def test_sha256_file_and_machine(tmp_path):
     assert short is None or len(short.split("+")[0]) < 40
 
 
+def test_git_commit_is_dirty_for_inputs_not_for_results_or_docs(tmp_path):
+    import subprocess
+
+    def git(*args):
+        subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True)
+
+    for rel in ("results/paper/table1.md", "docs/results.md", "python/code.py"):
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text("a\n")
+    git("init", "-q")
+    git("add", ".")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "x")
+    sub = tmp_path / "python"  # asked from below the top, as the package does
+    clean = _provenance.git_commit(short=True, where=sub)
+    assert clean and "+" not in clean
+    (tmp_path / "results/paper/table1.md").write_text("b\n")
+    (tmp_path / "docs/results.md").write_text("b\n")
+    assert _provenance.git_commit(short=True, where=sub) == clean
+    (tmp_path / "python/code.py").write_text("b\n")
+    assert _provenance.git_commit(short=True, where=sub) == clean + "+dirty"
+
+
 @pytest.mark.parametrize("name", ["ok", "complex-unseen", "a.b", "..x", "x.."])
 def test_plain_names_pass(tmp_path, name):
     assert _paths.file_name(name, "field") == name
