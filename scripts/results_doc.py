@@ -25,6 +25,7 @@ CARDS = [("simpnet-complex", "SIMPNet (shipped: concat encoder)"),
          ("simpnet-tokens-complex", "SIMPNet, tokens obstacle encoder"),
          ("simpnet-complex-mp2", "SIMPNet, 2 message-passing layers"),
          ("simpnet-complex-half", "SIMPNet, half the paths of every workspace"),
+         ("simpnet-complex-seed1", "SIMPNet, training seed 1"),
          ("simpnet-relaxedfk-complex", "RelaxedFK (no forward kinematics)"),
          ("mpnet-complex", "MPNet"), ("kg-planner-complex", "KG-Planner")]
 
