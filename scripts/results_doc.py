@@ -36,6 +36,8 @@ ABLATIONS = [("simpnet-tokens-complex", "obstacle encoder: tokens (concat)"),
              ("simpnet-complex-mp2", "message-passing layers: 2 (1)"),
              ("simpnet-complex-half", "data: 500 paths per workspace (1,000)"),
              ("simpnet-complex-seed1", "training seed: 1 (0), the run-to-run noise")]
+#: The ablation that changes only the training seed: its gap to round 0 is the run-to-run noise.
+SEED_ABLATION = "simpnet-complex-seed1"
 
 
 def ablation_section() -> list[str]:
@@ -43,13 +45,14 @@ def ablation_section() -> list[str]:
     if not base:
         return []
     r0 = base["rounds"][0]
-    rows = [("simpnet-complex, DAgger round 0", "the paper's settings (concat, 1 layer, all paths)", None,
+    # Rows: (model name or None, label, varies, training samples, best val loss, planning check).
+    rows = [(None, "simpnet-complex, DAgger round 0", "the paper's settings (concat, 1 layer, all paths)", None,
              r0["best_val_loss"], r0["planning"])]
     for name, what in ABLATIONS:
         path = ROOT / "models" / f"{name}.json"
         if path.is_file():
             info = json.loads(path.read_text())
-            rows.append((f"[{name}](../models/{name}.md)", what, info["train"]["n_train"],
+            rows.append((name, f"[{name}](../models/{name}.md)", what, info["train"]["n_train"],
                          info["train"]["best_val_loss"], info["planning"]))
     out = ["### Ablations of SIMPNet (one data set)", "",
            "Each row changes one setting of round 0 (the oracle data set `data/oracle`, complex family, the "
@@ -59,23 +62,22 @@ def ablation_section() -> list[str]:
            "seeded 10 % of paths. A 200-query success has a standard error of about 3 points.", "",
            "| model | varies | training samples | best val MSE | unseen solved | hard solved | median T |",
            "|---|---|---|---|---|---|---|"]
-    for label, what, n_train, loss, p in rows:
+    for _, label, what, n_train, loss, p in rows:
         hard = f"{100 * p['hard_success']:.1f} % of {p['hard_queries']}" if p.get("hard_success") is not None else ""
         out.append(f"| {label} | {what} | {n_train if n_train is not None else ''} | {loss:.5f} | "
                    f"{100 * p['success']:.1f} % of {p['queries']} | {hard} | {p['median_time'] * 1e3:.1f} ms |")
-    seed = next((r for r in rows if "seed1" in r[0]), None)
+    seed = next((r for r in rows if r[0] == SEED_ABLATION), None)
     if seed is not None:
         out += ["", seed_reading(rows[0], seed, [r for r in rows[1:] if r is not seed])]
     return out + ["", *tool_point_note(), ""]
 
 
 def seed_reading(base: tuple, seed: tuple, others: list[tuple]) -> str:
-    """What the seed row says about the others (rows: label, varies, n_train, loss, planning)."""
-    loss_gap = abs(seed[3] - base[3])
-    success_gap = 100 * abs(seed[4]["success"] - base[4]["success"])
-    name = lambda label: label.split("]")[0].lstrip("[")  # noqa: E731
-    wider = [name(r[0]) for r in others if 100 * abs(r[4]["success"] - base[4]["success"]) > success_gap]
-    loss_out = [f"{name(r[0])} ({r[3] - base[3]:+.5f})" for r in others if abs(r[3] - base[3]) > loss_gap]
+    """What the seed row says about the others (rows as in ablation_section)."""
+    loss_gap = abs(seed[4] - base[4])
+    success_gap = 100 * abs(seed[5]["success"] - base[5]["success"])
+    wider = [r[0] for r in others if 100 * abs(r[5]["success"] - base[5]["success"]) > success_gap]
+    loss_out = [f"{r[0]} ({r[4] - base[4]:+.5f})" for r in others if abs(r[4] - base[4]) > loss_gap]
     return (f"Reading: the two seeds of the same settings differ by {loss_gap:.5f} in validation MSE and "
             f"{success_gap:.1f} points in unseen success. "
             + (f"Success differs by more for {', '.join(wider)}. " if wider

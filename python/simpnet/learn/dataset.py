@@ -140,9 +140,7 @@ def load_dataset(config: DataConfig, feature_kind: str, robot: _core.Robot, *, s
         if entry.family not in seen_families:
             seen_families.append(entry.family)
         shard_boxes.append(np.asarray(entry.boxes, dtype=np.float64).reshape(-1, 6))
-        kept = entry.paths if config.shard_fraction == 1.0 else \
-            entry.paths[:int(round(len(entry.paths) * config.shard_fraction))]
-        for p in kept:
+        for p in entry.paths[:round(len(entry.paths) * config.shard_fraction)]:
             if p.shape[1] != robot.dof:
                 raise ValueError(f"data.robot: the data set has {p.shape[1]}-joint paths but robot "
                                  f"'{robot.name}' has {robot.dof} joints")
