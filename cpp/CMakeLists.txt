@@ -11,6 +11,7 @@ add_library(simpnet_core
   src/mesh_cover.cpp
   src/collision_checker.cpp
   src/fcl_backend.cpp
+  src/pair_tables.cpp
   src/separation.cpp
   src/sphere_model.cpp
   src/sphere_backend.cpp

@@ -16,31 +16,28 @@ namespace {
 
 constexpr const char* kHeader = "simpnet-self-collision-skip 1";
 
-std::string hex(std::uint64_t v) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-  return buffer;
-}
+constexpr const char* kPrefix = "self_collision_";
+
 
 /// The file body (everything the checksum covers): header, key, link names, pairs.
 std::string body(std::uint64_t key, const std::vector<std::string>& link_names,
                  const std::vector<std::pair<int, int>>& pairs) {
   std::ostringstream out;
-  out << kHeader << "\nkey " << hex(key) << "\nlinks " << link_names.size() << '\n';
+  out << kHeader << "\nkey " << hex64(key) << "\nlinks " << link_names.size() << '\n';
   for (const auto& name : link_names) out << name << '\n';
   out << "pairs " << pairs.size() << '\n';
   for (const auto& [a, b] : pairs) out << a << ' ' << b << '\n';
   return out.str();
 }
 
-/// Keeps the folder at kMaxSkipCacheEntries files, dropping the oldest: every distinct URDF
-/// text is an entry (a fuzzer or a script writing variants must not fill the disk).
-void prune_skip_cache(const std::string& dir) {
+/// Keeps the folder at kMaxSkipCacheEntries files named `prefix`..., dropping the oldest: every
+/// distinct URDF text is an entry (a fuzzer or a script writing variants must not fill the disk).
+void prune_cache(const std::string& dir, const std::string& prefix) {
   std::error_code ec;
   std::vector<std::pair<std::filesystem::file_time_type, std::filesystem::path>> entries;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("self_collision_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".txt")
+    if (name.rfind(prefix, 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".txt")
       entries.emplace_back(e.last_write_time(ec), e.path());
   }
   if (entries.size() <= kMaxSkipCacheEntries) return;
@@ -67,14 +64,18 @@ std::string skip_cache_dir() {
   return "";
 }
 
-std::string skip_cache_path(const std::string& dir, std::uint64_t key) {
-  return dir + "/self_collision_" + hex(key) + ".txt";
+std::string hex64(std::uint64_t v) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+  return buffer;
 }
 
-std::optional<std::vector<std::pair<int, int>>> load_skip_cache(
-    const std::string& dir, std::uint64_t key, const std::vector<std::string>& link_names) {
-  if (dir.empty()) return std::nullopt;
-  std::ifstream in(skip_cache_path(dir, key), std::ios::binary);
+std::string skip_cache_path(const std::string& dir, std::uint64_t key) {
+  return dir + "/" + kPrefix + hex64(key) + ".txt";
+}
+
+std::optional<std::string> load_cache_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
   std::ostringstream ss;
   ss << in.rdbuf();
@@ -83,13 +84,50 @@ std::optional<std::vector<std::pair<int, int>>> load_skip_cache(
   // The last line is "checksum <hex of the body before it>".
   const auto tail = text.rfind("checksum ");
   if (tail == std::string::npos || text != text.substr(0, tail) + "checksum " +
-                                               hex(fnv1a64(text.substr(0, tail))) + "\n")
+                                               hex64(fnv1a64(text.substr(0, tail))) + "\n")
     return std::nullopt;
-  std::istringstream lines(text.substr(0, tail));
+  return text.substr(0, tail);
+}
+
+bool store_cache_text(const std::string& dir, const std::string& name, const std::string& body,
+                      const std::string& prefix) {
+  if (dir.empty()) return false;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return false;
+  const std::string target = dir + "/" + name;
+  // Unique per process and thread, so concurrent loaders never write the same temporary file.
+  const std::string temporary =
+      target + ".tmp" + std::to_string(::getpid()) + "-" +
+      hex64(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << body << "checksum " << hex64(fnv1a64(body)) << '\n';
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(temporary, ec);
+      return false;
+    }
+  }
+  std::filesystem::rename(temporary, target, ec);
+  if (ec) {
+    std::filesystem::remove(temporary, ec);
+    return false;
+  }
+  prune_cache(dir, prefix);
+  return true;
+}
+
+std::optional<std::vector<std::pair<int, int>>> load_skip_cache(
+    const std::string& dir, std::uint64_t key, const std::vector<std::string>& link_names) {
+  if (dir.empty()) return std::nullopt;
+  const auto text = load_cache_text(skip_cache_path(dir, key));
+  if (!text) return std::nullopt;
+  std::istringstream lines(*text);
   std::string line;
   std::size_t count = 0;
   if (!std::getline(lines, line) || line != kHeader) return std::nullopt;
-  if (!std::getline(lines, line) || line != "key " + hex(key)) return std::nullopt;
+  if (!std::getline(lines, line) || line != "key " + hex64(key)) return std::nullopt;
   if (!std::getline(lines, line) || line != "links " + std::to_string(link_names.size()))
     return std::nullopt;
   for (const auto& name : link_names)
@@ -116,32 +154,7 @@ std::optional<std::vector<std::pair<int, int>>> load_skip_cache(
 bool store_skip_cache(const std::string& dir, std::uint64_t key,
                       const std::vector<std::string>& link_names,
                       const std::vector<std::pair<int, int>>& pairs) {
-  if (dir.empty()) return false;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return false;
-  const std::string target = skip_cache_path(dir, key);
-  // Unique per process and thread, so concurrent loaders never write the same temporary file.
-  const std::string temporary =
-      target + ".tmp" + std::to_string(::getpid()) + "-" +
-      hex(std::hash<std::thread::id>{}(std::this_thread::get_id()));
-  const std::string text = body(key, link_names, pairs);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text << "checksum " << hex(fnv1a64(text)) << '\n';
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(temporary, ec);
-      return false;
-    }
-  }
-  std::filesystem::rename(temporary, target, ec);
-  if (ec) {
-    std::filesystem::remove(temporary, ec);
-    return false;
-  }
-  prune_skip_cache(dir);
-  return true;
+  return store_cache_text(dir, kPrefix + hex64(key) + ".txt", body(key, link_names, pairs), kPrefix);
 }
 
 }  // namespace simpnet::detail

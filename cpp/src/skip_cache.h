@@ -1,6 +1,7 @@
 #pragma once
 // Private: the on-disk cache of computed self-collision skip pairs (sampling thousands of
-// configurations at every load is what it saves).
+// configurations at every load is what it saves), and the checksummed cache files it and the
+// spheres backend's free tables (pair_tables.cpp) are stored in.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -36,5 +37,18 @@ bool store_skip_cache(const std::string& dir, std::uint64_t key,
 
 /// The cache file for `key` in `dir`.
 std::string skip_cache_path(const std::string& dir, std::uint64_t key);
+
+/// Lower-case hex of `v`, 16 digits.
+std::string hex64(std::uint64_t v);
+
+/// The body of cache file `path` (everything before its last line, "checksum <hex64 of the
+/// body>"), or nothing when it is missing, over 64 MiB or its checksum does not match.
+std::optional<std::string> load_cache_text(const std::string& path);
+
+/// Writes `body` and its checksum line to `dir`/`name` atomically (a temporary file renamed
+/// over the target), creating the folder, then keeps at most kMaxSkipCacheEntries files whose
+/// names start with `prefix` there (oldest removed). False (nothing written) on any failure.
+bool store_cache_text(const std::string& dir, const std::string& name, const std::string& body,
+                      const std::string& prefix);
 
 }  // namespace simpnet::detail

@@ -9,6 +9,7 @@
 
 #include "collision_backend.h"
 #include "fcl_shapes.h"
+#include "pair_tables.h"
 #include "robot_impl.h"
 #include "separation.h"
 #include "simpnet/sphere_model.h"
@@ -147,6 +148,7 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
         m.pair_a.push_back(a);
         m.pair_b.push_back(b);
       }
+  m.free_tables = *free_tables(robot, m.pair_a, m.pair_b);
   return m;
 }
 

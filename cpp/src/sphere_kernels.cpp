@@ -264,15 +264,49 @@ inline unsigned lanes_spheres_touch(const float* ax, const float* ay, const floa
   return pack(hit);
 }
 
+/// The sphere that holds link l's bound in every state of the batch (lanes [0, count)): centred
+/// in the box of the lanes' centres, radius the bound's plus the farthest lane centre, grown by a
+/// few float roundings so that it never falls short of a lane's ball.
+struct Ball {
+  float x, y, z, r;
+};
+inline Ball swept_bound(const Model& m, const Posed& p, int l, int count) {
+  const float* x = &p.lx[l * kBatch];
+  const float* y = &p.ly[l * kBatch];
+  const float* z = &p.lz[l * kBatch];
+  float lo[3] = {x[0], y[0], z[0]}, hi[3] = {x[0], y[0], z[0]};
+  for (int k = 1; k < count; ++k) {
+    lo[0] = std::min(lo[0], x[k]), hi[0] = std::max(hi[0], x[k]);
+    lo[1] = std::min(lo[1], y[k]), hi[1] = std::max(hi[1], y[k]);
+    lo[2] = std::min(lo[2], z[k]), hi[2] = std::max(hi[2], z[k]);
+  }
+  const Ball c{(lo[0] + hi[0]) * 0.5f, (lo[1] + hi[1]) * 0.5f, (lo[2] + hi[2]) * 0.5f, 0.f};
+  float far = 0.f;
+  for (int k = 0; k < count; ++k) {
+    const float dx = x[k] - c.x, dy = y[k] - c.y, dz = z[k] - c.z;
+    far = std::max(far, dx * dx + dy * dy + dz * dz);
+  }
+  const float extent = std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z) + m.bound_radius[l];
+  return {c.x, c.y, c.z, m.bound_radius[l] + std::sqrt(far) * (1.f + 1e-5f) + 1e-6f * (1.f + extent)};
+}
+
 /// The lanes of `open` in which a sphere of link l touches one of the n obstacles of one type
-/// (padding entries, index < 0, skipped): per obstacle the link's bound first, then its spheres.
+/// (padding entries, index < 0, skipped). First the link's swept bound (`ball`) against all n in
+/// one pass vectorised over the obstacles, then, per obstacle it touches, the lanes' bounds and
+/// then the link's spheres, vectorised over the lanes.
 template <typename Touch>
 unsigned link_lanes(const Model& m, const Posed& p, int l, int n, const std::vector<int>& index,
-                    unsigned open, Touch touch) {
+                    unsigned open, const Ball& ball, int* hits, Touch touch) {
+  int any = 0;
+  for (int k = 0; k < n; ++k) {
+    hits[k] = touch(k, ball.x, ball.y, ball.z, ball.r);
+    any |= hits[k];
+  }
+  if (!any) return 0;
   unsigned bad = 0;
   const int at = l * kBatch;
   for (int k = 0; k < n && (open & ~bad); ++k) {
-    if (index[k] < 0) continue;
+    if (!hits[k] || index[k] < 0) continue;
     const auto t = [&touch, k](float x, float y, float z, float r) { return touch(k, x, y, z, r); };
     const unsigned near = lanes_touching(&p.lx[at], &p.ly[at], &p.lz[at], m.bound_radius[l], t) & open & ~bad;
     for (int s = m.first[l]; s < m.first[l + 1] && near & ~bad; ++s)
@@ -290,6 +324,42 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
   frames.assign(static_cast<std::size_t>(12) * l, 0.0);
   hits.assign(std::max({o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
+  pair_free.assign(m.pair_a.size(), 0u);
+  turns.assign(static_cast<std::size_t>(kBatch) * m.dof, 0.0);
+}
+
+namespace {
+/// Where angle q lies in its turn, in [0, 1), or -1 for |q| too large to place (its fraction of
+/// a turn no longer exact to well inside a cell's slack, see pair_tables.cpp) or NaN.
+inline double turn_fraction(double q) {
+  if (!(std::abs(q) <= 1e6)) return -1;
+  const double t = q * 0.15915494309189533577;  // 1 / (2 pi)
+  return t - std::floor(t);
+}
+
+/// The cell of fraction t (turn_fraction) in a grid of n, or -1.
+inline int turn_cell(double t, int n) {
+  if (t < 0) return -1;
+  const int c = static_cast<int>(t * n);
+  return c < n ? c : n - 1;
+}
+
+/// Whether table `t` certifies the state whose grid axis d lies at fraction turn(d) of its turn.
+template <typename Turn>
+inline bool certified(const FreeTable& t, Turn turn) {
+  int index = 0, scale = 1;
+  for (int d = 0; d < t.dims; ++d) {
+    const int c = turn_cell(turn(d), t.cells[d]);
+    if (c < 0) return false;
+    index += c * scale;
+    scale *= t.cells[d];
+  }
+  return t.bits[static_cast<std::size_t>(index) >> 6] >> (index & 63) & 1u;
+}
+}  // namespace
+
+bool FreeTable::free_at(const double* state) const {
+  return certified(*this, [&](int d) { return turn_fraction(state[joint[d]]); });
 }
 
 void pose(const Model& m, const double* states, int count, Posed& out) {
@@ -297,6 +367,16 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
     pose_lanes<1>(m, states, 1, out);
   else
     pose_lanes<kBatch>(m, states, count, out);
+  if (m.free_tables.empty()) return;
+  double* turns = out.turns.data();  // joint j of state k at turns[j * kBatch + k]
+  for (int j = 0; j < m.dof; ++j)
+    for (int k = 0; k < count; ++k) turns[j * kBatch + k] = turn_fraction(states[k * m.dof + j]);
+  for (const FreeTable& t : m.free_tables) {
+    unsigned lanes = 0;
+    for (int k = 0; k < count; ++k)
+      lanes |= static_cast<unsigned>(certified(t, [&](int d) { return turns[t.joint[d] * kBatch + k]; })) << k;
+    out.pair_free[t.pair] = lanes;
+  }
 }
 
 void link_frame(const Posed& p, int i, int l, double* frame) {
@@ -318,6 +398,7 @@ bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confi
 
 bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm) {
   for (std::size_t pair = 0; pair < m.pair_a.size(); ++pair) {
+    if (p.pair_free[pair] >> i & 1u) continue;  // certified apart
     const int a = m.pair_a[pair], b = m.pair_b[pair];
     const int la = a * kBatch + i, lb = b * kBatch + i;
     if (!spheres_touch(p.lx[la], p.ly[la], p.lz[la], m.bound_radius[a], p.lx[lb], p.ly[lb],
@@ -347,7 +428,7 @@ bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm) {
   return true;
 }
 
-unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count, const Confirm& confirm,
+unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const Confirm& confirm,
                   unsigned* invalid) {
   const unsigned all = (1u << count) - 1;  // count <= kBatch < 32
   *invalid = 0;
@@ -356,8 +437,9 @@ unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count,
   for (int l = 0; l < m.links && bad != all; ++l) {
     if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
     // A conservative screen: a mesh's bound counts as the box it is (suspects are decided exactly).
+    const Ball ball = swept_bound(m, p, l, count);
     any_type(o, [&](int n, const std::vector<int>& index, const char* /*solid*/, auto touch) {
-      bad |= link_lanes(m, p, l, n, index, all & ~bad, touch);
+      bad |= link_lanes(m, p, l, n, index, all & ~bad, ball, p.hits.data(), touch);
       return bad == all;
     });
   }
@@ -365,7 +447,8 @@ unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count,
     const int a = m.pair_a[pair], b = m.pair_b[pair];
     const int la = a * kBatch, lb = b * kBatch;
     unsigned near = lanes_spheres_touch(&p.lx[la], &p.ly[la], &p.lz[la], m.bound_radius[a], &p.lx[lb],
-                                        &p.ly[lb], &p.lz[lb], m.bound_radius[b]) & all & ~bad;
+                                        &p.ly[lb], &p.lz[lb], m.bound_radius[b]) & all & ~bad &
+                    ~p.pair_free[pair];
     for (int sa = m.first[a]; sa < m.first[a + 1] && near; ++sa)
       for (int sb = m.first[b]; sb < m.first[b + 1] && near; ++sb) {
         const int ka = sa * kBatch, kb = sb * kBatch;

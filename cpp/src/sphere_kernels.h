@@ -3,6 +3,7 @@
 // kinematics of sphere centres, float32 sphere-vs-obstacle and sphere-vs-sphere tests). Plain
 // arrays only, no Eigen: sphere_kernels.cpp alone may be built with -march=native
 // (SIMPNET_NATIVE_ARCH), and Eigen's alignment must agree across the library's other files.
+#include <cstdint>
 #include <vector>
 
 namespace simpnet::detail::spheres {
@@ -23,6 +24,21 @@ struct Segment {
   double p0[9] = {}, p1[9] = {}, p2[9] = {}, t[3] = {}, axis[3] = {};
 };
 
+/// A checked link pair whose relative pose depends on at most two joints once the joints that
+/// leave its primitives where they are (a cylinder turning about its own axis) are set aside:
+/// a grid over those joints, periodic in 2 pi, whose set bits are the cells in which the pair's
+/// primitives are certainly apart (pair_tables.cpp proves it per cell from an exact distance
+/// and a Lipschitz bound). A certified state needs no sphere test of the pair.
+struct FreeTable {
+  int pair = -1;           ///< index into Model::pair_a / pair_b
+  int dims = 0;            ///< 0 (the pose never changes), 1 or 2
+  int joint[2] = {-1, -1};  ///< state columns of the grid's axes
+  int cells[2] = {1, 1};
+  std::vector<std::uint64_t> bits;  ///< cell (i, j) at bit i + cells[0] * j
+  /// Whether the pair is certified apart in `state` (dof values).
+  bool free_at(const double* state) const;
+};
+
 /// The robot: kinematics, spheres grouped by link (link l owns [first[l], first[l + 1])), radii
 /// already grown by the rounding margin, and the link pairs checked for self-collision.
 struct Model {
@@ -35,6 +51,7 @@ struct Model {
   std::vector<double> bound_local;  ///< 3 per link
   std::vector<float> bound_radius;  ///< per link; < 0: the link has no spheres
   std::vector<int> pair_a, pair_b;  ///< link pairs tested for self-collision
+  std::vector<FreeTable> free_tables;  ///< for some of those pairs
   /// Inner spheres, grouped by link as the cover (inner_first): contained in the link's
   /// primitives, radii shrunk by the rounding margin, so a contact of one of them is certain
   /// and needs no exact confirmation.
@@ -80,6 +97,9 @@ struct Posed {
   /// rotation row-major, then the translation) of link l's frame in state i.
   std::vector<double> frames;
   std::vector<int> hits;          ///< per obstacle of one type: touched by the link bound
+  /// Per checked link pair: bit i when its FreeTable certifies the pair apart in state i.
+  std::vector<unsigned> pair_free;
+  std::vector<double> turns;  ///< scratch of pose(): each joint's fraction of a turn, per state
   void resize(const Model& m, const Obstacles& o);
 };
 
@@ -103,14 +123,15 @@ bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confi
 /// Whether posed state i has no touching sphere pair on the checked link pairs.
 bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm);
 /// The states of the posed batch (bit i: state i of `count`) in which some sphere touches an
-/// obstacle or a sphere of a checked link pair: one pass over the whole batch, every test
-/// vectorised across its states. A state whose bit is clear is valid (the cover is
+/// obstacle or a sphere of a checked link pair: one pass over the whole batch, each link's bound
+/// swept over the batch first (one ball against every obstacle, vectorised over the obstacles),
+/// then, for the obstacles it touches, every test vectorised across the batch's states. A state whose bit is clear is valid (the cover is
 /// conservative); one whose bit is set is decided by scene_free and self_free. A link pair
 /// whose spheres touch in some state is put to `confirm.self` (when set) at once: a contact it
 /// denies does not make the state a suspect (link pairs whose covers overlap in most states,
 /// such as a wrist's first and last links, would otherwise send most states to the per-state
 /// tests), and one it confirms sets the state's bit in `*invalid`, which needs no more tests.
-unsigned suspects(const Model& m, const Obstacles& o, const Posed& p, int count, const Confirm& confirm,
+unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const Confirm& confirm,
                   unsigned* invalid);
 
 }  // namespace simpnet::detail::spheres
