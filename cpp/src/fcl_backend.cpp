@@ -31,9 +31,13 @@ bool scene_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* da
   auto* query = static_cast<SceneQuery*>(data);
   const fcl::CollisionObjectd* obstacle = a == query->robot_object ? b : a;
   const auto* bound = static_cast<const PrimitiveBound*>(obstacle->getUserData());
-  if (!query->hit && bound && certainly_touch(*query->bound, *bound)) query->hit = true;
-  if (!query->hit && (!bound || may_touch(*query->bound, *bound)) && objects_touch(*a, *b))
-    query->hit = true;
+  // The filters first (most broadphase pairs are apart), then the certain contacts, then GJK.
+  if (!query->hit) {
+    if (!bound)
+      query->hit = objects_touch(*a, *b);
+    else if (may_touch(*query->bound, *bound))
+      query->hit = certainly_touch(*query->bound, *bound) || objects_touch(*a, *b);
+  }
   return query->hit;  // true stops the broadphase traversal
 }
 
@@ -98,6 +102,7 @@ class FclBackend final : public CollisionBackend {
     auto& c = static_cast<FclScratch&>(scratch);
     for (const auto& [a, b] : robot.impl().self_pairs) {
       if (!may_touch(c.bounds[a], c.bounds[b])) continue;
+      if (certainly_touch(c.bounds[a], c.bounds[b])) return false;
       const auto& oa = *c.objects[a];
       const auto& ob = *c.objects[b];
       if (oa.getAABB().overlap(ob.getAABB()) && objects_touch(oa, ob)) return false;

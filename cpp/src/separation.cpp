@@ -1,5 +1,6 @@
 #include "separation.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace simpnet::detail {
@@ -26,7 +27,45 @@ bool segment_may_hit_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, con
   return true;
 }
 
+/// Distance from point p (the box's frame) to the axis-aligned box of half extents h.
+double point_box_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& h) {
+  return (p.cwiseAbs() - h).cwiseMax(0.0).norm();
+}
+
+/// The inner capsule (PrimitiveBound::inner) along `axis` of a shape of half length `half` and
+/// radius `radius` about its origin.
+Capsule inner_along(const Eigen::Vector3d& axis, double half, double radius) {
+  const double r = std::min(radius, half);
+  return {(half - r) * axis, -(half - r) * axis, r};
+}
+
 }  // namespace
+
+double segment_box_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Obb& box) {
+  const Eigen::Matrix3d to_local = box.axes.transpose();
+  const Eigen::Vector3d p = to_local * (a - box.center), d = to_local * (b - a);
+  // The distance along the segment is convex: golden-section search; every value it takes is a
+  // true point's distance, so the least is never below the minimum.
+  constexpr double kGolden = 0.61803398874989484820;
+  constexpr int kSteps = 24;  // the bracket shrinks to 1e-5 of the segment
+  double lo = 0, hi = 1, x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
+  double f1 = point_box_distance(p + x1 * d, box.half), f2 = point_box_distance(p + x2 * d, box.half);
+  double best = std::min({point_box_distance(p, box.half), point_box_distance(p + d, box.half), f1, f2});
+  for (int i = 0; i < kSteps && best > 0; ++i) {
+    if (f1 < f2) {
+      hi = x2, x2 = x1, f2 = f1;
+      x1 = hi - kGolden * (hi - lo);
+      f1 = point_box_distance(p + x1 * d, box.half);
+      best = std::min(best, f1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2;
+      x2 = lo + kGolden * (hi - lo);
+      f2 = point_box_distance(p + x2 * d, box.half);
+      best = std::min(best, f2);
+    }
+  }
+  return best;
+}
 
 PrimitiveBound local_bound(const fcl::CollisionGeometryd& geometry) {
   PrimitiveBound bound;
@@ -37,12 +76,15 @@ PrimitiveBound local_bound(const fcl::CollisionGeometryd& geometry) {
       c.a = Eigen::Vector3d(0, 0, cylinder.lz / 2), c.b = -c.a;
       c.radius = cylinder.radius;
       bound.obb.half = Eigen::Vector3d(cylinder.radius, cylinder.radius, cylinder.lz / 2);
+      bound.inner = inner_along(Eigen::Vector3d::UnitZ(), cylinder.lz / 2, cylinder.radius);
+      bound.is_cylinder = true;
       break;
     }
     case fcl::GEOM_SPHERE: {
       const double r = static_cast<const fcl::Sphered&>(geometry).radius;
       c.radius = r;
       bound.obb.half = Eigen::Vector3d::Constant(r);
+      bound.inner = c;
       bound.is_sphere = true;
       break;
     }
@@ -55,6 +97,7 @@ PrimitiveBound local_bound(const fcl::CollisionGeometryd& geometry) {
       c.radius = std::sqrt(half.squaredNorm() - half[k] * half[k]);
       bound.obb.half = half;
       bound.is_box = true;
+      bound.inner = inner_along(Eigen::Vector3d::Unit(k), half[k], half.minCoeff());
       break;
     }
     default:
@@ -80,6 +123,8 @@ PrimitiveBound transformed(const PrimitiveBound& bound, const Eigen::Isometry3d&
   PrimitiveBound out = bound;
   out.capsule.a = pose * bound.capsule.a;
   out.capsule.b = pose * bound.capsule.b;
+  out.inner.a = pose * bound.inner.a;
+  out.inner.b = pose * bound.inner.b;
   out.obb.center = pose * bound.obb.center;
   out.obb.axes = pose.linear() * bound.obb.axes;
   return out;
@@ -125,7 +170,66 @@ bool capsule_may_touch_box(const Capsule& c, const Obb& box) {
   return segment_may_hit_box(c.a, c.b, box, c.radius + kFilterMargin);
 }
 
+namespace {
+
+/// Whether x's inner capsule reaches more than the margin into box y.
+bool inner_in_box(const PrimitiveBound& x, const PrimitiveBound& y) {
+  const double reach = x.inner.radius - kFilterMargin;
+  return y.is_box && finite(y.obb) && reach > 0 && segment_box_distance(x.inner.a, x.inner.b, y.obb) < reach;
+}
+
+/// The point of primitive x (a box, cylinder or sphere) farthest along unit direction u.
+Eigen::Vector3d support(const PrimitiveBound& x, const Eigen::Vector3d& u) {
+  if (x.is_sphere) return x.capsule.a + x.capsule.radius * u;
+  if (x.is_box) {
+    Eigen::Vector3d p = x.obb.center;
+    for (int k = 0; k < 3; ++k) p += (u.dot(x.obb.axes.col(k)) >= 0 ? 1.0 : -1.0) * x.obb.half[k] * x.obb.axes.col(k);
+    return p;
+  }
+  // A cylinder: the end its axis points towards, then its rim towards u.
+  const Eigen::Vector3d axis = x.obb.axes.col(2);
+  const Eigen::Vector3d end = x.obb.center + (u.dot(axis) >= 0 ? 1.0 : -1.0) * x.obb.half.z() * axis;
+  const Eigen::Vector3d across = u - u.dot(axis) * axis;
+  const double n = across.norm();
+  return n > 1e-12 ? Eigen::Vector3d(end + x.capsule.radius / n * across) : end;
+}
+
+/// Whether point p lies inside primitive y (a box, cylinder or sphere) by more than the margin.
+bool deep_inside(const PrimitiveBound& y, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d local = y.obb.axes.transpose() * (p - y.obb.center);
+  if (y.is_box) return ((local.cwiseAbs() - y.obb.half).array() < -kFilterMargin).all();
+  if (y.is_sphere) return local.norm() < y.capsule.radius - kFilterMargin;
+  return std::abs(local.z()) < y.obb.half.z() - kFilterMargin &&
+         std::hypot(local.x(), local.y()) < y.capsule.radius - kFilterMargin;
+}
+
+bool convex_known(const PrimitiveBound& x) { return (x.is_box || x.is_sphere || x.is_cylinder) && finite(x.obb); }
+
+/// A support point of x towards y inside y: towards y's nearest axis point, and along y's box
+/// axes (the faces x may press on).
+bool support_inside(const PrimitiveBound& x, const PrimitiveBound& y) {
+  // The nearest points of the two axis segments (a box's: its longest mid-line).
+  const Eigen::Vector3d dx = x.capsule.b - x.capsule.a, dy = y.capsule.b - y.capsule.a;
+  const Eigen::Vector3d towards = (y.capsule.a + 0.5 * dy) - (x.capsule.a + 0.5 * dx);
+  const double n = towards.norm();
+  if (n > 1e-12 && deep_inside(y, support(x, towards / n))) return true;
+  if (y.is_box)
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d axis = y.obb.axes.col(k);
+      if (deep_inside(y, support(x, axis.dot(towards) >= 0 ? axis : Eigen::Vector3d(-axis)))) return true;
+    }
+  return false;
+}
+
+}  // namespace
+
 bool certainly_touch(const PrimitiveBound& x, const PrimitiveBound& y) {
+  if (convex_known(x) && convex_known(y) && (support_inside(x, y) || support_inside(y, x))) return true;
+  if (x.inner.radius >= 0 && y.inner.radius >= 0) {
+    const double reach = x.inner.radius + y.inner.radius - kFilterMargin;
+    if (reach > 0 && segment_distance_sq(x.inner.a, x.inner.b, y.inner.a, y.inner.b) < reach * reach) return true;
+  }
+  if (inner_in_box(x, y) || inner_in_box(y, x)) return true;
   // An unknown shape or a mesh: no segment known to lie inside it.
   if (!std::isfinite(x.capsule.radius) || x.is_mesh) return false;
   // The segment test is conservative towards "hit" only through its 1e-12 guard, far below

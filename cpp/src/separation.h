@@ -34,9 +34,15 @@ struct Obb {
 /// is a box (then `obb` is the primitive itself and a capsule is tested against it exactly).
 struct PrimitiveBound {
   Capsule capsule;
+  /// A capsule inside the primitive (a sphere: itself; a cylinder: along its axis, its radius
+  /// or half its length if less, ends pulled in by that radius; a box: along its longest side,
+  /// its smallest half extent): a contact of two of them, or of one with a box, is certain.
+  /// Radius < 0: none known (a mesh, an unknown shape).
+  Capsule inner{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), -1};
   Obb obb;
   bool is_box = false;
   bool is_sphere = false;
+  bool is_cylinder = false;  ///< then `capsule` is its axis and radius, `obb` its box
   /// A mesh: the capsule's segment need not lie inside it (an L's bounding-box mid-line runs
   /// through empty space), so it never makes a contact certain.
   bool is_mesh = false;
@@ -48,6 +54,9 @@ PrimitiveBound local_bound(const fcl::CollisionGeometryd& geometry);
 /// `bound` carried into the frame `pose`.
 PrimitiveBound transformed(const PrimitiveBound& bound, const Eigen::Isometry3d& pose);
 
+/// Distance from the segment a-b to `box` (0 when they meet), to within about 1e-5 of the
+/// segment's length, never below the true distance (it is the distance of a point on it).
+double segment_box_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Obb& box);
 /// Squared distance between the segments p1-q1 and p2-q2.
 double segment_distance_sq(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
                            const Eigen::Vector3d& p2, const Eigen::Vector3d& q2);
@@ -61,8 +70,12 @@ bool obbs_may_touch(const Obb& x, const Obb& y);
 bool may_touch(const PrimitiveBound& x, const PrimitiveBound& y);
 /// True only when the two primitives certainly overlap (by more than kFilterMargin): the
 /// segment of x's capsule (inside x: a cylinder's axis, a sphere's centre, a box's mid-line)
-/// passes through box y shrunk by the margin, or comes within y's radius less the margin of a
-/// sphere y's centre. Decides deep contacts without GJK.
+/// passes through box y shrunk by the margin, or their inner capsules overlap, or x's inner
+/// capsule reaches into box y (either way round), or a support point of one (the point of it
+/// farthest towards the other, along the line between their nearest axis points and, against
+/// a box, along the box's axes) lies inside the other shrunk by the margin. Decides most
+/// contacts without GJK: inner capsules the deep ones along a side, support points the shallow
+/// ones at an end cap's rim or a box's face.
 bool certainly_touch(const PrimitiveBound& x, const PrimitiveBound& y);
 
 }  // namespace simpnet::detail

@@ -401,8 +401,11 @@ class SphereBackend final : public CollisionBackend {
     self.pose_state(c, i);
     for (int pa : self.link_parts_[a])
       for (int pb : self.link_parts_[b])
-        if (may_touch(self.bound(c, pa), self.bound(c, pb)) && touch(self.part(c, pa), self.part(c, pb)))
-          return true;
+      {
+        const PrimitiveBound &xa = self.bound(c, pa), &xb = self.bound(c, pb);
+        if (certainly_touch(xa, xb)) return true;
+        if (may_touch(xa, xb) && touch(self.part(c, pa), self.part(c, pb))) return true;
+      }
     return false;
   }
 
