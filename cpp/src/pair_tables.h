@@ -14,6 +14,9 @@ namespace simpnet::detail {
 /// Cells per axis of a one-joint and of a two-joint table.
 inline constexpr int kFreeTableCells1 = 4096;
 inline constexpr int kFreeTableCells2 = 256;
+static_assert(spheres::kTurnCells % kFreeTableCells1 == 0 && (kFreeTableCells1 & (kFreeTableCells1 - 1)) == 0 &&
+                  spheres::kTurnCells % kFreeTableCells2 == 0 && (kFreeTableCells2 & (kFreeTableCells2 - 1)) == 0,
+              "a table's grid is the fine grid of the kernels' lookup, coarsened by a power of two");
 /// Clearance (metres) a cell's certificate keeps beyond its Lipschitz bound: above FCL's
 /// distance tolerance and the float margins of the sphere tests.
 inline constexpr double kFreeTableMargin = 1e-4;

@@ -264,25 +264,27 @@ inline unsigned lanes_spheres_touch(const float* ax, const float* ay, const floa
   return pack(hit);
 }
 
-/// The sphere that holds link l's bound in every state of the batch (lanes [0, count)): centred
+/// The sphere that holds link l's bound in every state of the batch: centred
 /// in the box of the lanes' centres, radius the bound's plus the farthest lane centre, grown by a
 /// few float roundings so that it never falls short of a lane's ball.
 struct Ball {
   float x, y, z, r;
 };
-inline Ball swept_bound(const Model& m, const Posed& p, int l, int count) {
+inline Ball swept_bound(const Model& m, const Posed& p, int l) {
+  // Every lane: those past the batch's count repeat its last state (pose_lanes), so fixed-width
+  // loops that vectorise cover exactly the batch's states.
   const float* x = &p.lx[l * kBatch];
   const float* y = &p.ly[l * kBatch];
   const float* z = &p.lz[l * kBatch];
   float lo[3] = {x[0], y[0], z[0]}, hi[3] = {x[0], y[0], z[0]};
-  for (int k = 1; k < count; ++k) {
+  for (int k = 1; k < kBatch; ++k) {
     lo[0] = std::min(lo[0], x[k]), hi[0] = std::max(hi[0], x[k]);
     lo[1] = std::min(lo[1], y[k]), hi[1] = std::max(hi[1], y[k]);
     lo[2] = std::min(lo[2], z[k]), hi[2] = std::max(hi[2], z[k]);
   }
   const Ball c{(lo[0] + hi[0]) * 0.5f, (lo[1] + hi[1]) * 0.5f, (lo[2] + hi[2]) * 0.5f, 0.f};
   float far = 0.f;
-  for (int k = 0; k < count; ++k) {
+  for (int k = 0; k < kBatch; ++k) {
     const float dx = x[k] - c.x, dy = y[k] - c.y, dz = z[k] - c.z;
     far = std::max(far, dx * dx + dy * dy + dz * dz);
   }
@@ -325,41 +327,37 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   frames.assign(static_cast<std::size_t>(12) * l, 0.0);
   hits.assign(std::max({o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
   pair_free.assign(m.pair_a.size(), 0u);
-  turns.assign(static_cast<std::size_t>(kBatch) * m.dof, 0.0);
+  cells.assign(static_cast<std::size_t>(kBatch) * (m.dof + 1), 0);
 }
 
 namespace {
-/// Where angle q lies in its turn, in [0, 1), or -1 for |q| too large to place (its fraction of
-/// a turn no longer exact to well inside a cell's slack, see pair_tables.cpp) or NaN.
-inline double turn_fraction(double q) {
-  if (!(std::abs(q) <= 1e6)) return -1;
-  const double t = q * 0.15915494309189533577;  // 1 / (2 pi)
-  return t - std::floor(t);
+/// The cell of angle q in a grid of kTurnCells over one turn, or -1 for |q| too large to place
+/// (its fraction of a turn no longer exact to well inside a cell's slack, see pair_tables.cpp)
+/// or NaN.
+inline int fine_cell(double q) {
+  const bool placeable = std::abs(q) <= 1e6;  // false for NaN; branch-free, so lanes vectorise
+  double t = (placeable ? q : 0.0) * 0.15915494309189533577;  // 1 / (2 pi)
+  t -= std::floor(t);
+  const int c = std::min(static_cast<int>(t * kTurnCells), kTurnCells - 1);
+  return placeable ? c : -1;
 }
 
-/// The cell of fraction t (turn_fraction) in a grid of n, or -1.
-inline int turn_cell(double t, int n) {
-  if (t < 0) return -1;
-  const int c = static_cast<int>(t * n);
-  return c < n ? c : n - 1;
+/// Table t's bit index for the fine cells c0 and c1 of its axes (0 for an axis it lacks), or a
+/// negative value when either is -1. A table's grid divides kTurnCells: its cell is the fine one
+/// shifted down.
+inline int table_index(const FreeTable& t, int c0, int c1) {
+  const int s0 = __builtin_ctz(kTurnCells / t.cells[0]), s1 = __builtin_ctz(kTurnCells / t.cells[1]);
+  return (c0 >> s0) | ((c1 >> s1) << __builtin_ctz(t.cells[0])) | ((c0 | c1) >> 31);
 }
 
-/// Whether table `t` certifies the state whose grid axis d lies at fraction turn(d) of its turn.
-template <typename Turn>
-inline bool certified(const FreeTable& t, Turn turn) {
-  int index = 0, scale = 1;
-  for (int d = 0; d < t.dims; ++d) {
-    const int c = turn_cell(turn(d), t.cells[d]);
-    if (c < 0) return false;
-    index += c * scale;
-    scale *= t.cells[d];
-  }
-  return t.bits[static_cast<std::size_t>(index) >> 6] >> (index & 63) & 1u;
+inline bool table_bit(const FreeTable& t, int index) {
+  return index >= 0 && (t.bits[static_cast<unsigned>(index) >> 6] >> (index & 63) & 1u);
 }
 }  // namespace
 
 bool FreeTable::free_at(const double* state) const {
-  return certified(*this, [&](int d) { return turn_fraction(state[joint[d]]); });
+  const int c0 = dims > 0 ? fine_cell(state[joint[0]]) : 0, c1 = dims > 1 ? fine_cell(state[joint[1]]) : 0;
+  return table_bit(*this, table_index(*this, c0, c1));
 }
 
 void pose(const Model& m, const double* states, int count, Posed& out) {
@@ -368,13 +366,18 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
   else
     pose_lanes<kBatch>(m, states, count, out);
   if (m.free_tables.empty()) return;
-  double* turns = out.turns.data();  // joint j of state k at turns[j * kBatch + k]
+  // Joint j of state k in a grid of kTurnCells per turn at cells[j * kBatch + k] (-1: not
+  // placeable); row dof is all 0, the second axis of a one-joint table.
+  int* cells = out.cells.data();
   for (int j = 0; j < m.dof; ++j)
-    for (int k = 0; k < count; ++k) turns[j * kBatch + k] = turn_fraction(states[k * m.dof + j]);
+    for (int k = 0; k < count; ++k) cells[j * kBatch + k] = fine_cell(states[k * m.dof + j]);
   for (const FreeTable& t : m.free_tables) {
+    const int* c0 = cells + (t.dims > 0 ? t.joint[0] : m.dof) * kBatch;
+    const int* c1 = cells + (t.dims > 1 ? t.joint[1] : m.dof) * kBatch;
+    int index[kBatch];
+    for (int k = 0; k < kBatch; ++k) index[k] = table_index(t, c0[k], c1[k]);
     unsigned lanes = 0;
-    for (int k = 0; k < count; ++k)
-      lanes |= static_cast<unsigned>(certified(t, [&](int d) { return turns[t.joint[d] * kBatch + k]; })) << k;
+    for (int k = 0; k < count; ++k) lanes |= static_cast<unsigned>(table_bit(t, index[k])) << k;
     out.pair_free[t.pair] = lanes;
   }
 }
@@ -437,7 +440,7 @@ unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const
   for (int l = 0; l < m.links && bad != all; ++l) {
     if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
     // A conservative screen: a mesh's bound counts as the box it is (suspects are decided exactly).
-    const Ball ball = swept_bound(m, p, l, count);
+    const Ball ball = swept_bound(m, p, l);
     any_type(o, [&](int n, const std::vector<int>& index, const char* /*solid*/, auto touch) {
       bad |= link_lanes(m, p, l, n, index, all & ~bad, ball, p.hits.data(), touch);
       return bad == all;

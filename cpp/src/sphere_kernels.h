@@ -29,6 +29,9 @@ struct Segment {
 /// a grid over those joints, periodic in 2 pi, whose set bits are the cells in which the pair's
 /// primitives are certainly apart (pair_tables.cpp proves it per cell from an exact distance
 /// and a Lipschitz bound). A certified state needs no sphere test of the pair.
+/// Cells per turn of the finest table grid; every FreeTable's cells divide it (powers of two).
+inline constexpr int kTurnCells = 4096;
+
 struct FreeTable {
   int pair = -1;           ///< index into Model::pair_a / pair_b
   int dims = 0;            ///< 0 (the pose never changes), 1 or 2
@@ -99,7 +102,7 @@ struct Posed {
   std::vector<int> hits;          ///< per obstacle of one type: touched by the link bound
   /// Per checked link pair: bit i when its FreeTable certifies the pair apart in state i.
   std::vector<unsigned> pair_free;
-  std::vector<double> turns;  ///< scratch of pose(): each joint's fraction of a turn, per state
+  std::vector<int> cells;  ///< scratch of pose(): each joint's cell of kTurnCells, per state
   void resize(const Model& m, const Obstacles& o);
 };
 
