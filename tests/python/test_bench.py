@@ -22,3 +22,20 @@ def test_a_tiny_bench_writes_its_report(tmp_path):
     (row,) = report["results"]
     assert row["runs"] == 2 and row["planner"] == "rrt-connect" and report["cpu"]
     assert (tmp_path / "b.json").is_file()
+
+
+def test_ab_builds_names_a_folder_without_the_library(tmp_path, capsys):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "bench" / "ab_builds.py"
+    spec = importlib.util.spec_from_file_location("ab_builds", path)
+    ab = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ab)
+    (tmp_path / "before").mkdir()
+    with pytest.raises(SystemExit):
+        ab.main(["/bin/true", str(tmp_path / "before"), str(tmp_path / "before")])
+    assert f"{tmp_path / 'before'}: expected a folder with libsimpnet_core.so*" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        ab.main(["/bin/true", str(tmp_path), str(tmp_path), "--rounds", "0"])
+    assert "--rounds: expected >= 1, got 0" in capsys.readouterr().err
