@@ -21,6 +21,7 @@
 #include <sstream>
 #include <string>
 
+#include "cache_key.h"
 #include "fcl_shapes.h"
 #include "robot_impl.h"
 #include "separation.h"
@@ -35,11 +36,6 @@ constexpr double kTwoPi = 6.28318530717958647692;
 constexpr double kCellSlack = 1e-9;
 /// Axis tests (metres, and the sine of an angle).
 constexpr double kSymmetryTolerance = 1e-12;
-
-template <typename T>
-void append_bytes(std::string& key, const T& value) {
-  key.append(reinterpret_cast<const char*>(&value), sizeof(value));
-}
 
 using Segment = Robot::Impl::Segment;
 
@@ -69,27 +65,6 @@ double reach(const Shape& s) {
   return std::numeric_limits<double>::infinity();
 }
 
-/// A capsule inside `s` (link frame): a sphere is itself; a cylinder's or a box's is along its
-/// axis or longest side, radius the cylinder's or the box's smallest half extent, ends pulled in
-/// by that radius. Two such overlapping make the primitives overlap at least as deep.
-Capsule inner_capsule(const Shape& s) {
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  double radius = s.radius, half = 0;
-  if (s.type == Shape::Type::Cylinder) {
-    radius = std::min(s.radius, s.length / 2);
-    half = s.length / 2 - radius;
-  } else if (s.type == Shape::Type::Box) {
-    Eigen::Index k;
-    const Eigen::Vector3d h = s.size / 2;
-    half = h.maxCoeff(&k);
-    axis = Eigen::Vector3d::Unit(k);
-    radius = h.minCoeff();
-    half -= radius;
-  }
-  const Eigen::Isometry3d pose = s.pose();
-  return {pose * (-half * axis), pose * (half * axis), radius};
-}
-
 /// One pair's geometry and the kinematics between its links.
 class PairDistance {
  public:
@@ -97,13 +72,11 @@ class PairDistance {
     for (const auto& s : impl.links[a].shapes) {
       a_parts_.push_back(posed(s, Eigen::Isometry3d::Identity()));
       a_bounds_.push_back(transformed(local_bound(*a_parts_.back().collisionGeometry()), s.pose()));
-      a_inner_.push_back(inner_capsule(s));
     }
     for (const auto& s : impl.links[b].shapes) {
       b_parts_.push_back(posed(s, Eigen::Isometry3d::Identity()));
       b_local_.push_back(s.pose());
       b_bounds_.push_back(transformed(local_bound(*b_parts_.back().collisionGeometry()), s.pose()));
-      b_inner_.push_back(inner_capsule(s));
     }
     posed_.assign(b_parts_.size(), 0);
   }
@@ -132,8 +105,8 @@ class PairDistance {
           best = std::min(best, lower);
           continue;
         }
-        const Capsule& ia = a_inner_[i];
-        const Capsule ib{t * b_inner_[k].a, t * b_inner_[k].b, b_inner_[k].radius};
+        const Capsule& ia = a_bounds_[i].inner;
+        const Capsule ib{t * b_bounds_[k].inner.a, t * b_bounds_[k].inner.b, b_bounds_[k].inner.radius};
         const double deep = ia.radius + ib.radius - std::sqrt(segment_distance_sq(ia.a, ia.b, ib.a, ib.b));
         if (deep > 0) {  // the inner capsules overlap: the primitives do, at least this deep
           best = std::min(best, -deep);
@@ -176,7 +149,6 @@ class PairDistance {
   std::vector<fcl::CollisionObjectd> a_parts_, b_parts_;
   std::vector<Eigen::Isometry3d> b_local_;
   std::vector<PrimitiveBound> a_bounds_, b_bounds_;  ///< link frames
-  std::vector<Capsule> a_inner_, b_inner_;           ///< link frames
   std::vector<char> posed_;
 };
 
@@ -342,14 +314,7 @@ std::string table_key(const Robot::Impl& impl, const std::vector<int>& pair_a, c
   }
   for (const auto& link : impl.links) {
     append_bytes(key, link.shapes.size());
-    for (const auto& s : link.shapes) {
-      append_bytes(key, s.type);
-      append_bytes(key, s.center);
-      append_bytes(key, s.orientation.coeffs());
-      append_bytes(key, s.size);
-      append_bytes(key, s.radius);
-      append_bytes(key, s.length);
-    }
+    for (const auto& s : link.shapes) append_shape(key, s);
   }
   for (std::size_t k = 0; k < pair_a.size(); ++k) append_bytes(key, pair_a[k]), append_bytes(key, pair_b[k]);
   append_bytes(key, kFreeTableCells1), append_bytes(key, kFreeTableCells2), append_bytes(key, kFreeTableMargin);

@@ -52,24 +52,11 @@ bool static_link_touches(const Link& link, const Eigen::Isometry3d& frame, const
 std::vector<Sphere> inner_spheres(const Shape& shape) {
   std::vector<Sphere> out;
   if (shape.type == Shape::Type::Mesh) return out;  // none: a mesh's inside is not known
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  double radius = shape.radius, half = 0;
-  if (shape.type == Shape::Type::Cylinder) {
-    radius = std::min(shape.radius, shape.length / 2);
-    half = shape.length / 2 - radius;
-  } else if (shape.type == Shape::Type::Box) {
-    Eigen::Index k;
-    const Eigen::Vector3d h = shape.size / 2;
-    half = h.maxCoeff(&k);
-    axis = Eigen::Vector3d::Unit(k);
-    radius = h.minCoeff();
-    half -= radius;
-  }
-  const int n = std::min(16, 1 + static_cast<int>(std::ceil(2 * half / std::max(radius, 1e-9))));
-  for (int i = 0; i < n; ++i) {
-    const double t = n == 1 ? 0.0 : -half + 2 * half * i / (n - 1);
-    out.push_back({shape.pose() * (t * axis), radius});
-  }
+  // Along the shape's inner capsule (separation.h), so both kinds of certainty share one shape.
+  const Capsule c = transformed(local_bound(*make_geometry(shape)), shape.pose()).inner;
+  const double length = (c.b - c.a).norm();
+  const int n = std::min(16, 1 + static_cast<int>(std::ceil(length / std::max(c.radius, 1e-9))));
+  for (int i = 0; i < n; ++i) out.push_back({n == 1 ? Eigen::Vector3d((c.a + c.b) / 2) : Eigen::Vector3d(c.a + (c.b - c.a) * (static_cast<double>(i) / (n - 1))), c.radius});
   return out;
 }
 

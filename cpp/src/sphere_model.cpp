@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cache_key.h"
 #include "mesh_cover.h"
 
 namespace simpnet {
@@ -49,11 +50,6 @@ std::vector<Sphere> cylinder_cover(double r, double l, double overshoot) {
 /// Grows radii by a few ulps: the cover's sqrt and sums are rounded, and containment must hold.
 void grow(std::vector<Sphere>& spheres) {
   for (auto& s : spheres) s.radius = s.radius * (1 + 1e-12) + 1e-12;
-}
-
-template <typename T>
-void append_bytes(std::string& key, const T& value) {
-  key.append(reinterpret_cast<const char*>(&value), sizeof(value));
 }
 
 void check_overshoot(double overshoot) {
@@ -127,25 +123,10 @@ std::shared_ptr<const std::vector<LinkSpheres>> collision_spheres(const Robot& r
   check_overshoot(overshoot);
   // The cover depends only on the shapes and the overshoot: key on their exact bytes.
   std::string key;
-  append_bytes(key, overshoot);
+  detail::append_bytes(key, overshoot);
   for (const auto& link : robot.links()) {
-    append_bytes(key, link.shapes.size());
-    for (const auto& s : link.shapes) {
-      append_bytes(key, s.type);
-      append_bytes(key, s.center);
-      append_bytes(key, s.orientation.coeffs());
-      append_bytes(key, s.size);
-      append_bytes(key, s.radius);
-      append_bytes(key, s.length);
-      if (s.mesh) {  // the mesh itself, byte for byte
-        append_bytes(key, s.mesh->vertices.size());
-        key.append(reinterpret_cast<const char*>(s.mesh->vertices.data()),
-                   s.mesh->vertices.size() * sizeof(Eigen::Vector3d));
-        append_bytes(key, s.mesh->triangles.size());
-        key.append(reinterpret_cast<const char*>(s.mesh->triangles.data()),
-                   s.mesh->triangles.size() * sizeof(s.mesh->triangles[0]));
-      }
-    }
+    detail::append_bytes(key, link.shapes.size());
+    for (const auto& s : link.shapes) detail::append_shape(key, s);
   }
   static std::mutex mutex;
   static std::map<std::string, std::shared_ptr<const std::vector<LinkSpheres>>> cache;
