@@ -152,8 +152,9 @@ class PairDistance {
   std::vector<char> posed_;
 };
 
-/// The table of links a < b, or none (dims < 0) when the pair does not allow one.
-spheres::FreeTable build_table(const Robot::Impl& impl, int a, int b) {
+/// The table of links a < b, or none (dims < 0) when the pair does not allow one. Each distance
+/// evaluation spends one of `budget`; once it is spent the blocks left stay uncertified.
+spheres::FreeTable build_table(const Robot::Impl& impl, int a, int b, long& budget) {
   spheres::FreeTable table;
   table.dims = -1;
   const auto& la = impl.links[a].shapes;
@@ -202,7 +203,8 @@ spheres::FreeTable build_table(const Robot::Impl& impl, int a, int b) {
     int lo[2], hi[2];
   };
   std::vector<Block> todo{{{0, 0}, {table.cells[0], table.cells[1]}}};
-  while (!todo.empty()) {
+  while (!todo.empty() && budget > 0) {
+    --budget;
     const Block blk = todo.back();
     todo.pop_back();
     double q[2] = {0, 0}, bound = kFreeTableMargin;
@@ -318,6 +320,7 @@ std::string table_key(const Robot::Impl& impl, const std::vector<int>& pair_a, c
   }
   for (std::size_t k = 0; k < pair_a.size(); ++k) append_bytes(key, pair_a[k]), append_bytes(key, pair_b[k]);
   append_bytes(key, kFreeTableCells1), append_bytes(key, kFreeTableCells2), append_bytes(key, kFreeTableMargin);
+  append_bytes(key, kFreeTableBudget);
   return key;
 }
 
@@ -335,8 +338,9 @@ std::vector<spheres::FreeTable> load_or_build_free_tables(const Robot& robot, co
   const std::string dir = skip_cache_dir();
   if (auto cached = load_cached(dir, hash, pair_a, pair_b, robot.dof())) return std::move(*cached);
   std::vector<spheres::FreeTable> tables;
+  long budget = kFreeTableBudget;
   for (std::size_t k = 0; k < pair_a.size(); ++k) {
-    spheres::FreeTable t = build_table(impl, pair_a[k], pair_b[k]);
+    spheres::FreeTable t = build_table(impl, pair_a[k], pair_b[k], budget);
     if (t.dims < 0) continue;
     t.pair = static_cast<int>(k);
     tables.push_back(std::move(t));

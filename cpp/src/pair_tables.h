@@ -17,6 +17,10 @@ inline constexpr int kFreeTableCells2 = 256;
 static_assert(spheres::kTurnCells % kFreeTableCells1 == 0 && (kFreeTableCells1 & (kFreeTableCells1 - 1)) == 0 &&
                   spheres::kTurnCells % kFreeTableCells2 == 0 && (kFreeTableCells2 & (kFreeTableCells2 - 1)) == 0,
               "a table's grid is the fine grid of the kernels' lookup, coarsened by a power of two");
+/// Distance evaluations one robot's tables may take in all (the UR5e's take about 80,000): a
+/// robot of many links, or a hostile URDF, gets tables for its first pairs, and the pairs past the
+/// budget are checked by their spheres as without a table.
+inline constexpr long kFreeTableBudget = 300000;
 /// Clearance (metres) a cell's certificate keeps beyond its Lipschitz bound: above FCL's
 /// distance tolerance and the float margins of the sphere tests.
 inline constexpr double kFreeTableMargin = 1e-4;
