@@ -65,6 +65,32 @@ def planning_check(model: Path, planner: str, families: list[str], commit: str |
             "mean_cost": float(np.mean([r["cost"] for r in ok])) if ok else None}
 
 
+#: The issue's bound on a learned baseline's best validation loss, as a multiple of SIMPNet's.
+BASELINE_BOUND = 3.0
+
+
+def against_simpnet(name: str, m: dict, t: dict) -> list[str]:
+    """A baseline card's comparison with SIMPNet's best validation loss on the same data (the
+    shipped models/simpnet-<family>.json), or nothing for SIMPNet itself or without that card."""
+    if m["planner"] not in ("mpnet", "kg-planner") or len(t["families"]) != 1:
+        return []
+    reference = ROOT / "models" / f"simpnet-{t['families'][0]}.json"
+    if not reference.is_file():
+        return []
+    theirs = json.loads(reference.read_text())["train"]
+    if theirs.get("data_hash") != t["data_hash"]:
+        return []
+    ratio = t["best_val_loss"] / theirs["best_val_loss"]
+    capped = not t.get("stopped_early", True) and t["best_epoch"] + 1 == t["epochs"]
+    return ["", "## Against SIMPNet",
+            f"Best validation loss {t['best_val_loss']:.5f} = {ratio:.1f}x SIMPNet's {theirs['best_val_loss']:.5f} "
+            f"on the same data (`models/simpnet-{t['families'][0]}.pt`); the bound a fair baseline should meet is "
+            f"{BASELINE_BOUND:.0f}x: {'met' if ratio <= BASELINE_BOUND else 'not met'}."
+            + (" It was still improving when it stopped at the config's epoch cap ("
+               f"the curve: `runs/{name}/metrics.jsonl`), so more epochs would lower the ratio."
+               if capped and ratio > BASELINE_BOUND else "")]
+
+
 def card(name: str, info: dict) -> str:
     m, t, p = info["meta"], info["train"], info["planning"]
     check_flag = f" --check-queries {p['queries']}" if p["queries"] != CARD_QUERIES else ""
@@ -122,6 +148,7 @@ def card(name: str, info: dict) -> str:
         f"- Planning time mean {p['mean_time'] * 1e3:.0f} ms, median {p['median_time'] * 1e3:.0f} ms; "
         + (f"mean cost {p['mean_cost']:.2f} (unwrapped joint-space L2)." if p["mean_cost"] is not None
            else "no successes."),
+        *against_simpnet(name, m, t),
         *([] if m["planner"] != "kg-planner" else [
             "", "## Why its validation loss is high",
             "It is far above SIMPNet's on the same data. `docs/baselines.md` shows why, by a one-batch "
