@@ -347,7 +347,10 @@ inline int fine_cell(double q) {
 /// shifted down.
 inline int table_index(const FreeTable& t, int c0, int c1) {
   const int s0 = __builtin_ctz(kTurnCells / t.cells[0]), s1 = __builtin_ctz(kTurnCells / t.cells[1]);
-  return (c0 >> s0) | ((c1 >> s1) << __builtin_ctz(t.cells[0])) | ((c0 | c1) >> 31);
+  // Shifts on unsigned values (a negative cell must not be shifted left); either cell negative
+  // makes the index -1.
+  const unsigned index = (static_cast<unsigned>(c0) >> s0) | ((static_cast<unsigned>(c1) >> s1) << __builtin_ctz(t.cells[0]));
+  return (c0 | c1) < 0 ? -1 : static_cast<int>(index);
 }
 
 inline bool table_bit(const FreeTable& t, int index) {

@@ -6,6 +6,7 @@
 #include <fcl/fcl.h>
 
 #include <cstdlib>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -108,14 +109,14 @@ TEST(FreeTables, AngleBeyondTheLookupRangeIsNotCertified) {
   const auto tables = detail::free_tables(robot, p.a, p.b);
   ASSERT_FALSE(tables->empty());
   Config q = Config::Zero(robot.dof());
-  for (const auto& t : *tables) {
-    if (t.dims == 0) continue;
-    q[t.joint[0]] = 1e7;
-    EXPECT_FALSE(t.free_at(q.data()));
-    q[t.joint[0]] = std::nan("");
-    EXPECT_FALSE(t.free_at(q.data()));
-    q[t.joint[0]] = 0;
-  }
+  for (const auto& t : *tables)
+    for (int d = 0; d < t.dims; ++d) {  // each axis of the grid (UBSan: no shift of a negative cell)
+      for (const double bad : {1e7, -1e7, std::nan(""), std::numeric_limits<double>::infinity()}) {
+        q[t.joint[d]] = bad;
+        EXPECT_FALSE(t.free_at(q.data())) << "axis " << d << " at " << bad;
+      }
+      q[t.joint[d]] = 0;
+    }
 }
 
 bool same(const std::vector<spheres_table>& x, const std::vector<spheres_table>& y) {
