@@ -25,4 +25,11 @@ inline bool objects_touch(const fcl::CollisionObjectd& a, const fcl::CollisionOb
   return fcl::collide(&a, &b, request, result) > 0;
 }
 
+/// objects_touch in either argument order. GJK may differ on a grazing contact (< 1 um deep)
+/// with the order, and the FCL backend's broadphase passes either; a contact either order sees
+/// counts.
+inline bool objects_touch_either(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  return objects_touch(a, b) || objects_touch(b, a);
+}
+
 }  // namespace simpnet::detail

@@ -32,7 +32,7 @@ namespace {
 
 constexpr double kTwoPi = 6.28318530717958647692;
 /// Added to every half width: the cell a lookup places q in may be off by rounding of
-/// q / (2 pi) for |q| <= 1e6 (turn_cell), far below this.
+/// q / (2 pi) for |q| <= 1e6 (spheres::FreeTable's lookup), far below this.
 constexpr double kCellSlack = 1e-9;
 /// Axis tests (metres, and the sine of an angle).
 constexpr double kSymmetryTolerance = 1e-12;
@@ -70,11 +70,11 @@ class PairDistance {
  public:
   PairDistance(const Robot::Impl& impl, int a, int b) : impl_(impl), a_(a), b_(b) {
     for (const auto& s : impl.links[a].shapes) {
-      a_parts_.push_back(posed(s, Eigen::Isometry3d::Identity()));
+      a_parts_.push_back(object(s));
       a_bounds_.push_back(transformed(local_bound(*a_parts_.back().collisionGeometry()), s.pose()));
     }
     for (const auto& s : impl.links[b].shapes) {
-      b_parts_.push_back(posed(s, Eigen::Isometry3d::Identity()));
+      b_parts_.push_back(object(s));
       b_local_.push_back(s.pose());
       b_bounds_.push_back(transformed(local_bound(*b_parts_.back().collisionGeometry()), s.pose()));
     }
@@ -97,7 +97,8 @@ class PairDistance {
     }
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < b_parts_.size(); ++k) {
-      const Capsule cb = transformed(b_bounds_[k], t).capsule;
+      const PrimitiveBound bk = transformed(b_bounds_[k], t);
+      const Capsule &cb = bk.capsule, &ib = bk.inner;
       for (std::size_t i = 0; i < a_parts_.size(); ++i) {
         const Capsule& ca = a_bounds_[i].capsule;
         const double lower = std::sqrt(segment_distance_sq(ca.a, ca.b, cb.a, cb.b)) - ca.radius - cb.radius;
@@ -106,7 +107,6 @@ class PairDistance {
           continue;
         }
         const Capsule& ia = a_bounds_[i].inner;
-        const Capsule ib{t * b_bounds_[k].inner.a, t * b_bounds_[k].inner.b, b_bounds_[k].inner.radius};
         const double deep = ia.radius + ib.radius - std::sqrt(segment_distance_sq(ia.a, ia.b, ib.a, ib.b));
         if (deep > 0) {  // the inner capsules overlap: the primitives do, at least this deep
           best = std::min(best, -deep);
@@ -126,17 +126,17 @@ class PairDistance {
   }
 
  private:
-  static fcl::CollisionObjectd posed(const Shape& s, const Eigen::Isometry3d& frame) {
-    fcl::CollisionObjectd object(make_geometry(s));
-    const Eigen::Isometry3d pose = frame * s.pose();
-    object.setTransform(pose.linear(), pose.translation());
-    object.computeAABB();
-    return object;
+  /// Shape `s` as an FCL object posed in its link's frame.
+  static fcl::CollisionObjectd object(const Shape& s) {
+    fcl::CollisionObjectd out(make_geometry(s));
+    out.setTransform(s.pose().linear(), s.pose().translation());
+    out.computeAABB();
+    return out;
   }
 
   /// FCL's distance of two primitives; 0 when they touch (no depth: such a block is split).
   static double exact(const fcl::CollisionObjectd& x, const fcl::CollisionObjectd& y) {
-    if (objects_touch(x, y) || objects_touch(y, x)) return 0;
+    if (objects_touch_either(x, y)) return 0;
     fcl::DistanceRequestd request;
     request.gjk_solver_type = fcl::GST_INDEP;
     fcl::DistanceResultd result;
@@ -259,8 +259,7 @@ std::string cache_body(std::uint64_t key, const std::vector<int>& pair_a, const 
 std::optional<std::vector<spheres::FreeTable>> load_cached(const std::string& dir, std::uint64_t key,
                                                            const std::vector<int>& pair_a,
                                                            const std::vector<int>& pair_b, int dof) {
-  if (dir.empty()) return std::nullopt;
-  const auto text = load_cache_text(dir + "/" + kCachePrefix + hex64(key) + ".txt");
+  const auto text = load_cache_text(dir, kCachePrefix, key);
   if (!text) return std::nullopt;
   // The checksum guards against truncation and edits; the body must also be exactly what
   // cache_body writes for what was read (which rejects any field out of range below).
@@ -301,10 +300,6 @@ std::optional<std::vector<spheres::FreeTable>> load_cached(const std::string& di
   return tables;
 }
 
-}  // namespace
-
-namespace {
-
 /// The bytes every table depends on: the kinematics, the shapes, the pairs and the grid.
 std::string table_key(const Robot::Impl& impl, const std::vector<int>& pair_a, const std::vector<int>& pair_b) {
   std::string key;
@@ -328,7 +323,7 @@ std::string table_key(const Robot::Impl& impl, const std::vector<int>& pair_a, c
 
 std::string free_tables_path(const Robot& robot, const std::vector<int>& pair_a, const std::vector<int>& pair_b) {
   const std::string dir = skip_cache_dir();
-  return dir.empty() ? dir : dir + "/" + kCachePrefix + hex64(fnv1a64(table_key(robot.impl(), pair_a, pair_b))) + ".txt";
+  return dir.empty() ? dir : cache_file(dir, kCachePrefix, fnv1a64(table_key(robot.impl(), pair_a, pair_b)));
 }
 
 std::vector<spheres::FreeTable> load_or_build_free_tables(const Robot& robot, const std::vector<int>& pair_a,
@@ -345,7 +340,7 @@ std::vector<spheres::FreeTable> load_or_build_free_tables(const Robot& robot, co
     t.pair = static_cast<int>(k);
     tables.push_back(std::move(t));
   }
-  store_cache_text(dir, kCachePrefix + hex64(hash) + ".txt", cache_body(hash, pair_a, pair_b, tables), kCachePrefix);
+  store_cache_text(dir, kCachePrefix, hash, cache_body(hash, pair_a, pair_b, tables));
   return tables;
 }
 

@@ -18,7 +18,6 @@ constexpr const char* kHeader = "simpnet-self-collision-skip 1";
 
 constexpr const char* kPrefix = "self_collision_";
 
-
 /// The file body (everything the checksum covers): header, key, link names, pairs.
 std::string body(std::uint64_t key, const std::vector<std::string>& link_names,
                  const std::vector<std::pair<int, int>>& pairs) {
@@ -70,12 +69,15 @@ std::string hex64(std::uint64_t v) {
   return buffer;
 }
 
-std::string skip_cache_path(const std::string& dir, std::uint64_t key) {
-  return dir + "/" + kPrefix + hex64(key) + ".txt";
+std::string cache_file(const std::string& dir, const std::string& prefix, std::uint64_t key) {
+  return dir + "/" + prefix + hex64(key) + ".txt";
 }
 
-std::optional<std::string> load_cache_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+std::string skip_cache_path(const std::string& dir, std::uint64_t key) { return cache_file(dir, kPrefix, key); }
+
+std::optional<std::string> load_cache_text(const std::string& dir, const std::string& prefix, std::uint64_t key) {
+  if (dir.empty()) return std::nullopt;
+  std::ifstream in(cache_file(dir, prefix, key), std::ios::binary);
   if (!in) return std::nullopt;
   std::ostringstream ss;
   ss << in.rdbuf();
@@ -89,13 +91,13 @@ std::optional<std::string> load_cache_text(const std::string& path) {
   return text.substr(0, tail);
 }
 
-bool store_cache_text(const std::string& dir, const std::string& name, const std::string& body,
-                      const std::string& prefix) {
+bool store_cache_text(const std::string& dir, const std::string& prefix, std::uint64_t key,
+                      const std::string& body) {
   if (dir.empty()) return false;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return false;
-  const std::string target = dir + "/" + name;
+  const std::string target = cache_file(dir, prefix, key);
   // Unique per process and thread, so concurrent loaders never write the same temporary file.
   const std::string temporary =
       target + ".tmp" + std::to_string(::getpid()) + "-" +
@@ -120,8 +122,7 @@ bool store_cache_text(const std::string& dir, const std::string& name, const std
 
 std::optional<std::vector<std::pair<int, int>>> load_skip_cache(
     const std::string& dir, std::uint64_t key, const std::vector<std::string>& link_names) {
-  if (dir.empty()) return std::nullopt;
-  const auto text = load_cache_text(skip_cache_path(dir, key));
+  const auto text = load_cache_text(dir, kPrefix, key);
   if (!text) return std::nullopt;
   std::istringstream lines(*text);
   std::string line;
@@ -154,7 +155,7 @@ std::optional<std::vector<std::pair<int, int>>> load_skip_cache(
 bool store_skip_cache(const std::string& dir, std::uint64_t key,
                       const std::vector<std::string>& link_names,
                       const std::vector<std::pair<int, int>>& pairs) {
-  return store_cache_text(dir, kPrefix + hex64(key) + ".txt", body(key, link_names, pairs), kPrefix);
+  return store_cache_text(dir, kPrefix, key, body(key, link_names, pairs));
 }
 
 }  // namespace simpnet::detail

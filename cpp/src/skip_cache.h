@@ -41,14 +41,18 @@ std::string skip_cache_path(const std::string& dir, std::uint64_t key);
 /// Lower-case hex of `v`, 16 digits.
 std::string hex64(std::uint64_t v);
 
-/// The body of cache file `path` (everything before its last line, "checksum <hex64 of the
-/// body>"), or nothing when it is missing, over 64 MiB or its checksum does not match.
-std::optional<std::string> load_cache_text(const std::string& path);
+/// The cache file of `key` among the files named `prefix`... in `dir`: dir/<prefix><hex64>.txt.
+std::string cache_file(const std::string& dir, const std::string& prefix, std::uint64_t key);
 
-/// Writes `body` and its checksum line to `dir`/`name` atomically (a temporary file renamed
-/// over the target), creating the folder, then keeps at most kMaxSkipCacheEntries files whose
-/// names start with `prefix` there (oldest removed). False (nothing written) on any failure.
-bool store_cache_text(const std::string& dir, const std::string& name, const std::string& body,
-                      const std::string& prefix);
+/// The body of cache_file(dir, prefix, key) (everything before its last line, "checksum <hex64
+/// of the body>"), or nothing when `dir` is empty or the file is missing, over 64 MiB or its
+/// checksum does not match.
+std::optional<std::string> load_cache_text(const std::string& dir, const std::string& prefix, std::uint64_t key);
+
+/// Writes `body` and its checksum line to cache_file(dir, prefix, key) atomically (a temporary
+/// file renamed over the target), creating the folder, then keeps at most kMaxSkipCacheEntries
+/// files named `prefix`... there (oldest removed). False (nothing written) on any failure.
+bool store_cache_text(const std::string& dir, const std::string& prefix, std::uint64_t key,
+                      const std::string& body);
 
 }  // namespace simpnet::detail

@@ -56,7 +56,10 @@ std::vector<Sphere> inner_spheres(const Shape& shape) {
   const Capsule c = transformed(local_bound(*make_geometry(shape)), shape.pose()).inner;
   const double length = (c.b - c.a).norm();
   const int n = std::min(16, 1 + static_cast<int>(std::ceil(length / std::max(c.radius, 1e-9))));
-  for (int i = 0; i < n; ++i) out.push_back({n == 1 ? Eigen::Vector3d((c.a + c.b) / 2) : Eigen::Vector3d(c.a + (c.b - c.a) * (static_cast<double>(i) / (n - 1))), c.radius});
+  for (int i = 0; i < n; ++i) {
+    const double t = n == 1 ? 0.5 : static_cast<double>(i) / (n - 1);
+    out.push_back({c.a + t * (c.b - c.a), c.radius});
+  }
   return out;
 }
 
@@ -360,13 +363,6 @@ class SphereBackend final : public CollisionBackend {
     return *c.parts[p];
   }
 
-  /// Whether primitives touch exactly. GJK may differ on a grazing contact (< 1 um deep) with
-  /// the argument order, and the FCL backend's broadphase passes either; a contact either order
-  /// sees counts.
-  static bool touch(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
-    return objects_touch(a, b) || objects_touch(b, a);
-  }
-
   static bool scene_contact(void* context, int i, int l, int obstacle) {
     auto& q = *static_cast<Query*>(context);
     const SphereBackend& self = *q.backend;
@@ -376,7 +372,8 @@ class SphereBackend final : public CollisionBackend {
     for (int p : self.link_parts_[l]) {
       const PrimitiveBound& part = self.bound(c, p);
       if (certainly_touch(part, ob)) return true;
-      if (may_touch(part, ob) && touch(self.part(c, p), *self.scene_objects_[obstacle])) return true;
+      if (may_touch(part, ob) && objects_touch_either(self.part(c, p), *self.scene_objects_[obstacle]))
+        return true;
     }
     return false;
   }
@@ -387,11 +384,10 @@ class SphereBackend final : public CollisionBackend {
     SphereScratch& c = *q.scratch;
     self.pose_state(c, i);
     for (int pa : self.link_parts_[a])
-      for (int pb : self.link_parts_[b])
-      {
+      for (int pb : self.link_parts_[b]) {
         const PrimitiveBound &xa = self.bound(c, pa), &xb = self.bound(c, pb);
         if (certainly_touch(xa, xb)) return true;
-        if (may_touch(xa, xb) && touch(self.part(c, pa), self.part(c, pb))) return true;
+        if (may_touch(xa, xb) && objects_touch_either(self.part(c, pa), self.part(c, pb))) return true;
       }
     return false;
   }

@@ -24,14 +24,14 @@ struct Segment {
   double p0[9] = {}, p1[9] = {}, p2[9] = {}, t[3] = {}, axis[3] = {};
 };
 
+/// Cells per turn of the finest table grid; every FreeTable's cells divide it (powers of two).
+inline constexpr int kTurnCells = 4096;
+
 /// A checked link pair whose relative pose depends on at most two joints once the joints that
 /// leave its primitives where they are (a cylinder turning about its own axis) are set aside:
 /// a grid over those joints, periodic in 2 pi, whose set bits are the cells in which the pair's
 /// primitives are certainly apart (pair_tables.cpp proves it per cell from an exact distance
 /// and a Lipschitz bound). A certified state needs no sphere test of the pair.
-/// Cells per turn of the finest table grid; every FreeTable's cells divide it (powers of two).
-inline constexpr int kTurnCells = 4096;
-
 struct FreeTable {
   int pair = -1;           ///< index into Model::pair_a / pair_b
   int dims = 0;            ///< 0 (the pose never changes), 1 or 2
@@ -128,12 +128,13 @@ bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm);
 /// The states of the posed batch (bit i: state i of `count`) in which some sphere touches an
 /// obstacle or a sphere of a checked link pair: one pass over the whole batch, each link's bound
 /// swept over the batch first (one ball against every obstacle, vectorised over the obstacles),
-/// then, for the obstacles it touches, every test vectorised across the batch's states. A state whose bit is clear is valid (the cover is
-/// conservative); one whose bit is set is decided by scene_free and self_free. A link pair
-/// whose spheres touch in some state is put to `confirm.self` (when set) at once: a contact it
-/// denies does not make the state a suspect (link pairs whose covers overlap in most states,
-/// such as a wrist's first and last links, would otherwise send most states to the per-state
-/// tests), and one it confirms sets the state's bit in `*invalid`, which needs no more tests.
+/// then, for the obstacles it touches, every test vectorised across the batch's states. A state
+/// whose bit is clear is valid (the cover is conservative); one whose bit is set is decided by
+/// scene_free and self_free. A link pair whose spheres touch in some state is put to `confirm.self`
+/// (when set) at once: a contact it denies does not make the state a suspect (link pairs whose
+/// covers overlap in most states, such as a wrist's first and last links, would otherwise send most
+/// states to the per-state tests), and one it confirms sets the state's bit in `*invalid`, which
+/// needs no more tests.
 unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const Confirm& confirm,
                   unsigned* invalid);
 

@@ -53,7 +53,7 @@ bool links_touch(const Robot& robot, const Config& q, int a, int b) {
       ox.setTransform(px.linear(), px.translation());
       oy.setTransform(py.linear(), py.translation());
       ox.computeAABB(), oy.computeAABB();
-      if (detail::objects_touch(ox, oy) || detail::objects_touch(oy, ox)) return true;
+      if (detail::objects_touch_either(ox, oy)) return true;
     }
   return false;
 }

@@ -37,7 +37,7 @@ bool fcl_touch(const Posed& x, const Posed& y) {
   a.setTransform(x.pose.linear(), x.pose.translation());
   b.setTransform(y.pose.linear(), y.pose.translation());
   a.computeAABB(), b.computeAABB();
-  return detail::objects_touch(a, b) || detail::objects_touch(b, a);
+  return detail::objects_touch_either(a, b);
 }
 
 TEST(Separation, FiltersNeverContradictFcl) {
