@@ -59,6 +59,16 @@ add_test(NAME bench_spheres_planners
          COMMAND bench_spheres_planners --queries 40 --out ${CMAKE_BINARY_DIR}/bench_spheres_planners.json)
 set_tests_properties(bench_spheres_planners PROPERTIES LABELS bench TIMEOUT 600)
 
+# Fixed motion-check workloads (free, short, long random motions) for timings and, under
+# callgrind, instruction counts (bench_motion_workloads.json).
+add_executable(bench_motion_workloads bench_motion_workloads.cpp)
+target_link_libraries(bench_motion_workloads PRIVATE simpnet::core)
+target_compile_definitions(bench_motion_workloads PRIVATE SIMPNET_GIT_COMMIT="${SIMPNET_GIT_COMMIT}")
+target_compile_options(bench_motion_workloads PRIVATE -Wall -Wextra)
+add_test(NAME bench_motion_workloads
+         COMMAND bench_motion_workloads --motions 16 --repeats 2 --out ${CMAKE_BINARY_DIR}/bench_motion_workloads.json)
+set_tests_properties(bench_motion_workloads PROPERTIES LABELS bench TIMEOUT 300)
+
 # The spheres backend's safety sweep against FCL, small in CI (the full 1,000,000 states:
 # python bench/bench_spheres_safety.py --states 1000000).
 simpnet_add_python_benchmark(bench_spheres_safety --states 30000)

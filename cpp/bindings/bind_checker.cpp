@@ -106,9 +106,12 @@ call from several threads; the GIL is released while it checks.)doc")
             py::dict d;
             d["state_checks"] = k.state_checks;
             d["motion_checks"] = k.motion_checks;
+            d["certified_states"] = k.certified_states;
             return d;
           },
-          "Checks done since construction or reset_counters(): {'state_checks', 'motion_checks'}.")
+          "Checks done since construction or reset_counters(): {'state_checks', 'motion_checks', "
+          "'certified_states'} (certified_states: of state_checks, the motion states a clearance "
+          "certificate decided without a test of their own).")
       .def("reset_counters", &CollisionChecker::reset_counters);
 }
 

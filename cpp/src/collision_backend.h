@@ -40,6 +40,14 @@ class CollisionBackend {
   virtual Screen screen(BackendScratch& /*scratch*/, int count) const {
     return {count >= 32 ? ~0u : (1u << count) - 1, 0u};
   }
+  /// Whether certify() gives clearance certificates (the default gives none).
+  virtual bool certifies() const { return false; }
+  /// For the posed batch (pose()'s last `count` states, each valid) on the motion
+  /// q(t) = a + t * delta: on entry tau[i] is the radius in t wanted around state i, on return
+  /// one (no larger) within which every state of the motion is valid as well.
+  virtual void certify(BackendScratch& /*scratch*/, int count, const double* /*delta*/, double* tau) const {
+    for (int i = 0; i < count; ++i) tau[i] = 0;
+  }
 };
 
 /// The exact backend: FCL against the URDF primitives, with a dynamic AABB tree broadphase.

@@ -16,6 +16,10 @@ namespace {
 struct Context {
   std::unique_ptr<detail::BackendScratch> backend;
   std::vector<double> states;  ///< batch_width x dof, row-major
+  /// A motion's states already decided valid by a clearance certificate, one bit per state
+  /// (sized per motion; it only grows).
+  std::vector<std::uint64_t> certified;
+  std::vector<double> delta;  ///< the motion's b - a
 };
 
 std::unique_ptr<detail::CollisionBackend> make_backend(const Robot& robot, const Scene& scene,
@@ -35,7 +39,7 @@ struct CollisionChecker::Impl {
   int width;
   mutable std::mutex pool_mutex;
   mutable std::vector<std::unique_ptr<Context>> pool;
-  mutable std::atomic<std::uint64_t> state_checks{0}, motion_checks{0};
+  mutable std::atomic<std::uint64_t> state_checks{0}, motion_checks{0}, certified_states{0};
 
   Impl(const Robot& r, const Scene& s, const std::string& name)
       : robot(r), scene(s), backend_name(name), backend(make_backend(robot, scene, name)),
@@ -124,7 +128,7 @@ struct CollisionChecker::Impl {
     // Ends first: ends inside the bounds keep the step count finite even when a sampler's
     // proposal is wild. Interior states lie between two in-bounds ends, so inside the (box)
     // bounds too.
-    if (width > 1 && in_bounds(a) && in_bounds(b)) return rake_valid(c, a, b, resolution);
+    if (width > 1 && in_bounds(a) && in_bounds(b)) return batched_valid(c, a, b, resolution);
     if (!valid(c, a) || !valid(c, b)) return false;  // here when an end is out of bounds too
     // One state at a time: bisection order, odd multiples of each stride, coarse to fine.
     const int n = steps(a, b, resolution);
@@ -145,35 +149,128 @@ struct CollisionChecker::Impl {
     return segment_steps(std::sqrt(sq), resolution);
   }
 
-  /// A batching backend's motion check, both ends in bounds: the ends, then the interior in
-  /// rake order, packed `width` states to a batch (the ends share the first). Rake order: the
-  /// n - 1 interior states split into `width` runs of `run` states; pass r takes the r-th state
-  /// of every run, so each batch samples the whole segment. States are tested, and counted, in
-  /// this order up to the first invalid one, as one at a time would.
-  bool rake_valid(Context& c, const double* a, const double* b, double resolution) const {
-    constexpr int kMaxWidth = 64;
+  /// Most states one window of a batched motion check decides at once (its bit set: 8 KiB).
+  static constexpr int kWindowStates = 1 << 16;
+
+  /// A batching backend's motion check, both ends in bounds, `width` states to a batch: the
+  /// states of a window (the whole motion, or for a motion of more than kWindowStates states
+  /// its ends first and then windows of its interior in turn) are decided by range_valid. The
+  /// ends are tested, and counted, first, as one at a time would.
+  bool batched_valid(Context& c, const double* a, const double* b, double resolution) const {
     const int n = steps(a, b, resolution);
+    c.delta.resize(robot.dof());
+    for (int j = 0; j < robot.dof(); ++j) c.delta[j] = b[j] - a[j];
+    if (n < kWindowStates) return range_valid(c, a, b, n, 0, n);
+    const int ends[2] = {0, n};
+    if (!batch_valid(c, a, b, n, ends, 2)) return false;
+    for (int lo = 1; lo < n; lo += kWindowStates) {
+      if (stop_requested()) return false;
+      if (!range_valid(c, a, b, n, lo, std::min(lo + kWindowStates - 1, n - 1))) return false;
+    }
+    return true;
+  }
+
+  /// States lo..hi of the n-step motion a -> b. The first batch takes lo, hi and the states that
+  /// split the range into equal parts (so it samples the whole range, and a collision anywhere
+  /// is usually found at once); every later batch takes the middle states of the largest runs of
+  /// states not yet decided. A batch found valid decides its states and, with a backend that
+  /// certifies (CollisionBackend::certify), the states within its states' clearance, asking each
+  /// for the radius that covers its run. States are counted as they are decided. No allocation
+  /// once the context has held a window as long.
+  bool range_valid(Context& c, const double* a, const double* b, int n, int lo, int hi) const {
+    constexpr int kMaxWidth = 64;
     const int lanes = width < kMaxWidth ? width : kMaxWidth;  // >= 2
-    const int interior = n - 1;
-    const int run = interior > 0 ? (interior + lanes - 1) / lanes : 0;
+    const int span = hi - lo;
+    c.certified.assign(static_cast<std::size_t>(span) / 64 + 1, 0);
     int ks[kMaxWidth];
-    int count = 0, batches = 0;
-    ks[count++] = 0;
-    ks[count++] = n;
-    for (int r = 0; r < run; ++r) {
-      // Within a run, middle first, then the rest: offsets r' = (r + run/2) mod run.
-      const int offset = (r + run / 2) % run;
-      for (int lane = 0; lane < lanes; ++lane) {
-        const int k = 1 + lane * run + offset;
-        if (k >= n) continue;
-        ks[count++] = k;
-        if (count < lanes) continue;
-        if (!batch_valid(c, a, b, n, ks, count)) return false;
-        count = 0;
-        if (++batches % kStopPollStates == 0 && stop_requested()) return false;
+    double want[kMaxWidth];
+    int count = 0;
+    ks[count++] = lo;
+    if (hi > lo) ks[count++] = hi;
+    const int parts = std::min(lanes - 1, span);  // the interior states that split it in `parts`
+    for (int i = 1; i < parts; ++i) ks[count++] = lo + static_cast<int>((static_cast<long long>(i) * span) / parts);
+    for (int i = 0; i < count; ++i) want[i] = (parts > 0 ? 0.5 * span / parts + 1.0 : 1.0) / n;
+    int open = span + 1;  // states not yet decided
+    for (int batches = 1;; ++batches) {
+      if (!batch_valid(c, a, b, n, ks, count)) return false;
+      open -= decide(c, n, lo, hi, ks, want, count, open - count > lanes);
+      if (batches % kStopPollStates == 0 && stop_requested()) return false;
+      count = largest_gaps(c, n, lo, hi, lanes, ks, want);
+      if (count == 0) return true;
+    }
+  }
+
+  /// Marks the states of the valid batch ks[0..count) decided and, when `certify`, those of
+  /// lo..hi their certificates (radius want[i] in t at most) cover; counts the certified ones.
+  /// Returns how many states it decided. (A certificate costs about a batch's tests, so the
+  /// caller asks for one only when more than one batch's states are still open.)
+  int decide(Context& c, int n, int lo, int hi, const int* ks, const double* want, int count, bool certify) const {
+    const auto bit = [&c, lo](int k) -> std::uint64_t& { return c.certified[static_cast<unsigned>(k - lo) >> 6]; };
+    const auto mask = [lo](int k) { return std::uint64_t{1} << ((k - lo) & 63); };
+    for (int i = 0; i < count; ++i) bit(ks[i]) |= mask(ks[i]);
+    if (!certify || !backend->certifies()) return count;
+    double tau[64];
+    std::copy(want, want + count, tau);
+    backend->certify(*c.backend, count, c.delta.data(), tau);
+    std::uint64_t added = 0;
+    for (int i = 0; i < count; ++i) {
+      // States k' with |k' - k| / n <= tau; the product rounded down, and never past the range.
+      const int r = static_cast<int>(std::min(tau[i], 1.0) * n * (1 - 1e-12));
+      for (int k = std::max(ks[i] - r, lo), last = std::min(ks[i] + r, hi); k <= last; ++k) {
+        added += !(bit(k) & mask(k));
+        bit(k) |= mask(k);
       }
     }
-    return count == 0 || batch_valid(c, a, b, n, ks, count);
+    state_checks.fetch_add(added, std::memory_order_relaxed);
+    certified_states.fetch_add(added, std::memory_order_relaxed);
+    return count + static_cast<int>(added);
+  }
+
+  /// The middle states of the (at most `lanes`) largest runs of undecided states of lo..hi, into
+  /// ks, with the certificate radius that covers each run; returns how many (0: every state is
+  /// decided).
+  static int largest_gaps(const Context& c, int n, int lo, int hi, int lanes, int* ks, double* want) {
+    int count = 0, lengths[64];
+    const auto& bits = c.certified;
+    const int last = hi - lo;  // bit indices 0..last
+    int k = 0;
+    while (k <= last) {
+      // Skip decided states a word at a time.
+      const std::uint64_t open = ~bits[static_cast<unsigned>(k) >> 6] >> (k & 63);
+      if (open == 0) {
+        k = (k | 63) + 1;
+        continue;
+      }
+      k += __builtin_ctzll(open);
+      if (k > last) break;
+      int end = k;  // one past the run
+      for (;;) {
+        const std::uint64_t done = bits[static_cast<unsigned>(end) >> 6] >> (end & 63);
+        if (done != 0) {
+          end += __builtin_ctzll(done);
+          break;
+        }
+        end = (end | 63) + 1;
+        if (end > last) break;
+      }
+      end = std::min(end, last + 1);
+      const int length = end - k;
+      // Keep the `lanes` longest runs: replace the shortest kept when this one is longer.
+      int slot = count < lanes ? count++ : -1;
+      if (slot < 0) {
+        int shortest = 0;
+        for (int i = 1; i < count; ++i)
+          if (lengths[i] < lengths[shortest]) shortest = i;
+        if (lengths[shortest] < length) slot = shortest;
+      }
+      if (slot >= 0) {
+        lengths[slot] = length;
+        ks[slot] = lo + k + length / 2;
+        want[slot] = (length / 2 + 1.0) / n;
+      }
+      k = end;
+    }
+    return count;
   }
 };
 
@@ -266,12 +363,13 @@ bool CollisionChecker::check_path(const Path& path, double resolution) const {
 }
 
 CheckCounters CollisionChecker::counters() const {
-  return {impl_->state_checks.load(), impl_->motion_checks.load()};
+  return {impl_->state_checks.load(), impl_->motion_checks.load(), impl_->certified_states.load()};
 }
 
 void CollisionChecker::reset_counters() {
   impl_->state_checks = 0;
   impl_->motion_checks = 0;
+  impl_->certified_states = 0;
 }
 
 }  // namespace simpnet

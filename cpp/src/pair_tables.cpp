@@ -355,7 +355,9 @@ std::shared_ptr<const std::vector<spheres::FreeTable>> free_tables(const Robot& 
     auto it = cache.find(key);
     if (it != cache.end()) return it->second;
   }
-  auto tables = std::make_shared<const std::vector<spheres::FreeTable>>(load_or_build_free_tables(robot, pair_a, pair_b));
+  auto built = load_or_build_free_tables(robot, pair_a, pair_b);
+  for (auto& t : built) t.index_runs();  // derived, not stored in the disk cache
+  auto tables = std::make_shared<const std::vector<spheres::FreeTable>>(std::move(built));
   std::lock_guard<std::mutex> lock(mutex);
   if (cache.size() >= 64) cache.clear();  // bounded, as the sphere cover's cache
   return cache.emplace(key, tables).first->second;

@@ -37,7 +37,7 @@ std::string free_tables_path(const Robot& robot, const std::vector<int>& pair_a,
 /// between them, no mesh primitive on either link, at most two joints left once a first or last
 /// joint that turns a link about an axis its primitives are symmetric about is set aside. Each
 /// table's `pair` is its k. Cached per robot geometry and pair list in the process (thread-safe),
-/// over load_or_build_free_tables.
+/// over load_or_build_free_tables, with their runs and margins indexed (FreeTable::index_runs).
 std::shared_ptr<const std::vector<spheres::FreeTable>> free_tables(const Robot& robot,
                                                                    const std::vector<int>& pair_a,
                                                                    const std::vector<int>& pair_b);

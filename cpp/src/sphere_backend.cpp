@@ -63,6 +63,51 @@ std::vector<Sphere> inner_spheres(const Shape& shape) {
   return out;
 }
 
+/// Model::speed and pair_speed. A revolute joint of segment s turns links s + 1 on about an
+/// axis through link s + 1's origin, so it moves a point at most as fast as the point is far
+/// from that axis: for link s + 1 itself exactly that (its sphere centres' distances from the
+/// axis); beyond, at most the part of the next translation off the axis, plus the chain's later
+/// translations (a prismatic joint's farthest travel added), plus the point's distance from its
+/// link's origin. A prismatic joint moves every point of links s + 1 on at its own speed.
+void set_speed_bounds(const Robot& robot, spheres::Model& m) {
+  const auto& segments = robot.impl().segments;
+  const int links = m.links, dof = m.dof;
+  const auto centre = [&m](int s) { return Eigen::Vector3d(m.local[3 * s], m.local[3 * s + 1], m.local[3 * s + 2]); };
+  std::vector<double> far(links, 0.0), length(segments.size(), 0.0);  // length: segment s's translation
+  for (int l = 0; l < links; ++l)
+    for (int s = m.first[l]; s < m.first[l + 1]; ++s) far[l] = std::max(far[l], centre(s).norm());
+  const auto travel = [&robot](const Robot::Impl::Segment& seg) {
+    return seg.motion == Robot::Impl::Segment::Motion::Prismatic
+               ? std::max(std::abs(robot.lower()[seg.joint]), std::abs(robot.upper()[seg.joint]))
+               : 0.0;
+  };
+  for (std::size_t s = 0; s < segments.size(); ++s) length[s] = segments[s].origin.translation().norm() + travel(segments[s]);
+  // Joint speeds on link l from segment `from` on (segments [from, l - 1] move it), into out[j].
+  const auto bound = [&](int l, int from, double* out) {
+    for (int s = from; s < l; ++s) {
+      const auto& seg = segments[s];
+      if (seg.joint < 0) continue;
+      if (seg.motion == Robot::Impl::Segment::Motion::Prismatic) {
+        out[seg.joint] += 1.0;
+        continue;
+      }
+      const auto off_axis = [&seg](const Eigen::Vector3d& v) { return (v - v.dot(seg.axis) * seg.axis).norm(); };
+      double arm = 0;
+      if (l == s + 1) {
+        for (int k = m.first[l]; k < m.first[l + 1]; ++k) arm = std::max(arm, off_axis(centre(k)));
+      } else {
+        arm = off_axis(segments[s + 1].origin.translation()) + travel(segments[s + 1]) + far[l];
+        for (int k = s + 2; k < l; ++k) arm += length[k];
+      }
+      out[seg.joint] += arm;
+    }
+  };
+  m.speed.assign(static_cast<std::size_t>(links) * dof, 0.0);
+  for (int l = 0; l < links; ++l) bound(l, 0, &m.speed[static_cast<std::size_t>(l) * dof]);
+  m.pair_speed.assign(m.pair_a.size() * dof, 0.0);
+  for (std::size_t p = 0; p < m.pair_a.size(); ++p) bound(m.pair_b[p], m.pair_a[p], &m.pair_speed[p * dof]);
+}
+
 spheres::Model build_model(const Robot& robot, const Scene& scene, double obstacle_margin) {
   const auto& impl = robot.impl();
   const auto cover = collision_spheres(robot);
@@ -138,7 +183,10 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
         m.pair_a.push_back(a);
         m.pair_b.push_back(b);
       }
-  m.free_tables = *free_tables(robot, m.pair_a, m.pair_b);
+  m.free_tables = free_tables(robot, m.pair_a, m.pair_b);
+  m.pair_table.assign(m.pair_a.size(), -1);
+  for (std::size_t t = 0; t < m.tables().size(); ++t) m.pair_table[m.tables()[t].pair] = static_cast<int>(t);
+  set_speed_bounds(robot, m);
   return m;
 }
 
@@ -302,6 +350,12 @@ class SphereBackend final : public CollisionBackend {
     auto& c = static_cast<SphereScratch&>(scratch);
     Query query{this, &c};
     return spheres::self_free(model_, c.posed, i, query.confirm());
+  }
+
+  bool certifies() const override { return true; }
+
+  void certify(BackendScratch& scratch, int count, const double* delta, double* tau) const override {
+    spheres::certify(model_, obstacles_, static_cast<SphereScratch&>(scratch).posed, count, delta, tau);
   }
 
  private:

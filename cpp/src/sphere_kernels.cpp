@@ -155,22 +155,25 @@ void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
 
 inline float clamp0(float v) { return v > 0.f ? v : 0.f; }
 
-inline bool box_touch(const Obstacles& o, int i, float x, float y, float z, float r2) {
+/// Squared distance from (x, y, z) to box i (0 inside): the excess over the half extents along
+/// each of its axes.
+inline float box_excess2(const Obstacles& o, int i, float x, float y, float z) {
   const float dx = x - o.bx[i], dy = y - o.by[i], dz = z - o.bz[i];
   const float ex = clamp0(std::fabs(o.r00[i] * dx + o.r01[i] * dy + o.r02[i] * dz) - o.hx[i]);
   const float ey = clamp0(std::fabs(o.r10[i] * dx + o.r11[i] * dy + o.r12[i] * dz) - o.hy[i]);
   const float ez = clamp0(std::fabs(o.r20[i] * dx + o.r21[i] * dy + o.r22[i] * dz) - o.hz[i]);
-  return ex * ex + ey * ey + ez * ez <= r2;
+  return ex * ex + ey * ey + ez * ez;
 }
 
-inline bool cylinder_touch(const Obstacles& o, int i, float x, float y, float z, float r2) {
+/// Squared distance from (x, y, z) to cylinder i (0 inside).
+inline float cylinder_excess2(const Obstacles& o, int i, float x, float y, float z) {
   const float dx = x - o.cx[i], dy = y - o.cy[i], dz = z - o.cz[i];
   const float t = o.ax[i] * dx + o.ay[i] * dy + o.az[i] * dz;
   // The perpendicular part explicitly (not |d|^2 - t^2, which cancels badly).
   const float px = dx - t * o.ax[i], py = dy - t * o.ay[i], pz = dz - t * o.az[i];
   const float er = clamp0(std::sqrt(px * px + py * py + pz * pz) - o.cr[i]);
   const float et = clamp0(std::fabs(t) - o.chl[i]);
-  return er * er + et * et <= r2;
+  return er * er + et * et;
 }
 
 inline bool ball_touch(const Obstacles& o, int i, float x, float y, float z, float r) {
@@ -179,19 +182,28 @@ inline bool ball_touch(const Obstacles& o, int i, float x, float y, float z, flo
   return dx * dx + dy * dy + dz * dz <= reach * reach;
 }
 
-/// The one place that lists the obstacle types: visit(n, index, solid, touch) for each type with
-/// entries, in the order boxes (mesh bounds among them), cylinders, spheres, until a visit
-/// returns true (then true). touch(k, x, y, z, r): whether the sphere (x, y, z, r) touches
-/// entry k; index: the scene index per entry; solid: per entry, whether an inner sphere's
-/// contact with it is certain (nullptr: every entry).
+inline float ball_distance(const Obstacles& o, int i, float x, float y, float z) {
+  const float dx = x - o.sx[i], dy = y - o.sy[i], dz = z - o.sz[i];
+  return clamp0(std::sqrt(dx * dx + dy * dy + dz * dz) - o.sr[i]);
+}
+
+/// The one place that lists the obstacle types: visit(n, index, solid, touch, distance) for each
+/// type with entries, in the order boxes (mesh bounds among them), cylinders, spheres, until a
+/// visit returns true (then true). touch(k, x, y, z, r): whether the sphere (x, y, z, r) touches
+/// entry k; distance(k, x, y, z): from the point to entry k, 0 inside; index: the scene index per
+/// entry; solid: per entry, whether an inner sphere's contact with it is certain (nullptr: every
+/// entry).
 template <typename Visit>
 bool any_type(const Obstacles& o, Visit visit) {
-  const auto box = [&o](int k, float x, float y, float z, float r) { return box_touch(o, k, x, y, z, r * r); };
-  const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_touch(o, k, x, y, z, r * r); };
+  const auto box = [&o](int k, float x, float y, float z, float r) { return box_excess2(o, k, x, y, z) <= r * r; };
+  const auto box_d = [&o](int k, float x, float y, float z) { return std::sqrt(box_excess2(o, k, x, y, z)); };
+  const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_excess2(o, k, x, y, z) <= r * r; };
+  const auto cylinder_d = [&o](int k, float x, float y, float z) { return std::sqrt(cylinder_excess2(o, k, x, y, z)); };
   const auto ball = [&o](int k, float x, float y, float z, float r) { return ball_touch(o, k, x, y, z, r); };
-  return (o.boxes() && visit(o.boxes(), o.box_index, o.box_solid.data(), box)) ||
-         (o.cylinders() && visit(o.cylinders(), o.cylinder_index, nullptr, cylinder)) ||
-         (o.spheres() && visit(o.spheres(), o.sphere_index, nullptr, ball));
+  const auto ball_d = [&o](int k, float x, float y, float z) { return ball_distance(o, k, x, y, z); };
+  return (o.boxes() && visit(o.boxes(), o.box_index, o.box_solid.data(), box, box_d)) ||
+         (o.cylinders() && visit(o.cylinders(), o.cylinder_index, nullptr, cylinder, cylinder_d)) ||
+         (o.spheres() && visit(o.spheres(), o.sphere_index, nullptr, ball, ball_d));
 }
 
 /// Link l's spheres against the obstacles of one type: the bound against all of them in one
@@ -368,13 +380,13 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
     pose_lanes<1>(m, states, 1, out);
   else
     pose_lanes<kBatch>(m, states, count, out);
-  if (m.free_tables.empty()) return;
+  if (m.tables().empty()) return;
   // Joint j of state k in a grid of kTurnCells per turn at cells[j * kBatch + k] (-1: not
   // placeable); row dof is all 0, the second axis of a one-joint table.
   int* cells = out.cells.data();
   for (int j = 0; j < m.dof; ++j)
     for (int k = 0; k < count; ++k) cells[j * kBatch + k] = fine_cell(states[k * m.dof + j]);
-  for (const FreeTable& t : m.free_tables) {
+  for (const FreeTable& t : m.tables()) {
     const int* c0 = cells + (t.dims > 0 ? t.joint[0] : m.dof) * kBatch;
     const int* c1 = cells + (t.dims > 1 ? t.joint[1] : m.dof) * kBatch;
     int index[kBatch];
@@ -394,7 +406,7 @@ bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confi
   for (int l = 0; l < m.links; ++l) {
     if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
     const float rb = m.bound_radius[l];
-    const auto touches = [&](int n, const std::vector<int>& index, const char* solid, auto touch) {
+    const auto touches = [&](int n, const std::vector<int>& index, const char* solid, auto touch, auto) {
       return link_touches(m, p, i, l, n, p.hits, rb, index, solid, confirm, touch);
     };
     if (any_type(o, touches)) return false;
@@ -444,7 +456,7 @@ unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const
     if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
     // A conservative screen: a mesh's bound counts as the box it is (suspects are decided exactly).
     const Ball ball = swept_bound(m, p, l);
-    any_type(o, [&](int n, const std::vector<int>& index, const char* /*solid*/, auto touch) {
+    any_type(o, [&](int n, const std::vector<int>& index, const char* /*solid*/, auto touch, auto) {
       bad |= link_lanes(m, p, l, n, index, all & ~bad, ball, p.hits.data(), touch);
       return bad == all;
     });
@@ -473,6 +485,198 @@ unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const
       }
   }
   return bad & ~*invalid & all;
+}
+
+void FreeTable::index_runs() {
+  ahead.clear(), behind.clear(), margin.clear();
+  if (dims == 2) {
+    // Chebyshev distance (8-neighbour steps, round both axes) from each cell to the nearest
+    // cell not certified, by a breadth-first search from all of those: r = distance - 1.
+    const int n0 = cells[0], n1 = cells[1], total = n0 * n1;
+    std::vector<int> distance(total, -1), queue;
+    queue.reserve(total);
+    for (int c = 0; c < total; ++c)
+      if (!bit(c)) distance[c] = 0, queue.push_back(c);
+    margin.assign(total, 255);
+    if (queue.empty()) return;  // every cell
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const int c = queue[head], i = c % n0, j = c / n0;
+      const int is[3] = {i == 0 ? n0 - 1 : i - 1, i, i == n0 - 1 ? 0 : i + 1};
+      const int js[3] = {j == 0 ? n1 - 1 : j - 1, j, j == n1 - 1 ? 0 : j + 1};
+      for (const int nj : js)
+        for (const int ni : is) {
+          const int next = ni + n0 * nj;
+          if (distance[next] < 0) distance[next] = distance[c] + 1, queue.push_back(next);
+        }
+    }
+    for (int c = 0; c < total; ++c) margin[c] = static_cast<std::uint8_t>(std::min(std::max(distance[c] - 1, 0), 255));
+    return;
+  }
+  if (dims != 1) return;
+  const int n = cells[0];
+  int gap = -1;  // a cell not certified, where the runs start
+  for (int c = 0; c < n && gap < 0; ++c)
+    if (!bit(c)) gap = c;
+  ahead.assign(n, static_cast<std::uint16_t>(n - 1));
+  behind.assign(n, static_cast<std::uint16_t>(n - 1));
+  if (gap < 0) return;  // every cell: the whole turn
+  // Backwards from the gap for `ahead`, forwards for `behind`, once round the turn each.
+  for (int step = 1; step <= n; ++step) {
+    const int c = ((gap - step) % n + n) % n, next = (c + 1) % n;
+    ahead[c] = bit(next) ? static_cast<std::uint16_t>(ahead[next] + 1) : 0;  // the gap's bit is clear
+  }
+  for (int step = 1; step <= n; ++step) {
+    const int c = (gap + step) % n, previous = (c + n - 1) % n;
+    behind[c] = bit(previous) ? static_cast<std::uint16_t>(behind[previous] + 1) : 0;
+  }
+}
+
+namespace {
+
+/// How far in t (q(t) = q + t * delta, either way) state i of the posed batch may move with
+/// table t's pair still certified apart, up to `want`: 0 when its cell is not certified; else
+/// to the nearer edge of the certified arc (one joint) or block (two) around its cell, less the
+/// part of the state's own cell (so pose()'s whole cells suffice). `slowness[j]`: units of t per
+/// fine cell (of kTurnCells) of joint j's motion; inf for a joint the motion does not move.
+double table_reach(const FreeTable& t, const Posed& p, int i, const double* slowness, double want) {
+  if (t.dims == 0) return t.bit(0) ? want : 0.0;
+  const int* fine = p.cells.data();  // joint j of state i: fine[j * kBatch + i], -1 unplaceable
+  const int f0 = fine[t.joint[0] * kBatch + i], f1 = t.dims > 1 ? fine[t.joint[1] * kBatch + i] : 0;
+  const int index = table_index(t, f0, f1);
+  if (!table_bit(t, index)) return 0.0;  // not certified, or not placeable (index < 0)
+  double reach = want;
+  for (int d = 0; d < t.dims; ++d) {
+    const double slow = slowness[t.joint[d]];
+    if (std::isinf(slow)) continue;  // the motion does not move this joint
+    int cells;  // whole table cells to the arc's or block's edge, beyond the state's own
+    if (t.dims == 1) {
+      if (t.ahead[index] == t.cells[0] - 1) continue;  // the whole turn
+      cells = std::min(t.ahead[index], t.behind[index]);
+    } else {
+      cells = t.margin[index];
+    }
+    // A table cell is kTurnCells / cells[d] fine cells, a power of two.
+    reach = std::min(reach, static_cast<double>(cells << (__builtin_ctz(kTurnCells) - __builtin_ctz(t.cells[d]))) * slow);
+  }
+  return reach;
+}
+
+/// Sum over the joints of bound[j] * |delta[j]|: how far (m) a unit of t can move a sphere centre
+/// with speed bounds `bound` (inf when a bound is).
+double speed_along(const double* bound, const double* delta, int dof) {
+  double v = 0;
+  for (int j = 0; j < dof; ++j) v += bound[j] * std::abs(delta[j]);
+  return v;
+}
+
+/// clear[k] = min(clear[k], |a_k - b_k| - r) over the kBatch lanes: one sphere pair's gap.
+/// Not inlined: inlined into certify's loops, GCC keeps clear[] in scalar registers and no
+/// longer vectorises the lanes.
+__attribute__((noinline)) void lanes_min_gap(const float* __restrict ax, const float* __restrict ay,
+                                             const float* __restrict az, const float* __restrict bx,
+                                             const float* __restrict by, const float* __restrict bz, float r,
+                                             float* __restrict clear) {
+  for (int k = 0; k < kBatch; ++k) {
+    const float dx = ax[k] - bx[k], dy = ay[k] - by[k], dz = az[k] - bz[k];
+    clear[k] = std::min(clear[k], std::sqrt(dx * dx + dy * dy + dz * dz) - r);
+  }
+}
+
+/// clear[k] = min(clear[k], distance(x_k, y_k, z_k) - r) over the kBatch lanes: one sphere's gap
+/// to one obstacle (noinline as lanes_min_gap).
+template <typename Distance>
+__attribute__((noinline)) void lanes_min_distance(const float* __restrict x, const float* __restrict y,
+                                                  const float* __restrict z, float r, Distance distance,
+                                                  float* __restrict clear) {
+  for (int k = 0; k < kBatch; ++k) clear[k] = std::min(clear[k], distance(x[k], y[k], z[k]) - r);
+}
+
+/// What a float32 clearance gives up to its own rounding (the centres' and the obstacles' are in
+/// the radii and sizes already): a few roundings of the magnitudes involved.
+inline float clearance_slack(float x, float y, float z, float r) {
+  return 1e-5f * (1.f + std::fabs(x) + std::fabs(y) + std::fabs(z) + r);
+}
+
+}  // namespace
+
+void certify(const Model& m, const Obstacles& o, const Posed& p, int count, const double* delta,
+             double* tau) {
+  if (m.static_scene_hit || m.dof > 64) {  // the second: beyond slowness[]; no such robot is loaded
+    std::fill(tau, tau + count, 0.0);
+    return;
+  }
+  const auto last = [count](int k) { return k < count ? k : count - 1; };  // lanes past count
+  double slowness[64];  // table_reach's: t per fine cell of each joint
+  for (int j = 0; j < m.dof && j < 64; ++j)
+    slowness[j] = 1 / (std::abs(delta[j]) * (kTurnCells / 6.28318530717958647692));
+  alignas(32) float clear[kBatch], slack[kBatch];
+  // Link vs scene: clearance over speed, the distal links first (the fastest: they lower tau
+  // most, so the slower links' searches skip more). clear[] starts at the clearance tau already
+  // asks for (no farther one can lower tau), so obstacles far from a link's bound are skipped.
+  for (int l = m.links - 1; l >= 0; --l) {
+    if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
+    const double v = speed_along(&m.speed[static_cast<std::size_t>(l) * m.dof], delta, m.dof);
+    if (v == 0) continue;  // this motion moves no sphere of the link: as valid as the state
+    if (!std::isfinite(v)) {
+      std::fill(tau, tau + count, 0.0);
+      return;
+    }
+    const int at = l * kBatch;
+    const float rb = m.bound_radius[l];
+    for (int k = 0; k < kBatch; ++k) clear[k] = static_cast<float>(tau[last(k)] * v);
+    for (int k = 0; k < kBatch; ++k) slack[k] = clearance_slack(p.lx[at + k], p.ly[at + k], p.lz[at + k], rb);
+    any_type(o, [&](int n, const std::vector<int>& index, const char*, auto touch, auto distance) {
+      for (int e = 0; e < n; ++e) {
+        if (index[e] < 0) continue;
+        int near = 0;
+        for (int k = 0; k < kBatch; ++k) near |= touch(e, p.lx[at + k], p.ly[at + k], p.lz[at + k], rb + clear[k]);
+        if (!near) continue;
+        const auto to_e = [&distance, e](float x, float y, float z) { return distance(e, x, y, z); };
+        for (int s = m.first[l]; s < m.first[l + 1]; ++s)
+          lanes_min_distance(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], to_e, clear);
+      }
+      return false;
+    });
+    const double inverse = 1 / v;
+    for (int i = 0; i < count; ++i)
+      tau[i] = std::min(tau[i], std::max(static_cast<double>(clear[i] - slack[i]), 0.0) * inverse);
+  }
+  // Link pairs: the sphere clearance over the relative speed or, where that falls short and the
+  // pair has a free table, the arc the table certifies.
+  for (std::size_t pair = 0; pair < m.pair_a.size(); ++pair) {
+    const double v = speed_along(&m.pair_speed[pair * m.dof], delta, m.dof);
+    if (v == 0) continue;  // the pair keeps its relative pose along the motion
+    const int table = m.pair_table[pair];
+    if (!std::isfinite(v)) {
+      for (int i = 0; i < count; ++i)
+        tau[i] = std::min(tau[i], table < 0 ? 0.0 : table_reach(m.tables()[table], p, i, slowness, tau[i]));
+      continue;
+    }
+    const int a = m.pair_a[pair], b = m.pair_b[pair];
+    const int la = a * kBatch, lb = b * kBatch;
+    for (int k = 0; k < kBatch; ++k) clear[k] = static_cast<float>(tau[last(k)] * v);
+    const float bounds = m.bound_radius[a] + m.bound_radius[b];
+    int near = 0;
+    for (int k = 0; k < kBatch; ++k) {
+      const float dx = p.lx[la + k] - p.lx[lb + k], dy = p.ly[la + k] - p.ly[lb + k], dz = p.lz[la + k] - p.lz[lb + k];
+      const float reach = clear[k] + bounds;
+      near |= dx * dx + dy * dy + dz * dz < reach * reach;
+    }
+    if (near)
+      for (int sa = m.first[a]; sa < m.first[a + 1]; ++sa)
+        for (int sb = m.first[b]; sb < m.first[b + 1]; ++sb) {
+          const int ka = sa * kBatch, kb = sb * kBatch;
+          lanes_min_gap(&p.x[ka], &p.y[ka], &p.z[ka], &p.x[kb], &p.y[kb], &p.z[kb], m.radius[sa] + m.radius[sb], clear);
+        }
+    for (int k = 0; k < kBatch; ++k) slack[k] = clearance_slack(p.lx[lb + k], p.ly[lb + k], p.lz[lb + k], m.bound_radius[b]);
+    const double inverse = 1 / v;
+    for (int i = 0; i < count; ++i) {
+      double certified = std::max(static_cast<double>(clear[i] - slack[i]), 0.0) * inverse;
+      if (certified < tau[i] && table >= 0)
+        certified = std::max(certified, table_reach(m.tables()[table], p, i, slowness, tau[i]));
+      tau[i] = std::min(tau[i], certified);
+    }
+  }
 }
 
 }  // namespace simpnet::detail::spheres

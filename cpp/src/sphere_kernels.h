@@ -4,6 +4,7 @@
 // arrays only, no Eigen: sphere_kernels.cpp alone may be built with -march=native
 // (SIMPNET_NATIVE_ARCH), and Eigen's alignment must agree across the library's other files.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace simpnet::detail::spheres {
@@ -38,8 +39,17 @@ struct FreeTable {
   int joint[2] = {-1, -1};  ///< state columns of the grid's axes
   int cells[2] = {1, 1};
   std::vector<std::uint64_t> bits;  ///< cell (i, j) at bit i + cells[0] * j
+  /// One-joint tables: per cell, how many cells after it (ahead) and before it (behind), turning
+  /// round the grid, are certified too without a gap (cells - 1 when all are). Two-joint tables:
+  /// per cell, the largest r (at most 255) for which the block of (2 r + 1)^2 cells centred on it,
+  /// turning round both axes, is certified (0 for a cell that is not). index_runs() fills them
+  /// (free_tables() does, once per robot): certify() reads a whole arc or block from one lookup.
+  std::vector<std::uint16_t> ahead, behind;
+  std::vector<std::uint8_t> margin;
   /// Whether the pair is certified apart in `state` (dof values).
   bool free_at(const double* state) const;
+  bool bit(int cell) const { return bits[static_cast<unsigned>(cell) >> 6] >> (cell & 63) & 1u; }
+  void index_runs();
 };
 
 /// The robot: kinematics, spheres grouped by link (link l owns [first[l], first[l + 1])), radii
@@ -54,7 +64,9 @@ struct Model {
   std::vector<double> bound_local;  ///< 3 per link
   std::vector<float> bound_radius;  ///< per link; < 0: the link has no spheres
   std::vector<int> pair_a, pair_b;  ///< link pairs tested for self-collision
-  std::vector<FreeTable> free_tables;  ///< for some of those pairs
+  /// For some of those pairs; one copy per robot, shared (pair_tables.h's cache).
+  std::shared_ptr<const std::vector<FreeTable>> free_tables = std::make_shared<const std::vector<FreeTable>>();
+  const std::vector<FreeTable>& tables() const { return *free_tables; }
   /// Inner spheres, grouped by link as the cover (inner_first): contained in the link's
   /// primitives, radii shrunk by the rounding margin, so a contact of one of them is certain
   /// and needs no exact confirmation.
@@ -66,6 +78,13 @@ struct Model {
   /// (static_scene_hit): their cover is not tested against obstacles, only for self-collision.
   std::vector<char> moves;
   bool static_scene_hit = false;
+  /// Motion bounds for certify(): speed[l * dof + j] bounds how fast (m/rad, m/m for a prismatic
+  /// joint) joint j can move any sphere centre of link l, in every state: the chain's lengths from
+  /// the joint's axis to the farthest centre. pair_speed[p * dof + j]: the same for link pair p's
+  /// second link relative to its first (only the joints between them).
+  std::vector<double> speed, pair_speed;
+  /// Per checked link pair: its index in tables(), or -1.
+  std::vector<int> pair_table;
   int spheres() const { return first.empty() ? 0 : first.back(); }
 };
 
@@ -137,5 +156,17 @@ bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm);
 /// needs no more tests.
 unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const Confirm& confirm,
                   unsigned* invalid);
+
+/// Clearance certificates for a motion q(t) = a + t * delta whose posed batch (`count` states,
+/// each valid) lies on it: on entry tau[i] is the radius in t wanted around state i, on return
+/// one (no larger) such that every state of the motion with |t - t_i| <= tau[i] is valid too.
+/// Each link's clearance from the obstacles and each checked pair's from each other, over the
+/// speed bounds (Model::speed: no sphere centre moves farther than tau * sum_j speed_j |delta_j|);
+/// a pair a free table certifies gets the arc or block of cells the table certifies around the
+/// state, where that reaches farther. The cover is conservative and a certified state lies within
+/// the clearance of a tested one, so it is as valid as a tested one. Vectorised over the batch;
+/// allocation-free.
+void certify(const Model& m, const Obstacles& o, const Posed& p, int count, const double* delta,
+             double* tau);
 
 }  // namespace simpnet::detail::spheres

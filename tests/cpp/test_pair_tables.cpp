@@ -175,5 +175,52 @@ TEST(FreeTables, DiskCacheRoundTripsAndABadFileIsRebuilt) {
   std::filesystem::remove_all(dir);
 }
 
+
+TEST(FreeTables, RunsAndMarginsMatchTheirCells) {
+  // index_runs (free_tables() applies it): a one-joint table's runs are the certified cells on
+  // either side without a gap; a two-joint table's margin r is the largest block of (2r+1)^2
+  // certified cells around a cell, turning round both axes. Brute force over every cell.
+  const Robot robot = Robot::ur5e();
+  const Pairs p = checked_pairs(robot);
+  const auto tables = detail::free_tables(robot, p.a, p.b);
+  int checked1 = 0, checked2 = 0;
+  for (const spheres_table& t : *tables) {
+    if (t.dims == 1) {
+      const int n = t.cells[0];
+      ASSERT_EQ(static_cast<int>(t.ahead.size()), n);
+      for (int c = 0; c < n; c += 7) {
+        if (!t.bit(c)) continue;
+        int up = 0, down = 0;
+        while (up < n - 1 && t.bit((c + up + 1) % n)) ++up;
+        while (down < n - 1 && t.bit(((c - down - 1) % n + n) % n)) ++down;
+        EXPECT_EQ(t.ahead[c], up) << c;
+        EXPECT_EQ(t.behind[c], down) << c;
+        ++checked1;
+      }
+    } else if (t.dims == 2) {
+      const int n0 = t.cells[0], n1 = t.cells[1];
+      ASSERT_EQ(static_cast<int>(t.margin.size()), n0 * n1);
+      const auto block_free = [&](int i, int j, int r) {
+        for (int dj = -r; dj <= r; ++dj)
+          for (int di = -r; di <= r; ++di)
+            if (!t.bit(((i + di) % n0 + n0) % n0 + n0 * (((j + dj) % n1 + n1) % n1))) return false;
+        return true;
+      };
+      for (int c = 0; c < n0 * n1; c += 97) {
+        const int i = c % n0, j = c / n0, r = t.margin[c];
+        if (!t.bit(c)) {
+          EXPECT_EQ(r, 0);
+          continue;
+        }
+        EXPECT_TRUE(block_free(i, j, r)) << c;
+        if (r < 255) EXPECT_FALSE(block_free(i, j, r + 1)) << c;
+        ++checked2;
+      }
+    }
+  }
+  EXPECT_GT(checked1, 100);
+  EXPECT_GT(checked2, 100);
+}
+
 }  // namespace
 }  // namespace simpnet

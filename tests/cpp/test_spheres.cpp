@@ -149,23 +149,6 @@ TEST(SphereCover, TheRobotsSpheresAreCachedAndBoundEachLink) {
   }
 }
 
-/// Random scenes of oriented boxes, cylinders and spheres around the arm.
-Scene random_scene(std::mt19937& rng, int obstacles) {
-  std::uniform_real_distribution<double> pos(-0.9, 0.9), height(-0.2, 1.0), size(0.03, 0.4),
-      angle(-3.2, 3.2);
-  Scene scene;
-  for (int i = 0; i < obstacles; ++i) {
-    const Eigen::Vector3d c(pos(rng), pos(rng), height(rng));
-    const Eigen::Quaterniond o(Eigen::AngleAxisd(angle(rng), Eigen::Vector3d(pos(rng), pos(rng), 1).normalized()));
-    switch (i % 3) {
-      case 0: scene.add_box(c, {size(rng), size(rng), size(rng)}, o); break;
-      case 1: scene.add_cylinder(c, size(rng) / 3, size(rng), o); break;
-      default: scene.add_sphere(c, size(rng) / 3); break;
-    }
-  }
-  return scene;
-}
-
 /// No state the spheres call valid collides under FCL; returns the share of FCL-valid states
 /// the spheres reject.
 double expect_no_false_valid(const Scene& scene, int states, unsigned seed) {

@@ -1,6 +1,7 @@
 #pragma once
-// Helpers the C++ tests share (kPi comes from simpnet/types.h): the UR5e loaded once, configurations from values, the folded arm.
+// Helpers the C++ tests share (kPi comes from simpnet/types.h): the UR5e loaded once, configurations from values, the folded arm, random scenes.
 #include <simpnet/robot.h>
+#include <simpnet/scene.h>
 #include <simpnet/types.h>
 
 #include <fstream>
@@ -70,5 +71,22 @@ inline Config random_config(std::mt19937& rng, const Robot& robot) {
 
 /// The UR5e folded above the table, panned to `pan` (shoulder lift `lift`).
 inline Config arm(double pan, double lift = -1.2) { return config({pan, lift, 1.2, -1.57, -1.57, 0.0}); }
+
+/// Random scenes of oriented boxes, cylinders and spheres around the arm.
+inline Scene random_scene(std::mt19937& rng, int obstacles) {
+  std::uniform_real_distribution<double> pos(-0.9, 0.9), height(-0.2, 1.0), size(0.03, 0.4),
+      angle(-3.2, 3.2);
+  Scene scene;
+  for (int i = 0; i < obstacles; ++i) {
+    const Eigen::Vector3d c(pos(rng), pos(rng), height(rng));
+    const Eigen::Quaterniond o(Eigen::AngleAxisd(angle(rng), Eigen::Vector3d(pos(rng), pos(rng), 1).normalized()));
+    switch (i % 3) {
+      case 0: scene.add_box(c, {size(rng), size(rng), size(rng)}, o); break;
+      case 1: scene.add_cylinder(c, size(rng) / 3, size(rng), o); break;
+      default: scene.add_sphere(c, size(rng) / 3); break;
+    }
+  }
+  return scene;
+}
 
 }  // namespace simpnet::test

@@ -100,7 +100,7 @@ def test_counters(checker_free):
     assert c["motion_checks"] == 1
     assert c["state_checks"] == 21  # ceil(1 / 0.05) = 20 steps, 21 states
     checker_free.reset_counters()
-    assert checker_free.counters == {"state_checks": 0, "motion_checks": 0}
+    assert checker_free.counters == {"state_checks": 0, "motion_checks": 0, "certified_states": 0}
 
 
 def test_checker_copies_the_scene(robot):

@@ -188,7 +188,9 @@ _LONG_CALLS = {
     "rrt-star": "simpnet.plan(Q0, Q1, checker, 'rrt-star', time_limit=30)",
     "neural": "_core.plan_neural(checker, Q0, Q1, lambda f, q, t, *a: q, feature_kind='none', "
               "try_direct=False, max_steps=10**9, time_limit=30, resolution=1e-4)",
-    "check-motion": "checker.check_motion(Q0, Q1, 1e-4)",
+    # FCL: the spheres backend's clearance certificates decide this free pan in milliseconds
+    # (its stop polling is tested in C++, tests/cpp/test_certify.cpp).
+    "check-motion": "simpnet.CollisionChecker(robot, simpnet.Scene(), backend='fcl').check_motion(Q0, Q1, 1e-4)",
 }
 
 

@@ -62,9 +62,12 @@ def test_counters_and_motion_on_spheres(robot):
     a = np.array([0.0, -1.2, 1.2, -1.57, -1.57, 0.0])
     b = a + np.array([1.0, 0, 0, 0, 0, 0])
     assert checker.check_motion(a, b, 0.01)
-    assert checker.counters == {"state_checks": 101, "motion_checks": 1}
+    counters = checker.counters
+    assert counters["state_checks"] == 101 and counters["motion_checks"] == 1  # every state once
+    # Nothing near a folded arm panning: clearance certificates decide most of its states.
+    assert 50 < counters["certified_states"] < 101
     checker.reset_counters()
-    assert checker.counters["state_checks"] == 0
+    assert checker.counters == {"state_checks": 0, "motion_checks": 0, "certified_states": 0}
     assert checker.backend == "spheres"
     assert simpnet.CollisionChecker(robot, simpnet.Scene()).backend == "spheres"  # the default
 

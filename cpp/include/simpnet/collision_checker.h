@@ -13,6 +13,9 @@ namespace simpnet {
 struct CheckCounters {
   std::uint64_t state_checks = 0;   ///< configurations tested (including those inside motions)
   std::uint64_t motion_checks = 0;  ///< check_motion calls
+  /// Of state_checks, the motion states decided valid by a clearance certificate of a state
+  /// near them ("spheres" backend) rather than by a test of their own.
+  std::uint64_t certified_states = 0;
 };
 
 /// A state is valid when it is inside the robot's planning bounds, no link primitive touches
@@ -30,9 +33,15 @@ struct CheckCounters {
 /// a per-thread scratch context from a pool, so after warm-up a state check allocates nothing.
 /// Motions are checked by discrete joint-space interpolation: a segment a -> b is split into
 /// segment_steps(|b - a|, resolution) equal steps and every state, both ends included, is
-/// tested, coarse-to-fine so collisions are usually found early: bisection order one state at a
-/// time (fcl), or rake order in batches (spheres: batch k tests the k-th state of each of the
-/// batch-width equal parts of the segment).
+/// decided, ends first and then coarse-to-fine so collisions are usually found early: bisection
+/// order one state at a time (fcl); in batches of 8 (spheres), the first taking the ends and the
+/// states that split the segment into equal parts, each later one the middles of the largest
+/// runs of states not yet decided. The spheres backend also certifies: a state tested valid
+/// whose spheres keep a clearance c from the obstacles (and each checked link pair from each
+/// other, or a free table's cells around it) decides the states of the motion within c of it,
+/// by a bound on how fast the motion moves any sphere, without a test of their own
+/// (counters().certified_states); they are as valid as tested ones, since the cover is
+/// conservative.
 class CollisionChecker {
  public:
   /// `backend` is "spheres" or "fcl"; anything else throws std::invalid_argument naming it.

@@ -1,0 +1,110 @@
+// Fixed motion-check workloads on the spheres backend (SPEC complex workspace, UR5e): free 1 rad
+// motions, short 0.3 rad motions, long random motions (mostly colliding), at 0.01 rad. Prints
+// JSON (per workload: motions, valid, states decided, states certified, wall time per motion)
+// and writes it to --out. Built for instruction counts, which this box's CPU steal does not
+// blur: each workload runs in a function of its own, so
+//   valgrind --tool=callgrind --toggle-collect='*run_workload*' build/bench/bench_motion_workloads
+// counts the motion checks alone (a build without -march=native: valgrind has no AVX-512;
+// cmake -DSIMPNET_NATIVE_ARCH=OFF).
+#include <simpnet/simpnet.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "complex_workspace.h"
+
+namespace {
+
+using simpnet::Config;
+using Motions = std::vector<std::pair<Config, Config>>;
+
+const simpnet::Robot& robot() {
+  static const simpnet::Robot r = simpnet::Robot::ur5e();
+  return r;
+}
+
+Config random_config(std::mt19937& rng) {
+  Config q(robot().dof());
+  for (int j = 0; j < robot().dof(); ++j)
+    q[j] = std::uniform_real_distribution<double>(robot().lower()[j], robot().upper()[j])(rng);
+  return q;
+}
+
+Config random_direction(std::mt19937& rng) {
+  std::normal_distribution<double> normal;
+  Config d(robot().dof());
+  for (int j = 0; j < robot().dof(); ++j) d[j] = normal(rng);
+  return d.normalized();
+}
+
+/// Checks every motion `repeats` times; returns how many were valid.
+__attribute__((noinline)) int run_workload(const simpnet::CollisionChecker& c, const Motions& motions, int repeats) {
+  int valid = 0;
+  for (int r = 0; r < repeats; ++r)
+    for (const auto& [a, b] : motions) valid += c.check_motion(a, b, 0.01);
+  return valid;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int count = 64, repeats = 5;
+  std::string out_path;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string key = argv[i];
+    if (key == "--motions") count = std::stoi(argv[i + 1]);
+    else if (key == "--repeats") repeats = std::stoi(argv[i + 1]);
+    else if (key == "--out") out_path = argv[i + 1];
+    else {
+      std::fprintf(stderr, "unknown option %s (expected --motions N, --repeats N, --out FILE)\n", argv[i]);
+      return 2;
+    }
+  }
+  if (count < 1 || repeats < 1) {
+    std::fprintf(stderr, "--motions and --repeats: expected >= 1\n");
+    return 2;
+  }
+  const simpnet::CollisionChecker c(robot(), simpnet::bench::complex_workspace(), "spheres");
+  std::mt19937 rng(7);
+  Motions free_motions, short_motions, long_motions;
+  while (static_cast<int>(free_motions.size()) < count) {
+    const Config a = random_config(rng);
+    if (!c.is_valid(a)) continue;
+    const Config b = a + random_direction(rng);
+    if (c.check_motion(a, b, 0.01)) free_motions.emplace_back(a, b);
+  }
+  while (static_cast<int>(short_motions.size()) < count) {
+    const Config a = random_config(rng);
+    if (c.is_valid(a)) short_motions.emplace_back(a, a + 0.3 * random_direction(rng));
+  }
+  while (static_cast<int>(long_motions.size()) < count) {
+    const Config a = random_config(rng);
+    if (c.is_valid(a)) long_motions.emplace_back(a, random_config(rng));
+  }
+  std::string json = "{\"commit\": \"" SIMPNET_GIT_COMMIT "\", \"workloads\": [";
+  const std::pair<const char*, const Motions*> workloads[] = {
+      {"free_1rad", &free_motions}, {"short_0.3rad", &short_motions}, {"long_random", &long_motions}};
+  for (const auto& [name, motions] : workloads) {
+    const_cast<simpnet::CollisionChecker&>(c).reset_counters();
+    const auto t0 = std::chrono::steady_clock::now();
+    const int valid = run_workload(c, *motions, repeats);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto k = c.counters();
+    const double calls = static_cast<double>(motions->size()) * repeats;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "%s\n  {\"workload\": \"%s\", \"motions\": %zu, \"repeats\": %d, \"valid_fraction\": %.4f, "
+                  "\"states_per_motion\": %.1f, \"certified_per_motion\": %.1f, \"us_per_motion\": %.2f}",
+                  name == workloads[0].first ? "" : ",", name, motions->size(), repeats, valid / calls,
+                  k.state_checks / calls, k.certified_states / calls, 1e6 * seconds / calls);
+    json += line;
+  }
+  json += "\n]}\n";
+  std::fputs(json.c_str(), stdout);
+  if (!out_path.empty()) std::ofstream(out_path) << json;
+  return 0;
+}
