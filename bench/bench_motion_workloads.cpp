@@ -1,7 +1,7 @@
 // Fixed motion-check workloads on the spheres backend (SPEC complex workspace, UR5e): free 1 rad
 // motions, short 0.3 rad motions, long random motions (mostly colliding), at 0.01 rad. Prints
 // JSON (per workload: motions, valid, states decided, states certified, wall time per motion)
-// and writes it to --out. Built for instruction counts, which this box's CPU steal does not
+// and writes it to --out; --only NAME runs one workload. Built for instruction counts, which this box's CPU steal does not
 // blur: each workload runs in a function of its own, so
 //   valgrind --tool=callgrind --toggle-collect='*run_workload*' build/bench/bench_motion_workloads
 // counts the motion checks alone (a build without -march=native: valgrind has no AVX-512;
@@ -53,14 +53,15 @@ __attribute__((noinline)) int run_workload(const simpnet::CollisionChecker& c, c
 
 int main(int argc, char** argv) {
   int count = 64, repeats = 5;
-  std::string out_path;
+  std::string out_path, only;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--motions") count = std::stoi(argv[i + 1]);
     else if (key == "--repeats") repeats = std::stoi(argv[i + 1]);
     else if (key == "--out") out_path = argv[i + 1];
+    else if (key == "--only") only = argv[i + 1];
     else {
-      std::fprintf(stderr, "unknown option %s (expected --motions N, --repeats N, --out FILE)\n", argv[i]);
+      std::fprintf(stderr, "unknown option %s (expected --motions N, --repeats N, --out FILE, --only WORKLOAD)\n", argv[i]);
       return 2;
     }
   }
@@ -88,7 +89,9 @@ int main(int argc, char** argv) {
   std::string json = "{\"commit\": \"" SIMPNET_GIT_COMMIT "\", \"workloads\": [";
   const std::pair<const char*, const Motions*> workloads[] = {
       {"free_1rad", &free_motions}, {"short_0.3rad", &short_motions}, {"long_random", &long_motions}};
+  bool first = true;
   for (const auto& [name, motions] : workloads) {
+    if (!only.empty() && only != name) continue;
     const_cast<simpnet::CollisionChecker&>(c).reset_counters();
     const auto t0 = std::chrono::steady_clock::now();
     const int valid = run_workload(c, *motions, repeats);
@@ -99,9 +102,10 @@ int main(int argc, char** argv) {
     std::snprintf(line, sizeof line,
                   "%s\n  {\"workload\": \"%s\", \"motions\": %zu, \"repeats\": %d, \"valid_fraction\": %.4f, "
                   "\"states_per_motion\": %.1f, \"certified_per_motion\": %.1f, \"us_per_motion\": %.2f}",
-                  name == workloads[0].first ? "" : ",", name, motions->size(), repeats, valid / calls,
+                  first ? "" : ",", name, motions->size(), repeats, valid / calls,
                   k.state_checks / calls, k.certified_states / calls, 1e6 * seconds / calls);
     json += line;
+    first = false;
   }
   json += "\n]}\n";
   std::fputs(json.c_str(), stdout);
