@@ -16,8 +16,8 @@ namespace {
 struct Context {
   std::unique_ptr<detail::BackendScratch> backend;
   std::vector<double> states;  ///< batch_width x dof, row-major
-  /// A motion's states already decided valid by a clearance certificate, one bit per state
-  /// (sized per motion; it only grows).
+  /// The states of the window range_valid is deciding that are decided valid already (tested,
+  /// or covered by a clearance certificate), one bit per state (sized per window; it only grows).
   std::vector<std::uint64_t> certified;
   std::vector<double> delta;  ///< the motion's b - a
 };

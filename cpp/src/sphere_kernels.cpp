@@ -607,7 +607,7 @@ void certify(const Model& m, const Obstacles& o, const Posed& p, int count, cons
   }
   const auto last = [count](int k) { return k < count ? k : count - 1; };  // lanes past count
   double slowness[64];  // table_reach's: t per fine cell of each joint
-  for (int j = 0; j < m.dof && j < 64; ++j)
+  for (int j = 0; j < m.dof; ++j)
     slowness[j] = 1 / (std::abs(delta[j]) * (kTurnCells / 6.28318530717958647692));
   alignas(32) float clear[kBatch], slack[kBatch];
   // Link vs scene: clearance over speed, the distal links first (the fastest: they lower tau
