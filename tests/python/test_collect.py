@@ -93,6 +93,37 @@ def test_interrupted_run_resumes_to_the_same_data(reference, tmp_path):
     assert not list(tmp_path.rglob("*.tmp"))
 
 
+def test_an_interrupt_just_after_a_shard_is_written_keeps_it_in_the_manifest(reference, tmp_path,
+                                                                           monkeypatch):
+    # The race CI hit once: a shard reached its file name as Ctrl-C came, before its entry was
+    # recorded. The manifest must list every finished shard on disk all the same.
+    import importlib
+
+    collect_module = importlib.import_module("simpnet.data.collect")
+
+    root, _ = reference
+    real = collect_module.shard_io.write_shard
+    calls = []
+
+    def write_then_interrupt(*args, **kwargs):
+        sha = real(*args, **kwargs)
+        calls.append(sha)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return sha
+
+    monkeypatch.setattr(collect_module.shard_io, "write_shard", write_then_interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        collect(SMALL, tmp_path, backend="serial", progress=False)
+    on_disk = sorted(p.name for p in (tmp_path / "shards").glob("*.npz"))
+    listed = load_manifest(tmp_path)
+    assert len(on_disk) == 2 and sorted(e["file"] for e in listed["shards"]) == on_disk
+    assert not listed["complete"] and listed["paths"] == 4
+    monkeypatch.setattr(collect_module.shard_io, "write_shard", real)
+    assert collect(SMALL, tmp_path, backend="serial", progress=False)["complete"]
+    assert shard_bytes(tmp_path) == shard_bytes(root)
+
+
 def test_corrupt_shard_is_collected_again(reference, tmp_path):
     root, _ = reference
     collect(SMALL, tmp_path, backend="serial", progress=False)

@@ -315,6 +315,7 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
                desc="collect", disable=not progress, smoothing=0.05)
     out.mkdir(parents=True, exist_ok=True)
     write_manifest(not todo, 0.0)
+    results = None
     try:
         if backend == "serial" or (backend == "process" and workers == 1):
             for spec in todo:
@@ -322,12 +323,21 @@ def collect(config: CollectConfig, out: str | Path, *, workers: int | None = Non
                 write_manifest(False, time.perf_counter() - start)
         else:
             jobs = [(config.to_dict(), spec, str(out)) for spec in todo]
-            for entry in _results(jobs, workers, backend):
+            results = _results(jobs, workers, backend)
+            for entry in results:
                 entries[entry["file"]] = entry
                 bar.update(entry["attempted"] if config.learner.model else entry["paths"])
                 write_manifest(False, time.perf_counter() - start)
     except BaseException:
+        if results is not None:
+            results.close()  # ends the pool: its workers are killed and joined
         _drop_temporary_files(out)  # the workers are gone: what they were writing is no data
+        # A shard can reach its file name after its result was last collected (a worker finishing
+        # as the interrupt came, or the serial loop cut off between the write and its entry):
+        # it is finished data, so the manifest lists it too.
+        for spec in todo:
+            if spec.file not in entries and (entry := _existing_entry(config, spec, out)) is not None:
+                entries[spec.file] = entry
         write_manifest(False, time.perf_counter() - start)  # every shard finished so far
         raise
     finally:
