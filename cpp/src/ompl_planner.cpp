@@ -66,7 +66,9 @@ constexpr std::uint64_t kSimplifierStream = (1u << 20) + 1;
 /// What the samplers of one call share: the seed, the next stream, the samples drawn.
 struct SamplerShared {
   std::optional<unsigned> seed;
-  std::atomic<std::uint64_t> next_stream{0};
+  /// Stream 0 went to the sampler of OMPL's default projection (JointSpace has none now); it
+  /// stays unused, so a seed gives the plans it gave before.
+  std::atomic<std::uint64_t> next_stream{1};
   std::atomic<std::uint64_t> samples{0};
 };
 
@@ -110,6 +112,12 @@ class JointSpace : public ob::RealVectorStateSpace {
   ob::StateSamplerPtr allocDefaultStateSampler() const override {
     return std::make_shared<SeededSampler>(this, shared_);
   }
+  /// No default projection: none of the registry's planners reads one (a planner that does,
+  /// such as KPIECE, fails its setup with OMPL's "no projection evaluator"). OMPL's default (a
+  /// random linear projection, its cell sizes inferred from 100 sampled states) was about 5 % of
+  /// an RRTConnect plan's time on the spheres backend, and its 100 samples counted as
+  /// RRTConnect iterations (stats, min_iterations, max_iterations).
+  void registerProjections() override {}
 
  private:
   std::shared_ptr<SamplerShared> shared_;

@@ -389,6 +389,10 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
   for (const FreeTable& t : m.tables()) {
     const int* c0 = cells + (t.dims > 0 ? t.joint[0] : m.dof) * kBatch;
     const int* c1 = cells + (t.dims > 1 ? t.joint[1] : m.dof) * kBatch;
+    if (count == 1) {  // one state (is_valid): no lanes to vectorise over
+      out.pair_free[t.pair] = table_bit(t, table_index(t, c0[0], c1[0]));
+      continue;
+    }
     int index[kBatch];
     for (int k = 0; k < kBatch; ++k) index[k] = table_index(t, c0[k], c1[k]);
     unsigned lanes = 0;

@@ -172,6 +172,28 @@ def test_iteration_limit_without_solution_fails(boxed_in):
     assert result.planning_time < 1.0
 
 
+def test_rrt_connect_iterations_count_its_own_loops():
+    # A free direct query takes RRTConnect one loop. OMPL's default projection once drew 100
+    # samples in every plan's setup, which counted as iterations: such a plan reported 101, and
+    # max_iterations below 100 failed before the first loop.
+    robot = simpnet.Robot.ur5e()
+    checker = simpnet.CollisionChecker(robot, simpnet.Scene())
+    start = np.array([-1.0, -1.2, 1.2, -1.57, -1.57, 0.0])
+    result = _core.plan_classical(checker, start, start + 0.3, time_limit=1.0, seed=1, max_iterations=5)
+    assert result.success
+    assert result.stats["iterations"] == result.stats["samples"] == 1
+
+
+def test_seeded_plans_keep_their_streams(checker):
+    # Dropping OMPL's default projection freed the sampler stream it took; a seed still gives the
+    # path it gave before (this query and seed: 8 waypoints, cost 19.92796585130538 at 2d3b375,
+    # where it reported 347 iterations, 100 of them the projection's samples).
+    result = _core.plan_classical(checker, START, GOAL, time_limit=5.0, seed=7, simplify=False)
+    assert result.success and len(result.path) == 8
+    assert result.cost == pytest.approx(19.92796585130538, abs=1e-9)
+    assert result.stats["iterations"] == 247
+
+
 def test_invalid_ends_are_statuses(checker):
     in_wall = np.zeros(6)  # stretched out along -x, into the wall behind the robot
     assert not checker.is_valid(in_wall)
