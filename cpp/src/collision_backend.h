@@ -29,6 +29,12 @@ class CollisionBackend {
   /// Whether posed state `i` touches no obstacle / no non-skipped link pair.
   virtual bool scene_free(BackendScratch& scratch, int i) const = 0;
   virtual bool self_free(BackendScratch& scratch, int i) const = 0;
+  /// pose() of the one state `q` (finite), then scene_free() of it; a backend may stop posing at
+  /// the first contact, so after false only another pose() makes the scratch usable.
+  virtual bool pose_scene_free(BackendScratch& scratch, const double* q) const {
+    pose(scratch, q, 1);
+    return scene_free(scratch, 0);
+  }
   /// A screen of the posed batch (bit i: state i of `count`): `invalid`, the states already
   /// proven in collision; `suspects`, those scene_free and self_free must decide; every other
   /// state is valid. A backend with a cheap conservative screen of the whole batch overrides

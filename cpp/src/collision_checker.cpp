@@ -96,8 +96,9 @@ struct CollisionChecker::Impl {
       state_checks.fetch_add(1, std::memory_order_relaxed);
       return false;
     }
-    backend->pose(*c.backend, q, 1);
-    return posed_valid(c, 0);
+    state_checks.fetch_add(1, std::memory_order_relaxed);
+    // What posed_valid(c, 0) decides after pose(q): the obstacle tests, then the self tests.
+    return backend->pose_scene_free(*c.backend, q) && backend->self_free(*c.backend, 0);
   }
 
   /// States k (of 0..n, t = k / n; k = n is b exactly) listed in `ks`: posed together, tested

@@ -337,6 +337,13 @@ class SphereBackend final : public CollisionBackend {
     return spheres::scene_free(model_, obstacles_, c.posed, i, query.confirm());
   }
 
+  bool pose_scene_free(BackendScratch& scratch, const double* q) const override {
+    auto& c = static_cast<SphereScratch&>(scratch);
+    c.frames_of = -1;
+    Query query{this, &c};
+    return spheres::pose_scene_free(model_, obstacles_, q, c.posed, query.confirm());
+  }
+
   Screen screen(BackendScratch& scratch, int count) const override {
     auto& c = static_cast<SphereScratch&>(scratch);
     if (count == 1) return {1u, 0u};  // one state: the per-state tests are as cheap as the screen

@@ -104,13 +104,16 @@ inline Point inner_centre(const Model& m, const Posed& p, int i, int l, int t) {
 }
 
 /// Forward kinematics of `count` states in W lanes; each link's frame, spheres and bound go to
-/// `out`.
-template <int W>
-void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
+/// `out`, in chain order. After each link is placed, `stop(link)`: true ends the pass there
+/// (false returned; the later links keep what they held), so a test of each link as it is
+/// placed can end the kinematics at the first contact.
+template <int W, typename Stop>
+bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Stop stop) {
   Frames<W> F;
   for (int e = 0; e < 12; ++e)
     for (int k = 0; k < W; ++k) F.f[e][k] = (e == 0 || e == 4 || e == 8) ? 1.0 : 0.0;
   emit(m, 0, F, out);
+  if (stop(0)) return false;
   double q[W] = {}, s[W] = {}, c[W] = {};
   double M[12][W];
   for (std::size_t seg_index = 0; seg_index < m.segments.size(); ++seg_index) {
@@ -150,8 +153,12 @@ void pose_lanes(const Model& m, const double* states, int count, Posed& out) {
     }
     F = G;
     emit(m, static_cast<int>(seg_index) + 1, F, out);
+    if (stop(static_cast<int>(seg_index) + 1)) return false;
   }
+  return true;
 }
+
+constexpr auto kNoStop = [](int) { return false; };
 
 inline float clamp0(float v) { return v > 0.f ? v : 0.f; }
 
@@ -375,11 +382,9 @@ bool FreeTable::free_at(const double* state) const {
   return table_bit(*this, table_index(*this, c0, c1));
 }
 
-void pose(const Model& m, const double* states, int count, Posed& out) {
-  if (count == 1)
-    pose_lanes<1>(m, states, 1, out);
-  else
-    pose_lanes<kBatch>(m, states, count, out);
+namespace {
+/// Each free table's lanes of the posed batch (Posed::pair_free), from its states' joint cells.
+void table_lanes(const Model& m, const double* states, int count, Posed& out) {
   if (m.tables().empty()) return;
   // Joint j of state k in a grid of kTurnCells per turn at cells[j * kBatch + k] (-1: not
   // placeable); row dof is all 0, the second axis of a one-joint table.
@@ -401,20 +406,41 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
   }
 }
 
+/// Whether a sphere of link l of posed state i touches a scene obstacle (confirmed).
+bool link_in_contact(const Model& m, const Obstacles& o, Posed& p, int i, int l, const Confirm& confirm) {
+  if (m.bound_radius[l] < 0 || !m.moves[l]) return false;
+  const float rb = m.bound_radius[l];
+  const auto touches = [&](int n, const std::vector<int>& index, const char* solid, auto touch, auto) {
+    return link_touches(m, p, i, l, n, p.hits, rb, index, solid, confirm, touch);
+  };
+  return any_type(o, touches);
+}
+}  // namespace
+
+void pose(const Model& m, const double* states, int count, Posed& out) {
+  if (count == 1)
+    pose_lanes<1>(m, states, 1, out, kNoStop);
+  else
+    pose_lanes<kBatch>(m, states, count, out, kNoStop);
+  table_lanes(m, states, count, out);
+}
+
+bool pose_scene_free(const Model& m, const Obstacles& o, const double* state, Posed& out, const Confirm& confirm) {
+  if (m.static_scene_hit) return false;
+  const auto contact = [&](int l) { return link_in_contact(m, o, out, 0, l, confirm); };
+  if (!pose_lanes<1>(m, state, 1, out, contact)) return false;
+  table_lanes(m, state, 1, out);
+  return true;
+}
+
 void link_frame(const Posed& p, int i, int l, double* frame) {
   for (int e = 0; e < 12; ++e) frame[e] = p.frames[(12 * l + e) * kBatch + i];
 }
 
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm) {
   if (m.static_scene_hit) return false;
-  for (int l = 0; l < m.links; ++l) {
-    if (m.bound_radius[l] < 0 || !m.moves[l]) continue;
-    const float rb = m.bound_radius[l];
-    const auto touches = [&](int n, const std::vector<int>& index, const char* solid, auto touch, auto) {
-      return link_touches(m, p, i, l, n, p.hits, rb, index, solid, confirm, touch);
-    };
-    if (any_type(o, touches)) return false;
-  }
+  for (int l = 0; l < m.links; ++l)
+    if (link_in_contact(m, o, p, i, l, confirm)) return false;
   return true;
 }
 

@@ -142,6 +142,11 @@ void pose(const Model& m, const double* states, int count, Posed& out);
 void link_frame(const Posed& p, int i, int l, double* frame);
 /// Whether posed state i touches no obstacle: each link's bound first, then its spheres.
 bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confirm& confirm);
+/// pose() of one state and scene_free() of it, each link tested as soon as it is placed: a
+/// contact ends the kinematics there (`out` then holds that state up to that link only; pose
+/// again before any other test reads it). The same verdict, and the same confirmations in the
+/// same order, as pose() then scene_free().
+bool pose_scene_free(const Model& m, const Obstacles& o, const double* state, Posed& out, const Confirm& confirm);
 /// Whether posed state i has no touching sphere pair on the checked link pairs.
 bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm);
 /// The states of the posed batch (bit i: state i of `count`) in which some sphere touches an

@@ -213,7 +213,9 @@ TEST(FreeTables, RunsAndMarginsMatchTheirCells) {
           continue;
         }
         EXPECT_TRUE(block_free(i, j, r)) << c;
-        if (r < 255) EXPECT_FALSE(block_free(i, j, r + 1)) << c;
+        if (r < 255) {
+          EXPECT_FALSE(block_free(i, j, r + 1)) << c;
+        }
         ++checked2;
       }
     }

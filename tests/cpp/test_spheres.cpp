@@ -274,6 +274,32 @@ TEST(SphereBackend, BatchAgreesWithSingleStates) {
   for (int i = 0; i < qs.rows(); ++i) EXPECT_EQ(batch[i], c.is_valid(Config(qs.row(i).transpose()))) << i;
 }
 
+TEST(SphereBackend, SingleStatesStopAtTheirFirstContactAndLeaveTheScratchSound) {
+  // is_valid poses one state link by link and stops at the first link in contact; the scene and
+  // self tests (which pose every link) must give the same verdict, on the same checker, with
+  // the calls interleaved so that each starts from what a stopped or finished one left.
+  std::mt19937 rng(43);
+  std::vector<Scene> scenes = {bench::complex_workspace(), random_scene(rng, 15), Scene()};
+  for (const Scene& scene : scenes) {
+    const CollisionChecker c(ur5e(), scene, "spheres"), fcl(ur5e(), scene, "fcl");
+    int stopped = 0, valid = 0;
+    for (int i = 0; i < 1500; ++i) {
+      const Config q = random_config(rng, ur5e());
+      const bool fast = c.is_valid(q);
+      const bool scene_free = c.is_collision_free_with_scene(q), self_free = c.is_self_collision_free(q);
+      ASSERT_EQ(fast, scene_free && self_free) << q.transpose();
+      EXPECT_EQ(fast, c.is_valid(q));
+      EXPECT_FALSE(fast && !fcl.is_valid(q)) << q.transpose();
+      stopped += !scene_free;
+      valid += fast;
+    }
+    if (!scene.empty()) {
+      EXPECT_GT(stopped, 100);
+    }
+    EXPECT_GT(valid, 50);
+  }
+}
+
 TEST(SphereBackend, ConcurrentChecksAgreeWithOneThread) {
   std::mt19937 rng(41);
   const CollisionChecker c(ur5e(), bench::complex_workspace(), "spheres");

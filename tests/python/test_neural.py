@@ -563,6 +563,8 @@ def test_python_backend_reproduces_the_libtorch_fixture():
         sampler = neural.TorchSampler(root / "small_sampler.pt", dropout=bool(int(dropout)))
         out = sampler(arrays[0].reshape(b, dof, f), arrays[1].reshape(b, dof), arrays[2].reshape(b, dof),
                       arrays[3].reshape(b, n, 6), arrays[4].reshape(b, n).astype(bool), int(seed))
-        np.testing.assert_allclose(out, arrays[5].reshape(b, dof), atol=1e-6)
+        # The libtorch test's tolerance: float32 kernels differ by CPU (1.5e-6 on an AVX2 AMD EPYC
+        # against the fixture written on an AVX-512 Xeon).
+        np.testing.assert_allclose(out, arrays[5].reshape(b, dof), atol=1e-5)
         cases += 1
     assert cases == 4
