@@ -26,8 +26,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "simpnet/interrupt.h"
@@ -233,17 +235,76 @@ class JointPathLength : public ob::PathLengthOptimizationObjective {
   std::shared_ptr<SamplerShared> shared_;
 };
 
-/// CollisionChecker::is_valid as OMPL's validity checker (thread-safe, as the checker is).
+/// Recent verdicts by the exact bytes of the states asked about: one state, or a motion's two
+/// ends. OMPL's PathSimplifier asks the same questions again: the path's two ends once per
+/// vertex-reduction pass, and in the path check after each B-spline pass every state and every
+/// segment the smoothing has just accepted. A direct-mapped table, allocated once; a verdict it
+/// returns is the one the checker gave for the same states (the checker is deterministic).
+class VerdictCache {
+ public:
+  VerdictCache(int dof, int ends) : dof_(dof), ends_(ends), keys_(kSlots * ends * dof), verdicts_(kSlots, kEmpty) {}
+
+  /// 1 valid, 0 not, -1 not known; `b` is read only for a motion (ends 2).
+  int find(const double* a, const double* b) const {
+    const std::size_t slot = slot_of(a, b);
+    if (verdicts_[slot] == kEmpty || !same(slot, a, b)) return -1;
+    return verdicts_[slot];
+  }
+  void store(const double* a, const double* b, bool verdict) {
+    const std::size_t slot = slot_of(a, b);
+    double* key = &keys_[slot * ends_ * dof_];
+    std::copy(a, a + dof_, key);
+    if (ends_ == 2) std::copy(b, b + dof_, key + dof_);
+    verdicts_[slot] = verdict ? 1 : 0;
+  }
+
+ private:
+  static constexpr std::size_t kSlots = 512;  // a power of two
+  static constexpr signed char kEmpty = -1;
+  std::size_t slot_of(const double* a, const double* b) const {
+    std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a over the doubles' bits
+    for (int e = 0; e < ends_; ++e)
+      for (int j = 0; j < dof_; ++j) {
+        std::uint64_t bits;
+        std::memcpy(&bits, (e == 0 ? a : b) + j, sizeof bits);
+        h = (h ^ bits) * 0x100000001b3ULL;
+      }
+    return static_cast<std::size_t>(h ^ (h >> 32)) & (kSlots - 1);
+  }
+  bool same(std::size_t slot, const double* a, const double* b) const {
+    const double* key = &keys_[slot * ends_ * dof_];
+    return std::memcmp(key, a, sizeof(double) * dof_) == 0 &&
+           (ends_ == 1 || std::memcmp(key + dof_, b, sizeof(double) * dof_) == 0);
+  }
+  int dof_, ends_;
+  std::vector<double> keys_;
+  std::vector<signed char> verdicts_;
+};
+
+/// CollisionChecker::is_valid as OMPL's validity checker (thread-safe, as the checker is, unless
+/// remembering verdicts: then one thread at a time, as the simplifier runs).
 class CheckerValidity : public ob::StateValidityChecker {
  public:
   CheckerValidity(ob::SpaceInformation* si, const CollisionChecker& checker)
       : ob::StateValidityChecker(si), checker_(checker) {}
   bool isValid(const ob::State* state) const override {
-    return checker_.is_valid(state->as<RealState>()->values);
+    const double* q = state->as<RealState>()->values;
+    if (!cache_) return checker_.is_valid(q);
+    const int known = cache_->find(q, q);
+    if (known >= 0) return known == 1;
+    const bool ok = checker_.is_valid(q);
+    cache_->store(q, q, ok);
+    return ok;
+  }
+  /// Remember verdicts (a fresh cache) or stop remembering.
+  void remember(bool on) {
+    if (on) cache_.emplace(checker_.robot().dof(), 1);
+    else cache_.reset();
   }
 
  private:
   const CollisionChecker& checker_;
+  mutable std::optional<VerdictCache> cache_;
 };
 
 /// CollisionChecker::check_motion as OMPL's local planner: the same joint-space L2 step rule
@@ -254,9 +315,18 @@ class CheckerMotion : public ob::MotionValidator {
       : ob::MotionValidator(si), checker_(checker), resolution_(resolution), dof_(checker.robot().dof()) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = checker_.check_motion(to_config(s1), to_config(s2), resolution_);
+    const double* a = s1->as<RealState>()->values;
+    const double* b = s2->as<RealState>()->values;
+    const int known = cache_ ? cache_->find(a, b) : -1;
+    const bool ok = known >= 0 ? known == 1 : checker_.check_motion(to_config(s1), to_config(s2), resolution_);
+    if (cache_ && known < 0) cache_->store(a, b, ok);
     ok ? ++valid_ : ++invalid_;
     return ok;
+  }
+  /// Remember verdicts (a fresh cache) or stop remembering; one thread at a time while on.
+  void remember(bool on) {
+    if (on) cache_.emplace(dof_, 2);
+    else cache_.reset();
   }
 
   /// States of s1 -> s2 in order from s1 (s1 assumed valid, as OMPL's contract says), the same
@@ -293,6 +363,7 @@ class CheckerMotion : public ob::MotionValidator {
   const CollisionChecker& checker_;
   double resolution_;
   int dof_;
+  mutable std::optional<VerdictCache> cache_;
 };
 
 /// OMPL planners whose own generator (rng_, protected) we seed per call.
@@ -534,8 +605,16 @@ void simplify(const CollisionChecker& checker, const Problem& problem, const Cla
   if (options.seed) simplifier.seed(stream_seed(*options.seed, kSimplifierStream));
   // OMPL's own routine (shortcuts, B-spline smoothing, vertex reduction, repeated while it
   // helps) in the time left; at least one pass even when the budget is spent.
+  // The simplifier asks some questions again (VerdictCache): the validators remember verdicts
+  // while it runs, which keeps its answers, so its path, and saves the checks.
+  auto* validity = dynamic_cast<CheckerValidity*>(problem.si->getStateValidityChecker().get());
+  auto* motion = dynamic_cast<CheckerMotion*>(problem.si->getMotionValidator().get());
+  if (validity) validity->remember(true);
+  if (motion) motion->remember(true);
   simplifier.simplify(geometric, ob::timedPlannerTerminationCondition(std::max(0.0, seconds)),
                       /*atLeastOnce=*/true);
+  if (validity) validity->remember(false);
+  if (motion) motion->remember(false);
   (*stats)["simplify_time"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - simplify_start).count();
   // Every edit was accepted by CheckerMotion; the full check is the contract's last word.

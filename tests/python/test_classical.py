@@ -194,6 +194,18 @@ def test_seeded_plans_keep_their_streams(checker):
     assert result.stats["iterations"] == 247
 
 
+@pytest.mark.parametrize("seed, waypoints, cost, checks_before", [(3, 10, 19.723156257029903, 5873),
+                                                                  (11, 7, 10.585175780214911, 2766)])
+def test_the_simplifier_reuses_verdicts_and_keeps_its_path(checker, seed, waypoints, cost, checks_before):
+    # While OMPL's simplifier runs, the validators remember verdicts (it asks some questions
+    # again): the same simplified path as at 2d3b375, which asked the checker each time, with
+    # fewer checks than it made then.
+    result = _core.plan_classical(checker, START, GOAL, time_limit=5.0, seed=seed, simplify=True)
+    assert result.success and result.stats["simplified"] == 1
+    assert len(result.path) == waypoints and result.cost == pytest.approx(cost, abs=1e-9)
+    assert result.stats["collision_checks"] < 0.95 * checks_before
+
+
 def test_invalid_ends_are_statuses(checker):
     in_wall = np.zeros(6)  # stretched out along -x, into the wall behind the robot
     assert not checker.is_valid(in_wall)
