@@ -27,6 +27,7 @@ add_library(simpnet_core
   src/interrupt.cpp
   src/native_sampler.cpp
   src/native_kernels.cpp
+  src/native_linear_avx2.cpp
   src/native_linear_avx512.cpp
   src/native_attention.cpp
   src/native_layers.cpp
@@ -76,7 +77,7 @@ endif()
 set_source_files_properties(src/sphere_kernels.cpp PROPERTIES COMPILE_OPTIONS "${_simpnet_kernel_flags}")
 # The native sampler's dense kernels: multiply-adds may fuse (FMA) there; the rest of the core
 # keeps ISO C++'s no-contraction rounding.
-set_source_files_properties(src/native_kernels.cpp src/native_linear_avx512.cpp src/native_attention.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
+set_source_files_properties(src/native_kernels.cpp src/native_linear_avx2.cpp src/native_linear_avx512.cpp src/native_attention.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 # Where Robot::ur5e() looks for robots/*.urdf, besides SIMPNET_DATA_DIR and the paths next to
 # the loaded library: the source tree (build-tree use) and the configured install prefix.
 target_compile_definitions(simpnet_core PRIVATE

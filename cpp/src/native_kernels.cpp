@@ -1,5 +1,6 @@
 #include "native_kernels.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace simpnet::native {
@@ -71,8 +72,11 @@ void linear_portable(int rows, int in, int out, const float* x, int ldx, const f
 void linear(int rows, int in, int out, const float* x, int ldx, const float* weight_t, const float* bias,
             float* y, int ldy, int bias_period, bool sparse_x) {
   static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   if (avx512)
     detail::linear_avx512(rows, in, out, x, ldx, weight_t, bias, bias_period, y, ldy, sparse_x);
+  else if (avx2)
+    detail::linear_avx2(rows, in, out, x, ldx, weight_t, bias, bias_period, y, ldy, sparse_x);
   else
     detail::linear_portable(rows, in, out, x, ldx, weight_t, bias, bias_period, y, ldy);
 }
@@ -110,9 +114,13 @@ __attribute__((always_inline)) inline void activate_half(float* row, int cols, S
     const std::uint32_t word = draw(rng, first_word + static_cast<std::uint32_t>(c0 / 32));
     float* part = row + c0;
     const int n = cols - c0 < 32 ? cols - c0 : 32;
+    // Branch-free (a compare-and-branch per unit mispredicts half the time on random keep bits
+    // and signs, and GCC's AVX2 clone kept the branches): PReLU as max + slope * min, dropout as
+    // a multiplication by 0 or 2.
     for (int c = 0; c < n; ++c) {
-      const float v = part[c] >= 0.0f ? part[c] : slope(c0 + c) * part[c];
-      part[c] = (word >> c) & 1u ? v * 2.0f : 0.0f;
+      const float x = part[c];
+      const float v = std::max(x, 0.0f) + slope(c0 + c) * std::min(x, 0.0f);
+      part[c] = v * static_cast<float>(((word >> c) & 1u) << 1);
     }
   }
 }
@@ -122,12 +130,13 @@ __attribute__((always_inline)) inline void activate_half(float* row, int cols, S
 template <class Slope>
 __attribute__((always_inline)) inline void activate_any(float* row, int cols, Slope slope, const DropoutRng* rng,
                                                         std::uint32_t first, float keep) {
-  for (int c = 0; c < cols; ++c) row[c] = row[c] >= 0.0f ? row[c] : slope(c) * row[c];
+  // Branch-free, as activate_half.
+  for (int c = 0; c < cols; ++c) row[c] = std::max(row[c], 0.0f) + slope(c) * std::min(row[c], 0.0f);
   if (rng == nullptr) return;
   const float scale = 1.0f / keep;
   const std::uint32_t threshold = static_cast<std::uint32_t>(static_cast<double>(keep) * 16777216.0);
   for (int c = 0; c < cols; ++c)
-    row[c] = (draw(*rng, first + static_cast<std::uint32_t>(c)) >> 8) < threshold ? row[c] * scale : 0.0f;
+    row[c] *= static_cast<float>((draw(*rng, first + static_cast<std::uint32_t>(c)) >> 8) < threshold) * scale;
 }
 
 template <class Slope>

@@ -23,11 +23,15 @@ std::vector<float> random_vector(std::size_t n, std::mt19937& g, double zero_fra
   return v;
 }
 
-TEST(NativeKernels, LinearMatchesAReferenceOnEveryPath) {
+/// linear()'s signature without the defaults: each instruction-set path below.
+using Linear = void (*)(int rows, int in, int out, const float* x, int ldx, const float* weight_t, const float* bias,
+                        float* y, int ldy, int bias_period, bool sparse_x);
+
+void expect_linear_matches_reference(Linear linear, const char* path) {
   std::mt19937 g(7);
-  for (int rows : {1, 2, 3, 5, 6, 7, 13})
+  for (int rows : {1, 2, 3, 4, 5, 6, 7, 13})
     for (int in : {1, 3, 64, 1500})
-      for (int out : {1, 2, 15, 16, 17, 64, 200, 385})
+      for (int out : {1, 2, 7, 8, 9, 15, 16, 17, 64, 200, 385})
         for (int period : {1, 3})
           for (bool sparse : {false, true}) {
             if (in == 1500 && (rows > 2 || out > 64)) continue;  // the chunked sparse pass is for few rows
@@ -36,17 +40,41 @@ TEST(NativeKernels, LinearMatchesAReferenceOnEveryPath) {
             const auto w = random_vector(static_cast<std::size_t>(in) * out, g);
             const auto bias = random_vector(static_cast<std::size_t>(period) * out, g);
             std::vector<float> y(static_cast<std::size_t>(rows) * ldy, 123.0f);
-            simpnet::native::linear(rows, in, out, x.data(), ldx, w.data(), bias.data(), y.data(), ldy, period, sparse);
+            linear(rows, in, out, x.data(), ldx, w.data(), bias.data(), y.data(), ldy, period, sparse);
             for (int r = 0; r < rows; ++r) {
               for (int o = 0; o < out; ++o) {
                 double want = bias[static_cast<std::size_t>(r % period) * out + o];
                 for (int i = 0; i < in; ++i) want += double{x[r * ldx + i]} * w[static_cast<std::size_t>(i) * out + o];
                 ASSERT_NEAR(y[r * ldy + o], want, 1e-5 * std::sqrt(static_cast<double>(in)) + 1e-6)
-                    << rows << "x" << in << "->" << out << " period " << period << " sparse " << sparse;
+                    << path << ": " << rows << "x" << in << "->" << out << " period " << period << " sparse " << sparse;
               }
-              for (int o = out; o < ldy; ++o) ASSERT_EQ(y[r * ldy + o], 123.0f) << "wrote past the row";
+              for (int o = out; o < ldy; ++o) ASSERT_EQ(y[r * ldy + o], 123.0f) << path << ": wrote past the row";
             }
           }
+}
+
+TEST(NativeKernels, LinearMatchesAReferenceOnEveryPath) {
+  // The dispatcher (this CPU's path), then each instruction set's path this CPU can run, so a
+  // machine with AVX-512 still tests the AVX2 kernels and the portable loops.
+  expect_linear_matches_reference(
+      [](int rows, int in, int out, const float* x, int ldx, const float* w, const float* bias, float* y, int ldy,
+         int period, bool sparse) { simpnet::native::linear(rows, in, out, x, ldx, w, bias, y, ldy, period, sparse); },
+      "dispatched");
+  namespace detail = simpnet::native::detail;
+  if (__builtin_cpu_supports("avx512f"))
+    expect_linear_matches_reference(
+        [](int rows, int in, int out, const float* x, int ldx, const float* w, const float* bias, float* y, int ldy,
+           int period, bool sparse) { detail::linear_avx512(rows, in, out, x, ldx, w, bias, period, y, ldy, sparse); },
+        "avx512");
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    expect_linear_matches_reference(
+        [](int rows, int in, int out, const float* x, int ldx, const float* w, const float* bias, float* y, int ldy,
+           int period, bool sparse) { detail::linear_avx2(rows, in, out, x, ldx, w, bias, period, y, ldy, sparse); },
+        "avx2");
+  expect_linear_matches_reference(
+      [](int rows, int in, int out, const float* x, int ldx, const float* w, const float* bias, float* y, int ldy,
+         int period, bool) { detail::linear_portable(rows, in, out, x, ldx, w, bias, period, y, ldy); },
+      "portable");
 }
 
 TEST(NativeKernels, GatherIsTheSparseProduct) {

@@ -64,7 +64,11 @@ def test_paper_mode_reproduces_the_plans_made_before_anytime_existed():
     assert {r["status"] for r in golden} == {"solved", "failed"}  # both outcomes are covered
     for new, old in zip(runs, golden):
         assert (new["query"], new["fallback"], new["status"]) == (old["query"], old["fallback"], old["status"])
-        assert {k: new[k] for k in COUNTERS} == {k: old[k] for k in COUNTERS}, new["query"]
+        # The fallback's RRTConnect simplifies its path with the validators remembering verdicts
+        # (since 2e6e97a, after the golden file): the same path from fewer checks.
+        checks = ("collision_checks", "motion_checks") if new["fallback"] else ()
+        assert {k: new[k] for k in COUNTERS if k not in checks} == {k: old[k] for k in COUNTERS if k not in checks}
+        assert all(new[k] <= old[k] for k in checks), new["query"]
         np.testing.assert_allclose(np.asarray(new["path"]).reshape(-1, 6),
                                    np.asarray(old["path"]).reshape(-1, 6), rtol=0, atol=1e-12)
 
