@@ -81,3 +81,7 @@ simpnet_add_python_benchmark(bench_mesh --states 4000)
 # SIMPNet paper mode vs anytime mode (and RRTConnect) on hard unseen complex queries; a few in
 # CI (the measured run: OMP_NUM_THREADS=1 python bench/bench_anytime.py, defaults).
 simpnet_add_python_benchmark(bench_anytime --queries 3 --per-workspace 0 --time-limit 1)
+# RRTConnect with and without OMPL's simplifier on hard complex-unseen queries: plan time, the
+# simplifier's share, checks per plan (the measured run: OMP_NUM_THREADS=1 python
+# bench/bench_classical_plans.py, defaults).
+simpnet_add_python_benchmark(bench_classical_plans --queries 5)
