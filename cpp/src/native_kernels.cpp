@@ -8,13 +8,12 @@ namespace simpnet::native {
 namespace {
 
 // Register block: kRows rows of x times kCols outputs held in accumulators while the input
-// dimension streams through. 4 x 32 floats = 8 AVX-512 or 16 AVX2 registers.
+// dimension streams through.
 constexpr int kRows = 4;
 constexpr int kCols = 32;
-// One row alone: 128 outputs (8 AVX-512 accumulators) so the multiply-add chains overlap.
+// One row alone: 128 outputs so the multiply-add chains overlap.
 constexpr int kWideCols = 128;
 
-// always_inline: inlined into each target clone of linear(), so compiled for its instruction set.
 template <int R, int kCols>
 __attribute__((always_inline)) inline void block(int in, int out, const float* x, int ldx, const float* weight_t,
                                                  const float* const* bias, float* y, int ldy, int o, int cols) {
@@ -44,11 +43,10 @@ __attribute__((always_inline)) inline void block(int in, int out, const float* x
 
 }  // namespace
 
-// The portable path: AVX2+FMA or baseline clones. External linkage on purpose: a clone
-// resolver of an internal function runs while the library is relocated, before a sanitizer's
-// runtime is up (ThreadSanitizer builds crashed at load).
+// The portable path, for a CPU with neither AVX-512 nor AVX2 + FMA (linear() sends every other
+// CPU to the intrinsics; an AVX2 clone here would never be picked), compiled for the library's
+// own target.
 namespace detail {
-SIMPNET_CLONES("arch=x86-64-v3", "default")
 void linear_portable(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
                      const float* bias, int bias_period, float* y, int ldy) {
   auto bias_row = [&](int r) { return bias + static_cast<long>(r % bias_period) * out; };

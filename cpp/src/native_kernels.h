@@ -1,11 +1,11 @@
 #pragma once
 // The dense kernels of the native sampler engine (native_sampler.cpp). Private to the core.
 //
-// Chosen at load time by the CPU: AVX-512 intrinsics (native_linear_avx512.cpp) where the CPU has
-// AVX-512F, AVX2 intrinsics (native_linear_avx2.cpp) where it has AVX2 and FMA, else GCC target
-// clones of portable loops: the library itself is
-// compiled for baseline x86-64 (wheels run anywhere), where Eigen's SSE2 products are 3-5x
-// slower at these sizes. These units include no Eigen header, so no Eigen template is
+// The linear layer is chosen at load time by the CPU: AVX-512 intrinsics
+// (native_linear_avx512.cpp) where the CPU has AVX-512F, AVX2 intrinsics (native_linear_avx2.cpp)
+// where it has AVX2 and FMA, else portable loops; the other kernels are GCC target clones of
+// portable loops. The library itself is compiled for baseline x86-64 (wheels run anywhere),
+// where Eigen's SSE2 products are 3-5x slower at these sizes. These units include no Eigen header, so no Eigen template is
 // instantiated with two instruction sets.
 #include <cstdint>
 
@@ -32,8 +32,8 @@ namespace simpnet::native {
 /// linear layer with its weights stored transposed (in x out, row-major) and bias_period rows of
 /// biases (out each; 1 = the usual layer, dof = a per-joint bias). x has row stride ldx, y ldy
 /// (floats). `sparse_x` says x's rows hold many exact zeros (after dropout or ReLU): the AVX-512
-/// and AVX2 paths then skip them where that pays (native_linear_avx512.cpp). Allocates nothing; x and y
-/// must not overlap; bias must not be null.
+/// and AVX2 paths then skip them where that pays. Allocates nothing; x and y must not overlap;
+/// bias must not be null.
 void linear(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
             const float* bias, float* y, int ldy, int bias_period = 1, bool sparse_x = false);
 
@@ -44,7 +44,7 @@ void linear_avx512(int rows, int in, int out, const float* x, int ldx, const flo
 /// The AVX2 path of linear() (native_linear_avx2.cpp); only on a CPU with AVX2 and FMA.
 void linear_avx2(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
                  const float* bias, int bias_period, float* y, int ldy, bool sparse_x);
-/// The portable path (AVX2 and baseline clones of plain loops).
+/// The portable path (plain loops); linear() takes it only on a CPU with neither of the above.
 void linear_portable(int rows, int in, int out, const float* x, int ldx, const float* weight_t,
                      const float* bias, int bias_period, float* y, int ldy);
 }  // namespace detail

@@ -366,6 +366,29 @@ class CheckerMotion : public ob::MotionValidator {
   mutable std::optional<VerdictCache> cache_;
 };
 
+/// While it lives, the problem's validators remember their verdicts (VerdictCache): the
+/// simplifier asks some questions again, and the remembered answers are the checker's, so its
+/// path stays the same. Ended on every way out, an exception's included.
+class RememberVerdicts {
+ public:
+  explicit RememberVerdicts(const ob::SpaceInformationPtr& si)
+      : validity_(dynamic_cast<CheckerValidity*>(si->getStateValidityChecker().get())),
+        motion_(dynamic_cast<CheckerMotion*>(si->getMotionValidator().get())) {
+    if (validity_) validity_->remember(true);
+    if (motion_) motion_->remember(true);
+  }
+  ~RememberVerdicts() {
+    if (validity_) validity_->remember(false);
+    if (motion_) motion_->remember(false);
+  }
+  RememberVerdicts(const RememberVerdicts&) = delete;
+  RememberVerdicts& operator=(const RememberVerdicts&) = delete;
+
+ private:
+  CheckerValidity* validity_;
+  CheckerMotion* motion_;
+};
+
 /// OMPL planners whose own generator (rng_, protected) we seed per call.
 template <class Base>
 class SeededPlanner : public Base {
@@ -605,16 +628,11 @@ void simplify(const CollisionChecker& checker, const Problem& problem, const Cla
   if (options.seed) simplifier.seed(stream_seed(*options.seed, kSimplifierStream));
   // OMPL's own routine (shortcuts, B-spline smoothing, vertex reduction, repeated while it
   // helps) in the time left; at least one pass even when the budget is spent.
-  // The simplifier asks some questions again (VerdictCache): the validators remember verdicts
-  // while it runs, which keeps its answers, so its path, and saves the checks.
-  auto* validity = dynamic_cast<CheckerValidity*>(problem.si->getStateValidityChecker().get());
-  auto* motion = dynamic_cast<CheckerMotion*>(problem.si->getMotionValidator().get());
-  if (validity) validity->remember(true);
-  if (motion) motion->remember(true);
-  simplifier.simplify(geometric, ob::timedPlannerTerminationCondition(std::max(0.0, seconds)),
-                      /*atLeastOnce=*/true);
-  if (validity) validity->remember(false);
-  if (motion) motion->remember(false);
+  {
+    const RememberVerdicts remembering(problem.si);
+    simplifier.simplify(geometric, ob::timedPlannerTerminationCondition(std::max(0.0, seconds)),
+                        /*atLeastOnce=*/true);
+  }
   (*stats)["simplify_time"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - simplify_start).count();
   // Every edit was accepted by CheckerMotion; the full check is the contract's last word.

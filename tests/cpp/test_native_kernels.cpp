@@ -23,7 +23,7 @@ std::vector<float> random_vector(std::size_t n, std::mt19937& g, double zero_fra
   return v;
 }
 
-/// linear()'s signature without the defaults: each instruction-set path below.
+/// linear()'s signature: the dispatcher, and each instruction-set path below.
 using Linear = void (*)(int rows, int in, int out, const float* x, int ldx, const float* weight_t, const float* bias,
                         float* y, int ldy, int bias_period, bool sparse_x);
 
@@ -56,10 +56,7 @@ void expect_linear_matches_reference(Linear linear, const char* path) {
 TEST(NativeKernels, LinearMatchesAReferenceOnEveryPath) {
   // The dispatcher (this CPU's path), then each instruction set's path this CPU can run, so a
   // machine with AVX-512 still tests the AVX2 kernels and the portable loops.
-  expect_linear_matches_reference(
-      [](int rows, int in, int out, const float* x, int ldx, const float* w, const float* bias, float* y, int ldy,
-         int period, bool sparse) { simpnet::native::linear(rows, in, out, x, ldx, w, bias, y, ldy, period, sparse); },
-      "dispatched");
+  expect_linear_matches_reference(&simpnet::native::linear, "dispatched");
   namespace detail = simpnet::native::detail;
   if (__builtin_cpu_supports("avx512f"))
     expect_linear_matches_reference(
