@@ -5,21 +5,31 @@ then the complex-family models' training figures and planning checks from their 
 (models/*.json: ablations of the obstacle encoder and the node features, the baselines, the
 DAgger rounds).
 
-    python scripts/results_doc.py          # after the two commands in COMMANDS
+    python scripts/results_doc.py --run    # runs the two evaluations (EVALUATIONS), then writes it
+    python scripts/results_doc.py          # writes it from the evaluations already in results/
+
+With --run it refuses a checkout with local changes to tracked inputs (the document names the
+commit the evaluations ran on, and a "+dirty" one cannot be rebuilt).
 """
+import argparse
 import json
+import shlex
+import subprocess
+import sys
 from pathlib import Path
 
 from simpnet import eval as ev
 
 ROOT = Path(__file__).resolve().parent.parent
-COMMANDS = [
+#: The two evaluations the document reports, in order.
+EVALUATIONS = [
     "simpnet eval --suite paper --anytime --workers 2 --out results --no-progress --no-resume",
     "simpnet eval --suite paper --planner simpnet --planner simpnet-relaxedfk --planner mpnet "
     "--planner kg-planner --planner simpnet-hybrid --sampler-backend torchscript --workers 2 "
     "--out results/torchscript --no-progress --no-resume",
-    "python scripts/results_doc.py",
 ]
+#: What the document lists as the command that made it, and what that command runs.
+COMMANDS = ["python scripts/results_doc.py --run", "# = these two evaluations, then the document:", *EVALUATIONS]
 #: The complex-family models compared by their cards, and what each varies.
 CARDS = [("simpnet-complex", "SIMPNet (shipped: concat encoder)"),
          ("simpnet-tokens-complex", "SIMPNet, tokens obstacle encoder"),
@@ -171,7 +181,29 @@ def card_section() -> list[str]:
     return out + ablation_section()
 
 
+def run_evaluations() -> None:
+    """Runs EVALUATIONS from the repository root with this interpreter's `simpnet`; stops at the
+    first that fails. Refuses a checkout with local changes (git_commit's "+dirty")."""
+    from simpnet._provenance import git_commit
+
+    commit = git_commit(short=True, where=ROOT)
+    if commit is None or commit.endswith("+dirty"):
+        sys.exit(f"results_doc.py --run: the checkout at {ROOT} is {commit or 'not a git checkout'}; commit or "
+                 "stash the changes first, so that docs/results.md names the commit its figures came from")
+    simpnet_cli = Path(sys.executable).with_name("simpnet")
+    for command in EVALUATIONS:
+        argv = shlex.split(command)
+        if argv[0] == "simpnet" and simpnet_cli.is_file():
+            argv[0] = str(simpnet_cli)
+        print("+", command, flush=True)
+        subprocess.run(argv, cwd=ROOT, check=True)
+
+
 if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--run", action="store_true", help="run the two evaluations first (about 30 min on 2 cores)")
+    if parser.parse_args().run:
+        run_evaluations()
     doc = ev.write_results_doc(["results/paper", "results/torchscript/paper"], "docs/results.md",
                                command=COMMANDS)
     Path(doc).write_text(Path(doc).read_text().rstrip("\n") + "\n\n" + "\n".join(cost_section() + card_section()))

@@ -591,3 +591,35 @@ def test_cost_ratios_compare_the_same_queries():
     assert got["hard"]["n"] == 3 and got["hard"]["median"] == pytest.approx(0.8)
     assert got["hard"]["share_at_most_0.8"] == pytest.approx(2 / 3)
     assert got["all"]["n"] == 3 and got["all"]["median"] == pytest.approx(1.0)
+
+
+def _results_doc_script():
+    import importlib.util
+
+    path = Path(__file__).resolve().parents[2] / "scripts" / "results_doc.py"
+    spec = importlib.util.spec_from_file_location("results_doc", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_results_doc_run_refuses_a_dirty_checkout_and_runs_both_evaluations_on_a_clean_one(monkeypatch):
+    import subprocess
+
+    import simpnet._provenance as provenance
+
+    script = _results_doc_script()
+    calls = []
+    monkeypatch.setattr(subprocess, "run", lambda argv, **kw: calls.append((argv, kw)))
+    monkeypatch.setattr(provenance, "git_commit", lambda **kw: "abc1234+dirty")
+    with pytest.raises(SystemExit, match=r"abc1234\+dirty; commit or stash"):
+        script.run_evaluations()
+    assert calls == []  # nothing ran on a dirty checkout
+    monkeypatch.setattr(provenance, "git_commit", lambda **kw: "abc1234")
+    script.run_evaluations()
+    assert len(calls) == 2 == len(script.EVALUATIONS)
+    for (argv, kw), command in zip(calls, script.EVALUATIONS):
+        assert argv[1:] == command.split()[1:] and Path(argv[0]).name == "simpnet"
+        assert kw["cwd"] == script.ROOT and kw["check"] is True
+    assert "--sampler-backend torchscript" in script.EVALUATIONS[1]
+    assert script.COMMANDS[0] == "python scripts/results_doc.py --run"
