@@ -83,8 +83,28 @@ __attribute__((target("avx512f,fma"))) void fma_peak(benchmark::State& state) {
   state.counters["gflops"] = benchmark::Counter(kSteps * 24.0 * 16 * 2 / 1e9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The same with 12 independent AVX2 FMA chains (16 registers): the peak of a core without
+// AVX-512, the floor that linear()'s AVX2 tiles are measured against.
+__attribute__((target("avx2,fma"))) void fma_peak_avx2(benchmark::State& state) {
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma"))
+    return state.SkipWithError("no AVX2 and FMA on this CPU");
+  __m256 a[12];
+  for (int i = 0; i < 12; ++i) a[i] = _mm256_set1_ps(1.0f + 1e-7f * i);
+  const __m256 m = _mm256_set1_ps(0.9999999f), c = _mm256_set1_ps(1e-7f);
+  constexpr int kSteps = 1000;
+  for (auto _ : state) {
+    for (int k = 0; k < kSteps; ++k) {
+#pragma GCC unroll 12
+      for (int i = 0; i < 12; ++i) a[i] = _mm256_fmadd_ps(a[i], m, c);
+    }
+    benchmark::DoNotOptimize(a);
+  }
+  state.counters["gflops"] = benchmark::Counter(kSteps * 12.0 * 8 * 2 / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void register_all() {
   benchmark::RegisterBenchmark("FmaPeak/avx512", fma_peak);
+  benchmark::RegisterBenchmark("FmaPeak/avx2", fma_peak_avx2);
   struct Shape {
     const char* name;
     int rows, in, out;
