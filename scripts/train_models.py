@@ -3,13 +3,17 @@
     python scripts/train_models.py simpnet-complex simpnet-simple ...   # names of configs/*.toml
     python scripts/train_models.py --recheck simpnet-complex ...          # only the planning check
     python scripts/train_models.py --check-queries 200 ...                # a larger planning check
+    python scripts/train_models.py --max-epochs 90 mpnet-simple           # stop at 90 epochs in all
 
 For each name: what `simpnet train configs/<name>.toml --export models/<name>.pt` does, then the planning
 check of the card (50 queries in unseen workspaces of the model's families, pure neural mode),
 then models/<name>.md. With --recheck: only the planning check of the shipped model, with
 today's code and default collision backend, rewriting models/<name>.json's "planning" and the
-card (training figures kept). Threads per run: SIMPNET_TRAIN_THREADS (default 1) so two runs can
-share a 2-core machine.
+card (training figures kept). With --max-epochs N: training ends after N epochs in all (a resumed
+checkpoint's included) even where the config's cap and patience would go on, for a run that must
+fit a time budget; the card names the flag and says the run was cut there, and the same command
+with a larger N (or none) resumes it. Threads per run: SIMPNET_TRAIN_THREADS (default 1) so two
+runs can share a 2-core machine.
 """
 
 from __future__ import annotations
@@ -82,11 +86,12 @@ def against_simpnet(name: str, m: dict, t: dict) -> list[str]:
         return []
     ratio = t["best_val_loss"] / theirs["best_val_loss"]
     capped = not t.get("stopped_early", True) and t["best_epoch"] + 1 == t["epochs"]
+    cap = f"`--max-epochs {t['max_epochs']}`" if t.get("max_epochs") else "the config's epoch cap"
     return ["", "## Against SIMPNet",
             f"Best validation loss {t['best_val_loss']:.5f} = {ratio:.1f}x SIMPNet's {theirs['best_val_loss']:.5f} "
             f"on the same data (`models/simpnet-{t['families'][0]}.pt`); the bound a fair baseline should meet is "
             f"{BASELINE_BOUND:.0f}x: {'met' if ratio <= BASELINE_BOUND else 'not met'}."
-            + (" It was still improving when it stopped at the config's epoch cap ("
+            + (f" It was still improving when it stopped at {cap} ("
                f"the curve: `runs/{name}/metrics.jsonl`), so more epochs would lower the ratio."
                if capped and ratio > BASELINE_BOUND else "")]
 
@@ -108,11 +113,17 @@ def card(name: str, info: dict) -> str:
         "see the data set manifest)"
         + ("; the rounds with `simpnet collect --learner` (docs/data.md)." if t.get("extra_roots") else "."), "",
         "## Command",
-        f"```\npython scripts/train_models.py {name}\n# = simpnet train configs/{name}.toml --export models/{name}.pt, then this card\n"
+        f"```\npython scripts/train_models.py {name}"
+        + (f" --max-epochs {t['max_epochs']}" if t.get("max_epochs") else "")
+        + f"\n# = simpnet train configs/{name}.toml --export models/{name}.pt, then this card"
+        + (f" (training cut at {t['max_epochs']} epochs in all)" if t.get("max_epochs") else "") + "\n"
         + (f"python scripts/dagger.py {name} {info['dagger']['args']}\n# the DAgger rounds from that model; "
            "the last round's model is this file\n" if "dagger" in info else "") + "```", "",
         "## Training",
-        f"- Epochs run: {t['epochs']} (best epoch {t['best_epoch'] + 1}, early stopping patience from the config), "
+        f"- Epochs run: {t['epochs']} (best epoch {t['best_epoch'] + 1}, early stopping patience from the config"
+        + (f"; cut at `--max-epochs {t['max_epochs']}` to fit this machine's time, before the config's cap or "
+           "patience ended it: the same command with a larger limit resumes the checkpoint" if t.get("max_epochs")
+           else "") + "), "
         f"wall time {t['wall_time_s']:.0f} s on this machine's CPU ({t['threads']} thread(s)), "
         f"{t['samples_per_s']:.0f} samples/s"
         + (" (in " + " + ".join(f"{r['epochs']} epochs / {r['wall_time_s']:.0f} s" for r in t["runs"])
@@ -121,7 +132,9 @@ def card(name: str, info: dict) -> str:
         "- Training curves: TensorBoard event files in `runs/" + name + "/tensorboard` "
         "(`tensorboard --logdir runs`), the same scalars in `runs/" + name + "/metrics.jsonl`.",
         f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}"
-        + (f" at the last epoch: it stopped at the config's epoch cap, still improving, not by early stopping."
+        + (f" at the last epoch: it stopped at "
+           + (f"`--max-epochs {t['max_epochs']}`" if t.get("max_epochs") else "the config's epoch cap")
+           + ", still improving, not by early stopping."
            if not t.get("stopped_early", True) and t["best_epoch"] + 1 == t["epochs"] else "."),
         f"- Parameters: {t['parameters']}; file size {info['file_bytes'] / 1e6:.2f} MB; git commit {t['commit']}.",
         "- No GPU was lent to this task: trained on CPU, sized to fit (see the config for epochs).", "",
@@ -183,7 +196,7 @@ def recheck(names: list[str], queries: int = CARD_QUERIES) -> int:
     return 0
 
 
-def main(names: list[str], queries: int = CARD_QUERIES) -> int:
+def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None = None) -> int:
     import tomllib
 
     import torch
@@ -203,7 +216,10 @@ def main(names: list[str], queries: int = CARD_QUERIES) -> int:
         card_json = ROOT / "models" / f"{name}.json"
         earlier = json.loads(card_json.read_text())["train"] if card_json.is_file() else {}
         start = time.perf_counter()
-        result = train(config_path)
+        cut = max_epochs is not None and max_epochs < config["train"].get("epochs", 30)
+        if cut:
+            config = {**config, "train": {**config["train"], "epochs": max_epochs}}
+        result = train(config if cut else config_path)
         export(result.best_checkpoint, out, overwrite=True)  # the shipped file it replaces is in git
         wall = time.perf_counter() - start
         # A run that resumed a checkpoint: its card counts the earlier run's epochs and time too.
@@ -217,7 +233,10 @@ def main(names: list[str], queries: int = CARD_QUERIES) -> int:
                 before = [{"epochs": resumed, "wall_time_s": sum(h["epoch_time_s"] for h in result.history[:resumed]),
                            "from": "checkpoint history"}]
             runs = before + runs
-        write_card(name, train_info(config["data"], result, out, runs, threads), queries=queries, commit=commit)
+        info = train_info(config["data"], result, out, runs, threads)
+        if cut and not result.stopped_early:
+            info["train"]["max_epochs"] = max_epochs
+        write_card(name, info, queries=queries, commit=commit)
     return 0
 
 
@@ -261,7 +280,15 @@ if __name__ == "__main__":
     parser.add_argument("--recheck", action="store_true", help="only the planning check of the shipped model")
     parser.add_argument("--check-queries", type=int, default=CARD_QUERIES,
                         help=f"queries of the card's planning check (default {CARD_QUERIES}; a multiple of 2)")
+    parser.add_argument("--max-epochs", type=int, default=None,
+                        help="end training after this many epochs in all (a resumed checkpoint's included), "
+                             "below the config's cap; the card says the run was cut there")
     args = parser.parse_args()
     if args.check_queries < 2 or args.check_queries % 2:
         parser.error(f"--check-queries: expected an even number >= 2, got {args.check_queries}")
-    sys.exit((recheck if args.recheck else main)(args.names, args.check_queries))
+    if args.max_epochs is not None and args.max_epochs < 1:
+        parser.error(f"--max-epochs: expected >= 1, got {args.max_epochs}")
+    if args.max_epochs is not None and args.recheck:
+        parser.error("--max-epochs: not with --recheck (which trains nothing)")
+    sys.exit(recheck(args.names, args.check_queries) if args.recheck
+             else main(args.names, args.check_queries, args.max_epochs))

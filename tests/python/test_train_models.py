@@ -1,0 +1,55 @@
+"""scripts/train_models.py's model cards: a run cut by --max-epochs says so, names the flag in
+its command and in the comparison with SIMPNet; the flag's bad values are errors."""
+
+from __future__ import annotations
+
+import copy
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location("train_models", ROOT / "scripts" / "train_models.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _baseline_info(max_epochs: int | None) -> dict:
+    info = json.loads((ROOT / "models" / "mpnet-simple.json").read_text())
+    simpnet = json.loads((ROOT / "models" / "simpnet-simple.json").read_text())["train"]
+    info = copy.deepcopy(info)
+    t = info["train"]
+    # A run still improving at its last epoch, on SIMPNet-simple's data, 4x its loss.
+    t.update(data_hash=simpnet["data_hash"], epochs=40, best_epoch=39, stopped_early=False,
+             best_val_loss=4 * simpnet["best_val_loss"])
+    t.pop("max_epochs", None)
+    if max_epochs is not None:
+        t["max_epochs"] = max_epochs
+    return info
+
+
+def test_a_card_of_a_run_cut_by_max_epochs_names_the_flag_and_says_it_was_still_improving():
+    tm = _script()
+    cut = tm.card("mpnet-simple", _baseline_info(40))
+    assert "python scripts/train_models.py mpnet-simple --max-epochs 40\n" in cut
+    assert "cut at `--max-epochs 40`" in cut
+    assert "it stopped at `--max-epochs 40`, still improving, not by early stopping" in cut
+    assert "4.0x SIMPNet's" in cut and "not met" in cut
+    assert "still improving when it stopped at `--max-epochs 40`" in cut
+    plain = tm.card("mpnet-simple", _baseline_info(None))
+    assert "--max-epochs" not in plain
+    assert "it stopped at the config's epoch cap, still improving" in plain
+
+
+def test_max_epochs_must_be_positive_and_not_with_recheck():
+    for args, message in ((["--max-epochs", "0", "mpnet-simple"], "--max-epochs: expected >= 1, got 0"),
+                          (["--recheck", "--max-epochs", "5", "mpnet-simple"], "--max-epochs: not with --recheck")):
+        run = subprocess.run([sys.executable, str(ROOT / "scripts" / "train_models.py"), *args],
+                             capture_output=True, text=True, timeout=120)
+        assert run.returncode == 2 and message in run.stderr
