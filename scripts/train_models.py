@@ -73,6 +73,16 @@ def planning_check(model: Path, planner: str, families: list[str], commit: str |
 BASELINE_BOUND = 3.0
 
 
+def stopped_at_limit(t: dict) -> bool:
+    """Whether the run ended at its epoch limit with its best loss at the last epoch: still improving."""
+    return not t.get("stopped_early", True) and t["best_epoch"] + 1 == t["epochs"]
+
+
+def epoch_limit(t: dict) -> str:
+    """The limit that ended the run: --max-epochs when the command cut it there, else the config's cap."""
+    return f"`--max-epochs {t['max_epochs']}`" if t.get("max_epochs") else "the config's epoch cap"
+
+
 def against_simpnet(name: str, m: dict, t: dict) -> list[str]:
     """A baseline card's comparison with SIMPNet's best validation loss on the same data (the
     shipped models/simpnet-<family>.json), or nothing for SIMPNet itself or without that card."""
@@ -85,15 +95,13 @@ def against_simpnet(name: str, m: dict, t: dict) -> list[str]:
     if theirs.get("data_hash") != t["data_hash"]:
         return []
     ratio = t["best_val_loss"] / theirs["best_val_loss"]
-    capped = not t.get("stopped_early", True) and t["best_epoch"] + 1 == t["epochs"]
-    cap = f"`--max-epochs {t['max_epochs']}`" if t.get("max_epochs") else "the config's epoch cap"
     return ["", "## Against SIMPNet",
             f"Best validation loss {t['best_val_loss']:.5f} = {ratio:.1f}x SIMPNet's {theirs['best_val_loss']:.5f} "
             f"on the same data (`models/simpnet-{t['families'][0]}.pt`); the bound a fair baseline should meet is "
             f"{BASELINE_BOUND:.0f}x: {'met' if ratio <= BASELINE_BOUND else 'not met'}."
-            + (f" It was still improving when it stopped at {cap} ("
+            + (f" It was still improving when it stopped at {epoch_limit(t)} ("
                f"the curve: `runs/{name}/metrics.jsonl`), so more epochs would lower the ratio."
-               if capped and ratio > BASELINE_BOUND else "")]
+               if stopped_at_limit(t) and ratio > BASELINE_BOUND else "")]
 
 
 def card(name: str, info: dict) -> str:
@@ -132,10 +140,8 @@ def card(name: str, info: dict) -> str:
         "- Training curves: TensorBoard event files in `runs/" + name + "/tensorboard` "
         "(`tensorboard --logdir runs`), the same scalars in `runs/" + name + "/metrics.jsonl`.",
         f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}"
-        + (f" at the last epoch: it stopped at "
-           + (f"`--max-epochs {t['max_epochs']}`" if t.get("max_epochs") else "the config's epoch cap")
-           + ", still improving, not by early stopping."
-           if not t.get("stopped_early", True) and t["best_epoch"] + 1 == t["epochs"] else "."),
+        + (f" at the last epoch: it stopped at {epoch_limit(t)}, still improving, not by early stopping."
+           if stopped_at_limit(t) else "."),
         f"- Parameters: {t['parameters']}; file size {info['file_bytes'] / 1e6:.2f} MB; git commit {t['commit']}.",
         "- No GPU was lent to this task: trained on CPU, sized to fit (see the config for epochs).", "",
         *([] if "dagger" not in info else [
@@ -202,6 +208,7 @@ def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None =
     import torch
 
     from simpnet.learn import export, train
+    from simpnet.learn.config import TrainConfig
 
     from simpnet._provenance import git_commit
 
@@ -216,7 +223,7 @@ def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None =
         card_json = ROOT / "models" / f"{name}.json"
         earlier = json.loads(card_json.read_text())["train"] if card_json.is_file() else {}
         start = time.perf_counter()
-        cut = max_epochs is not None and max_epochs < config["train"].get("epochs", 30)
+        cut = max_epochs is not None and max_epochs < config["train"].get("epochs", TrainConfig.epochs)
         if cut:
             config = {**config, "train": {**config["train"], "epochs": max_epochs}}
         result = train(config if cut else config_path)

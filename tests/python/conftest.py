@@ -1,7 +1,9 @@
 import atexit
+import importlib.util
 import os
 import shutil
 import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,6 +15,22 @@ os.environ["SIMPNET_CACHE_DIR"] = _CACHE_DIR
 atexit.register(shutil.rmtree, _CACHE_DIR, True)
 
 import simpnet  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def repo_module():
+    """load(relative_path): a file of this repository outside the package (scripts/, bench/,
+    fuzz/), imported as a module named after its stem."""
+    root = Path(__file__).resolve().parents[2]
+
+    def load(relative: str):
+        path = root / relative
+        spec = importlib.util.spec_from_file_location(path.stem, path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    return load
 
 
 @pytest.fixture(scope="session")

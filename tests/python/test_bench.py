@@ -24,14 +24,8 @@ def test_a_tiny_bench_writes_its_report(tmp_path):
     assert (tmp_path / "b.json").is_file()
 
 
-def test_ab_builds_names_a_folder_without_the_library(tmp_path, capsys):
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[2] / "bench" / "ab_builds.py"
-    spec = importlib.util.spec_from_file_location("ab_builds", path)
-    ab = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(ab)
+def test_ab_builds_names_a_folder_without_the_library(tmp_path, capsys, repo_module):
+    ab = repo_module("bench/ab_builds.py")
     (tmp_path / "before").mkdir()
     with pytest.raises(SystemExit):
         ab.main(["/bin/true", str(tmp_path / "before"), str(tmp_path / "before")])

@@ -593,22 +593,12 @@ def test_cost_ratios_compare_the_same_queries():
     assert got["all"]["n"] == 3 and got["all"]["median"] == pytest.approx(1.0)
 
 
-def _results_doc_script():
-    import importlib.util
-
-    path = Path(__file__).resolve().parents[2] / "scripts" / "results_doc.py"
-    spec = importlib.util.spec_from_file_location("results_doc", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_results_doc_run_refuses_a_dirty_checkout_and_runs_both_evaluations_on_a_clean_one(monkeypatch):
+def test_results_doc_run_refuses_a_dirty_checkout_and_runs_both_evaluations_on_a_clean_one(monkeypatch, repo_module):
     import subprocess
 
     import simpnet._provenance as provenance
 
-    script = _results_doc_script()
+    script = repo_module("scripts/results_doc.py")
     calls = []
     monkeypatch.setattr(subprocess, "run", lambda argv, **kw: calls.append((argv, kw)))
     monkeypatch.setattr(provenance, "git_commit", lambda **kw: "abc1234+dirty")

@@ -36,11 +36,8 @@ SEED = 8
 
 
 @pytest.fixture(scope="module")
-def loaders():
-    spec = importlib.util.spec_from_file_location("fuzz_loaders", FUZZ_DIR / "fuzz_loaders.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def loaders(repo_module):
+    return repo_module("fuzz/fuzz_loaders.py")
 
 
 @pytest.fixture(scope="module")

@@ -3,8 +3,6 @@ its command and in the comparison with SIMPNet; the flag's bad values are errors
 
 from __future__ import annotations
 
-import copy
-import importlib.util
 import json
 import subprocess
 import sys
@@ -13,17 +11,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _script():
-    spec = importlib.util.spec_from_file_location("train_models", ROOT / "scripts" / "train_models.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def _baseline_info(max_epochs: int | None) -> dict:
     info = json.loads((ROOT / "models" / "mpnet-simple.json").read_text())
     simpnet = json.loads((ROOT / "models" / "simpnet-simple.json").read_text())["train"]
-    info = copy.deepcopy(info)
     t = info["train"]
     # A run still improving at its last epoch, on SIMPNet-simple's data, 4x its loss.
     t.update(data_hash=simpnet["data_hash"], epochs=40, best_epoch=39, stopped_early=False,
@@ -34,8 +24,8 @@ def _baseline_info(max_epochs: int | None) -> dict:
     return info
 
 
-def test_a_card_of_a_run_cut_by_max_epochs_names_the_flag_and_says_it_was_still_improving():
-    tm = _script()
+def test_a_card_of_a_run_cut_by_max_epochs_names_the_flag_and_says_it_was_still_improving(repo_module):
+    tm = repo_module("scripts/train_models.py")
     cut = tm.card("mpnet-simple", _baseline_info(40))
     assert "python scripts/train_models.py mpnet-simple --max-epochs 40\n" in cut
     assert "cut at `--max-epochs 40`" in cut
