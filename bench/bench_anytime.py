@@ -2,7 +2,9 @@
 time limit, SPEC 5.7), with the hybrid (paper mode + RRTConnect fallback) and RRTConnect beside them, on hard unseen complex queries: the paper
 suite's complex-unseen layout and the extended suite's ten unseen complex workspaces. Same
 checker, same plan resolution (0.01 rad) and the evaluator's re-check (0.002 rad), the shipped
-default model, interleaved per query. Run with OMP_NUM_THREADS=1; writes JSON."""
+default model, interleaved per query; anytime and the hybrid hold their paths to the re-check
+themselves (verify_resolution, as `simpnet eval` runs them), paper mode and RRTConnect return what
+they planned. Run with OMP_NUM_THREADS=1; writes JSON."""
 import argparse
 import json
 import os
@@ -39,9 +41,9 @@ if args.per_workspace > 0:
             problems += [(f"extended/{env.name}", env, int(i))
                          for i in np.flatnonzero(env.query_set.hard)[:args.per_workspace]]
 
-variants = {"paper": {}, "anytime": {"anytime": True}}
+variants = {"paper": {}, "anytime": {"anytime": True, "verify_resolution": RECHECK}}
 if not args.no_rrt:
-    variants["hybrid"] = {"fallback": True}
+    variants["hybrid"] = {"fallback": True, "verify_resolution": RECHECK}
     variants["rrt-connect"] = None
 checkers: dict[str, simpnet.CollisionChecker] = {}
 runs: dict[str, list[dict]] = {v: [] for v in variants}
@@ -64,7 +66,8 @@ for name, env, q in problems:
         solved = bool(r.success and checker.check_path(r.path, RECHECK))
         runs[variant].append({"workspace": name, "query": q, "status": r.status, "solved": solved,
                               "time": r.planning_time, "cost": r.cost if solved else None,
-                              "restarts": r.stats.get("restarts"), "replans": r.stats.get("replans")})
+                              "restarts": r.stats.get("restarts"), "replans": r.stats.get("replans"),
+                              "whole_query_fallback": r.stats.get("whole_query_fallback")})
 
 
 def summary(rs):

@@ -136,6 +136,9 @@ struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
       .field("fallback", &NeuralPlannerOptions::fallback,
              "Hybrid: OMPL RRTConnect joins what the network cannot.")
       .field("fallback_time", &NeuralPlannerOptions::fallback_time, "Seconds per fallback call (> 0).")
+      .field("verify_resolution", &NeuralPlannerOptions::verify_resolution,
+             "0 = off; else a finer success check (rad, >= 1e-4) every returned path must also pass "
+             "(failing segments: RRTConnect at it with fallback, else the episode fails).")
       .field("simplify", &NeuralPlannerOptions::simplify,
              "Shorten a solved (non-direct) path with OMPL's PathSimplifier (simplify_path) in the "
              "time left; off = the paper's algorithm.")

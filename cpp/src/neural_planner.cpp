@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <utility>
 
 #include "simpnet/motion.h"
@@ -26,6 +27,12 @@ void validate(const NeuralPlannerOptions& o) {
                                 "replan_attempts > 0");
   for (double r : o.replan_resolutions) check_resolution(r, "replan_resolutions");
   check_positive(o.fallback_time, "fallback_time");
+  if (o.verify_resolution != 0 && !(std::isfinite(o.verify_resolution) && o.verify_resolution >= kMinResolution)) {
+    std::ostringstream message;
+    message << "verify_resolution: expected 0 (off) or a finite value >= " << kMinResolution << " rad, got "
+            << o.verify_resolution;
+    throw std::invalid_argument(message.str());
+  }
   if (o.proposals < 1 || o.proposals > NeuralPlannerOptions::kMaxProposals)
     throw std::invalid_argument("proposals: expected an integer in [1, " +
                                 std::to_string(NeuralPlannerOptions::kMaxProposals) + "], got " +
@@ -212,8 +219,8 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
                                       {"fallback_calls", 0}, {"sampler_error", 0},
                                       {"sampler_time", 0}, {"restarts", 0},
                                       {"restarts_from_partial", 0}, {"simplified", 0},
-                                      {"simplify_time", 0}};
-  double replans = 0, fallback_used = 0, fallback_calls = 0;
+                                      {"simplify_time", 0}, {"whole_query_fallback", 0}};
+  double replans = 0, fallback_used = 0, fallback_calls = 0, whole_query_fallback = 0;
   int restarts = 0, restarts_from_partial = 0;
   auto finish = [&](PlanStatus status, const std::vector<Config>& path = {}) {
     stats["steps"] = search.steps;
@@ -223,26 +230,35 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     stats["replans"] = replans;
     stats["fallback_used"] = fallback_used;
     stats["fallback_calls"] = fallback_calls;
+    stats["whole_query_fallback"] = whole_query_fallback;
     stats["restarts"] = restarts;
     stats["restarts_from_partial"] = restarts_from_partial;
     return call.finish(status, path.empty() ? Path() : to_path(path), stats);
   };
 
+  // The finest resolution a returned path must pass (verify_resolution, where finer).
+  const double fine = options.verify_resolution > 0 ? std::min(options.verify_resolution, options.resolution)
+                                                    : options.resolution;
+  const bool verifies = fine < options.resolution;
+  auto motion_free = [&](const Config& from, const Config& to) {
+    return checker.check_motion(from, to, options.resolution) &&
+           (!verifies || checker.check_motion(from, to, fine));
+  };
   if (auto status = call.endpoint_status()) return finish(*status);
-  if (options.try_direct && checker.check_motion(start, goal, options.resolution)) {
+  if (options.try_direct && motion_free(start, goal)) {
     stats["direct"] = 1;
     return finish(PlanStatus::Solved, {start, goal});
   }
 
   const Deadline& deadline = call.deadline();
   // Hybrid fallback: OMPL RRTConnect joins `from` -> `to` (both valid states) within what is
-  // left of fallback_time and the budget; appends the states after `from` on success.
+  // left of `limit` (fallback_time) and the budget; appends the states after `from` on success.
   auto fallback = [&](const Config& from, const Config& to, double resolution,
-                      std::vector<Config>* out) {
+                      std::vector<Config>* out, double limit = -1) {
     if (!options.fallback || deadline.expired()) return false;
     ClassicalPlannerOptions classical;
     classical.planner = "rrt-connect";
-    classical.time_limit = std::min(options.fallback_time, deadline.remaining());
+    classical.time_limit = std::min(limit > 0 ? limit : options.fallback_time, deadline.remaining());
     classical.seed = static_cast<unsigned>(search.draw_seed());
     classical.resolution = resolution;
     if (!(classical.time_limit > 0)) return false;
@@ -259,6 +275,22 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
   // replanning rounds. Solved leaves the valid path in `path`; Failed leaves there the best the
   // episode reached (empty when the search joined nothing), the anytime restarts' material.
   enum class End { Solved, Timeout, Failed };
+  // A path that passes at `resolution`, re-checked at `fine` (verify_resolution): Solved when
+  // it passes; else, with the fallback, each segment that fails is replanned by RRTConnect at
+  // `fine`; Failed when one cannot be.
+  auto verified = [&](std::vector<Config>& path) -> End {
+    if (!verifies || checker.first_invalid_segment(to_path(path), fine) < 0) return End::Solved;
+    if (!options.fallback) return End::Failed;
+    std::vector<Config> joined{path.front()};
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      if (checker.check_motion(path[i - 1], path[i], fine))
+        joined.push_back(path[i]);
+      else if (!fallback(path[i - 1], path[i], fine, &joined))
+        return deadline.expired() ? End::Timeout : End::Failed;
+    }
+    path = std::move(joined);
+    return checker.first_invalid_segment(to_path(path), fine) < 0 ? End::Solved : End::Failed;
+  };
   auto episode = [&](std::vector<Config>& path, bool fresh) -> End {
     if (fresh) {
       path.clear();
@@ -276,7 +308,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
       path = contract_path(checker, path, options.resolution);
     }
     for (int attempt = 0;; ++attempt) {
-      if (checker.first_invalid_segment(to_path(path), options.resolution) < 0) return End::Solved;
+      if (checker.first_invalid_segment(to_path(path), options.resolution) < 0) return verified(path);
       if (attempt >= options.replan_attempts) {
         if (!options.fallback) return End::Failed;
         // Hybrid: the segments the replanning rounds left colliding (the network "joined"
@@ -291,7 +323,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
           }
         }
         path = contract_path(checker, joined, options.resolution);
-        return checker.first_invalid_segment(to_path(path), options.resolution) < 0 ? End::Solved
+        return checker.first_invalid_segment(to_path(path), options.resolution) < 0 ? verified(path)
                                                                                    : End::Failed;
       }
       if (deadline.expired()) return End::Timeout;
@@ -326,7 +358,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     path = drop_invalid_states(checker, path);
     std::size_t broken = 0;
     for (std::size_t i = 1; i < path.size(); ++i)
-      broken += !checker.check_motion(path[i - 1], path[i], options.resolution);
+      broken += !motion_free(path[i - 1], path[i]);
     return broken;
   };
   try {
@@ -356,13 +388,20 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
         end = episode(path, !from_partial);
       }
     }
+    // The paper-mode hybrid's last resort: RRTConnect on the whole query in the time left (the
+    // segments it was given may have no free path between them, e.g. a state boxed in).
+    if (end == End::Failed && options.fallback && !deadline.expired()) {
+      path = {start};
+      whole_query_fallback = 1;
+      if (fallback(start, goal, fine, &path, deadline.remaining())) end = End::Solved;
+    }
     switch (end) {
       case End::Solved:
         if (options.simplify) {
           // OMPL's simplifier on the whole path, in the time left (one pass at least); it
           // records "simplified" and "simplify_time".
           const unsigned seed = static_cast<unsigned>(search.draw_seed());
-          path = to_waypoints(simplify_path(checker, to_path(path), options.resolution,
+          path = to_waypoints(simplify_path(checker, to_path(path), fine,
                                             std::max(deadline.remaining(), 1e-3), seed, &stats));
         }
         return finish(PlanStatus::Solved, path);

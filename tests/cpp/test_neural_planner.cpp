@@ -465,6 +465,76 @@ TEST(NeuralPlanner, FallbackRepairsWhatTheNetworkJoinsThroughObstacles) {
   EXPECT_TRUE(hybrid.path.row(hybrid.path.rows() - 1).transpose() == arm(1.0));
 }
 
+/// A 1 cm plate the arm's wrist hits while it pans over about [-0.08, 0.23] rad: a coarse check
+/// of the pan -0.75 -> 0.75 (4 states at 0.5 rad) steps over it, a fine one does not.
+Scene plate_scene() {
+  Scene scene;
+  scene.add_box({-0.62, -0.13, 0.25}, {0.3, 0.01, 0.5});
+  return scene;
+}
+
+TEST(NeuralPlanner, VerifyResolutionHoldsEveryReturnedPathToTheFinerCheck) {
+  const CollisionChecker checker(ur5e(), plate_scene());
+  const Config a = arm(-0.75), b = arm(0.75);
+  ASSERT_TRUE(checker.check_motion(a, b, 0.5));
+  ASSERT_FALSE(checker.check_motion(a, b, 0.01));
+  NeuralPlannerOptions o;
+  o.resolution = 0.5;
+  o.replan_resolutions = {0.5};
+  o.max_steps = 20;
+  StepTowardSampler sampler(0.5);
+  // Planned at 0.5 rad alone, the direct segment through the plate counts as solved.
+  const PlanResult coarse = plan_neural(checker, a, b, sampler, o);
+  ASSERT_TRUE(coarse.success());
+  EXPECT_EQ(coarse.stats.at("direct"), 1);
+  EXPECT_FALSE(checker.check_path(coarse.path, 0.01));
+  // With the finer criterion and no fallback, no path that fails it comes back.
+  o.verify_resolution = 0.01;
+  const PlanResult pure = plan_neural(checker, a, b, sampler, o);
+  EXPECT_EQ(pure.stats.at("direct"), 0);
+  if (pure.success()) EXPECT_TRUE(checker.check_path(pure.path, 0.01));
+  // The hybrid replans the segments that fail it at the finer resolution, and simplifies at it.
+  o.fallback = true;
+  o.simplify = true;
+  o.seed = 3;
+  const PlanResult hybrid = plan_neural(checker, a, b, sampler, o);
+  ASSERT_EQ(hybrid.status, PlanStatus::Solved) << to_string(hybrid.status);
+  EXPECT_GE(hybrid.stats.at("fallback_used"), 1);
+  EXPECT_TRUE(checker.check_path(hybrid.path, 0.01));
+  EXPECT_TRUE(hybrid.path.row(0).transpose() == a);
+  EXPECT_TRUE(hybrid.path.row(hybrid.path.rows() - 1).transpose() == b);
+  // 0 is off; anything else must be a resolution.
+  for (double bad : {-0.01, 1e-6, std::nan("")}) {
+    o.verify_resolution = bad;
+    EXPECT_THROW(validate(o), std::invalid_argument) << bad;
+  }
+}
+
+TEST(NeuralPlanner, PaperModeHybridEndsWithRRTConnectOnTheWholeQuery) {
+  // Segment fallbacks of a nanosecond cannot join anything; the last resort gets the time left
+  // of the budget, not fallback_time, and plans start -> goal.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  StepTowardSampler straight(0.5);
+  JumpThenSampler sampler(arm(0.6), straight);
+  NeuralPlannerOptions o = no_direct();
+  o.max_steps = 20;
+  o.fallback = true;
+  o.fallback_time = 1e-9;
+  o.seed = 5;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
+  EXPECT_EQ(r.stats.at("whole_query_fallback"), 1);
+  EXPECT_GE(r.stats.at("fallback_calls"), 2);
+  EXPECT_EQ(r.stats.at("fallback_used"), 1);
+  EXPECT_TRUE(checker.check_path(r.path, o.resolution));
+  // The network's own solutions never reach it.
+  DetourSampler detour(checker);
+  JumpThenSampler solvable(arm(0.6), detour);
+  const PlanResult own = plan_neural(checker, arm(-1.0), arm(1.0), solvable, o);
+  ASSERT_TRUE(own.success());
+  EXPECT_EQ(own.stats.at("whole_query_fallback"), 0);
+}
+
 TEST(NeuralPlanner, NonFiniteProposalIsACleanFailure) {
   const CollisionChecker checker(ur5e(), Scene());
   NanSampler sampler;

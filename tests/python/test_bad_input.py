@@ -344,6 +344,8 @@ CASES = [
      ValueError, "replan_attempts"),
     ("neural-fallback-time", lambda c: _core.plan_neural(c.checker, Q0, Q1, lambda *a: a[1], fallback_time=0), ValueError,
      "fallback_time"),
+    ("neural-verify-resolution", lambda c: _core.plan_neural(c.checker, Q0, Q1, lambda *a: a[1], verify_resolution=-0.01),
+     ValueError, r"verify_resolution: expected 0 \(off\) or a finite value >= 0.0001"),
     ("neural-proposals", lambda c: _core.plan_neural(c.checker, Q0, Q1, lambda *a: a[1], proposals=0), ValueError, "proposals"),
     ("neural-obstacles-shape", lambda c: _core.plan_neural(c.checker, Q0, Q1, lambda *a: a[1], obstacles=np.zeros((2, 5))),
      ValueError, r"obstacles: expected shape \(N, 6\)"),

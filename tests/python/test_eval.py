@@ -448,6 +448,8 @@ def test_variants_come_from_the_registry():
     assert [v for v in ev.VARIANTS if v.endswith("-1s")] == ["rrt-connect-1s", "informed-rrt-star-1s"]
     assert dict(ev.VARIANTS["simpnet-hybrid"].options) == {"fallback": True, "proposals": 1}
     assert dict(ev.VARIANTS["simpnet-anytime"].options) == {"anytime": True, "proposals": 1}
+    # Only the two variants beyond the paper hold their paths to the evaluator's re-check.
+    assert [v.id for v in ev.VARIANTS.values() if v.verify] == ["simpnet-hybrid", "simpnet-anytime"]
     # The paper's fixed rounds are the default; anytime mode runs when asked for.
     assert "simpnet-anytime" not in ev.DEFAULT_VARIANTS
     assert "simpnet-anytime" in variants.select_variants(None, quick=False, anytime=True)
@@ -465,6 +467,21 @@ def test_anytime_variant_plans_until_its_limit(tiny_suite, models_dir, tmp_path)
     assert all(r["stats"]["restarts"] == 0 for r in paper_mode)
     assert all(r["status"] in ("solved", "timeout") for r in anytime)
     assert all(r["stats"]["restarts"] >= 1 for r in anytime if not r["stats"]["direct"])
+
+
+def test_hybrid_and_anytime_jobs_verify_at_the_re_check_resolution(tiny_suite, models_dir, tmp_path):
+    from simpnet.eval import runner
+
+    config = ev.EvalConfig(validate_resolution=0.003)
+    suite = ev.load_suite(tiny_suite)
+    evaluation = runner._Evaluation(suite, ["simpnet", "simpnet-hybrid", "simpnet-anytime", "rrt-connect-1s"],
+                                    config, tmp_path, quick=False, models_dir=models_dir, resume=False, workers=0)
+    env = suite.environments[0]
+    options = {vid: evaluation.jobs_for(env, vid, 5.0)[0][0].options
+               for vid in ("simpnet", "simpnet-hybrid", "simpnet-anytime", "rrt-connect-1s")}
+    assert options["simpnet-hybrid"]["verify_resolution"] == options["simpnet-anytime"]["verify_resolution"] == 0.003
+    assert "verify_resolution" not in options["simpnet"] and "verify_resolution" not in options["rrt-connect-1s"]
+    assert all(o["resolution"] == config.plan_resolution for o in options.values())
 
 
 def test_anytime_runs_where_simpnet_runs_and_table_iii_reports_both(paper_suite, models_dir, tmp_path):

@@ -31,9 +31,19 @@ struct NeuralPlannerOptions {
   /// always goes first: RRTConnect runs only on a pair whose own search (max_steps sampler
   /// calls) ended without joining, or, after the rounds, on a segment the network "joined"
   /// through an obstacle; segments that are already free never reach it. With `anytime`, a
-  /// hybrid episode that still fails restarts like a pure one.
+  /// hybrid episode that still fails restarts like a pure one; a paper-mode hybrid whose
+  /// rounds and segment repairs fail ends with one RRTConnect call on the whole query (start ->
+  /// goal) in the time left, so it solves whatever that call solves.
   bool fallback = false;
   double fallback_time = 1.0;
+  /// 0: off. Else a second, finer success criterion (a resolution in radians, used where it is
+  /// finer than `resolution`): a path that passes the check at `resolution` is re-checked at
+  /// this one before it counts as solved, the direct segment included. A segment that fails
+  /// it goes, with `fallback`, to RRTConnect planned at this resolution; without, the episode
+  /// fails (paper mode) or restarts (`anytime`). The simplifier then checks its edits at it
+  /// too. For a caller that validates paths more finely than it plans (the evaluation's
+  /// re-check): planning at the fine resolution throughout costs several times the checks.
+  double verify_resolution = 0;
   /// Shorten a solved path (one the network or the fallback had to build: not the direct
   /// segment) with OMPL's PathSimplifier, as plan_classical does its solutions
   /// (simplify_path: every edit checked at `resolution`), in the time left of the budget, one
@@ -87,7 +97,8 @@ void validate(const NeuralPlannerOptions& options);
 /// Stats, besides PlanCall's collision_checks and motion_checks: "steps" (states appended to
 /// the chains), "network_calls" (sampler calls), "samples" (proposals received), "replans"
 /// (replanning rounds run), "direct" (1 when the straight segment solved it),
-/// "fallback_used" (segments joined by the fallback), "fallback_calls", "sampler_error" (0 or
+/// "fallback_used" (segments joined by the fallback), "fallback_calls", "whole_query_fallback"
+/// (1 when the paper-mode hybrid's last resort ran), "sampler_error" (0 or
 /// the code), "sampler_time" (s spent inside the sampler), "restarts" (anytime restarts run; 0
 /// in paper mode), "restarts_from_partial" (those that repaired the best partial path).
 /// Thread-safe as far as the sampler is: the planner shares nothing else but the checker.

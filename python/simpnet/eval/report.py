@@ -371,7 +371,14 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "queries with Bi-RRT (1 s): planned at 0.05 rad, 18 of 200 paths fail a 0.01 rad re-check "
             "and 20 fail at 0.002; planned at 0.01 rad, 6 of 200 fail at 0.002 and no more at 0.001 "
             "(so 0.002 is as strict as a finer check), at about 4x the planning time (54 vs 12 ms "
-            "mean). Both are options: `--plan-resolution`, `--validate-resolution`.",
+            "mean). Both are options: `--plan-resolution`, `--validate-resolution`. The two variants "
+            "beyond the paper (SIMPNet hybrid and anytime) hold their own paths to the re-check's "
+            f"resolution (`verify_resolution` {c['validate_resolution']:g}: planned at "
+            f"{c['plan_resolution']:g}, then re-checked; the hybrid replans a failing segment with "
+            "RRTConnect at the fine resolution, anytime restarts); the paper-mode variants and the "
+            "classical planners return what they planned, as the paper's did. The paper-mode hybrid "
+            "ends, where its segment repairs fail, with one RRTConnect call on the whole query in "
+            "the time left.",
             f"- Budget rule (the paper's): in each environment Bi-RRT and IRRT* get SIMPNet's mean "
             f"planning time there as their time limit; the \"({c['fixed_budget']:g} s)\" rows give them a "
             f"fixed budget instead. Neural planners are capped at {c['neural_time_limit']:g} s per query. "

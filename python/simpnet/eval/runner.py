@@ -258,6 +258,8 @@ class _Evaluation:
         if v.neural:
             options["replan_resolutions"] = config.replan_resolutions()
             options["obstacles"] = network_boxes(env.query_set.scene).tolist()  # the paper's view
+        if v.verify:
+            options["verify_resolution"] = config.validate_resolution
         want = (vid, v.planner, model[1] if model else None, round(float(time_limit), 12))
         qs = env.query_set
         in_all = qs.in_all

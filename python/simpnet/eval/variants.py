@@ -28,7 +28,11 @@ class Variant:
 
     ``budget``: "neural" (``EvalConfig.neural_time_limit``), "simpnet-mean" (the paper's rule:
     SIMPNet's mean planning time in the environment) or "fixed" (``EvalConfig.fixed_budget``).
-    ``options`` are extra keyword options of ``simpnet.plan``.
+    ``options`` are extra keyword options of ``simpnet.plan``. ``verify``: the planner holds
+    its paths to the evaluator's re-check itself (``verify_resolution`` =
+    ``EvalConfig.validate_resolution``): the two variants beyond the paper (hybrid, anytime),
+    whose point is to return a valid path; the paper's fixed-rounds variants plan as the paper
+    did, and the re-check counts what they return.
     """
 
     id: str
@@ -36,6 +40,7 @@ class Variant:
     planner: str
     budget: str
     options: tuple[tuple[str, Any], ...] = ()
+    verify: bool = False
 
     @property
     def neural(self) -> bool:
@@ -57,9 +62,9 @@ def _variants() -> dict[str, Variant]:
     one = (("proposals", 1),)
     variants = [Variant(name, label[name], name, "neural", one) for name in NEURAL_PLANNERS]
     variants.append(Variant(f"{budget}-hybrid", f"{label[budget]} hybrid", budget, "neural",
-                            (("fallback", True),) + one))
+                            (("fallback", True),) + one, verify=True))
     variants.append(Variant(ANYTIME_VARIANT, f"{label[budget]} anytime", budget, "neural",
-                            (("anytime", True),) + one))
+                            (("anytime", True),) + one, verify=True))
     variants += [Variant(name, label[name], name, "simpnet-mean") for name in PAPER_CLASSICAL]
     variants += [Variant(name + FIXED_SUFFIX, f"{label[name]} (fixed)", name, "fixed")
                  for name in PAPER_CLASSICAL]
