@@ -399,10 +399,15 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
       case End::Solved:
         if (options.simplify) {
           // OMPL's simplifier on the whole path, in the time left (one pass at least); it
-          // records "simplified" and "simplify_time".
+          // records "simplified" and "simplify_time". Its edits are checked at `resolution`;
+          // a shorter path that fails verify_resolution is dropped for the verified one.
           const unsigned seed = static_cast<unsigned>(search.draw_seed());
-          path = to_waypoints(simplify_path(checker, to_path(path), fine,
-                                            std::max(deadline.remaining(), 1e-3), seed, &stats));
+          const Path shorter = simplify_path(checker, to_path(path), options.resolution,
+                                             std::max(deadline.remaining(), 1e-3), seed, &stats);
+          if (!verifies || checker.check_path(shorter, fine))
+            path = to_waypoints(shorter);
+          else
+            stats["simplified"] = 0;
         }
         return finish(PlanStatus::Solved, path);
       case End::Timeout: return finish(PlanStatus::Timeout);

@@ -40,9 +40,11 @@ struct NeuralPlannerOptions {
   /// finer than `resolution`): a path that passes the check at `resolution` is re-checked at
   /// this one before it counts as solved, the direct segment included. A segment that fails
   /// it goes, with `fallback`, to RRTConnect planned at this resolution; without, the episode
-  /// fails (paper mode) or restarts (`anytime`). The simplifier then checks its edits at it
-  /// too. For a caller that validates paths more finely than it plans (the evaluation's
-  /// re-check): planning at the fine resolution throughout costs several times the checks.
+  /// fails (paper mode) or restarts (`anytime`). The simplifier checks its edits at
+  /// `resolution` (about half the time of checking them at 0.002 rad, measured) and its path is
+  /// kept only if it passes this check too. For a caller that validates paths more finely
+  /// than it plans (the evaluation's re-check): planning at the fine resolution throughout
+  /// costs several times the checks.
   double verify_resolution = 0;
   /// Shorten a solved path (one the network or the fallback had to build: not the direct
   /// segment) with OMPL's PathSimplifier, as plan_classical does its solutions
