@@ -25,6 +25,8 @@ parser.add_argument("--per-workspace", type=int, default=5,
                     help="hard queries of each of the extended suite's unseen complex workspaces")
 parser.add_argument("--time-limit", type=float, default=5.0)
 parser.add_argument("--no-rrt", action="store_true", help="skip RRTConnect and the hybrid")
+parser.add_argument("--simplify", action="store_true",
+                    help="also the hybrid with simplify=True (OMPL's simplifier in the time left)")
 parser.add_argument("--out", default="bench_anytime.json")
 args = parser.parse_args()
 
@@ -44,6 +46,8 @@ if args.per_workspace > 0:
 variants = {"paper": {}, "anytime": {"anytime": True, "verify_resolution": RECHECK}}
 if not args.no_rrt:
     variants["hybrid"] = {"fallback": True, "verify_resolution": RECHECK}
+    if args.simplify:
+        variants["hybrid-simplify"] = {**variants["hybrid"], "simplify": True}
     variants["rrt-connect"] = None
 checkers: dict[str, simpnet.CollisionChecker] = {}
 runs: dict[str, list[dict]] = {v: [] for v in variants}
@@ -95,7 +99,7 @@ for subset in ("all", "paper/complex-unseen", "extended"):
         continue
     block = {v: summary([runs[v][i] for i in pick]) for v in variants}
     if "rrt-connect" in variants:
-        for v in ("paper", "anytime", "hybrid"):
+        for v in [name for name in variants if name != "rrt-connect"]:
             ratios = [runs[v][i]["cost"] / runs["rrt-connect"][i]["cost"] for i in pick
                       if runs[v][i]["solved"] and runs["rrt-connect"][i]["solved"]]
             block[v]["median_cost_over_rrt"] = float(np.median(ratios)) if ratios else None
