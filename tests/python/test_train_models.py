@@ -43,3 +43,13 @@ def test_max_epochs_must_be_positive_and_not_with_recheck():
         run = subprocess.run([sys.executable, str(ROOT / "scripts" / "train_models.py"), *args],
                              capture_output=True, text=True, timeout=120)
         assert run.returncode == 2 and message in run.stderr
+
+
+def test_every_shipped_card_is_what_card_writes_from_its_json(repo_module):
+    """A card edited by hand, or left behind when card() changed, drifts from its figures."""
+    tm = repo_module("scripts/train_models.py")
+    cards = sorted((ROOT / "models").glob("*.json"))
+    assert len(cards) >= 10
+    for path in cards:
+        name = path.stem
+        assert (ROOT / "models" / f"{name}.md").read_text() == tm.card(name, json.loads(path.read_text())), name
