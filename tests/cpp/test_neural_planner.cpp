@@ -194,6 +194,14 @@ NeuralPlannerOptions no_direct() {
   return o;
 }
 
+/// The hybrid with short searches: the fallback tests' settings.
+NeuralPlannerOptions hybrid() {
+  NeuralPlannerOptions o = no_direct();
+  o.max_steps = 20;
+  o.fallback = true;
+  return o;
+}
+
 // ---------------------------------------------------------------- node features
 
 TEST(NeuralFeatures, FullMatchesKinematicsAndFormula) {
@@ -431,9 +439,7 @@ TEST(NeuralPlanner, FallbackJoinsWhatTheNetworkCannot) {
   const CollisionChecker checker(ur5e(), pillar_scene());
   StepTowardSampler straight(0.5);
   JumpThenSampler sampler(arm(0.6), straight);
-  NeuralPlannerOptions o = no_direct();
-  o.max_steps = 20;
-  o.fallback = true;
+  const NeuralPlannerOptions o = hybrid();
   const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
   ASSERT_EQ(r.status, PlanStatus::Solved);
   EXPECT_GE(r.stats.at("fallback_used"), 1);
@@ -516,11 +522,8 @@ TEST(NeuralPlanner, PaperModeHybridEndsWithRRTConnectOnTheWholeQuery) {
   const CollisionChecker checker(ur5e(), pillar_scene());
   StepTowardSampler straight(0.5);
   JumpThenSampler sampler(arm(0.6), straight);
-  NeuralPlannerOptions o = no_direct();
-  o.max_steps = 20;
-  o.fallback = true;
+  NeuralPlannerOptions o = hybrid();
   o.fallback_time = 1e-9;
-  o.seed = 5;
   const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
   ASSERT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
   EXPECT_EQ(r.stats.at("whole_query_fallback"), 1);
