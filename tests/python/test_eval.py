@@ -294,6 +294,31 @@ def test_resume_skips_done_runs_and_adds_new_variants(quick_run, models_dir, tmp
         ev.run_eval("paper", planners=["rrt-connect"], **{**kwargs, "config": ev.EvalConfig(seed=7)})
 
 
+def test_resume_reruns_a_variant_whose_options_changed(tiny_suite, tmp_path, monkeypatch):
+    import dataclasses
+
+    kwargs = dict(planners=["rrt-connect-1s"], out_dir=tmp_path, workers=0, progress=False, report=False,
+                  config=ev.EvalConfig(fixed_budget=0.3))
+    run_dir = ev.run_eval(tiny_suite, **kwargs)
+    runs = run_dir / "runs.jsonl"
+    first = len(runs.read_text().splitlines())
+    assert first == 6 and len({json.loads(line)["options_sha"] for line in runs.read_text().splitlines()}) == 1
+    ev.run_eval(tiny_suite, **kwargs)
+    assert len(runs.read_text().splitlines()) == first  # same options: reused
+    # The variant's definition changes (a new release, say): its stored runs no longer count.
+    v = ev.VARIANTS["rrt-connect-1s"]
+    monkeypatch.setitem(ev.VARIANTS, "rrt-connect-1s", dataclasses.replace(v, options=(("range", 1.0),)))
+    ev.run_eval(tiny_suite, **kwargs)
+    records = [json.loads(line) for line in runs.read_text().splitlines()]
+    assert len(records) == 2 * first
+    assert len({r["options_sha"] for r in records}) == 2
+    # Records written before the digest was recorded run again too.
+    old = [{k: x for k, x in r.items() if k != "options_sha"} for r in records]
+    runs.write_text("".join(json.dumps(r) + "\n" for r in old))
+    ev.run_eval(tiny_suite, **kwargs)
+    assert len(runs.read_text().splitlines()) == 3 * first
+
+
 def test_interrupted_file_resumes(tiny_suite, tmp_path):
     kwargs = dict(planners=["rrt-connect-1s"], out_dir=tmp_path, workers=0, progress=False,
                   config=ev.EvalConfig(fixed_budget=0.3))

@@ -17,7 +17,7 @@ import numpy as np
 
 from simpnet import _core
 from simpnet._provenance import seed_hash
-from simpnet.eval.records import COST_DEFINITION, RUN_FORMAT
+from simpnet.eval.records import COST_DEFINITION, RUN_FORMAT, options_digest
 from simpnet.planning import plan
 from simpnet.robot_spec import load_robot
 from simpnet.scene import Scene
@@ -143,6 +143,7 @@ def run_job(job: Job) -> list[dict[str, Any]]:
             "format": RUN_FORMAT, "suite": job.suite, "environment": job.env, "query": index,
             "hard": hard, "in_all": in_all, "variant": job.variant, "planner": job.planner, "budget": job.budget,
             "time_limit": job.time_limit, "seed": seed, "model": job.model, "model_sha": job.model_sha,
+            "options_sha": options_digest(job.options),
             "checker": job.checker, "sampler": job.sampler if job.model else None,
         }
         wall = time.perf_counter()

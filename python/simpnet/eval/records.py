@@ -11,6 +11,7 @@ joint difference into [-pi, pi)) are rescored from their stored path when read, 
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from pathlib import Path
@@ -21,7 +22,7 @@ import numpy as np
 from simpnet import _core
 
 __all__ = ["CONFIG_FILE", "COST_DEFINITION", "RUNS_FILE", "RUN_FORMAT", "current_runs", "drop_torn_tail", "load_runs",
-           "read_header", "run_key", "signature", "write_records"]
+           "options_digest", "read_header", "run_key", "signature", "write_records"]
 
 RUNS_FILE = "runs.jsonl"
 CONFIG_FILE = "config.json"
@@ -46,9 +47,16 @@ def run_key(r: dict[str, Any]) -> tuple[str, int, str]:
     return (r["environment"], r["query"], r["variant"])
 
 
+def options_digest(options: dict[str, Any]) -> str:
+    """sha256 (16 hex digits) of a job's planner options, canonical JSON: what a run was planned
+    with beyond its variant's name (a variant whose options change is another run)."""
+    return hashlib.sha256(json.dumps(options, sort_keys=True, allow_nan=False).encode()).hexdigest()[:16]
+
+
 def signature(r: dict[str, Any]) -> tuple[Any, ...]:
-    """What a stored run must match to be reused: variant, planner, model digest, time limit."""
-    return (r["variant"], r["planner"], r["model_sha"], round(float(r["time_limit"]), 12))
+    """What a stored run must match to be reused: variant, planner, model digest, time limit,
+    options digest (None in records written before it was recorded, which then run again)."""
+    return (r["variant"], r["planner"], r["model_sha"], round(float(r["time_limit"]), 12), r.get("options_sha"))
 
 
 def write_records(f: IO[str], records: Iterable[dict[str, Any]]) -> None:

@@ -33,8 +33,8 @@ from simpnet._paths import file_name, inside
 from simpnet._provenance import cpu_name, git_commit, sha256_file
 from simpnet.eval import jobs as job_runner
 from simpnet.eval.jobs import Job
-from simpnet.eval.records import (CONFIG_FILE, RUNS_FILE, drop_torn_tail, load_runs, run_key, signature,
-                                  write_records)
+from simpnet.eval.records import (CONFIG_FILE, RUNS_FILE, drop_torn_tail, load_runs, options_digest, run_key,
+                                  signature, write_records)
 from simpnet.eval.report import write_report
 from simpnet.eval.suites import Environment, Suite, load_suite
 from simpnet.eval.variants import (BUDGET_PLANNER, QUICK_QUERIES, VARIANTS, EvalConfig, runs_here,
@@ -77,6 +77,8 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
         models_dir: folder of trained models ``<planner>-<family>.pt`` (default: see
             ``simpnet.planners.find_model``).
         resume: reuse the runs already in ``runs.jsonl`` that were made with the same settings
+            (the same variant, planner, model file, time limit and planner options; a run of
+            other options, e.g. a variant's definition in another release, runs again)
             (False: start the file afresh).
         progress: a tqdm progress bar on stderr.
         config: resolutions, budgets and seed (:class:`EvalConfig`; default its defaults).
@@ -248,19 +250,26 @@ class _Evaluation:
 
     # -- jobs ------------------------------------------------------------------------------------
 
-    def jobs_for(self, env: Environment, vid: str, time_limit: float) -> tuple[list[Job], int]:
-        """Jobs for the queries of (env, vid) not yet done with this signature, and their count."""
+    def options_for(self, env: Environment, vid: str) -> dict[str, Any]:
+        """The planner options of variant ``vid``'s runs in ``env`` (beyond the time limit and
+        seed): what its jobs pass to ``simpnet.plan`` and what their records' signature covers."""
         v, config = VARIANTS[vid], self.config
-        model = self.models.get((v.planner, env.model_family)) if v.neural else None
-        if v.neural and model is None:
-            return [], 0
         options: dict[str, Any] = {"resolution": config.plan_resolution, **dict(v.options)}
         if v.neural:
             options["replan_resolutions"] = config.replan_resolutions()
             options["obstacles"] = network_boxes(env.query_set.scene).tolist()  # the paper's view
         if v.verify:
             options["verify_resolution"] = config.validate_resolution
-        want = (vid, v.planner, model[1] if model else None, round(float(time_limit), 12))
+        return options
+
+    def jobs_for(self, env: Environment, vid: str, time_limit: float) -> tuple[list[Job], int]:
+        """Jobs for the queries of (env, vid) not yet done with this signature, and their count."""
+        v, config = VARIANTS[vid], self.config
+        model = self.models.get((v.planner, env.model_family)) if v.neural else None
+        if v.neural and model is None:
+            return [], 0
+        options = self.options_for(env, vid)
+        want = (vid, v.planner, model[1] if model else None, round(float(time_limit), 12), options_digest(options))
         qs = env.query_set
         in_all = qs.in_all
         todo = [(i, qs.queries[i, 0].tolist(), qs.queries[i, 1].tolist(), bool(qs.hard[i]), bool(in_all[i]))
@@ -284,7 +293,8 @@ class _Evaluation:
         if model is None:  # SIMPNet not asked for in this call: the model of its stored runs
             path = find_model(BUDGET_PLANNER, env.model_family, self.models_dir)
             model = (None, sha256_file(path) if path is not None else None)
-        want = (BUDGET_PLANNER, BUDGET_PLANNER, model[1], round(self.config.neural_time_limit, 12))
+        want = (BUDGET_PLANNER, BUDGET_PLANNER, model[1], round(self.config.neural_time_limit, 12),
+                options_digest(self.options_for(env, BUDGET_PLANNER)))
         keys = [(env.name, i, BUDGET_PLANNER) for i in range(len(env))]
         done = [k for k in keys if k in self.done and signature(self.done[k]) == want]
         if not done or len(done) < len(env):
