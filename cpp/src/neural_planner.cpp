@@ -347,6 +347,10 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
           continue;
         }
         if (fallback(from, to, r, &repaired)) continue;
+        // A pair RRTConnect could not join in fallback_time likely has no path between its
+        // states (one boxed in): no more rounds on it; the paper-mode hybrid's last resort
+        // plans the whole query next.
+        if (options.fallback) return deadline.expired() ? End::Timeout : End::Failed;
         repaired.push_back(to);  // left broken: the next round retries it at a finer resolution
       }
       path = contract_path(checker, repaired, r);

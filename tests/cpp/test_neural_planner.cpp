@@ -527,7 +527,8 @@ TEST(NeuralPlanner, PaperModeHybridEndsWithRRTConnectOnTheWholeQuery) {
   const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
   ASSERT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
   EXPECT_EQ(r.stats.at("whole_query_fallback"), 1);
-  EXPECT_GE(r.stats.at("fallback_calls"), 2);
+  // One segment RRTConnect cannot join ends the rounds: one segment call, then the whole query.
+  EXPECT_EQ(r.stats.at("fallback_calls"), 2);
   EXPECT_EQ(r.stats.at("fallback_used"), 1);
   EXPECT_TRUE(checker.check_path(r.path, o.resolution));
   // The network's own solutions never reach it.

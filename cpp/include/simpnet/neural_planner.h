@@ -30,10 +30,11 @@ struct NeuralPlannerOptions {
   /// and, after the last replanning round, every segment that still collides. The network
   /// always goes first: RRTConnect runs only on a pair whose own search (max_steps sampler
   /// calls) ended without joining, or, after the rounds, on a segment the network "joined"
-  /// through an obstacle; segments that are already free never reach it. With `anytime`, a
-  /// hybrid episode that still fails restarts like a pure one; a paper-mode hybrid whose
-  /// rounds and segment repairs fail ends with one RRTConnect call on the whole query (start ->
-  /// goal) in the time left, so it solves whatever that call solves.
+  /// through an obstacle; segments that are already free never reach it. A segment RRTConnect
+  /// cannot join ends the episode there (its states likely have no path between them). With
+  /// `anytime`, a hybrid episode that fails restarts like a pure one; a paper-mode hybrid
+  /// whose episode fails ends with one RRTConnect call on the whole query (start -> goal) in
+  /// the time left, so it solves whatever that call solves.
   bool fallback = false;
   double fallback_time = 1.0;
   /// 0: off. Else a second, finer success criterion (a resolution in radians, used where it is
