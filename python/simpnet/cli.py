@@ -157,6 +157,9 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
                                        "fallback when the network's path fails (hybrid)."),
          anytime: bool = typer.Option(False, help="Neural planners: restart until --time-limit instead of "
                                       "stopping after the paper's replanning rounds."),
+         verify_resolution: Optional[float] = typer.Option(
+             None, help="Neural planners: also hold the path to this finer check (rad, e.g. 0.002): "
+             "failing segments go to the --fallback, or the plan fails (restarts with --anytime)."),
          checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl."),
          robot_urdf: Optional[str] = _robot_option(),
          srdf: Optional[Path] = _srdf_option()) -> None:
@@ -181,6 +184,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
         raise ValueError(f"--fallback: only for the neural planners; {planner!r} is classical")
     if anytime and not neural:
         raise ValueError(f"--anytime: only for the neural planners; {planner!r} is classical")
+    if verify_resolution is not None and not neural:
+        raise ValueError(f"--verify-resolution: only for the neural planners; {planner!r} is classical")
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
     # A generated workspace is the paper's: its network does not see the furniture.
     seen = {"obstacles": workspaces.network_boxes(world)} if neural and not scene else {}
@@ -189,7 +194,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
     result = simpnet.plan(parse(start, "--start"), parse(goal, "--goal"), checking, planner=planner,
                           model=str(model) if model else None, time_limit=time_limit,
                           seed=plan_seed, **seen, **({"fallback": True} if fallback else {}),
-                          **({"anytime": True} if anytime else {}))
+                          **({"anytime": True} if anytime else {}),
+                          **({"verify_resolution": verify_resolution} if verify_resolution is not None else {}))
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}
     typer.echo(json.dumps(summary, indent=1))

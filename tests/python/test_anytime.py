@@ -142,6 +142,24 @@ def test_cli_plan_anytime():
     assert r.returncode == 2 and "--anytime: only for the neural planners" in r.stderr
 
 
+def test_cli_plan_verify_resolution():
+    import subprocess
+
+    base = [sys.executable, "-m", "simpnet.cli", "plan", "--start", "-1.0,-1.2,1.2,-1.57,-1.57,0",
+            "--goal", "1.0,-1.2,1.2,-1.57,-1.57,0", "--family", "complex", "--seed", "1000",
+            "--time-limit", "2", "--plan-seed", "1"]
+    r = subprocess.run(base + ["--planner", "simpnet", "--fallback", "--verify-resolution", "0.002"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    summary = json.loads(r.stdout)
+    assert summary["status"] == "solved" and "whole_query_fallback" in summary["stats"]
+    for args, message in ((["--planner", "rrt-connect", "--verify-resolution", "0.002"],
+                           "--verify-resolution: only for the neural planners"),
+                          (["--planner", "simpnet", "--verify-resolution", "-1"], "verify_resolution: expected 0 (off)")):
+        r = subprocess.run(base + args, capture_output=True, text=True)
+        assert r.returncode == 2 and message in r.stderr, r.stderr
+
+
 if __name__ == "__main__" and "--regenerate" in sys.argv:
     GOLDEN.write_text(json.dumps(golden_runs(), indent=0) + "\n")
     print(f"wrote {GOLDEN}")
