@@ -276,20 +276,22 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
   // episode reached (empty when the search joined nothing), the anytime restarts' material.
   enum class End { Solved, Timeout, Failed };
   // A path that passes at `resolution`, re-checked at `fine` (verify_resolution): Solved when
-  // it passes; else, with the fallback, each segment that fails is replanned by RRTConnect at
-  // `fine`; Failed when one cannot be.
+  // it passes; else, with the fallback, each segment from the first failing one on that fails
+  // is replanned by RRTConnect at `fine` (whose paths pass check_path at `fine`, its contract);
+  // Failed when one cannot be.
   auto verified = [&](std::vector<Config>& path) -> End {
-    if (!verifies || checker.first_invalid_segment(to_path(path), fine) < 0) return End::Solved;
+    const int bad = verifies ? checker.first_invalid_segment(to_path(path), fine) : -1;
+    if (bad < 0) return End::Solved;
     if (!options.fallback) return End::Failed;
-    std::vector<Config> joined{path.front()};
-    for (std::size_t i = 1; i < path.size(); ++i) {
+    std::vector<Config> joined(path.begin(), path.begin() + bad + 1);  // the segments before pass
+    for (std::size_t i = static_cast<std::size_t>(bad) + 1; i < path.size(); ++i) {
       if (checker.check_motion(path[i - 1], path[i], fine))
         joined.push_back(path[i]);
       else if (!fallback(path[i - 1], path[i], fine, &joined))
         return deadline.expired() ? End::Timeout : End::Failed;
     }
     path = std::move(joined);
-    return checker.first_invalid_segment(to_path(path), fine) < 0 ? End::Solved : End::Failed;
+    return End::Solved;
   };
   auto episode = [&](std::vector<Config>& path, bool fresh) -> End {
     if (fresh) {
@@ -408,7 +410,8 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
           const unsigned seed = static_cast<unsigned>(search.draw_seed());
           const Path shorter = simplify_path(checker, to_path(path), options.resolution,
                                              std::max(deadline.remaining(), 1e-3), seed, &stats);
-          if (!verifies || checker.check_path(shorter, fine))
+          // (Not simplified: `shorter` is the verified path itself.)
+          if (!verifies || stats["simplified"] == 0 || checker.check_path(shorter, fine))
             path = to_waypoints(shorter);
           else
             stats["simplified"] = 0;

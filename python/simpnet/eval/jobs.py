@@ -137,13 +137,14 @@ def run_job(job: Job) -> list[dict[str, Any]]:
     model = (job.model if job.sampler == "native" else _sampler(job.model)) if job.model else None
     backend = job.sampler if job.model else None
     records = []
+    options_sha = options_digest(job.options)
     for index, start, goal, hard, in_all in job.queries:
         seed = plan_seed(job.seed, job.suite, job.env, index, job.variant)
         record: dict[str, Any] = {
             "format": RUN_FORMAT, "suite": job.suite, "environment": job.env, "query": index,
             "hard": hard, "in_all": in_all, "variant": job.variant, "planner": job.planner, "budget": job.budget,
             "time_limit": job.time_limit, "seed": seed, "model": job.model, "model_sha": job.model_sha,
-            "options_sha": options_digest(job.options),
+            "options_sha": options_sha,
             "checker": job.checker, "sampler": job.sampler if job.model else None,
         }
         wall = time.perf_counter()

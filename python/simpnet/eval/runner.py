@@ -262,6 +262,12 @@ class _Evaluation:
             options["verify_resolution"] = config.validate_resolution
         return options
 
+    @staticmethod
+    def wanted(vid: str, model_sha: str | None, time_limit: float, options: dict[str, Any]) -> tuple[Any, ...]:
+        """The :func:`signature` a stored run of ``vid`` planned with ``options`` (see
+        :meth:`options_for`) must have to be reused."""
+        return (vid, VARIANTS[vid].planner, model_sha, round(float(time_limit), 12), options_digest(options))
+
     def jobs_for(self, env: Environment, vid: str, time_limit: float) -> tuple[list[Job], int]:
         """Jobs for the queries of (env, vid) not yet done with this signature, and their count."""
         v, config = VARIANTS[vid], self.config
@@ -269,7 +275,7 @@ class _Evaluation:
         if v.neural and model is None:
             return [], 0
         options = self.options_for(env, vid)
-        want = (vid, v.planner, model[1] if model else None, round(float(time_limit), 12), options_digest(options))
+        want = self.wanted(vid, model[1] if model else None, time_limit, options)
         qs = env.query_set
         in_all = qs.in_all
         todo = [(i, qs.queries[i, 0].tolist(), qs.queries[i, 1].tolist(), bool(qs.hard[i]), bool(in_all[i]))
@@ -293,8 +299,8 @@ class _Evaluation:
         if model is None:  # SIMPNet not asked for in this call: the model of its stored runs
             path = find_model(BUDGET_PLANNER, env.model_family, self.models_dir)
             model = (None, sha256_file(path) if path is not None else None)
-        want = (BUDGET_PLANNER, BUDGET_PLANNER, model[1], round(self.config.neural_time_limit, 12),
-                options_digest(self.options_for(env, BUDGET_PLANNER)))
+        want = self.wanted(BUDGET_PLANNER, model[1], self.config.neural_time_limit,
+                           self.options_for(env, BUDGET_PLANNER))
         keys = [(env.name, i, BUDGET_PLANNER) for i in range(len(env))]
         done = [k for k in keys if k in self.done and signature(self.done[k]) == want]
         if not done or len(done) < len(env):
