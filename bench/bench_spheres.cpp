@@ -1,4 +1,4 @@
-// Both collision backends side by side on the SPEC's complex workspace: is_valid per state,
+// The collision backends (spheres, cover, fcl) side by side on the SPEC's complex workspace: is_valid per state,
 // is_valid_batch per state, check_motion of free 1 rad segments at 0.01 rad. `ctest -L bench`
 // writes bench_spheres.json.
 #include <benchmark/benchmark.h>
@@ -105,7 +105,7 @@ void BM_CheckMotion_1rad_Free_0p01(benchmark::State& state, const std::string& b
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  for (const std::string backend : {"spheres", "fcl"}) {
+  for (const std::string backend : {"spheres", "cover", "fcl"}) {
     benchmark::RegisterBenchmark(("IsValid/" + backend).c_str(), BM_IsValid, backend)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("IsValidBatch1024/" + backend).c_str(), BM_IsValidBatch, backend)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("CheckMotion_1rad_Free_0p01/" + backend).c_str(), BM_CheckMotion_1rad_Free_0p01, backend)->Unit(benchmark::kMicrosecond);

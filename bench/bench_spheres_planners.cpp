@@ -1,11 +1,11 @@
-// RRTConnect (plan_classical, 1 s limit, no simplification, resolution 0.05 rad) on both
-// collision backends, the same queries for each: the SPEC's complex workspace with start/goal
+// RRTConnect (plan_classical, 1 s limit, no simplification, resolution 0.05 rad) on the
+// collision backends (spheres, cover, fcl), the same queries for each: the SPEC's complex workspace with start/goal
 // pairs drawn by the SPEC's query rule (section 6, simpnet.queries.sample_queries: shoulder_lift
 // in [-pi, 0], the tool point in the query region over the table; uniform joint states also
 // land under the table, a pocket no path leaves), and MotionBenchMaker-like scenes
 // (mbm_like_scenes.h), one uniform query per scene.
 // Writes median/p90 plan time, solved share and the check counts as JSON.
-//   bench_spheres_planners [--queries N] [--out FILE] [--backends spheres,fcl]
+//   bench_spheres_planners [--queries N] [--out FILE] [--backends spheres,cover,fcl]
 #include <simpnet/simpnet.h>
 
 #include <algorithm>
@@ -42,16 +42,17 @@ bool spec_query_state(const simpnet::Robot& robot, const Config& q) {
          p.z() >= 0.1 && p.z() <= 1.0;
 }
 
-/// A start and goal valid under both backends and not joined by a straight free motion; with
-/// `spec_rule`, both satisfy spec_query_state.
+/// A start and goal valid under every backend (the cover's valid states are valid under the
+/// others) and not joined by a straight free motion; with `spec_rule`, both satisfy
+/// spec_query_state.
 bool make_query(const simpnet::Robot& robot, const simpnet::Scene& scene, std::mt19937& rng, Query& out,
                 bool spec_rule = false) {
-  const simpnet::CollisionChecker fcl(robot, scene, "fcl"), spheres(robot, scene, "spheres");
+  const simpnet::CollisionChecker fcl(robot, scene, "fcl"), cover(robot, scene, "cover");
   auto sample = [&](Config& q) {
     for (int attempt = 0; attempt < 20000; ++attempt) {
       q = random_config(robot, rng);
       if (spec_rule && !spec_query_state(robot, q)) continue;
-      if (spheres.is_valid(q) && fcl.is_valid(q)) return true;
+      if (cover.is_valid(q) && fcl.is_valid(q)) return true;
     }
     return false;
   };
@@ -106,7 +107,7 @@ Summary run(const simpnet::Robot& robot, const std::vector<Query>& queries, cons
 int main(int argc, char** argv) {
   int n = 40;
   std::string out_path = "bench_spheres_planners.json";
-  std::vector<std::string> backends = {"spheres", "fcl"};
+  std::vector<std::string> backends = {"spheres", "cover", "fcl"};
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--queries") n = std::stoi(argv[i + 1]);
@@ -117,8 +118,8 @@ int main(int argc, char** argv) {
       for (std::size_t at = 0, end; at <= list.size(); at = end + 1) {
         end = std::min(list.find(',', at), list.size());
         const std::string name = list.substr(at, end - at);
-        if (name != "spheres" && name != "fcl") {
-          std::fprintf(stderr, "--backends: expected a comma list of spheres, fcl; got %s\n", argv[i + 1]);
+        if (name != "spheres" && name != "cover" && name != "fcl") {
+          std::fprintf(stderr, "--backends: expected a comma list of spheres, cover, fcl; got %s\n", argv[i + 1]);
           return 2;
         }
         backends.push_back(name);

@@ -10,21 +10,24 @@ void bind_checker(py::module_& m) {
 Collision checking of a robot against a scene and against itself. A state is valid when it lies
 in the planning bounds and touches no obstacle and no non-skipped link. Motions are checked by
 joint-space interpolation: no step longer than `resolution` (rad, joint-space L2), both ends
-included. Backends, with the same verdicts: "spheres" (the default: the robot's collision
-spheres, Robot.collision_spheres, in float32 SIMD kernels, motions screened 8 states at a time
-in rake order; a contact of the cover counts only when the URDF primitives really touch, decided
-by separation filters and FCL) and "fcl" (FCL on the URDF primitives for every state). Safe to
-call from several threads; the GIL is released while it checks.)doc")
+included. Backends: "spheres" (the default: the robot's collision spheres,
+Robot.collision_spheres, in float32 SIMD kernels, motions screened 8 states at a time in rake
+order; a contact of the cover counts only when the URDF primitives really touch, decided by
+separation filters and FCL, so its verdicts are FCL's), "fcl" (FCL on the URDF primitives for
+every state) and "cover" (the spheres alone decide, VAMP's model: faster still, never valid where
+FCL finds a contact, and rejects some states FCL calls valid, those within about the cover's
+overshoot of a contact). Safe to call from several threads; the GIL is released while it
+checks.)doc")
       .def(py::init([](const Robot& robot, const Scene& scene, const py::object& backend) {
              if (!py::isinstance<py::str>(backend))
-               throw py::value_error("backend: expected 'fcl' or 'spheres', got " +
+               throw py::value_error("backend: expected 'spheres', 'cover' or 'fcl', got " +
                                      std::string(py::str(py::repr(backend))));
              return std::make_unique<CollisionChecker>(robot, scene, backend.cast<std::string>());
            }),
            py::arg("robot"), py::arg("scene"), py::arg("backend") = "spheres",
            "Copies the robot and the scene: later changes to `scene` do not affect the checker. "
-           "`backend`: 'spheres' or 'fcl' (ValueError otherwise).")
-      .def_property_readonly("backend", &CollisionChecker::backend, "'fcl' or 'spheres'.")
+           "`backend`: 'spheres', 'cover' or 'fcl' (ValueError otherwise).")
+      .def_property_readonly("backend", &CollisionChecker::backend, "'spheres', 'cover' or 'fcl'.")
       // Copies: a reference would let checker.robot.set_bounds() or checker.scene.add_box()
       // change a checker that other threads may be using without the GIL (and leave the scene
       // out of step with the collision objects built from it).

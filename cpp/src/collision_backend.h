@@ -58,7 +58,9 @@ class CollisionBackend {
 
 /// The exact backend: FCL against the URDF primitives, with a dynamic AABB tree broadphase.
 std::unique_ptr<CollisionBackend> make_fcl_backend(const Robot& robot, const Scene& scene);
-/// The fast backend: the robot's collision spheres (sphere_model.h) in float32 SIMD kernels.
-std::unique_ptr<CollisionBackend> make_sphere_backend(const Robot& robot, const Scene& scene);
+/// The fast backends: the robot's collision spheres (sphere_model.h) in float32 SIMD kernels.
+/// `exact`: their contacts confirmed on the URDF primitives ("spheres", FCL's verdicts); else
+/// the cover alone decides ("cover": conservative, never valid where FCL collides).
+std::unique_ptr<CollisionBackend> make_sphere_backend(const Robot& robot, const Scene& scene, bool exact);
 
 }  // namespace simpnet::detail

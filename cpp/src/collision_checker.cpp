@@ -25,8 +25,9 @@ struct Context {
 std::unique_ptr<detail::CollisionBackend> make_backend(const Robot& robot, const Scene& scene,
                                                        const std::string& name) {
   if (name == "fcl") return detail::make_fcl_backend(robot, scene);
-  if (name == "spheres") return detail::make_sphere_backend(robot, scene);
-  throw std::invalid_argument("backend: expected 'fcl' or 'spheres', got '" + name + "'");
+  if (name == "spheres") return detail::make_sphere_backend(robot, scene, /*exact=*/true);
+  if (name == "cover") return detail::make_sphere_backend(robot, scene, /*exact=*/false);
+  throw std::invalid_argument("backend: expected 'spheres', 'cover' or 'fcl', got '" + name + "'");
 }
 
 }  // namespace

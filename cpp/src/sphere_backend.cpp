@@ -1,9 +1,11 @@
 // The spheres collision backend: builds the kernels' structure-of-arrays data from a Robot (its
 // collision spheres, sphere_model.h) and a Scene, with the rounding margins that keep float32
-// conservative, and serves CollisionChecker through the CollisionBackend interface. Its
-// verdicts are FCL's: a sphere contact counts only when an inner sphere makes it certain or FCL
-// confirms it on the exact primitives. A mesh obstacle is screened as its bounding box, and each
-// contact with it is confirmed against its triangles (FCL BVH).
+// conservative, and serves CollisionChecker through the CollisionBackend interface, in one of two
+// modes. Exact ("spheres"): the verdicts are FCL's, a sphere contact counts only when an inner
+// sphere makes it certain or FCL confirms it on the exact primitives (a mesh obstacle is screened
+// as its bounding box, and each contact with it is confirmed against its triangles, FCL BVH).
+// Cover ("cover", VAMP's model): every sphere contact counts, with no confirmation, so a state is
+// never valid where FCL finds a contact, and some that FCL calls valid are rejected.
 #include <algorithm>
 #include <cmath>
 
@@ -288,14 +290,17 @@ struct SphereScratch : BackendScratch {
   std::vector<unsigned char> posed_flags;
 };
 
-/// The sphere cover decides every free state and pair; a contact it reports is confirmed on
-/// the exact primitives (link vs obstacle, link vs link): first the separation filters, then
-/// FCL where they cannot decide. So the backend answers as FCL does while GJK runs only where
-/// the spheres touch and no filter proves the primitives apart.
+/// The sphere cover decides every free state and pair. With `exact`, a contact it reports is
+/// confirmed on the exact primitives (link vs obstacle, link vs link): first the separation
+/// filters, then FCL where they cannot decide. So the backend answers as FCL does while GJK runs
+/// only where the spheres touch and no filter proves the primitives apart. Without, the contact
+/// stands (the static links' scene contact and the free tables stay exact proofs).
 class SphereBackend final : public CollisionBackend {
  public:
-  SphereBackend(const Robot& robot, const Scene& scene)
-      : robot_(robot), model_(build_model(robot, scene, max_obstacle_margin(scene))), obstacles_(build_obstacles(scene)) {
+  SphereBackend(const Robot& robot, const Scene& scene, bool exact)
+      : robot_(robot), exact_(exact), model_(build_model(robot, scene, max_obstacle_margin(scene))),
+        obstacles_(build_obstacles(scene)) {
+    if (!exact_) return;  // no confirmations: no FCL objects
     for (const auto& o : scene.obstacles()) {
       auto object = std::make_unique<fcl::CollisionObjectd>(make_geometry(o));
       object->setTransform(o.orientation.toRotationMatrix(), o.center);
@@ -318,6 +323,7 @@ class SphereBackend final : public CollisionBackend {
     scratch->posed.resize(model_, obstacles_);
     scratch->frames.resize(model_.links);
     scratch->frame_set.assign(model_.links, 0);
+    if (!exact_) return scratch;
     for (const auto& prim : robot_.impl().primitives)
       scratch->parts.push_back(std::make_unique<fcl::CollisionObjectd>(prim.geometry));
     scratch->bounds.resize(scratch->parts.size());
@@ -372,6 +378,7 @@ class SphereBackend final : public CollisionBackend {
     SphereScratch* scratch;
     spheres::Confirm confirm() {
       spheres::Confirm out;
+      if (!backend->exact_) return out;  // every sphere contact counts
       out.scene = &scene_contact;
       out.self = &self_contact;
       out.context = this;
@@ -454,6 +461,7 @@ class SphereBackend final : public CollisionBackend {
   }
 
   Robot robot_;
+  bool exact_;
   spheres::Model model_;
   spheres::Obstacles obstacles_;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> scene_objects_;  ///< scene order
@@ -464,8 +472,8 @@ class SphereBackend final : public CollisionBackend {
 
 }  // namespace
 
-std::unique_ptr<CollisionBackend> make_sphere_backend(const Robot& robot, const Scene& scene) {
-  return std::make_unique<SphereBackend>(robot, scene);
+std::unique_ptr<CollisionBackend> make_sphere_backend(const Robot& robot, const Scene& scene, bool exact) {
+  return std::make_unique<SphereBackend>(robot, scene, exact);
 }
 
 }  // namespace simpnet::detail

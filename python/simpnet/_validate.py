@@ -12,7 +12,7 @@ import numpy as np
 #: The workspace families (SPEC section 2).
 FAMILIES = ("simple", "complex")
 #: The collision backends of CollisionChecker (the core refuses any other name).
-COLLISION_BACKENDS = ("spheres", "fcl")
+COLLISION_BACKENDS = ("spheres", "cover", "fcl")
 
 
 def _wrap(delta: np.ndarray) -> np.ndarray:

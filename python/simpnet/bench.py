@@ -31,7 +31,7 @@ def run_bench(planners: Sequence[str] = ("simpnet", "rrt-connect"),
               resolution: float = 0.05, out: str | Path | None = "bench_planners.json",
               checker: str = "spheres") -> dict:
     """Plan ``queries`` seeded queries in each of ``workspace_seeds`` per family with every
-    planner, collision checking on backend ``checker`` ("fcl" or "spheres"); returns the report (written to ``out`` as JSON unless None). Each planner's
+    planner, collision checking on backend ``checker`` ("spheres", "cover" or "fcl"); returns the report (written to ``out`` as JSON unless None). Each planner's
     figures are logged (logger "simpnet.bench") as they are done."""
     if isinstance(queries, bool) or not isinstance(queries, int) or queries < 1:
         raise ValueError(f"queries: expected an int >= 1 (queries per workspace), got {queries!r}")

@@ -39,6 +39,8 @@ def _writable(path: Path, force: bool, option: str) -> Path:
 
 
 _ROBOT_HELP = "The robot: a URDF file or a shipped robot (ur5e, panda); default the UR5e."
+_CHECKER_HELP = ("Collision backend: spheres (fast; FCL's verdicts) | cover (the spheres alone, faster still; "
+                 "conservative: rejects some states FCL calls valid) | fcl (exact, slowest).")
 _SRDF_HELP = "The robot's SRDF (its disable_collisions pairs); default: computed from the URDF."
 
 
@@ -78,7 +80,7 @@ def demo(seed: int = typer.Option(1000, help="Workspace seed (an unseen complex 
          time_limit: float = typer.Option(5.0, help="Per-planner time limit (s)."),
          pictures: bool = typer.Option(True, help="Write pictures of the plans."),
          queries: int = typer.Option(10, min=1, help="Hard queries to plan."),
-         checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl."),
+         checker: str = typer.Option("spheres", help=_CHECKER_HELP),
          robot_urdf: Optional[str] = _robot_option(),
          srdf: Optional[Path] = _srdf_option(),
          model: Optional[Path] = typer.Option(None, help="SIMPNet sampler file (default the shipped "
@@ -102,7 +104,7 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
             max_iterations: Optional[int] = typer.Option(None, help="Oracle: iteration cap per query (default: OracleConfig)."),
             time_limit: float = typer.Option(None, help="Oracle wall-clock cap per query (s)."),
             simplify: bool = typer.Option(True, help="Simplify oracle paths."),
-            checker: str = typer.Option("spheres", help="Oracle collision backend: spheres | fcl."),
+            checker: str = typer.Option("spheres", help="Oracle collision backend. " + _CHECKER_HELP),
             seed: int = typer.Option(0, help="Data set seed."),
             workers: Optional[int] = typer.Option(None, help="Worker processes (default: all cores)."),
             backend: str = typer.Option("process", help="process | serial | ray (RAY_ADDRESS joins a cluster)."),
@@ -160,7 +162,7 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
          verify_resolution: Optional[float] = typer.Option(
              None, help="Neural planners: also hold the path to this finer check (rad, e.g. 0.002): "
              "failing segments go to the --fallback, or the plan fails (restarts with --anytime)."),
-         checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl."),
+         checker: str = typer.Option("spheres", help=_CHECKER_HELP),
          robot_urdf: Optional[str] = _robot_option(),
          srdf: Optional[Path] = _srdf_option()) -> None:
     """Plan one query and print (or save) the result."""
@@ -324,7 +326,7 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
              neural_time_limit: Optional[float] = typer.Option(None, help="Neural time limit (s)."),
              fixed_budget: Optional[float] = typer.Option(None, help="Fixed classical budget (s)."),
              seed: Optional[int] = typer.Option(None, help="Base seed of every plan."),
-             checker: str = typer.Option("spheres", help="Collision backend of every planner and the re-check: spheres | fcl."),
+             checker: str = typer.Option("spheres", help="Collision backend of every planner and the re-check. " + _CHECKER_HELP),
              sampler_backend: str = typer.Option("auto", help="Neural planners' sampler: auto (native where the model's .simpnet file is) | native | torchscript."),
              anytime: bool = typer.Option(False, help="Also run SIMPNet in anytime mode (simpnet-anytime)."),
              doc: Optional[Path] = typer.Option(None, help="Also write the results document here."),
@@ -366,7 +368,7 @@ def bench(planners: List[str] = typer.Option(["simpnet", "rrt-connect"], "--plan
           out: Optional[Path] = typer.Option(None, help="Output: JSON (default bench_planners.json), "
                                                   "with --moveit the OMPL log (default moveit.log)."),
           force: bool = typer.Option(False, help="Overwrite --out if it exists."),
-          checker: str = typer.Option("spheres", help="Collision backend: spheres (fast; verdicts confirmed by FCL) | fcl."),
+          checker: str = typer.Option("spheres", help=_CHECKER_HELP),
           moveit: Optional[Path] = typer.Option(None, metavar="DIR",
                                                 help="Plan the MoveIt problems in DIR instead: "
                                                      "sceneNNNN.yaml + requestNNNN.yaml pairs "

@@ -65,7 +65,7 @@ def run_moveit_bench(directory: str | Path, planners: Sequence[str], robot: _cor
                      validate_resolution: float = 0.01, planning_frame: str | None = None,
                      backend: str = "fcl") -> list[dict[str, Any]]:
     """Plan every problem of ``directory`` with every planner; write the OMPL log to ``out``.
-    ``backend``: the collision checker's ("fcl" or "spheres"). Returns the run records (one per
+    ``backend``: the collision checker's ("spheres", "cover" or "fcl"). Returns the run records (one per
     planner and problem)."""
     neural = [name for name in planners if registry.spec(name).neural]  # unknown: ValueError
     problems = moveit_problems(directory)

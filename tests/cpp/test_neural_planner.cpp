@@ -498,7 +498,9 @@ TEST(NeuralPlanner, VerifyResolutionHoldsEveryReturnedPathToTheFinerCheck) {
   o.verify_resolution = 0.01;
   const PlanResult pure = plan_neural(checker, a, b, sampler, o);
   EXPECT_EQ(pure.stats.at("direct"), 0);
-  if (pure.success()) EXPECT_TRUE(checker.check_path(pure.path, 0.01));
+  if (pure.success()) {
+    EXPECT_TRUE(checker.check_path(pure.path, 0.01));
+  }
   // The hybrid replans the segments that fail it at the finer resolution, and simplifies at it.
   o.fallback = true;
   o.simplify = true;

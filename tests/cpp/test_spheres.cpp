@@ -149,16 +149,16 @@ TEST(SphereCover, TheRobotsSpheresAreCachedAndBoundEachLink) {
   }
 }
 
-/// No state the spheres call valid collides under FCL; returns the share of FCL-valid states
-/// the spheres reject.
-double expect_no_false_valid(const Scene& scene, int states, unsigned seed) {
-  const CollisionChecker fcl(ur5e(), scene, "fcl"), spheres(ur5e(), scene, "spheres");
+/// No state the sphere backend `backend` calls valid collides under FCL; returns the share of
+/// FCL-valid states it rejects.
+double expect_no_false_valid(const Scene& scene, int states, unsigned seed, const std::string& backend = "spheres") {
+  const CollisionChecker fcl(ur5e(), scene, "fcl"), spheres(ur5e(), scene, backend);
   std::mt19937 rng(seed);
   int fcl_valid = 0, rejected = 0;
   for (int i = 0; i < states; ++i) {
     const Config q = random_config(rng, ur5e());
     const bool exact = fcl.is_valid(q), fast = spheres.is_valid(q);
-    EXPECT_FALSE(fast && !exact) << "spheres call a colliding state valid: " << q.transpose();
+    EXPECT_FALSE(fast && !exact) << backend << " calls a colliding state valid: " << q.transpose();
     EXPECT_FALSE(spheres.is_collision_free_with_scene(q) && !fcl.is_collision_free_with_scene(q));
     EXPECT_FALSE(spheres.is_self_collision_free(q) && !fcl.is_self_collision_free(q));
     fcl_valid += exact;
@@ -330,6 +330,61 @@ TEST(SphereBackend, UnknownBackendIsRejectedByName) {
   EXPECT_EQ(CollisionChecker(ur5e(), Scene()).backend(), "spheres");  // the default
   EXPECT_EQ(CollisionChecker(ur5e(), Scene(), "fcl").backend(), "fcl");
   EXPECT_EQ(CollisionChecker(ur5e(), Scene(), "spheres").backend(), "spheres");
+  EXPECT_EQ(CollisionChecker(ur5e(), Scene(), "cover").backend(), "cover");
+  try {
+    CollisionChecker(ur5e(), Scene(), "Spheres");
+    ADD_FAILURE() << "accepted backend 'Spheres'";
+  } catch (const std::invalid_argument& e) {  // the message lists every backend
+    for (const char* name : {"'spheres'", "'cover'", "'fcl'"}) EXPECT_NE(std::string(e.what()).find(name), std::string::npos);
+  }
+}
+
+TEST(CoverBackend, IsConservativeAgainstFclAndTheExactSpheres) {
+  // The cover alone decides: every state it calls valid is valid under FCL (and so under the
+  // exact spheres backend), and it rejects some FCL-valid states but not most of them.
+  std::mt19937 rng(12);
+  for (int s = 0; s < 4; ++s) EXPECT_LT(expect_no_false_valid(random_scene(rng, 15), 1000, 200 + s, "cover"), 0.5);
+  const double rejected = expect_no_false_valid(bench::complex_workspace(), 3000, 9, "cover");
+  EXPECT_GT(rejected, 0.0);  // not the exact backend under another name
+  EXPECT_LT(rejected, 0.3);
+  EXPECT_LT(expect_no_false_valid(Scene(), 1000, 10, "cover"), 0.3);  // self-collision alone
+}
+
+TEST(CoverBackend, MotionsAndBatchesAreConservative) {
+  std::mt19937 rng(22);
+  std::vector<Scene> scenes{bench::complex_workspace(), random_scene(rng, 20)};
+  int free = 0;  // motions the cover calls free (few of them in the dense complex workspace)
+  for (const Scene& scene : scenes) {
+    const CollisionChecker fcl(ur5e(), scene, "fcl"), cover(ur5e(), scene, "cover");
+    for (int i = 0; i < 300; ++i) {
+      const Config a = random_config(rng, ur5e()), b = random_config(rng, ur5e());
+      const Config c = a + 0.1 * (b - a);
+      const bool fast = cover.check_motion(a, c, 0.01);
+      EXPECT_FALSE(fast && !fcl.check_motion(a, c, 0.01)) << a.transpose() << " -> " << c.transpose();
+      free += fast;
+    }
+    RowMatrix qs(203, 6);
+    for (int i = 0; i < qs.rows(); ++i) qs.row(i) = random_config(rng, ur5e()).transpose();
+    const auto fast = cover.is_valid_batch(qs), exact = fcl.is_valid_batch(qs);
+    for (int i = 0; i < qs.rows(); ++i) {
+      EXPECT_FALSE(fast[i] && !exact[i]) << i;
+      EXPECT_EQ(fast[i], cover.is_valid(Config(qs.row(i).transpose()))) << i;  // batch == single
+    }
+  }
+  EXPECT_GT(free, 10);
+}
+
+TEST(CoverBackend, RrtConnectPlansAPathValidUnderFcl) {
+  const Scene scene = bench::complex_workspace();
+  const CollisionChecker cover(ur5e(), scene, "cover"), fcl(ur5e(), scene, "fcl");
+  ClassicalPlannerOptions options;
+  options.time_limit = 5.0;
+  options.seed = 3;
+  const Config start = arm(-1.0), goal = arm(1.2);
+  ASSERT_TRUE(cover.is_valid(start) && cover.is_valid(goal));
+  const PlanResult result = plan_classical(cover, start, goal, options);
+  ASSERT_TRUE(result.success());
+  EXPECT_TRUE(fcl.check_path(result.path, 0.01));
 }
 
 TEST(SphereBackend, RrtConnectPlansAValidPathOnIt) {

@@ -29,6 +29,23 @@ def test_spheres_never_call_a_colliding_state_valid(robot, family):
         assert [spheres.is_valid(q) for q in qs[:200]] == list(fast[:200])
 
 
+@pytest.mark.parametrize("family", ["complex", "simple"])
+def test_cover_is_conservative_and_rejects_some_fcl_valid_states(robot, family):
+    scene = workspaces.generate(family, 3)
+    fcl = simpnet.CollisionChecker(robot, scene, backend="fcl")
+    cover = simpnet.CollisionChecker(robot, scene, backend="cover")
+    assert cover.backend == "cover"
+    qs = random_states(robot, 3000, 5)
+    exact, fast = fcl.is_valid_batch(qs), cover.is_valid_batch(qs)
+    assert not np.any(fast & ~exact)  # never valid where FCL collides
+    assert 0 < (exact & ~fast).sum() < 0.3 * exact.sum()  # conservative, not by much
+    assert [cover.is_valid(q) for q in qs[:200]] == list(fast[:200])
+    free = qs[exact & fast]
+    result = simpnet.plan(free[0], free[1], cover, planner="rrt-connect", time_limit=2.0, seed=1)
+    if result.success:
+        assert fcl.check_path(result.path, 0.01)
+
+
 def test_random_oriented_boxes_and_cylinders_no_false_valid(robot):
     scene = workspaces.random_oriented_scene(3, 15)
     assert {ob["type"] for ob in scene.obstacles} == {"box", "cylinder"} and len(scene) == 15
@@ -105,7 +122,7 @@ def test_cli_checker_option_picks_the_backend():
     runner = CliRunner()
     args = ["plan", "--start", "0,-1.5,1.5,0,0,0", "--goal", "1,-1.5,1.5,0,0,0", "--family", "simple",
             "--time-limit", "2"]
-    for name in ("spheres", "fcl"):
+    for name in ("spheres", "cover", "fcl"):
         result = runner.invoke(app, args + ["--checker", name])
         assert result.exit_code in (0, 1), result.output
         assert '"status"' in result.output

@@ -21,13 +21,14 @@ struct CheckCounters {
 /// A state is valid when it is inside the robot's planning bounds, no link primitive touches
 /// an obstacle, and no pair of links outside Robot::self_collision_skip() touches.
 ///
-/// Backends, with the same verdicts: "fcl" tests the URDF primitives with FCL (AABB-tree
+/// Backends: "fcl" tests the URDF primitives with FCL (AABB-tree
 /// broadphase, separation filters, GJK). "spheres" (the default) tests the robot's collision
 /// spheres (sphere_model.h, a conservative cover) against the obstacles in float32 SIMD kernels,
 /// screening the states of a motion 8 at a time; every state and link pair the cover clears is
 /// free, and a contact the cover reports counts only when the primitives really touch (inner
 /// spheres make it certain, or the separation filters and FCL decide it). So it answers as
-/// "fcl" does, several times faster (README, "Collision backends").
+/// "fcl" does, several times faster (README, "Collision backends"). "cover" is "spheres" with
+/// no confirmation: every contact of the cover counts (conservative, about 2x faster again).
 ///
 /// Thread safety: every method may be called from several threads at once. Each call borrows
 /// a per-thread scratch context from a pool, so after warm-up a state check allocates nothing.
@@ -44,7 +45,10 @@ struct CheckCounters {
 /// conservative.
 class CollisionChecker {
  public:
-  /// `backend` is "spheres" or "fcl"; anything else throws std::invalid_argument naming it.
+  /// `backend` is "spheres", "cover" or "fcl"; anything else throws std::invalid_argument naming
+  /// it. "cover" is the spheres backend without its exact confirmations: every contact of the
+  /// sphere cover counts (VAMP's model), so it never calls a state valid that "fcl" finds
+  /// colliding, and it rejects some that "fcl" calls valid.
   CollisionChecker(const Robot& robot, const Scene& scene, const std::string& backend = "spheres");
   ~CollisionChecker();
   CollisionChecker(const CollisionChecker&) = delete;

@@ -43,7 +43,8 @@ class OracleConfig:
     simplify: bool = True
     resolution: float = 0.05
     range: float = 0.0
-    #: Collision backend ("spheres" or "fcl": the same verdicts, spheres several times faster).
+    #: Collision backend ("spheres" or "fcl": the same verdicts, spheres several times faster; "cover":
+    #: the spheres alone, conservative, its data paths valid under FCL too).
     checker: str = "spheres"
 
 

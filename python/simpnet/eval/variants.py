@@ -114,7 +114,7 @@ class EvalConfig:
     "-1s" classical variants' time limit (s). ``min_budget``: floor (s) of the budget rule's
     time limit. ``seed``: base of every plan's seed. ``chunk_size``: queries per job.
     ``checker``: the collision backend every planner plans on and the evaluator re-checks with
-    ("spheres" or "fcl"; the same verdicts, README "Collision backends"). ``sampler``: the
+    ("spheres" or "fcl", the same verdicts; or "cover", conservative: README "Collision backends"). ``sampler``: the
     neural planners' sampler backend: "native" (the core's engine on the model's ``.simpnet``
     file), "torchscript" (the TorchScript file called back in Python; any user network) or
     "auto" (``simpnet.plan``'s rule: native where the ``.simpnet`` file exists). The same
