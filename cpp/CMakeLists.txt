@@ -66,7 +66,7 @@ option(SIMPNET_NATIVE_ARCH "Build the spheres collision kernels with -march=nati
 # -fno-math-errno: sqrtf without errno, so the cylinder loop vectorises; -fno-trapping-math:
 # floor may vectorise (GCC 12 keeps it scalar otherwise: the kinematics' sin and cos ran one lane
 # at a time); the kernels read no floating-point exception flags. -O3: GCC's vectoriser.
-set(_simpnet_kernel_flags -O3 -fno-math-errno -fno-trapping-math)
+set(_simpnet_kernel_flags -O3 -fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(SIMPNET_NATIVE_ARCH)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native SIMPNET_HAS_MARCH_NATIVE)

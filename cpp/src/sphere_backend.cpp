@@ -132,6 +132,7 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
       cross << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
       store_matrix(o * cross, s.p1);
       store_matrix(o * (a * a.transpose()), s.p2);
+      if (a.x() == 0 && a.y() == 0 && std::abs(a.z()) == 1) s.z_axis = a.z() > 0 ? 1 : -1;
     } else if (seg.motion == Motion::Prismatic) {
       s.motion = spheres::Segment::kPrismatic;
       const Eigen::Vector3d axis = o * seg.axis;
@@ -300,6 +301,7 @@ class SphereBackend final : public CollisionBackend {
   SphereBackend(const Robot& robot, const Scene& scene, bool exact)
       : robot_(robot), exact_(exact), model_(build_model(robot, scene, max_obstacle_margin(scene))),
         obstacles_(build_obstacles(scene)) {
+    model_.keep_frames = exact_;
     if (!exact_) return;  // no confirmations: no FCL objects
     for (const auto& o : scene.obstacles()) {
       auto object = std::make_unique<fcl::CollisionObjectd>(make_geometry(o));

@@ -76,10 +76,10 @@ template <int W>
 void emit(const Model& m, int link, const Frames<W>& F, Posed& out) {
   float f[12][W];  // the sphere centres are float: placed by a float frame (in the margin)
   for (int e = 0; e < 12; ++e)
-    for (int k = 0; k < W; ++k) {
-      out.frames[(12 * link + e) * kBatch + k] = F.f[e][k];
-      f[e][k] = static_cast<float>(F.f[e][k]);
-    }
+    for (int k = 0; k < W; ++k) f[e][k] = static_cast<float>(F.f[e][k]);
+  if (m.keep_frames)
+    for (int e = 0; e < 12; ++e)
+      for (int k = 0; k < W; ++k) out.frames[(12 * link + e) * kBatch + k] = F.f[e][k];
   const double* b = &m.bound_local[3 * link];
   for (int k = 0; k < W; ++k) {
     const int at = link * kBatch + k;
@@ -133,6 +133,31 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
         }
       }
     }
+    Frames<W> G;
+    if (seg.z_axis != 0) {
+      // G = F * (O Rz(+-q)), translation F * t: F O first (O = p0), then its first two columns
+      // turned by the joint angle.
+      const double sign = seg.z_axis;
+      for (int r = 0; r < 3; ++r) {
+        double FO[3][W];
+        for (int col = 0; col < 3; ++col)
+          for (int k = 0; k < W; ++k)
+            FO[col][k] = F.f[3 * r][k] * seg.p0[col] + F.f[3 * r + 1][k] * seg.p0[3 + col] +
+                         F.f[3 * r + 2][k] * seg.p0[6 + col];
+        for (int k = 0; k < W; ++k) {
+          const double sk = sign * s[k];
+          G.f[3 * r][k] = FO[0][k] * c[k] + FO[1][k] * sk;
+          G.f[3 * r + 1][k] = FO[1][k] * c[k] - FO[0][k] * sk;
+          G.f[3 * r + 2][k] = FO[2][k];
+          G.f[9 + r][k] = F.f[3 * r][k] * seg.t[0] + F.f[3 * r + 1][k] * seg.t[1] +
+                          F.f[3 * r + 2][k] * seg.t[2] + F.f[9 + r][k];
+        }
+      }
+      F = G;
+      emit(m, static_cast<int>(seg_index) + 1, F, out);
+      if (stop(static_cast<int>(seg_index) + 1)) return false;
+      continue;
+    }
     for (int e = 0; e < 9; ++e)
       for (int k = 0; k < W; ++k)
         M[e][k] = seg.motion == Segment::kRevolute
@@ -141,7 +166,6 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
     for (int e = 0; e < 3; ++e)
       for (int k = 0; k < W; ++k)
         M[9 + e][k] = seg.motion == Segment::kPrismatic ? seg.t[e] + q[k] * seg.axis[e] : seg.t[e];
-    Frames<W> G;
     for (int r = 0; r < 3; ++r) {
       for (int col = 0; col < 3; ++col)
         for (int k = 0; k < W; ++k)
@@ -213,34 +237,56 @@ bool any_type(const Obstacles& o, Visit visit) {
          (o.spheres() && visit(o.spheres(), o.sphere_index, nullptr, ball, ball_d));
 }
 
+/// Bit k of the result: hit[k] != 0 (hit holds 0 or -1 per lane).
+inline unsigned pack(const int* hit) {
+#if defined(__AVX__)
+  static_assert(kBatch == 8, "one 256-bit vector of lanes");
+  return static_cast<unsigned>(
+      _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(hit)))));
+#else
+  unsigned mask = 0;
+  for (int k = 0; k < kBatch; ++k) mask |= static_cast<unsigned>(hit[k] != 0) << k;
+  return mask;
+#endif
+}
+
 /// Link l's spheres against the obstacles of one type: the bound against all of them in one
-/// vectorised pass (no early exit: a few vector steps), then each sphere against only those the
-/// bound touched; a sphere contact with obstacle k counts once an inner sphere makes it certain
-/// (solid entries only) or `confirm` (if any) confirms it.
+/// vectorised pass (no early exit: a few vector steps), then, per block of kLanes obstacles the
+/// bound touched, every sphere against the whole block in one vectorised step; a sphere contact
+/// with obstacle k counts once an inner sphere makes it certain (solid entries only) or
+/// `confirm` (if any) confirms it, obstacles in index order.
 template <typename Touch>
-bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vector<int>& hits,
+bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vector<int>& hits_,
                   float r_bound, const std::vector<int>& index, const char* solid,
                   const Confirm& confirm, Touch touch) {
   const int at = l * kBatch + i;
   const float bx = p.lx[at], by = p.ly[at], bz = p.lz[at];
+  int* __restrict hits = hits_.data();
   int any = 0;
   for (int k = 0; k < n; ++k) {
-    hits[k] = touch(k, bx, by, bz, r_bound);
+    hits[k] = -static_cast<int>(touch(k, bx, by, bz, r_bound));  // 0 or -1
     any |= hits[k];
   }
   if (!any) return false;
-  for (int k = 0; k < n; ++k) {
-    if (!hits[k]) continue;
-    for (int s = m.first[l]; s < m.first[l + 1]; ++s)
-      if (touch(k, p.x[s * kBatch + i], p.y[s * kBatch + i], p.z[s * kBatch + i], m.radius[s])) {
-        if (!confirm.scene) return true;
-        for (int t = m.inner_first[l]; (!solid || solid[k]) && t < m.inner_first[l + 1]; ++t) {
-          const Point c = inner_centre(m, p, i, l, t);
-          if (touch(k, c.x, c.y, c.z, m.inner_radius[t])) return true;  // certain
-        }
-        if (confirm.scene(confirm.context, i, l, index[k])) return true;
-        break;  // denied: the next obstacle
+  for (int base = 0; base < n; base += kLanes) {  // n is a multiple of kLanes
+    if (!pack(hits + base)) continue;
+    alignas(32) int touched[kLanes] = {};
+    for (int s = m.first[l]; s < m.first[l + 1]; ++s) {
+      const int a = s * kBatch + i;
+      const float x = p.x[a], y = p.y[a], z = p.z[a], r = m.radius[s];
+      for (int k = 0; k < kLanes; ++k) touched[k] |= hits[base + k] & -static_cast<int>(touch(base + k, x, y, z, r));
+    }
+    const unsigned contacts = pack(touched);
+    if (!contacts) continue;
+    if (!confirm.scene) return true;
+    for (unsigned open = contacts; open; open &= open - 1) {
+      const int k = base + __builtin_ctz(open);
+      for (int t = m.inner_first[l]; (!solid || solid[k]) && t < m.inner_first[l + 1]; ++t) {
+        const Point c = inner_centre(m, p, i, l, t);
+        if (touch(k, c.x, c.y, c.z, m.inner_radius[t])) return true;  // certain
       }
+      if (confirm.scene(confirm.context, i, l, index[k])) return true;
+    }
   }
   return false;
 }
@@ -249,19 +295,6 @@ inline bool spheres_touch(float ax, float ay, float az, float ar, float bx, floa
                           float br) {
   const float dx = ax - bx, dy = ay - by, dz = az - bz, reach = ar + br;
   return dx * dx + dy * dy + dz * dz <= reach * reach;
-}
-
-/// Bit k of the result: hit[k] != 0 (hit holds 0 or -1 per lane).
-inline unsigned pack(const int* hit) {
-#if defined(__AVX__)
-  static_assert(kBatch == 8, "one 256-bit vector of lanes");
-  return static_cast<unsigned>(
-      _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(hit)))));
-#else
-  unsigned mask = 0;
-  for (int k = 0; k < kBatch; ++k) mask |= static_cast<unsigned>(hit[k] != 0) << k;
-  return mask;
-#endif
 }
 
 /// Bit k set when lane k's point (x[k], y[k], z[k]) with radius r touches: `touch` runs on all

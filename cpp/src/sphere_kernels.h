@@ -22,6 +22,9 @@ struct Segment {
   enum Motion { kFixed, kRevolute, kPrismatic };
   int motion = kFixed;
   int joint = -1;
+  /// Revolute about +z (1) or -z (-1) of the joint frame exactly, else 0: then M's rotation is
+  /// O Rz(+-q), two columns of O mixed, and pose() takes that shorter way.
+  int z_axis = 0;
   double p0[9] = {}, p1[9] = {}, p2[9] = {}, t[3] = {}, axis[3] = {};
 };
 
@@ -83,6 +86,9 @@ struct Model {
   /// the joint's axis to the farthest centre. pair_speed[p * dof + j]: the same for link pair p's
   /// second link relative to its first (only the joints between them).
   std::vector<double> speed, pair_speed;
+  /// Whether pose() stores the link frames (Posed::frames): only the exact confirmations read
+  /// them (link_frame, inner spheres), so a backend without them leaves this false.
+  bool keep_frames = true;
   /// Per checked link pair: its index in tables(), or -1.
   std::vector<int> pair_table;
   int spheres() const { return first.empty() ? 0 : first.back(); }
@@ -116,7 +122,8 @@ struct Posed {
   std::vector<float> x, y, z;     ///< kBatch x spheres
   std::vector<float> lx, ly, lz;  ///< kBatch x links (the link bounds)
   /// Link frames of the batch, double: frames[(12 * l + e) * kBatch + i] is element e (the
-  /// rotation row-major, then the translation) of link l's frame in state i.
+  /// rotation row-major, then the translation) of link l's frame in state i (when
+  /// Model::keep_frames).
   std::vector<double> frames;
   std::vector<int> hits;          ///< per obstacle of one type: touched by the link bound
   /// Per checked link pair: bit i when its FreeTable certifies the pair apart in state i.
