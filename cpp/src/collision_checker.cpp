@@ -40,17 +40,24 @@ struct CollisionChecker::Impl {
   int width;
   mutable std::mutex pool_mutex;
   mutable std::vector<std::unique_ptr<Context>> pool;
+  /// One context kept beside the pool, taken and given back by one atomic exchange each, so a
+  /// caller on one thread (the common case) never takes the pool's mutex.
+  mutable std::atomic<Context*> spare{nullptr};
   mutable std::atomic<std::uint64_t> state_checks{0}, motion_checks{0}, certified_states{0};
 
   Impl(const Robot& r, const Scene& s, const std::string& name)
       : robot(r), scene(s), backend_name(name), backend(make_backend(robot, scene, name)),
         width(backend->batch_width()) {}
+  ~Impl() { delete spare.load(); }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   /// RAII loan of a scratch context from the pool.
   class Lease {
    public:
     explicit Lease(const Impl& impl) : impl_(impl) {
-      {
+      context_.reset(impl_.spare.exchange(nullptr, std::memory_order_acquire));
+      if (!context_) {
         std::lock_guard<std::mutex> lock(impl_.pool_mutex);
         if (!impl_.pool.empty()) {
           context_ = std::move(impl_.pool.back());
@@ -64,6 +71,12 @@ struct CollisionChecker::Impl {
       }
     }
     ~Lease() {
+      Context* empty = nullptr;
+      if (impl_.spare.compare_exchange_strong(empty, context_.get(), std::memory_order_release,
+                                              std::memory_order_relaxed)) {
+        context_.release();  // the spare slot owns it now
+        return;
+      }
       std::lock_guard<std::mutex> lock(impl_.pool_mutex);
       impl_.pool.push_back(std::move(context_));
     }

@@ -149,6 +149,7 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
   for (const auto& link : *cover) {
     for (const auto& s : link.spheres) {
       for (int e = 0; e < 3; ++e) m.local.push_back(s.center[e]);
+      for (int e = 0; e < 3; ++e) m.local_f.push_back(static_cast<float>(s.center[e]));
       m.radius.push_back(static_cast<float>(s.radius + margin));
     }
     m.first.push_back(static_cast<int>(m.radius.size()));

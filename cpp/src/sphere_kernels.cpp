@@ -55,14 +55,14 @@ struct Frames {
 /// point s of lane k at x[s * kBatch + k]. All W lanes are written (lanes past the batch's
 /// count hold a copy of its last state).
 template <int W>
-void place(const float (&f)[12][W], const std::vector<double>& local, int first, int last,
+void place(const float (&f)[12][W], const std::vector<float>& local, int first, int last,
            std::vector<float>& x, std::vector<float>& y, std::vector<float>& z) {
   float* __restrict px = x.data();
   float* __restrict py = y.data();
   float* __restrict pz = z.data();
+  const float* __restrict c = local.data();
   for (int s = first; s < last; ++s) {
-    const float c0 = static_cast<float>(local[3 * s]), c1 = static_cast<float>(local[3 * s + 1]),
-                c2 = static_cast<float>(local[3 * s + 2]);
+    const float c0 = c[3 * s], c1 = c[3 * s + 1], c2 = c[3 * s + 2];
     for (int k = 0; k < W; ++k) {
       const int at = s * kBatch + k;
       px[at] = f[0][k] * c0 + f[1][k] * c1 + f[2][k] * c2 + f[9][k];
@@ -87,7 +87,7 @@ void emit(const Model& m, int link, const Frames<W>& F, Posed& out) {
     out.ly[at] = static_cast<float>(F.f[3][k] * b[0] + F.f[4][k] * b[1] + F.f[5][k] * b[2] + F.f[10][k]);
     out.lz[at] = static_cast<float>(F.f[6][k] * b[0] + F.f[7][k] * b[1] + F.f[8][k] * b[2] + F.f[11][k]);
   }
-  place(f, m.local, m.first[link], m.first[link + 1], out.x, out.y, out.z);
+  place(f, m.local_f, m.first[link], m.first[link + 1], out.x, out.y, out.z);
 }
 
 /// Inner sphere t (of link l) of posed state i, world frame: placed on demand, since only the

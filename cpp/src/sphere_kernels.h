@@ -63,6 +63,7 @@ struct Model {
   std::vector<Segment> segments;  ///< links - 1 of them
   std::vector<int> first;         ///< links + 1
   std::vector<double> local;      ///< 3 per sphere, link frame
+  std::vector<float> local_f;     ///< the same in float, as pose() places them
   std::vector<float> radius;      ///< per sphere
   std::vector<double> bound_local;  ///< 3 per link
   std::vector<float> bound_radius;  ///< per link; < 0: the link has no spheres
