@@ -11,7 +11,7 @@ from simpnet.neural import replan_resolutions_for
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--queries", type=int, default=50)
-parser.add_argument("--checkers", nargs="+", default=["spheres", "fcl"], choices=["spheres", "fcl"])
+parser.add_argument("--checkers", nargs="+", default=["spheres", "fcl"], choices=["spheres", "cover", "fcl"])
 parser.add_argument("--out", default="bench_neural_vs_rrt.json")
 args = parser.parse_args()
 n = args.queries
