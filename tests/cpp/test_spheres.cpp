@@ -374,31 +374,21 @@ TEST(CoverBackend, MotionsAndBatchesAreConservative) {
   EXPECT_GT(free, 10);
 }
 
-TEST(CoverBackend, RrtConnectPlansAPathValidUnderFcl) {
+TEST(SphereBackend, RrtConnectPlansAValidPathOnItAndOnTheCover) {
   const Scene scene = bench::complex_workspace();
-  const CollisionChecker cover(ur5e(), scene, "cover"), fcl(ur5e(), scene, "fcl");
-  ClassicalPlannerOptions options;
-  options.time_limit = 5.0;
-  options.seed = 3;
-  const Config start = arm(-1.0), goal = arm(1.2);
-  ASSERT_TRUE(cover.is_valid(start) && cover.is_valid(goal));
-  const PlanResult result = plan_classical(cover, start, goal, options);
-  ASSERT_TRUE(result.success());
-  EXPECT_TRUE(fcl.check_path(result.path, 0.01));
-}
-
-TEST(SphereBackend, RrtConnectPlansAValidPathOnIt) {
-  const Scene scene = bench::complex_workspace();
-  const CollisionChecker spheres(ur5e(), scene, "spheres"), fcl(ur5e(), scene, "fcl");
-  ClassicalPlannerOptions options;
-  options.time_limit = 5.0;
-  options.seed = 3;
-  const Config start = arm(-1.0), goal = arm(1.2);
-  ASSERT_TRUE(spheres.is_valid(start) && spheres.is_valid(goal));
-  const PlanResult result = plan_classical(spheres, start, goal, options);
-  ASSERT_TRUE(result.success());
-  EXPECT_TRUE(spheres.check_path(result.path, 0.01));
-  EXPECT_TRUE(fcl.check_path(result.path, 0.01));  // conservative: valid under FCL too
+  const CollisionChecker fcl(ur5e(), scene, "fcl");
+  for (const char* backend : {"spheres", "cover"}) {
+    const CollisionChecker checker(ur5e(), scene, backend);
+    ClassicalPlannerOptions options;
+    options.time_limit = 5.0;
+    options.seed = 3;
+    const Config start = arm(-1.0), goal = arm(1.2);
+    ASSERT_TRUE(checker.is_valid(start) && checker.is_valid(goal)) << backend;
+    const PlanResult result = plan_classical(checker, start, goal, options);
+    ASSERT_TRUE(result.success()) << backend;
+    EXPECT_TRUE(checker.check_path(result.path, 0.01)) << backend;
+    EXPECT_TRUE(fcl.check_path(result.path, 0.01)) << backend;  // conservative: valid under FCL too
+  }
 }
 
 }  // namespace
