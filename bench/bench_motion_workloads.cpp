@@ -1,4 +1,5 @@
-// Fixed motion-check workloads on the spheres backend (SPEC complex workspace, UR5e): free 1 rad
+// Fixed motion-check workloads on a sphere backend (--backend spheres, the default, or cover; SPEC
+// complex workspace, UR5e): free 1 rad
 // motions, short 0.3 rad motions, long random motions (mostly colliding), at 0.01 rad. Prints
 // JSON (per workload: motions, valid, states decided, states certified, wall time per motion)
 // and writes it to --out; --only NAME runs one workload. Built for instruction counts, which this box's CPU steal does not
@@ -53,15 +54,16 @@ __attribute__((noinline)) int run_workload(const simpnet::CollisionChecker& c, c
 
 int main(int argc, char** argv) {
   int count = 64, repeats = 5;
-  std::string out_path, only;
+  std::string out_path, only, backend = "spheres";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--motions") count = std::stoi(argv[i + 1]);
     else if (key == "--repeats") repeats = std::stoi(argv[i + 1]);
     else if (key == "--out") out_path = argv[i + 1];
     else if (key == "--only") only = argv[i + 1];
+    else if (key == "--backend") backend = argv[i + 1];
     else {
-      std::fprintf(stderr, "unknown option %s (expected --motions N, --repeats N, --out FILE, --only WORKLOAD)\n", argv[i]);
+      std::fprintf(stderr, "unknown option %s (expected --motions N, --repeats N, --out FILE, --only WORKLOAD, --backend NAME)\n", argv[i]);
       return 2;
     }
   }
@@ -69,7 +71,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "--motions and --repeats: expected >= 1\n");
     return 2;
   }
-  const simpnet::CollisionChecker c(robot(), simpnet::bench::complex_workspace(), "spheres");
+  if (backend != "spheres" && backend != "cover") {
+    std::fprintf(stderr, "--backend: expected spheres or cover, got %s\n", backend.c_str());
+    return 2;
+  }
+  const simpnet::CollisionChecker c(robot(), simpnet::bench::complex_workspace(), backend);
   std::mt19937 rng(7);
   Motions free_motions, short_motions, long_motions;
   while (static_cast<int>(free_motions.size()) < count) {
@@ -86,7 +92,7 @@ int main(int argc, char** argv) {
     const Config a = random_config(rng);
     if (c.is_valid(a)) long_motions.emplace_back(a, random_config(rng));
   }
-  std::string json = "{\"commit\": \"" SIMPNET_GIT_COMMIT "\", \"workloads\": [";
+  std::string json = "{\"commit\": \"" SIMPNET_GIT_COMMIT "\", \"backend\": \"" + backend + "\", \"workloads\": [";
   const std::pair<const char*, const Motions*> workloads[] = {
       {"free_1rad", &free_motions}, {"short_0.3rad", &short_motions}, {"long_random", &long_motions}};
   bool first = true;

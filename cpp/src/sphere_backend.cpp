@@ -303,6 +303,7 @@ class SphereBackend final : public CollisionBackend {
       : robot_(robot), exact_(exact), model_(build_model(robot, scene, max_obstacle_margin(scene))),
         obstacles_(build_obstacles(scene)) {
     model_.keep_frames = exact_;
+    for (const auto& seg : model_.segments) model_.segments_f.push_back(seg.as<float>());
     if (!exact_) return;  // no confirmations: no FCL objects
     for (const auto& o : scene.obstacles()) {
       auto object = std::make_unique<fcl::CollisionObjectd>(make_geometry(o));

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #if defined(__AVX__)
 #include <immintrin.h>
@@ -46,9 +47,9 @@ inline void sincos_fast(double x, double& s, double& c) {
 }
 
 /// Frames of W lanes: rotation row-major f[0..8][lane], translation f[9..11][lane].
-template <int W>
+template <int W, typename T = double>
 struct Frames {
-  double f[12][W];
+  T f[12][W];
 };
 
 /// Points [first, last) of `local` (3 per point, link frame) in the world frame of each lane:
@@ -72,15 +73,17 @@ void place(const float (&f)[12][W], const std::vector<float>& local, int first, 
   }
 }
 
-template <int W>
-void emit(const Model& m, int link, const Frames<W>& F, Posed& out) {
+template <int W, typename T>
+void emit(const Model& m, int link, const Frames<W, T>& F, Posed& out) {
   float f[12][W];  // the sphere centres are float: placed by a float frame (in the margin)
   for (int e = 0; e < 12; ++e)
     for (int k = 0; k < W; ++k) f[e][k] = static_cast<float>(F.f[e][k]);
-  if (m.keep_frames)
-    for (int e = 0; e < 12; ++e)
-      for (int k = 0; k < W; ++k) out.frames[(12 * link + e) * kBatch + k] = F.f[e][k];
-  const double* b = &m.bound_local[3 * link];
+  if constexpr (std::is_same_v<T, double>)
+    if (m.keep_frames)
+      for (int e = 0; e < 12; ++e)
+        for (int k = 0; k < W; ++k) out.frames[(12 * link + e) * kBatch + k] = F.f[e][k];
+  const T b[3] = {static_cast<T>(m.bound_local[3 * link]), static_cast<T>(m.bound_local[3 * link + 1]),
+                  static_cast<T>(m.bound_local[3 * link + 2])};
   for (int k = 0; k < W; ++k) {
     const int at = link * kBatch + k;
     out.lx[at] = static_cast<float>(F.f[0][k] * b[0] + F.f[1][k] * b[1] + F.f[2][k] * b[2] + F.f[9][k]);
@@ -107,45 +110,54 @@ inline Point inner_centre(const Model& m, const Posed& p, int i, int l, int t) {
 /// `out`, in chain order. After each link is placed, `stop(link)`: true ends the pass there
 /// (false returned; the later links keep what they held), so a test of each link as it is
 /// placed can end the kinematics at the first contact.
-template <int W, typename Stop>
+template <int W, typename T, typename Stop>
 bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Stop stop) {
-  Frames<W> F;
+  using Seg = SegmentOf<T>;
+  const std::vector<Seg>* segments;
+  if constexpr (std::is_same_v<T, double>)
+    segments = &m.segments;
+  else
+    segments = &m.segments_f;
+  Frames<W, T> F;
   for (int e = 0; e < 12; ++e)
-    for (int k = 0; k < W; ++k) F.f[e][k] = (e == 0 || e == 4 || e == 8) ? 1.0 : 0.0;
+    for (int k = 0; k < W; ++k) F.f[e][k] = (e == 0 || e == 4 || e == 8) ? T(1) : T(0);
   emit(m, 0, F, out);
   if (stop(0)) return false;
-  double q[W] = {}, s[W] = {}, c[W] = {};
-  double M[12][W];
-  for (std::size_t seg_index = 0; seg_index < m.segments.size(); ++seg_index) {
-    const Segment& seg = m.segments[seg_index];
-    if (seg.motion != Segment::kFixed) {
+  double q[W] = {}, sd[W] = {}, cd[W] = {};
+  T s[W] = {}, c[W] = {}, qt[W] = {};
+  T M[12][W];
+  for (std::size_t seg_index = 0; seg_index < segments->size(); ++seg_index) {
+    const Seg& seg = (*segments)[seg_index];
+    if (seg.motion != Seg::kFixed) {
       bool fast = true;
       for (int k = 0; k < W; ++k) {
         // Lanes past `count` repeat the last state: computed, never read.
         q[k] = states[(k < count ? k : count - 1) * m.dof + seg.joint];
         fast &= std::abs(q[k]) <= kFastAngleLimit;
       }
-      if (seg.motion == Segment::kRevolute) {
+      if (seg.motion == Seg::kRevolute) {
         if (fast) {
-          for (int k = 0; k < W; ++k) sincos_fast(q[k], s[k], c[k]);
+          for (int k = 0; k < W; ++k) sincos_fast(q[k], sd[k], cd[k]);
         } else {
-          for (int k = 0; k < W; ++k) s[k] = std::sin(q[k]), c[k] = std::cos(q[k]);
+          for (int k = 0; k < W; ++k) sd[k] = std::sin(q[k]), cd[k] = std::cos(q[k]);
         }
+        for (int k = 0; k < W; ++k) s[k] = static_cast<T>(sd[k]), c[k] = static_cast<T>(cd[k]);
       }
+      for (int k = 0; k < W; ++k) qt[k] = static_cast<T>(q[k]);
     }
-    Frames<W> G;
+    Frames<W, T> G;
     if (seg.z_axis != 0) {
       // G = F * (O Rz(+-q)), translation F * t: F O first (O = p0), then its first two columns
       // turned by the joint angle.
-      const double sign = seg.z_axis;
+      const T sign = static_cast<T>(seg.z_axis);
       for (int r = 0; r < 3; ++r) {
-        double FO[3][W];
+        T FO[3][W];
         for (int col = 0; col < 3; ++col)
           for (int k = 0; k < W; ++k)
             FO[col][k] = F.f[3 * r][k] * seg.p0[col] + F.f[3 * r + 1][k] * seg.p0[3 + col] +
                          F.f[3 * r + 2][k] * seg.p0[6 + col];
         for (int k = 0; k < W; ++k) {
-          const double sk = sign * s[k];
+          const T sk = sign * s[k];
           G.f[3 * r][k] = FO[0][k] * c[k] + FO[1][k] * sk;
           G.f[3 * r + 1][k] = FO[1][k] * c[k] - FO[0][k] * sk;
           G.f[3 * r + 2][k] = FO[2][k];
@@ -160,12 +172,12 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
     }
     for (int e = 0; e < 9; ++e)
       for (int k = 0; k < W; ++k)
-        M[e][k] = seg.motion == Segment::kRevolute
+        M[e][k] = seg.motion == Seg::kRevolute
                       ? c[k] * seg.p0[e] + s[k] * seg.p1[e] + (1 - c[k]) * seg.p2[e]
                       : seg.p0[e];
     for (int e = 0; e < 3; ++e)
       for (int k = 0; k < W; ++k)
-        M[9 + e][k] = seg.motion == Segment::kPrismatic ? seg.t[e] + q[k] * seg.axis[e] : seg.t[e];
+        M[9 + e][k] = seg.motion == Seg::kPrismatic ? seg.t[e] + qt[k] * seg.axis[e] : seg.t[e];
     for (int r = 0; r < 3; ++r) {
       for (int col = 0; col < 3; ++col)
         for (int k = 0; k < W; ++k)
@@ -451,17 +463,25 @@ bool link_in_contact(const Model& m, const Obstacles& o, Posed& p, int i, int l,
 }  // namespace
 
 void pose(const Model& m, const double* states, int count, Posed& out) {
-  if (count == 1)
-    pose_lanes<1>(m, states, 1, out, kNoStop);
-  else
-    pose_lanes<kBatch>(m, states, count, out, kNoStop);
+  if (m.keep_frames) {
+    if (count == 1)
+      pose_lanes<1, double>(m, states, 1, out, kNoStop);
+    else
+      pose_lanes<kBatch, double>(m, states, count, out, kNoStop);
+  } else if (count == 1) {
+    pose_lanes<1, float>(m, states, 1, out, kNoStop);
+  } else {
+    pose_lanes<kBatch, float>(m, states, count, out, kNoStop);
+  }
   table_lanes(m, states, count, out);
 }
 
 bool pose_scene_free(const Model& m, const Obstacles& o, const double* state, Posed& out, const Confirm& confirm) {
   if (m.static_scene_hit) return false;
   const auto contact = [&](int l) { return link_in_contact(m, o, out, 0, l, confirm); };
-  if (!pose_lanes<1>(m, state, 1, out, contact)) return false;
+  if (!(m.keep_frames ? pose_lanes<1, double>(m, state, 1, out, contact)
+                      : pose_lanes<1, float>(m, state, 1, out, contact)))
+    return false;
   table_lanes(m, state, 1, out);
   return true;
 }

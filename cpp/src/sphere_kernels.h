@@ -17,16 +17,28 @@ inline constexpr int kLanes = 8;
 /// One chain segment: frame(link s+1) = frame(link s) * M(q), M's rotation
 /// c * p0 + s * p1 + (1 - c) * p2 (revolute: Rodrigues with p0 = O, p1 = O [a]x, p2 = O a a^T for
 /// the origin rotation O and unit axis a; fixed and prismatic: p0 = O), its translation t (plus
-/// q * axis for a prismatic joint, axis = O a). Matrices row-major.
-struct Segment {
+/// q * axis for a prismatic joint, axis = O a). Matrices row-major. T: the kinematics' precision
+/// (double; float for the "cover" backend, whose frames only place its float spheres).
+template <typename T>
+struct SegmentOf {
   enum Motion { kFixed, kRevolute, kPrismatic };
   int motion = kFixed;
   int joint = -1;
   /// Revolute about +z (1) or -z (-1) of the joint frame exactly, else 0: then M's rotation is
   /// O Rz(+-q), two columns of O mixed, and pose() takes that shorter way.
   int z_axis = 0;
-  double p0[9] = {}, p1[9] = {}, p2[9] = {}, t[3] = {}, axis[3] = {};
+  T p0[9] = {}, p1[9] = {}, p2[9] = {}, t[3] = {}, axis[3] = {};
+  template <typename U>
+  SegmentOf<U> as() const {
+    SegmentOf<U> out;
+    out.motion = motion, out.joint = joint, out.z_axis = z_axis;
+    for (int e = 0; e < 9; ++e)
+      out.p0[e] = static_cast<U>(p0[e]), out.p1[e] = static_cast<U>(p1[e]), out.p2[e] = static_cast<U>(p2[e]);
+    for (int e = 0; e < 3; ++e) out.t[e] = static_cast<U>(t[e]), out.axis[e] = static_cast<U>(axis[e]);
+    return out;
+  }
 };
+using Segment = SegmentOf<double>;
 
 /// Cells per turn of the finest table grid; every FreeTable's cells divide it (powers of two).
 inline constexpr int kTurnCells = 4096;
@@ -61,6 +73,7 @@ struct Model {
   int dof = 0;
   int links = 0;
   std::vector<Segment> segments;  ///< links - 1 of them
+  std::vector<SegmentOf<float>> segments_f;  ///< the same in float (kinematics without keep_frames)
   std::vector<int> first;         ///< links + 1
   std::vector<double> local;      ///< 3 per sphere, link frame
   std::vector<float> local_f;     ///< the same in float, as pose() places them
@@ -88,7 +101,8 @@ struct Model {
   /// second link relative to its first (only the joints between them).
   std::vector<double> speed, pair_speed;
   /// Whether pose() stores the link frames (Posed::frames): only the exact confirmations read
-  /// them (link_frame, inner spheres), so a backend without them leaves this false.
+  /// them (link_frame, inner spheres), so a backend without them leaves this false, and then
+  /// pose() runs the kinematics in float (segments_f; the rounding margin covers it).
   bool keep_frames = true;
   /// Per checked link pair: its index in tables(), or -1.
   std::vector<int> pair_table;

@@ -44,8 +44,9 @@ int invalid_states(const CollisionChecker& c, const Config& a, const Config& b, 
 /// checker's one-state test of every state; check_motion must agree on the free motion, on the
 /// motion shifted just short of contact and on the one shifted just into it, so a certificate
 /// that decided a colliding state valid fails the test.
-Tally compare_motions(const Robot& robot, const Scene& scene, unsigned seed, int motions, int fold_joint = -1) {
-  const CollisionChecker c(robot, scene, "spheres");
+Tally compare_motions(const Robot& robot, const Scene& scene, unsigned seed, int motions, int fold_joint = -1,
+                      const std::string& backend = "spheres") {
+  const CollisionChecker c(robot, scene, backend);
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> length(0.2, 1.5);
@@ -104,6 +105,20 @@ TEST(Certificates, NarrowCollisionsInsideMotionsAreFound) {
     EXPECT_GE(tally.narrow, 10) << "scene " << s << ": too few narrow collisions to test";
     EXPECT_GE(tally.free, 30) << "scene " << s;
     // Certificates do engage: most states of the free motions are decided by them.
+    EXPECT_GT(tally.certified, tally.free_states / 2) << "scene " << s;
+  }
+}
+
+TEST(Certificates, HoldOnTheCoverWithItsFloatKinematics) {
+  // The cover backend poses in float: its motions must agree with its own one-state test at
+  // first contacts as the exact backend's do.
+  std::mt19937 rng(4);
+  const std::vector<Scene> scenes{random_scene(rng, 12), Scene()};
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    const bool self = scenes[s].obstacles().empty();
+    const Tally tally = compare_motions(ur5e(), scenes[s], 60 + static_cast<unsigned>(s), self ? 300 : 150,
+                                        self ? 2 : -1, "cover");
+    EXPECT_GE(tally.narrow, 10) << "scene " << s;
     EXPECT_GT(tally.certified, tally.free_states / 2) << "scene " << s;
   }
 }
