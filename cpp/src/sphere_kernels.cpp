@@ -73,8 +73,11 @@ void place(const float (&f)[12][W], const std::vector<float>& local, int first, 
   }
 }
 
+/// Places link `link`'s frame (`out.frames` when Model::keep_frames) and its bound and, unless
+/// `lazy` (one state, links <= 64), its spheres: a lazy link's float frame waits in
+/// out.frame_f, its bit set in out.unplaced, until place_link().
 template <int W, typename T>
-void emit(const Model& m, int link, const Frames<W, T>& F, Posed& out) {
+void emit(const Model& m, int link, const Frames<W, T>& F, Posed& out, bool lazy = false) {
   float f[12][W];  // the sphere centres are float: placed by a float frame (in the margin)
   for (int e = 0; e < 12; ++e)
     for (int k = 0; k < W; ++k) f[e][k] = static_cast<float>(F.f[e][k]);
@@ -90,7 +93,23 @@ void emit(const Model& m, int link, const Frames<W, T>& F, Posed& out) {
     out.ly[at] = static_cast<float>(F.f[3][k] * b[0] + F.f[4][k] * b[1] + F.f[5][k] * b[2] + F.f[10][k]);
     out.lz[at] = static_cast<float>(F.f[6][k] * b[0] + F.f[7][k] * b[1] + F.f[8][k] * b[2] + F.f[11][k]);
   }
+  if constexpr (W == 1) {
+    if (lazy) {
+      for (int e = 0; e < 12; ++e) out.frame_f[12 * link + e] = f[e][0];
+      out.unplaced |= std::uint64_t{1} << link;
+      return;
+    }
+  }
   place(f, m.local_f, m.first[link], m.first[link + 1], out.x, out.y, out.z);
+}
+
+/// Link l's spheres of the one state pose_scene_free() posed, placed if they were not yet.
+inline void place_link(const Model& m, Posed& p, int l) {
+  if (!(p.unplaced >> l & 1u)) return;
+  float f[12][1];
+  for (int e = 0; e < 12; ++e) f[e][0] = p.frame_f[12 * l + e];
+  place(f, m.local_f, m.first[l], m.first[l + 1], p.x, p.y, p.z);
+  p.unplaced &= ~(std::uint64_t{1} << l);
 }
 
 /// Inner sphere t (of link l) of posed state i, world frame: placed on demand, since only the
@@ -111,7 +130,7 @@ inline Point inner_centre(const Model& m, const Posed& p, int i, int l, int t) {
 /// (false returned; the later links keep what they held), so a test of each link as it is
 /// placed can end the kinematics at the first contact.
 template <int W, typename T, typename Stop>
-bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Stop stop) {
+bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Stop stop, bool lazy = false) {
   using Seg = SegmentOf<T>;
   const std::vector<Seg>* segments;
   if constexpr (std::is_same_v<T, double>)
@@ -121,7 +140,8 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
   Frames<W, T> F;
   for (int e = 0; e < 12; ++e)
     for (int k = 0; k < W; ++k) F.f[e][k] = (e == 0 || e == 4 || e == 8) ? T(1) : T(0);
-  emit(m, 0, F, out);
+  out.unplaced = 0;
+  emit(m, 0, F, out, lazy);
   if (stop(0)) return false;
   double q[W] = {}, sd[W] = {}, cd[W] = {};
   T s[W] = {}, c[W] = {}, qt[W] = {};
@@ -166,7 +186,7 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
         }
       }
       F = G;
-      emit(m, static_cast<int>(seg_index) + 1, F, out);
+      emit(m, static_cast<int>(seg_index) + 1, F, out, lazy);
       if (stop(static_cast<int>(seg_index) + 1)) return false;
       continue;
     }
@@ -188,7 +208,7 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
                         F.f[3 * r + 2][k] * M[11][k] + F.f[9 + r][k];
     }
     F = G;
-    emit(m, static_cast<int>(seg_index) + 1, F, out);
+    emit(m, static_cast<int>(seg_index) + 1, F, out, lazy);
     if (stop(static_cast<int>(seg_index) + 1)) return false;
   }
   return true;
@@ -268,7 +288,7 @@ inline unsigned pack(const int* hit) {
 /// with obstacle k counts once an inner sphere makes it certain (solid entries only) or
 /// `confirm` (if any) confirms it, obstacles in index order.
 template <typename Touch>
-bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vector<int>& hits_,
+bool link_touches(const Model& m, Posed& p, int i, int l, int n, std::vector<int>& hits_,
                   float r_bound, const std::vector<int>& index, const char* solid,
                   const Confirm& confirm, Touch touch) {
   const int at = l * kBatch + i;
@@ -280,6 +300,7 @@ bool link_touches(const Model& m, const Posed& p, int i, int l, int n, std::vect
     any |= hits[k];
   }
   if (!any) return false;
+  place_link(m, p, l);
   for (int base = 0; base < n; base += kLanes) {  // n is a multiple of kLanes
     if (!pack(hits + base)) continue;
     alignas(32) int touched[kLanes] = {};
@@ -389,6 +410,8 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   x.assign(n, 0.f), y.assign(n, 0.f), z.assign(n, 0.f);
   lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
   frames.assign(static_cast<std::size_t>(12) * l, 0.0);
+  frame_f.assign(static_cast<std::size_t>(12) * m.links, 0.f);
+  unplaced = 0;
   hits.assign(std::max({o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
   pair_free.assign(m.pair_a.size(), 0u);
   cells.assign(static_cast<std::size_t>(kBatch) * (m.dof + 1), 0);
@@ -479,8 +502,9 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
 bool pose_scene_free(const Model& m, const Obstacles& o, const double* state, Posed& out, const Confirm& confirm) {
   if (m.static_scene_hit) return false;
   const auto contact = [&](int l) { return link_in_contact(m, o, out, 0, l, confirm); };
-  if (!(m.keep_frames ? pose_lanes<1, double>(m, state, 1, out, contact)
-                      : pose_lanes<1, float>(m, state, 1, out, contact)))
+  const bool lazy = m.links <= 64;
+  if (!(m.keep_frames ? pose_lanes<1, double>(m, state, 1, out, contact, lazy)
+                      : pose_lanes<1, float>(m, state, 1, out, contact, lazy)))
     return false;
   table_lanes(m, state, 1, out);
   return true;
@@ -497,7 +521,7 @@ bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confi
   return true;
 }
 
-bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm) {
+bool self_free(const Model& m, Posed& p, int i, const Confirm& confirm) {
   for (std::size_t pair = 0; pair < m.pair_a.size(); ++pair) {
     if (p.pair_free[pair] >> i & 1u) continue;  // certified apart
     const int a = m.pair_a[pair], b = m.pair_b[pair];
@@ -505,6 +529,7 @@ bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm) {
     if (!spheres_touch(p.lx[la], p.ly[la], p.lz[la], m.bound_radius[a], p.lx[lb], p.ly[lb],
                        p.lz[lb], m.bound_radius[b]))
       continue;
+    place_link(m, p, a), place_link(m, p, b);
     bool touch = false;
     for (int sa = m.first[a]; sa < m.first[a + 1] && !touch; ++sa) {
       const int ka = sa * kBatch + i;

@@ -144,6 +144,10 @@ struct Posed {
   /// Per checked link pair: bit i when its FreeTable certifies the pair apart in state i.
   std::vector<unsigned> pair_free;
   std::vector<int> cells;  ///< scratch of pose(): each joint's cell of kTurnCells, per state
+  /// pose_scene_free() places a link's spheres only when a test reads them: bit l set while
+  /// link l's are not placed yet (its float frame waits in `frame_f`); 0 after pose().
+  std::uint64_t unplaced = 0;
+  std::vector<float> frame_f;  ///< 12 per link: one state's link frames, float
   void resize(const Model& m, const Obstacles& o);
 };
 
@@ -170,7 +174,7 @@ bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confi
 /// same order, as pose() then scene_free().
 bool pose_scene_free(const Model& m, const Obstacles& o, const double* state, Posed& out, const Confirm& confirm);
 /// Whether posed state i has no touching sphere pair on the checked link pairs.
-bool self_free(const Model& m, const Posed& p, int i, const Confirm& confirm);
+bool self_free(const Model& m, Posed& p, int i, const Confirm& confirm);
 /// The states of the posed batch (bit i: state i of `count`) in which some sphere touches an
 /// obstacle or a sphere of a checked link pair: one pass over the whole batch, each link's bound
 /// swept over the batch first (one ball against every obstacle, vectorised over the obstacles),
