@@ -6,12 +6,13 @@ import argparse, json, os
 import numpy as np
 import simpnet
 from simpnet import workspaces
+from simpnet._validate import COLLISION_BACKENDS
 from simpnet.eval import load_suite
 from simpnet.neural import replan_resolutions_for
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--queries", type=int, default=50)
-parser.add_argument("--checkers", nargs="+", default=["spheres", "fcl"], choices=["spheres", "cover", "fcl"])
+parser.add_argument("--checkers", nargs="+", default=["spheres", "fcl"], choices=COLLISION_BACKENDS)
 parser.add_argument("--out", default="bench_neural_vs_rrt.json")
 args = parser.parse_args()
 n = args.queries

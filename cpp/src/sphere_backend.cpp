@@ -110,7 +110,9 @@ void set_speed_bounds(const Robot& robot, spheres::Model& m) {
   for (std::size_t p = 0; p < m.pair_a.size(); ++p) bound(m.pair_b[p], m.pair_a[p], &m.pair_speed[p * dof]);
 }
 
-spheres::Model build_model(const Robot& robot, const Scene& scene, double obstacle_margin) {
+/// `exact`: the model of the backend that confirms contacts exactly (double kinematics, link
+/// frames kept for the confirmations); else the cover's (float kinematics, no frames).
+spheres::Model build_model(const Robot& robot, const Scene& scene, double obstacle_margin, bool exact) {
   const auto& impl = robot.impl();
   const auto cover = collision_spheres(robot);
   spheres::Model m;
@@ -191,6 +193,9 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
   m.pair_table.assign(m.pair_a.size(), -1);
   for (std::size_t t = 0; t < m.tables().size(); ++t) m.pair_table[m.tables()[t].pair] = static_cast<int>(t);
   set_speed_bounds(robot, m);
+  m.keep_frames = exact;
+  if (!exact)
+    for (const auto& seg : m.segments) m.segments_f.push_back(seg.as<float>());
   return m;
 }
 
@@ -300,10 +305,8 @@ struct SphereScratch : BackendScratch {
 class SphereBackend final : public CollisionBackend {
  public:
   SphereBackend(const Robot& robot, const Scene& scene, bool exact)
-      : robot_(robot), exact_(exact), model_(build_model(robot, scene, max_obstacle_margin(scene))),
+      : robot_(robot), exact_(exact), model_(build_model(robot, scene, max_obstacle_margin(scene), exact)),
         obstacles_(build_obstacles(scene)) {
-    model_.keep_frames = exact_;
-    for (const auto& seg : model_.segments) model_.segments_f.push_back(seg.as<float>());
     if (!exact_) return;  // no confirmations: no FCL objects
     for (const auto& o : scene.obstacles()) {
       auto object = std::make_unique<fcl::CollisionObjectd>(make_geometry(o));

@@ -162,8 +162,9 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
           for (int k = 0; k < W; ++k) sd[k] = std::sin(q[k]), cd[k] = std::cos(q[k]);
         }
         for (int k = 0; k < W; ++k) s[k] = static_cast<T>(sd[k]), c[k] = static_cast<T>(cd[k]);
+      } else {
+        for (int k = 0; k < W; ++k) qt[k] = static_cast<T>(q[k]);
       }
-      for (int k = 0; k < W; ++k) qt[k] = static_cast<T>(q[k]);
     }
     Frames<W, T> G;
     if (seg.z_axis != 0) {
@@ -185,27 +186,24 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
                           F.f[3 * r + 2][k] * seg.t[2] + F.f[9 + r][k];
         }
       }
-      F = G;
-      emit(m, static_cast<int>(seg_index) + 1, F, out, lazy);
-      if (stop(static_cast<int>(seg_index) + 1)) return false;
-      continue;
-    }
-    for (int e = 0; e < 9; ++e)
-      for (int k = 0; k < W; ++k)
-        M[e][k] = seg.motion == Seg::kRevolute
-                      ? c[k] * seg.p0[e] + s[k] * seg.p1[e] + (1 - c[k]) * seg.p2[e]
-                      : seg.p0[e];
-    for (int e = 0; e < 3; ++e)
-      for (int k = 0; k < W; ++k)
-        M[9 + e][k] = seg.motion == Seg::kPrismatic ? seg.t[e] + qt[k] * seg.axis[e] : seg.t[e];
-    for (int r = 0; r < 3; ++r) {
-      for (int col = 0; col < 3; ++col)
+    } else {
+      for (int e = 0; e < 9; ++e)
         for (int k = 0; k < W; ++k)
-          G.f[3 * r + col][k] = F.f[3 * r][k] * M[col][k] + F.f[3 * r + 1][k] * M[3 + col][k] +
-                                F.f[3 * r + 2][k] * M[6 + col][k];
-      for (int k = 0; k < W; ++k)
-        G.f[9 + r][k] = F.f[3 * r][k] * M[9][k] + F.f[3 * r + 1][k] * M[10][k] +
-                        F.f[3 * r + 2][k] * M[11][k] + F.f[9 + r][k];
+          M[e][k] = seg.motion == Seg::kRevolute
+                        ? c[k] * seg.p0[e] + s[k] * seg.p1[e] + (1 - c[k]) * seg.p2[e]
+                        : seg.p0[e];
+      for (int e = 0; e < 3; ++e)
+        for (int k = 0; k < W; ++k)
+          M[9 + e][k] = seg.motion == Seg::kPrismatic ? seg.t[e] + qt[k] * seg.axis[e] : seg.t[e];
+      for (int r = 0; r < 3; ++r) {
+        for (int col = 0; col < 3; ++col)
+          for (int k = 0; k < W; ++k)
+            G.f[3 * r + col][k] = F.f[3 * r][k] * M[col][k] + F.f[3 * r + 1][k] * M[3 + col][k] +
+                                  F.f[3 * r + 2][k] * M[6 + col][k];
+        for (int k = 0; k < W; ++k)
+          G.f[9 + r][k] = F.f[3 * r][k] * M[9][k] + F.f[3 * r + 1][k] * M[10][k] +
+                          F.f[3 * r + 2][k] * M[11][k] + F.f[9 + r][k];
+      }
     }
     F = G;
     emit(m, static_cast<int>(seg_index) + 1, F, out, lazy);
@@ -215,6 +213,14 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
 }
 
 constexpr auto kNoStop = [](int) { return false; };
+
+/// pose_lanes in the model's precision: double where the exact confirmations read the frames
+/// (Model::keep_frames), float otherwise.
+template <int W, typename Stop>
+bool pose_lanes_of(const Model& m, const double* states, int count, Posed& out, Stop stop, bool lazy = false) {
+  return m.keep_frames ? pose_lanes<W, double>(m, states, count, out, stop, lazy)
+                       : pose_lanes<W, float>(m, states, count, out, stop, lazy);
+}
 
 inline float clamp0(float v) { return v > 0.f ? v : 0.f; }
 
@@ -486,16 +492,10 @@ bool link_in_contact(const Model& m, const Obstacles& o, Posed& p, int i, int l,
 }  // namespace
 
 void pose(const Model& m, const double* states, int count, Posed& out) {
-  if (m.keep_frames) {
-    if (count == 1)
-      pose_lanes<1, double>(m, states, 1, out, kNoStop);
-    else
-      pose_lanes<kBatch, double>(m, states, count, out, kNoStop);
-  } else if (count == 1) {
-    pose_lanes<1, float>(m, states, 1, out, kNoStop);
-  } else {
-    pose_lanes<kBatch, float>(m, states, count, out, kNoStop);
-  }
+  if (count == 1)
+    pose_lanes_of<1>(m, states, 1, out, kNoStop);
+  else
+    pose_lanes_of<kBatch>(m, states, count, out, kNoStop);
   table_lanes(m, states, count, out);
 }
 
@@ -503,9 +503,7 @@ bool pose_scene_free(const Model& m, const Obstacles& o, const double* state, Po
   if (m.static_scene_hit) return false;
   const auto contact = [&](int l) { return link_in_contact(m, o, out, 0, l, confirm); };
   const bool lazy = m.links <= 64;
-  if (!(m.keep_frames ? pose_lanes<1, double>(m, state, 1, out, contact, lazy)
-                      : pose_lanes<1, float>(m, state, 1, out, contact, lazy)))
-    return false;
+  if (!pose_lanes_of<1>(m, state, 1, out, contact, lazy)) return false;
   table_lanes(m, state, 1, out);
   return true;
 }

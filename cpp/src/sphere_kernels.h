@@ -73,7 +73,7 @@ struct Model {
   int dof = 0;
   int links = 0;
   std::vector<Segment> segments;  ///< links - 1 of them
-  std::vector<SegmentOf<float>> segments_f;  ///< the same in float (kinematics without keep_frames)
+  std::vector<SegmentOf<float>> segments_f;  ///< the same in float; built only without keep_frames
   std::vector<int> first;         ///< links + 1
   std::vector<double> local;      ///< 3 per sphere, link frame
   std::vector<float> local_f;     ///< the same in float, as pose() places them
