@@ -149,6 +149,27 @@ def test_dataset_errors(tmp_path, robot, seven_urdf, data_root):
         load_dataset(DataConfig(root=str(data_root)), "full", simpnet.Robot.from_urdf(seven_urdf))
 
 
+def test_data_hash_names_the_data_not_the_run(tmp_path, data_root):
+    """The same data collected again (another run time, another key order) keeps its hash;
+    a changed shard or setting changes it."""
+    import shutil
+
+    from simpnet.learn.dataset import data_hash
+
+    def copy_with(name, edit):
+        root = tmp_path / name
+        shutil.copytree(data_root, root)
+        manifest = json.loads((root / "manifest.json").read_text())
+        edit(manifest)
+        (root / "manifest.json").write_text(json.dumps(dict(reversed(list(manifest.items()))), indent=3))
+        return data_hash(DataConfig(root=str(root)))
+
+    original = data_hash(DataConfig(root=str(data_root)))
+    assert copy_with("slower", lambda m: m.update(last_run_seconds=1234.5)) == original
+    assert copy_with("shard", lambda m: m["shards"][0].update(sha256="0" * 64)) != original
+    assert copy_with("seed", lambda m: m["config"].update(seed=1)) != original
+
+
 # --- models ---------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("kind,encoder", KINDS, ids=KIND_IDS)

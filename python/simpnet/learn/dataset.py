@@ -75,7 +75,7 @@ class Dataset:
     feature_kind: str
     #: Box slots of the tensors (the largest box count of any selected shard).
     max_obstacles: int
-    #: sha256 of the data set's manifest.json.
+    #: manifest_hash() of the data set (its manifest less the run-only keys).
     data_hash: str
     families: list[str]
     n_paths: tuple[int, int]   # (train, val)
@@ -94,15 +94,24 @@ def dataset_robot(root: str | Path) -> dict | None:
     return record
 
 
+#: Manifest keys that describe a collection run, not the data it holds: left out of the hash.
+RUN_ONLY_KEYS = ("last_run_seconds",)
+
+
 def manifest_hash(root: str | Path) -> str:
+    """sha256 of the data set's manifest without its run-only keys (canonical JSON): the same
+    data collected again, at another speed, has the same hash; other settings, shards or robot
+    give another."""
     path = Path(root) / shard_io.MANIFEST
     if not path.is_file():
         raise FileNotFoundError(f"data.root: no data set at '{root}' (missing {shard_io.MANIFEST})")
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+    manifest = json.loads(path.read_text())
+    content = {k: v for k, v in manifest.items() if k not in RUN_ONLY_KEYS}
+    return hashlib.sha256(json.dumps(content, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
 
 def data_hash(config: DataConfig) -> str:
-    """sha256 of the data set's manifest.json; with extra roots, of the manifests' hashes in
+    """manifest_hash() of the data set; with extra roots, of the manifests' hashes in
     order (so adding a DAgger round gives a new hash, and a checkpoint of other data is not
     resumed)."""
     hashes = [manifest_hash(config.root)]

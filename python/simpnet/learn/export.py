@@ -7,7 +7,7 @@ with two extra files in the archive:
 * ``simpnet.json``: the contract's metadata (simpnet.neural.SamplerMetadata: format, version,
   planner, feature_kind, dof, robot, obstacle_encoder, max_obstacles, robot_sha256 = the
   training robot's URDF hash);
-* ``training.json``: provenance (training data hash = sha256 of the data set's manifest.json,
+* ``training.json``: provenance (training data hash = simpnet.learn.dataset.manifest_hash of the data set,
   git commit, the full training config, epoch, losses, parameter count, joint names, torch
   version). simpnet.neural rejects unknown keys in simpnet.json, so these live apart.
 """
