@@ -5,9 +5,10 @@ towards the goal, random boxes) with Adam; a network that cannot drive this loss
 learn the real data either. Each kind runs with its config's dropout and with dropout 0
 (and MPNet also as shipped before, with dropout after its last hidden layer, with dropout 0.1
 and at half width). Also, per
-kind at initialisation (dropout off): how much the output changes when the angles (and goals)
-of joints 0 and 1 are swapped, against how much it changes between unrelated inputs; a network
-whose output ignores which joint holds which angle cannot predict per-joint steps. Writes JSON.
+kind at initialisation (dropout off), and per shipped sampler in models/ (trained, as exported):
+how much the output changes when the angles (and goals) of joints 0 and 1 are swapped, against
+how much it changes between unrelated inputs; a network whose output ignores which joint holds
+which angle cannot predict per-joint steps. Writes JSON.
 
     OMP_NUM_THREADS=1 python scripts/overfit_check.py --steps 400 --out overfit.json
 """
@@ -80,17 +81,21 @@ def run(robot, data, config, steps, lr):
             "seconds": round(time.perf_counter() - start, 1), "curve": curve}
 
 
-def joint_swap_sensitivity(robot, data, config):
+def joint_swap_sensitivity(robot, data, config, trained=None):
     """Mean |f(swapped) - f(x)| / mean |f(y) - f(x)| over the batch: near 0, the network cannot
-    tell joint 0's angle from joint 1's."""
+    tell joint 0's angle from joint 1's. f: the network built from `config` at initialisation,
+    or the exported (TorchScript) sampler file `trained`."""
     torch.manual_seed(0)
     q, goal, boxes, _ = data
-    model = build_model(config, robot.dof, boxes.shape[1]).eval()
+    if trained is None:
+        forward = build_model(config, robot.dof, boxes.shape[1]).eval().sincos
+    else:
+        forward = torch.jit.load(str(trained)).eval()
     swap = [1, 0] + list(range(2, robot.dof))
 
     def out(qq, gg):
         with torch.no_grad():
-            return model.sincos(*inputs(robot, qq, gg, boxes, config.feature_kind))
+            return forward(*inputs(robot, qq, gg, boxes, config.feature_kind))
 
     base = out(q, goal)
     swapped = out(q[:, swap], goal[:, swap])
@@ -137,6 +142,15 @@ def main():
         value = joint_swap_sensitivity(robot, data, model_config(config_name))
         results["joint_swap_sensitivity"][kind] = value
         print(f"joint 0/1 swap sensitivity at initialisation, {kind:18s} {value:.2e}", flush=True)
+    # The same of the shipped (trained) samplers, where models/ holds them.
+    results["joint_swap_sensitivity_trained"] = {}
+    for name in ("simpnet-complex", "simpnet-relaxedfk-complex", "mpnet-complex", "kg-planner-complex",
+                 "kg-planner-simple"):
+        path = ROOT / "models" / f"{name}.pt"
+        if path.is_file():
+            value = joint_swap_sensitivity(robot, data, model_config(name), trained=path)
+            results["joint_swap_sensitivity_trained"][name] = value
+            print(f"joint 0/1 swap sensitivity of models/{name}.pt {value:.2e}", flush=True)
     Path(args.out).write_text(json.dumps(results, indent=1))
 
 

@@ -172,8 +172,8 @@ def card(name: str, info: dict) -> str:
             "", "## Why its validation loss is high",
             "It is far above SIMPNet's on the same data. `docs/baselines.md` shows why, by a one-batch "
             "overfit check and a joint-swap test (`python scripts/overfit_check.py`): "
-            "its output hardly depends on which joint holds which angle (joint-swap sensitivity 0.006 "
-            "trained, against 0.48 for SIMPNet): goal and obstacle nodes joined to every joint, ten GCN "
+            "its output hardly depends on which joint holds which angle (joint-swap sensitivity below 0.01 "
+            "for the shipped KG-Planner models, against 0.39 for SIMPNet's): goal and obstacle nodes joined to every joint, ten GCN "
             "layers and mean pooling smooth the joints together, so it cannot predict per-joint steps."]),
         "", f"Measured by `python scripts/train_models.py{' --recheck' if p.get('rechecked') else ''}"
         f"{check_flag} {name}` "
@@ -239,7 +239,8 @@ def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None =
                 # from the checkpoint's history (training epochs only, without loading the data).
                 before = [{"epochs": resumed, "wall_time_s": sum(h["epoch_time_s"] for h in result.history[:resumed]),
                            "from": "checkpoint history"}]
-            runs = before + runs
+            # A rerun that trained no epoch (it only exported and checked) is not a training run.
+            runs = [r for r in before + runs if r["epochs"]]
         info = train_info(config["data"], result, out, runs, threads)
         if cut and not result.stopped_early:
             info["train"]["max_epochs"] = max_epochs

@@ -366,8 +366,11 @@ def test_reproducible_and_resume(tmp_path, data_root):
     assert resumed.epochs_run == 2
     assert [(h["train_loss"], h["val_loss"]) for h in resumed.history] == losses
     assert len((tmp_path / "c" / "metrics.jsonl").read_text().splitlines()) == 3
-    # Finished: a rerun trains nothing.
-    assert train(config, out_dir=tmp_path / "c").epochs_run == 0
+    # Finished: a rerun trains nothing, and reports the checkpoint's epochs' throughput.
+    rerun = train(config, out_dir=tmp_path / "c")
+    assert rerun.epochs_run == 0
+    rates = [h["samples_per_s"] for h in rerun.history]
+    assert min(rates) <= rerun.samples_per_s <= max(rates) and rerun.samples_per_s > 0
     # Other settings in the same folder: refused.
     with pytest.raises(ValueError, match="other settings"):
         train(config.replace(model={"d_node": 32}), out_dir=tmp_path / "c")

@@ -403,5 +403,9 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
     finally:
         if writer is not None:
             writer.close()
-    result.samples_per_s = trained_samples / trained_time if trained_time > 0 else 0.0
+    if trained_time > 0:
+        result.samples_per_s = trained_samples / trained_time
+    else:  # resumed a finished run (no epoch here): the checkpoint's epochs, each of the same samples
+        rates = [h["samples_per_s"] for h in result.history if h.get("samples_per_s", 0) > 0]
+        result.samples_per_s = len(rates) / sum(1 / r for r in rates) if rates else 0.0
     return result
