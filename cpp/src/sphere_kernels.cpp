@@ -747,8 +747,8 @@ void certify(const Model& m, const Obstacles& o, const Posed& p, int count, cons
     for (int i = 0; i < count; ++i)
       tau[i] = std::min(tau[i], std::max(static_cast<double>(clear[i] - slack[i]), 0.0) * inverse);
   }
-  // Link pairs: the sphere clearance over the relative speed or, where that falls short and the
-  // pair has a free table, the arc the table certifies.
+  // Link pairs: the arc a pair's free table certifies or, where that falls short, the sphere
+  // clearance over the relative speed.
   for (std::size_t pair = 0; pair < m.pair_a.size(); ++pair) {
     const double v = speed_along(&m.pair_speed[pair * m.dof], delta, m.dof);
     if (v == 0) continue;  // the pair keeps its relative pose along the motion
@@ -758,6 +758,14 @@ void certify(const Model& m, const Obstacles& o, const Posed& p, int count, cons
         tau[i] = std::min(tau[i], table < 0 ? 0.0 : table_reach(m.tables()[table], p, i, slowness, tau[i]));
       continue;
     }
+    // The table first: where it certifies every state's whole tau, the spheres cannot add to it.
+    double from_table[kBatch];
+    bool table_enough = table >= 0;
+    for (int i = 0; table >= 0 && i < count; ++i) {
+      from_table[i] = table_reach(m.tables()[table], p, i, slowness, tau[i]);
+      table_enough &= from_table[i] >= tau[i];
+    }
+    if (table_enough) continue;
     const int a = m.pair_a[pair], b = m.pair_b[pair];
     const int la = a * kBatch, lb = b * kBatch;
     for (int k = 0; k < kBatch; ++k) clear[k] = static_cast<float>(tau[last(k)] * v);
@@ -778,8 +786,7 @@ void certify(const Model& m, const Obstacles& o, const Posed& p, int count, cons
     const double inverse = 1 / v;
     for (int i = 0; i < count; ++i) {
       double certified = std::max(static_cast<double>(clear[i] - slack[i]), 0.0) * inverse;
-      if (certified < tau[i] && table >= 0)
-        certified = std::max(certified, table_reach(m.tables()[table], p, i, slowness, tau[i]));
+      if (certified < tau[i] && table >= 0) certified = std::max(certified, from_table[i]);
       tau[i] = std::min(tau[i], certified);
     }
   }
