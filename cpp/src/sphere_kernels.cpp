@@ -753,19 +753,19 @@ void certify(const Model& m, const Obstacles& o, const Posed& p, int count, cons
     const double v = speed_along(&m.pair_speed[pair * m.dof], delta, m.dof);
     if (v == 0) continue;  // the pair keeps its relative pose along the motion
     const int table = m.pair_table[pair];
-    if (!std::isfinite(v)) {
-      for (int i = 0; i < count; ++i)
-        tau[i] = std::min(tau[i], table < 0 ? 0.0 : table_reach(m.tables()[table], p, i, slowness, tau[i]));
-      continue;
-    }
-    // The table first: where it certifies every state's whole tau, the spheres cannot add to it.
-    double from_table[kBatch];
+    // The table first (0 without one): where it certifies every state's whole tau, the spheres
+    // cannot add to it; with no finite speed bound, it is all there is.
+    double from_table[kBatch] = {};
     bool table_enough = table >= 0;
     for (int i = 0; table >= 0 && i < count; ++i) {
       from_table[i] = table_reach(m.tables()[table], p, i, slowness, tau[i]);
       table_enough &= from_table[i] >= tau[i];
     }
     if (table_enough) continue;
+    if (!std::isfinite(v)) {
+      for (int i = 0; i < count; ++i) tau[i] = std::min(tau[i], from_table[i]);
+      continue;
+    }
     const int a = m.pair_a[pair], b = m.pair_b[pair];
     const int la = a * kBatch, lb = b * kBatch;
     for (int k = 0; k < kBatch; ++k) clear[k] = static_cast<float>(tau[last(k)] * v);
@@ -786,7 +786,7 @@ void certify(const Model& m, const Obstacles& o, const Posed& p, int count, cons
     const double inverse = 1 / v;
     for (int i = 0; i < count; ++i) {
       double certified = std::max(static_cast<double>(clear[i] - slack[i]), 0.0) * inverse;
-      if (certified < tau[i] && table >= 0) certified = std::max(certified, from_table[i]);
+      if (certified < tau[i]) certified = std::max(certified, from_table[i]);
       tau[i] = std::min(tau[i], certified);
     }
   }
