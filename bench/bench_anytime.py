@@ -27,6 +27,11 @@ parser.add_argument("--time-limit", type=float, default=5.0)
 parser.add_argument("--no-rrt", action="store_true", help="skip RRTConnect and the hybrid")
 parser.add_argument("--simplify", action="store_true",
                     help="also the hybrid with simplify=True (OMPL's simplifier in the time left)")
+parser.add_argument("--fallback-after", type=float, action="append", default=[],
+                    help="also the anytime hybrid whose fallback waits this many seconds (repeatable)")
+parser.add_argument("--seen", action="store_true",
+                    help="the seen complex workspaces instead (the paper's complex-seen layout, the "
+                         "extended suite's seen ones): where --fallback-after is chosen")
 parser.add_argument("--out", default="bench_anytime.json")
 args = parser.parse_args()
 
@@ -35,19 +40,24 @@ model = simpnet.planners.find_model("simpnet", "complex")
 if model is None:
     raise SystemExit("no shipped simpnet-complex model (models/simpnet-complex.pt)")
 problems = []  # (workspace name, environment, query index)
-paper = load_suite("paper").environment("complex-unseen")
-problems += [("paper/complex-unseen", paper, int(i)) for i in np.flatnonzero(paper.query_set.hard)[:args.queries]]
+layout = "complex-seen" if args.seen else "complex-unseen"
+paper = load_suite("paper").environment(layout)
+problems += [(f"paper/{layout}", paper, int(i)) for i in np.flatnonzero(paper.query_set.hard)[:args.queries]]
 if args.per_workspace > 0:
     for env in load_suite("extended").environments:
-        if env.family == "complex" and not env.seen:
+        if env.family == "complex" and env.seen == args.seen:
             problems += [(f"extended/{env.name}", env, int(i))
                          for i in np.flatnonzero(env.query_set.hard)[:args.per_workspace]]
 
 variants = {"paper": {}, "anytime": {"anytime": True, "verify_resolution": RECHECK}}
 if not args.no_rrt:
     variants["hybrid"] = {"fallback": True, "verify_resolution": RECHECK}
+    # The hybrid before simplify_fallback: a path RRTConnect helped build returned as joined.
+    variants["hybrid-as-joined"] = {**variants["hybrid"], "simplify_fallback": False}
     if args.simplify:
         variants["hybrid-simplify"] = {**variants["hybrid"], "simplify": True}
+    for after in args.fallback_after:
+        variants[f"hybrid-anytime-{after:g}s"] = {**variants["hybrid"], "anytime": True, "fallback_after": after}
     variants["rrt-connect"] = None
 checkers: dict[str, simpnet.CollisionChecker] = {}
 runs: dict[str, list[dict]] = {v: [] for v in variants}
@@ -71,7 +81,8 @@ for name, env, q in problems:
         runs[variant].append({"workspace": name, "query": q, "status": r.status, "solved": solved,
                               "time": r.planning_time, "cost": r.cost if solved else None,
                               "restarts": r.stats.get("restarts"), "replans": r.stats.get("replans"),
-                              "whole_query_fallback": r.stats.get("whole_query_fallback")})
+                              "whole_query_fallback": r.stats.get("whole_query_fallback"),
+                              "fallback_used": r.stats.get("fallback_used")})
 
 
 def summary(rs):
@@ -93,7 +104,7 @@ out = {"commit": git_commit(), "host": platform.node(), "omp_num_threads": os.en
        "recheck_resolution": RECHECK, "loadavg_before": load_before, "loadavg_after": os.getloadavg(),
        "cpu_count": os.cpu_count(), "wall_s": time.time() - started,
        "subsets": {}}
-for subset in ("all", "paper/complex-unseen", "extended"):
+for subset in ("all", f"paper/{layout}", "extended"):
     pick = [i for i, (name, _, _) in enumerate(problems) if subset == "all" or name.startswith(subset)]
     if not pick:
         continue

@@ -27,6 +27,14 @@ void validate(const NeuralPlannerOptions& o) {
                                 "replan_attempts > 0");
   for (double r : o.replan_resolutions) check_resolution(r, "replan_resolutions");
   check_positive(o.fallback_time, "fallback_time");
+  if (!(std::isfinite(o.fallback_after) && o.fallback_after >= 0)) {
+    std::ostringstream message;
+    message << "fallback_after: expected a finite value >= 0 (seconds), got " << o.fallback_after;
+    throw std::invalid_argument(message.str());
+  }
+  if (o.fallback_after > 0 && !o.anytime)
+    throw std::invalid_argument("fallback_after: expected 0 without anytime (a paper-mode hybrid has "
+                                "no restarts to wait with), got " + std::to_string(o.fallback_after));
   if (o.verify_resolution != 0 && !(std::isfinite(o.verify_resolution) && o.verify_resolution >= kMinResolution)) {
     std::ostringstream message;
     message << "verify_resolution: expected 0 (off) or a finite value >= " << kMinResolution << " rad, got "
@@ -253,9 +261,12 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
   const Deadline& deadline = call.deadline();
   // Hybrid fallback: OMPL RRTConnect joins `from` -> `to` (both valid states) within what is
   // left of `limit` (fallback_time) and the budget; appends the states after `from` on success.
+  // Whether the fallback may join now: with `fallback`, once `fallback_after` of the call has
+  // passed (anytime restarts before that are the network's alone).
+  auto hybrid_now = [&] { return options.fallback && deadline.elapsed() >= options.fallback_after; };
   auto fallback = [&](const Config& from, const Config& to, double resolution,
                       std::vector<Config>* out, double limit = -1) {
-    if (!options.fallback || deadline.expired()) return false;
+    if (!hybrid_now() || deadline.expired()) return false;
     ClassicalPlannerOptions classical;
     classical.planner = "rrt-connect";
     classical.time_limit = std::min(limit > 0 ? limit : options.fallback_time, deadline.remaining());
@@ -282,7 +293,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
   auto verified = [&](std::vector<Config>& path) -> End {
     const int bad = verifies ? checker.first_invalid_segment(to_path(path), fine) : -1;
     if (bad < 0) return End::Solved;
-    if (!options.fallback) return End::Failed;
+    if (!hybrid_now()) return End::Failed;
     std::vector<Config> joined(path.begin(), path.begin() + bad + 1);  // the segments before pass
     for (std::size_t i = static_cast<std::size_t>(bad) + 1; i < path.size(); ++i) {
       if (checker.check_motion(path[i - 1], path[i], fine))
@@ -312,7 +323,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     for (int attempt = 0;; ++attempt) {
       if (checker.first_invalid_segment(to_path(path), options.resolution) < 0) return verified(path);
       if (attempt >= options.replan_attempts) {
-        if (!options.fallback) return End::Failed;
+        if (!hybrid_now()) return End::Failed;
         // Hybrid: the segments the replanning rounds left colliding (the network "joined"
         // them through obstacles) go to the classical planner, one pair at a time.
         path = drop_invalid_states(checker, path);
@@ -352,7 +363,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
         // A pair RRTConnect could not join in fallback_time likely has no path between its
         // states (one boxed in): no more rounds on it; the paper-mode hybrid's last resort
         // plans the whole query next.
-        if (options.fallback) return deadline.expired() ? End::Timeout : End::Failed;
+        if (hybrid_now()) return deadline.expired() ? End::Timeout : End::Failed;
         repaired.push_back(to);  // left broken: the next round retries it at a finer resolution
       }
       path = contract_path(checker, repaired, r);
@@ -403,7 +414,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     }
     switch (end) {
       case End::Solved:
-        if (options.simplify) {
+        if (options.simplify || (options.simplify_fallback && fallback_used > 0 && whole_query_fallback == 0)) {
           // OMPL's simplifier on the whole path, in the time left (one pass at least); it
           // records "simplified" and "simplify_time". Its edits are checked at `resolution`;
           // a shorter path that fails verify_resolution is dropped for the verified one.

@@ -159,6 +159,9 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
                                        "fallback when the network's path fails (hybrid)."),
          anytime: bool = typer.Option(False, help="Neural planners: restart until --time-limit instead of "
                                       "stopping after the paper's replanning rounds."),
+         fallback_after: Optional[float] = typer.Option(
+             None, help="With --fallback --anytime: seconds before the fallback joins anything (restarts "
+             "are the network's alone until then; README: 0.05)."),
          verify_resolution: Optional[float] = typer.Option(
              None, help="Neural planners: also hold the path to this finer check (rad, e.g. 0.002): "
              "failing segments go to the --fallback, or the plan fails (restarts with --anytime)."),
@@ -186,6 +189,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
         raise ValueError(f"--fallback: only for the neural planners; {planner!r} is classical")
     if anytime and not neural:
         raise ValueError(f"--anytime: only for the neural planners; {planner!r} is classical")
+    if fallback_after is not None and not (fallback and anytime):
+        raise ValueError("--fallback-after: only with --fallback and --anytime (the anytime hybrid's wait)")
     if verify_resolution is not None and not neural:
         raise ValueError(f"--verify-resolution: only for the neural planners; {planner!r} is classical")
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
@@ -197,6 +202,7 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
                           model=str(model) if model else None, time_limit=time_limit,
                           seed=plan_seed, **seen, **({"fallback": True} if fallback else {}),
                           **({"anytime": True} if anytime else {}),
+                          **({"fallback_after": fallback_after} if fallback_after is not None else {}),
                           **({"verify_resolution": verify_resolution} if verify_resolution is not None else {}))
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}

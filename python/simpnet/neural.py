@@ -446,8 +446,9 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     native when that file exists, else torchscript. ``options``
     are fields of ``_core.NeuralPlannerOptions`` (defaults and ranges there): max_steps,
     resolution, replan_attempts, replan_resolutions, try_direct, fallback, fallback_time,
-    verify_resolution, simplify, proposals (default here :data:`DEFAULT_PROPOSALS`, 4), anytime. An unknown option or a bad
-    value is a ValueError naming it.
+    fallback_after, verify_resolution, simplify, simplify_fallback, proposals (default here
+    :data:`DEFAULT_PROPOSALS`, 4), anytime. An unknown option or a bad value is a ValueError
+    naming it.
 
     A sampler failure (exception, NaN, wrong shape) gives status "failed" with
     stats["sampler_error"] set (``_core.SamplerErrorKind``), the reason in ``result.message``,

@@ -410,6 +410,45 @@ TEST(NeuralPlanner, AnytimeRestartSolvesWhatThePaperModeGaveUpOn) {
   EXPECT_NEAR(r.cost, path_length(r.path), 1e-12);
 }
 
+TEST(NeuralPlanner, AnytimeHybridWaitsFallbackAfterBeforeRRTConnect) {
+  // The sampler that cannot go around the pillar: the network's restarts never solve it, so
+  // the fallback does, but only once fallback_after of the call has passed.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  StepTowardSampler straight(0.5);
+  NeuralPlannerOptions o = hybrid();
+  o.anytime = true;
+  o.time_limit = 5;
+  o.fallback_after = 0.1;
+  JumpThenSampler sampler(arm(0.6), straight);
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
+  EXPECT_GE(r.stats.at("restarts"), 1);  // pure restarts while it waited
+  EXPECT_GE(r.stats.at("fallback_used"), 1);
+  EXPECT_GE(r.planning_time, 0.1);
+  EXPECT_TRUE(checker.check_path(r.path, o.resolution));
+  // From the first episode on (0, the default), the first episode's own fallback solves it.
+  o.fallback_after = 0;
+  JumpThenSampler at_once(arm(0.6), straight);
+  const PlanResult now = plan_neural(checker, arm(-1.0), arm(1.0), at_once, o);
+  ASSERT_EQ(now.status, PlanStatus::Solved);
+  EXPECT_EQ(now.stats.at("restarts"), 0);
+  // Past the time limit it never runs: the call is the pure anytime planner's timeout.
+  o.time_limit = 0.2;
+  o.fallback_after = 10;
+  JumpThenSampler never(arm(0.6), straight);
+  const PlanResult pure = plan_neural(checker, arm(-1.0), arm(1.0), never, o);
+  EXPECT_EQ(pure.status, PlanStatus::Timeout);
+  EXPECT_EQ(pure.stats.at("fallback_calls"), 0);
+  // Only with anytime (a paper-mode hybrid has no restarts to wait with), and a time >= 0.
+  o.anytime = false;
+  EXPECT_THROW(validate(o), std::invalid_argument);
+  o.anytime = true;
+  for (double bad : {-0.1, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    o.fallback_after = bad;
+    EXPECT_THROW(validate(o), std::invalid_argument) << bad;
+  }
+}
+
 TEST(NeuralPlanner, AnytimeStopsAtAnInterrupt) {
   const CollisionChecker checker(ur5e(), pillar_scene());
   StepTowardSampler straight(0.5);
@@ -444,6 +483,17 @@ TEST(NeuralPlanner, FallbackJoinsWhatTheNetworkCannot) {
   ASSERT_EQ(r.status, PlanStatus::Solved);
   EXPECT_GE(r.stats.at("fallback_used"), 1);
   EXPECT_TRUE(checker.check_path(r.path, 0.05));
+  // A path RRTConnect helped build is shortened as a whole (simplify_fallback, on by default):
+  // shorter than the same plan as joined, which keeps the network's detour through arm(0.6).
+  EXPECT_EQ(r.stats.at("simplified"), 1);
+  NeuralPlannerOptions as_joined = o;
+  as_joined.simplify_fallback = false;
+  JumpThenSampler again(arm(0.6), straight);
+  const PlanResult joined = plan_neural(checker, arm(-1.0), arm(1.0), again, as_joined);
+  ASSERT_EQ(joined.status, PlanStatus::Solved);
+  EXPECT_GE(joined.stats.at("fallback_used"), 1);
+  EXPECT_EQ(joined.stats.at("simplified"), 0);
+  EXPECT_LT(r.cost, joined.cost - 1e-6);
   // Without a single joining step the fallback plans the whole query.
   StepTowardSampler never(0.5);
   const PlanResult whole = plan_neural(checker, arm(-1.0), arm(1.0), never, o);
@@ -529,6 +579,7 @@ TEST(NeuralPlanner, PaperModeHybridEndsWithRRTConnectOnTheWholeQuery) {
   const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
   ASSERT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
   EXPECT_EQ(r.stats.at("whole_query_fallback"), 1);
+  EXPECT_EQ(r.stats.at("simplified"), 0);  // plan_classical's own path, simplified there already
   // One segment RRTConnect cannot join ends the rounds: one segment call, then the whole query.
   EXPECT_EQ(r.stats.at("fallback_calls"), 2);
   EXPECT_EQ(r.stats.at("fallback_used"), 1);

@@ -59,7 +59,8 @@ def golden_runs(**options):
 
 def test_paper_mode_reproduces_the_plans_made_before_anytime_existed():
     golden = json.loads(GOLDEN.read_text())
-    runs = golden_runs(anytime=False)
+    # The hybrid's paths as joined: the golden file predates simplify_fallback (on by default).
+    runs = golden_runs(anytime=False, simplify_fallback=False)
     assert len(runs) == len(golden) == 32
     assert {r["status"] for r in golden} == {"solved", "failed"}  # both outcomes are covered
     for new, old in zip(runs, golden):
@@ -140,6 +141,13 @@ def test_cli_plan_anytime():
     assert summary["status"] in ("solved", "timeout") and "restarts" in summary["stats"]
     r = subprocess.run(base + ["--planner", "rrt-connect", "--anytime"], capture_output=True, text=True)
     assert r.returncode == 2 and "--anytime: only for the neural planners" in r.stderr
+    r = subprocess.run(base + ["--planner", "simpnet", "--anytime", "--fallback-after", "0.05"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "--fallback-after: only with --fallback and --anytime" in r.stderr
+    r = subprocess.run(base + ["--planner", "simpnet", "--anytime", "--fallback", "--fallback-after", "0.05",
+                               "--plan-seed", "1"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["status"] == "solved"
 
 
 def test_cli_plan_verify_resolution():

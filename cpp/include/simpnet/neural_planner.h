@@ -37,6 +37,12 @@ struct NeuralPlannerOptions {
   /// the time left, so it solves whatever that call solves.
   bool fallback = false;
   double fallback_time = 1.0;
+  /// With `fallback` and `anytime`: seconds into the call before the fallback joins anything;
+  /// until then a failing episode restarts as a pure one, so RRTConnect runs only on a query the
+  /// network's restarts have not solved by then (0: from the first episode on). Measured on hard
+  /// unseen complex queries (README, "anytime"): the network's own later solutions are shorter
+  /// than the paths RRTConnect helps build. Must be 0 without `anytime`.
+  double fallback_after = 0;
   /// 0: off. Else a second, finer success criterion (a resolution in radians, used where it is
   /// finer than `resolution`): a path that passes the check at `resolution` is re-checked at
   /// this one before it counts as solved, the direct segment included. A segment that fails
@@ -52,6 +58,14 @@ struct NeuralPlannerOptions {
   /// (simplify_path: every edit checked at `resolution`), in the time left of the budget, one
   /// pass at least. Off: the paper's algorithm, whose only shortening is the lazy contraction.
   bool simplify = false;
+  /// With `fallback`: shorten the same way a solved path that RRTConnect helped build (some
+  /// segment the fallback joined), even with `simplify` off. RRTConnect's segments come
+  /// simplified from plan_classical, but the path through the network's states around them does
+  /// not: on the paper suite's hard complex queries such paths were 1.13x RRTConnect's cost
+  /// (median) as joined. Not the whole-query last resort (plan_classical's own path, simplified
+  /// already), nor a path the network built alone (that one only with `simplify`). Off: the
+  /// path as joined.
+  bool simplify_fallback = true;
   /// Proposals per sampler call (batch k, 1..kMaxProposals). With k > 1 the planner keeps the
   /// valid proposal nearest the target (the first proposal when none is valid). 1 here, the
   /// paper's algorithm and what any sampler callback handles; simpnet.plan asks the shipped
