@@ -378,7 +378,10 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "RRTConnect at the fine resolution, anytime restarts); the paper-mode variants and the "
             "classical planners return what they planned, as the paper's did. The paper-mode hybrid "
             "ends, where its segment repairs fail, with one RRTConnect call on the whole query in "
-            "the time left.",
+            "the time left; a path RRTConnect helped build (some segment it joined) is shortened "
+            "as a whole by OMPL's simplifier (`simplify_fallback`, the library's default; before "
+            "d27611d such paths were returned as joined, and the hybrid's median cost over Bi-RRT's "
+            "on the hard complex-unseen queries was 0.947 at 15f5182).",
             f"- Budget rule (the paper's): in each environment Bi-RRT and IRRT* get SIMPNet's mean "
             f"planning time there as their time limit; the \"({c['fixed_budget']:g} s)\" rows give them a "
             f"fixed budget instead. Neural planners are capped at {c['neural_time_limit']:g} s per query. "
