@@ -4,13 +4,19 @@ find_package(benchmark REQUIRED)
 # Fixtures shared with the tests (tests/support: the complex workspace).
 include_directories("${PROJECT_SOURCE_DIR}/tests/support")
 
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
-                OUTPUT_VARIABLE SIMPNET_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE _simpnet_git_result)
-if(NOT _simpnet_git_result EQUAL 0 OR SIMPNET_GIT_COMMIT STREQUAL "")
-  set(SIMPNET_GIT_COMMIT "unknown")
-endif()
+# The commit the benchmarks are built from (bench_commit.h: SIMPNET_GIT_COMMIT), read at every
+# build; the header changes, and the benchmarks recompile, only when the commit does.
+set(SIMPNET_BENCH_GENERATED "${CMAKE_CURRENT_BINARY_DIR}/generated")
+add_custom_target(simpnet_bench_commit
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                          -DOUT=${SIMPNET_BENCH_GENERATED}/bench_commit.h
+                          -P ${PROJECT_SOURCE_DIR}/cmake/bench_commit.cmake
+                  BYPRODUCTS ${SIMPNET_BENCH_GENERATED}/bench_commit.h
+                  VERBATIM)
+function(simpnet_bench_uses_commit name)
+  add_dependencies(${name} simpnet_bench_commit)
+  target_include_directories(${name} PRIVATE ${SIMPNET_BENCH_GENERATED})
+endfunction()
 
 # A Google Benchmark program bench/<name>.cpp, run by `ctest -L bench`, writing <name>.json
 # in the build directory. libbenchmark 1.7.1 reads --benchmark_min_time as plain seconds (the
@@ -18,8 +24,8 @@ endif()
 function(simpnet_add_benchmark name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE simpnet::core benchmark::benchmark)
-  target_compile_definitions(${name} PRIVATE SIMPNET_GIT_COMMIT="${SIMPNET_GIT_COMMIT}"
-                                             SIMPNET_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  target_compile_definitions(${name} PRIVATE SIMPNET_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  simpnet_bench_uses_commit(${name})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   add_test(NAME ${name}
            COMMAND ${name} --benchmark_out=${CMAKE_BINARY_DIR}/${name}.json
@@ -63,7 +69,7 @@ set_tests_properties(bench_spheres_planners PROPERTIES LABELS bench TIMEOUT 600)
 # callgrind, instruction counts (bench_motion_workloads.json).
 add_executable(bench_motion_workloads bench_motion_workloads.cpp)
 target_link_libraries(bench_motion_workloads PRIVATE simpnet::core)
-target_compile_definitions(bench_motion_workloads PRIVATE SIMPNET_GIT_COMMIT="${SIMPNET_GIT_COMMIT}")
+simpnet_bench_uses_commit(bench_motion_workloads)
 target_compile_options(bench_motion_workloads PRIVATE -Wall -Wextra)
 add_test(NAME bench_motion_workloads
          COMMAND bench_motion_workloads --motions 16 --repeats 2 --out ${CMAKE_BINARY_DIR}/bench_motion_workloads.json)

@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "bench_commit.h"  // SIMPNET_GIT_COMMIT, the commit this binary was built from
 #include "complex_workspace.h"
 
 namespace {
@@ -130,7 +131,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("simpnet_version", simpnet::version());
-  benchmark::AddCustomContext("git_commit_at_configure", SIMPNET_GIT_COMMIT);
+  benchmark::AddCustomContext("git_commit", SIMPNET_GIT_COMMIT);
   benchmark::AddCustomContext("workspace", "complex (SPEC.md section 2, unseen table layout)");
   benchmark::AddCustomContext("obstacles", std::to_string(checker().scene().size()));
   // Build the fixed sets outside the timed loops.

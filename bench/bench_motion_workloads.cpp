@@ -9,6 +9,8 @@
 // cmake -DSIMPNET_NATIVE_ARCH=OFF).
 #include <simpnet/simpnet.h>
 
+#include "bench_commit.h"  // SIMPNET_GIT_COMMIT, the commit this binary was built from
+
 #include <chrono>
 #include <cstdio>
 #include <fstream>

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import hashlib
 import os
+import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -32,18 +34,22 @@ def test_sha256_file_and_machine(tmp_path):
     assert short is None or len(short.split("+")[0]) < 40
 
 
-def test_git_commit_is_dirty_for_inputs_not_for_results_or_docs(tmp_path):
-    import subprocess
+def _git(repo, *args):
+    return subprocess.run(["git", *args], cwd=repo, check=True, capture_output=True, text=True).stdout.strip()
 
-    def git(*args):
-        subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True)
 
+def _repo_with_results_docs_and_code(repo):
+    """A git checkout of three tracked files: a result, a document, code."""
     for rel in ("results/paper/table1.md", "docs/results.md", "python/code.py"):
-        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
-        (tmp_path / rel).write_text("a\n")
-    git("init", "-q")
-    git("add", ".")
-    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "x")
+        (repo / rel).parent.mkdir(parents=True, exist_ok=True)
+        (repo / rel).write_text("a\n")
+    _git(repo, "init", "-q")
+    _git(repo, "add", ".")
+    _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "x")
+
+
+def test_git_commit_is_dirty_for_inputs_not_for_results_or_docs(tmp_path):
+    _repo_with_results_docs_and_code(tmp_path)
     sub = tmp_path / "python"  # asked from below the top, as the package does
     clean = _provenance.git_commit(short=True, where=sub)
     assert clean and "+" not in clean
@@ -52,6 +58,38 @@ def test_git_commit_is_dirty_for_inputs_not_for_results_or_docs(tmp_path):
     assert _provenance.git_commit(short=True, where=sub) == clean
     (tmp_path / "python/code.py").write_text("b\n")
     assert _provenance.git_commit(short=True, where=sub) == clean + "+dirty"
+
+
+def test_benchmarks_name_the_commit_they_are_built_from(tmp_path):
+    """cmake/bench_commit.cmake, run at every build of the benchmarks: the header names HEAD,
+    dirty by git_commit's rule, "unknown" outside git, and is rewritten only when that changes
+    (a configure-time commit named the checkout of the last configure)."""
+    script = Path(__file__).resolve().parents[2] / "cmake" / "bench_commit.cmake"
+    cmake = shutil.which("cmake")
+    assert cmake, "cmake on PATH (the build needs it)"
+    repo, header = tmp_path / "repo", tmp_path / "bench_commit.h"
+    repo.mkdir()
+    _repo_with_results_docs_and_code(repo)
+
+    def built(source=repo):
+        subprocess.run([cmake, f"-DSOURCE_DIR={source}", f"-DOUT={header}", "-P", str(script)], check=True,
+                       capture_output=True)
+        return header.read_text().split("#define SIMPNET_GIT_COMMIT ")[1].strip().strip('"')
+
+    first = _git(repo, "rev-parse", "--short=12", "HEAD")
+    assert built() == first
+    stamp = header.stat().st_mtime_ns
+    (repo / "results/paper/table1.md").write_text("b\n")
+    (repo / "docs/results.md").write_text("b\n")
+    assert built() == first and header.stat().st_mtime_ns == stamp  # unchanged: not rewritten
+    (repo / "python/code.py").write_text("b\n")
+    assert built() == first + "+dirty"
+    _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qam", "y")
+    second = _git(repo, "rev-parse", "--short=12", "HEAD")
+    assert second != first and built() == second
+    elsewhere = tmp_path / "not-a-checkout"
+    elsewhere.mkdir()
+    assert built(elsewhere) == "unknown"
 
 
 @pytest.mark.parametrize("name", ["ok", "complex-unseen", "a.b", "..x", "x.."])
