@@ -229,23 +229,31 @@ def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None =
         result = train(config if cut else config_path)
         export(result.best_checkpoint, out, overwrite=True)  # the shipped file it replaces is in git
         wall = time.perf_counter() - start
-        # A run that resumed a checkpoint: its card counts the earlier run's epochs and time too.
-        runs = [{"epochs": result.epochs_run, "wall_time_s": wall}]
-        resumed = len(result.history) - result.epochs_run
-        if resumed:
-            before = earlier.get("runs") or [{"epochs": earlier.get("epochs"), "wall_time_s": earlier.get("wall_time_s")}]
-            if sum(r["epochs"] or 0 for r in before) != resumed or any(r["wall_time_s"] is None for r in before):
-                # The card is another run's (or none was written): the resumed epochs' own times,
-                # from the checkpoint's history (training epochs only, without loading the data).
-                before = [{"epochs": resumed, "wall_time_s": sum(h["epoch_time_s"] for h in result.history[:resumed]),
-                           "from": "checkpoint history"}]
-            # A rerun that trained no epoch (it only exported and checked) is not a training run.
-            runs = [r for r in before + runs if r["epochs"]]
+        runs = card_runs(earlier, result.history, result.epochs_run, wall)
         info = train_info(config["data"], result, out, runs, threads)
         if cut and not result.stopped_early:
             info["train"]["max_epochs"] = max_epochs
         write_card(name, info, queries=queries, commit=commit)
     return 0
+
+
+def card_runs(earlier: dict, history: list[dict], epochs_run: int, wall: float) -> list[dict]:
+    """The training runs a card lists: this one (``epochs_run`` epochs in ``wall`` s) and, when
+    it resumed a checkpoint (``history`` longer than ``epochs_run``), the earlier ones: the
+    previous card's (``earlier``: its "train" block) where they account for the resumed epochs,
+    else one run of those epochs timed from the checkpoint's history. A run that trained no epoch
+    (a rerun that only exported and checked) is not listed."""
+    runs = [{"epochs": epochs_run, "wall_time_s": wall}]
+    resumed = len(history) - epochs_run
+    if not resumed:
+        return runs
+    before = earlier.get("runs") or [{"epochs": earlier.get("epochs"), "wall_time_s": earlier.get("wall_time_s")}]
+    if sum(r["epochs"] or 0 for r in before) != resumed or any(r["wall_time_s"] is None for r in before):
+        # The card is another run's (or none was written): the resumed epochs' own times, from
+        # the checkpoint's history (training epochs only, without loading the data).
+        before = [{"epochs": resumed, "wall_time_s": sum(h["epoch_time_s"] for h in history[:resumed]),
+                   "from": "checkpoint history"}]
+    return [r for r in before + runs if r["epochs"]]
 
 
 def train_info(data: dict, result, out: Path, runs: list[dict], threads: int) -> dict:

@@ -53,3 +53,21 @@ def test_every_shipped_card_is_what_card_writes_from_its_json(repo_module):
     for path in cards:
         name = path.stem
         assert (ROOT / "models" / f"{name}.md").read_text() == tm.card(name, json.loads(path.read_text())), name
+
+
+def test_card_runs_list_the_resumed_runs_and_not_a_rerun_that_trained_nothing(repo_module):
+    tm = repo_module("scripts/train_models.py")
+    history = [{"epoch_time_s": 10.0}] * 5
+    fresh = tm.card_runs({}, history, 5, 60.0)
+    assert fresh == [{"epochs": 5, "wall_time_s": 60.0}]
+    # Resumed 3 epochs that the previous card accounts for: its runs, then this one.
+    earlier = {"runs": [{"epochs": 3, "wall_time_s": 40.0}]}
+    assert tm.card_runs(earlier, history, 2, 25.0) == [{"epochs": 3, "wall_time_s": 40.0},
+                                                       {"epochs": 2, "wall_time_s": 25.0}]
+    # The previous card is another run's: the resumed epochs timed from the checkpoint's history.
+    other = {"runs": [{"epochs": 7, "wall_time_s": 90.0}]}
+    assert tm.card_runs(other, history, 2, 25.0) == [{"epochs": 3, "wall_time_s": 30.0, "from": "checkpoint history"},
+                                                     {"epochs": 2, "wall_time_s": 25.0}]
+    # A rerun of a finished checkpoint trains 0 epochs: the card keeps the earlier runs alone.
+    done = {"runs": [{"epochs": 5, "wall_time_s": 70.0}]}
+    assert tm.card_runs(done, history, 0, 3.0) == [{"epochs": 5, "wall_time_s": 70.0}]
