@@ -202,6 +202,13 @@ NeuralPlannerOptions hybrid() {
   return o;
 }
 
+/// arm(-1) -> arm(1) past the pillar with a fresh sampler that jumps to arm(0.6) first, then
+/// proposes as `then` does (which, stepping straight, cannot go around the pillar).
+PlanResult around_pillar(const CollisionChecker& checker, Sampler& then, const NeuralPlannerOptions& o) {
+  JumpThenSampler sampler(arm(0.6), then);
+  return plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+}
+
 // ---------------------------------------------------------------- node features
 
 TEST(NeuralFeatures, FullMatchesKinematicsAndFormula) {
@@ -371,13 +378,11 @@ TEST(NeuralPlanner, AnytimeRunsOutTheClockInsteadOfFailing) {
   NeuralPlannerOptions o = no_direct();
   o.max_steps = 20;
   o.time_limit = 0.3;
-  JumpThenSampler paper_sampler(arm(0.6), straight);
-  const PlanResult paper = plan_neural(checker, arm(-1.0), arm(1.0), paper_sampler, o);
+  const PlanResult paper = around_pillar(checker, straight, o);
   EXPECT_EQ(paper.status, PlanStatus::Failed);
   EXPECT_EQ(paper.stats.at("restarts"), 0);
   o.anytime = true;
-  JumpThenSampler sampler(arm(0.6), straight);
-  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  const PlanResult r = around_pillar(checker, straight, o);
   EXPECT_EQ(r.status, PlanStatus::Timeout);
   EXPECT_GE(r.stats.at("restarts"), 2);
   EXPECT_GE(r.stats.at("restarts_from_partial"), 1);
@@ -395,8 +400,7 @@ TEST(NeuralPlanner, AnytimeRestartSolvesWhatThePaperModeGaveUpOn) {
   DetourSampler detour(checker);
   NeuralPlannerOptions o = no_direct();
   o.max_steps = 20;
-  JumpThenSampler paper_sampler(arm(0.6), straight);
-  const PlanResult paper = plan_neural(checker, arm(-1.0), arm(1.0), paper_sampler, o);
+  const PlanResult paper = around_pillar(checker, straight, o);
   ASSERT_EQ(paper.status, PlanStatus::Failed);
   const int calls = static_cast<int>(paper.stats.at("network_calls"));
   JumpThenSampler jump_then_straight(arm(0.6), straight);
@@ -419,8 +423,7 @@ TEST(NeuralPlanner, AnytimeHybridWaitsFallbackAfterBeforeRRTConnect) {
   o.anytime = true;
   o.time_limit = 5;
   o.fallback_after = 0.1;
-  JumpThenSampler sampler(arm(0.6), straight);
-  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  const PlanResult r = around_pillar(checker, straight, o);
   ASSERT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
   EXPECT_GE(r.stats.at("restarts"), 1);  // pure restarts while it waited
   EXPECT_GE(r.stats.at("fallback_used"), 1);
@@ -428,15 +431,13 @@ TEST(NeuralPlanner, AnytimeHybridWaitsFallbackAfterBeforeRRTConnect) {
   EXPECT_TRUE(checker.check_path(r.path, o.resolution));
   // From the first episode on (0, the default), the first episode's own fallback solves it.
   o.fallback_after = 0;
-  JumpThenSampler at_once(arm(0.6), straight);
-  const PlanResult now = plan_neural(checker, arm(-1.0), arm(1.0), at_once, o);
+  const PlanResult now = around_pillar(checker, straight, o);
   ASSERT_EQ(now.status, PlanStatus::Solved);
   EXPECT_EQ(now.stats.at("restarts"), 0);
   // Past the time limit it never runs: the call is the pure anytime planner's timeout.
   o.time_limit = 0.2;
   o.fallback_after = 10;
-  JumpThenSampler never(arm(0.6), straight);
-  const PlanResult pure = plan_neural(checker, arm(-1.0), arm(1.0), never, o);
+  const PlanResult pure = around_pillar(checker, straight, o);
   EXPECT_EQ(pure.status, PlanStatus::Timeout);
   EXPECT_EQ(pure.stats.at("fallback_calls"), 0);
   // Only with anytime (a paper-mode hybrid has no restarts to wait with), and a time >= 0.
@@ -488,8 +489,7 @@ TEST(NeuralPlanner, FallbackJoinsWhatTheNetworkCannot) {
   EXPECT_EQ(r.stats.at("simplified"), 1);
   NeuralPlannerOptions as_joined = o;
   as_joined.simplify_fallback = false;
-  JumpThenSampler again(arm(0.6), straight);
-  const PlanResult joined = plan_neural(checker, arm(-1.0), arm(1.0), again, as_joined);
+  const PlanResult joined = around_pillar(checker, straight, as_joined);
   ASSERT_EQ(joined.status, PlanStatus::Solved);
   EXPECT_GE(joined.stats.at("fallback_used"), 1);
   EXPECT_EQ(joined.stats.at("simplified"), 0);
