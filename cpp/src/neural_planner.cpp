@@ -259,11 +259,11 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
   }
 
   const Deadline& deadline = call.deadline();
+  // Whether the fallback may join now: with `fallback`, once `fallback_after` of the call has
+  // passed (anytime restarts before that are the network's alone). Once true, it stays true.
+  auto hybrid_now = [&] { return options.fallback && deadline.elapsed() >= options.fallback_after; };
   // Hybrid fallback: OMPL RRTConnect joins `from` -> `to` (both valid states) within what is
   // left of `limit` (fallback_time) and the budget; appends the states after `from` on success.
-  // Whether the fallback may join now: with `fallback`, once `fallback_after` of the call has
-  // passed (anytime restarts before that are the network's alone).
-  auto hybrid_now = [&] { return options.fallback && deadline.elapsed() >= options.fallback_after; };
   auto fallback = [&](const Config& from, const Config& to, double resolution,
                       std::vector<Config>* out, double limit = -1) {
     if (!hybrid_now() || deadline.expired()) return false;
@@ -359,11 +359,13 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
           repaired.insert(repaired.end(), piece.begin() + 1, piece.end());
           continue;
         }
-        if (fallback(from, to, r, &repaired)) continue;
+        // One answer for both uses below (the wait may end between two calls).
+        const bool hybrid = hybrid_now();
+        if (hybrid && fallback(from, to, r, &repaired)) continue;
         // A pair RRTConnect could not join in fallback_time likely has no path between its
         // states (one boxed in): no more rounds on it; the paper-mode hybrid's last resort
         // plans the whole query next.
-        if (hybrid_now()) return deadline.expired() ? End::Timeout : End::Failed;
+        if (hybrid) return deadline.expired() ? End::Timeout : End::Failed;
         repaired.push_back(to);  // left broken: the next round retries it at a finer resolution
       }
       path = contract_path(checker, repaired, r);
