@@ -138,7 +138,7 @@ struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
       .field("fallback_time", &NeuralPlannerOptions::fallback_time, "Seconds per fallback call (> 0).")
       .field("fallback_after", &NeuralPlannerOptions::fallback_after,
              "With fallback and anytime: seconds into the call before the fallback joins anything "
-             "(>= 0; until then failing episodes restart as pure ones); 0 without anytime.")
+             "(>= 0; until then failing episodes restart as pure ones); 0 without both.")
       .field("verify_resolution", &NeuralPlannerOptions::verify_resolution,
              "0 = off; else a finer success check (rad, >= 1e-4) every returned path must also pass "
              "(failing segments: RRTConnect at it with fallback, else the episode fails).")
@@ -146,8 +146,8 @@ struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
              "Shorten a solved (non-direct) path with OMPL's PathSimplifier (simplify_path) in the "
              "time left; off = the paper's algorithm.")
       .field("simplify_fallback", &NeuralPlannerOptions::simplify_fallback,
-             "With fallback: shorten so a solved path RRTConnect helped build (a segment it "
-             "joined; not the whole-query last resort), even with simplify off; off = as joined.")
+             "With fallback: shorten a solved path RRTConnect helped build (a segment it joined; "
+             "not the whole-query last resort) as simplify does, even with simplify off; off = as joined.")
       .field("anytime", &NeuralPlannerOptions::anytime,
              "Restart after the last replanning round fails, until the time limit (SPEC 5.7); "
              "False: the paper's fixed rounds.")

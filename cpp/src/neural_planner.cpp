@@ -32,9 +32,10 @@ void validate(const NeuralPlannerOptions& o) {
     message << "fallback_after: expected a finite value >= 0 (seconds), got " << o.fallback_after;
     throw std::invalid_argument(message.str());
   }
-  if (o.fallback_after > 0 && !o.anytime)
-    throw std::invalid_argument("fallback_after: expected 0 without anytime (a paper-mode hybrid has "
-                                "no restarts to wait with), got " + std::to_string(o.fallback_after));
+  // The wait is the anytime hybrid's: without both, a nonzero value would be ignored.
+  if (o.fallback_after > 0 && !(o.anytime && o.fallback))
+    throw std::invalid_argument("fallback_after: expected 0 without anytime and fallback (only the anytime "
+                                "hybrid has restarts to wait with), got " + std::to_string(o.fallback_after));
   if (o.verify_resolution != 0 && !(std::isfinite(o.verify_resolution) && o.verify_resolution >= kMinResolution)) {
     std::ostringstream message;
     message << "verify_resolution: expected 0 (off) or a finite value >= " << kMinResolution << " rad, got "

@@ -177,6 +177,7 @@ TEST_F(BadInput, EveryCaseThrowsAClearError) {
       {"neural-fallback-time", neural([](auto& o) { o.fallback_time = 0; }), "fallback_time: expected a finite value > 0"},
       {"neural-fallback-after", neural([](auto& o) { o.fallback_after = -1; }), "fallback_after: expected a finite value >= 0"},
       {"neural-fallback-after-paper", neural([](auto& o) { o.fallback_after = 0.1; }), "fallback_after: expected 0 without anytime"},
+      {"neural-fallback-after-pure", neural([](auto& o) { o.anytime = true, o.fallback_after = 0.1; }), "fallback_after: expected 0 without anytime and fallback"},
       {"neural-proposals", neural([](auto& o) { o.proposals = 0; }), "proposals: expected an integer in [1, 1024]"},
       {"neural-time-limit", neural([](auto& o) { o.time_limit = 0; }), "time_limit: expected a finite value > 0"},
       {"neural-obstacles-cols", neural([](auto& o) { o.obstacles = RowMatrix::Zero(1, 5); }), "obstacles: expected shape (n, 6)"},

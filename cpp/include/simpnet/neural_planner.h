@@ -41,7 +41,7 @@ struct NeuralPlannerOptions {
   /// until then a failing episode restarts as a pure one, so RRTConnect runs only on a query the
   /// network's restarts have not solved by then (0: from the first episode on). Measured on hard
   /// unseen complex queries (README, "anytime"): the network's own later solutions are shorter
-  /// than the paths RRTConnect helps build. Must be 0 without `anytime`.
+  /// than the paths RRTConnect helps build. Must be 0 without both `fallback` and `anytime`.
   double fallback_after = 0;
   /// 0: off. Else a second, finer success criterion (a resolution in radians, used where it is
   /// finer than `resolution`): a path that passes the check at `resolution` is re-checked at
