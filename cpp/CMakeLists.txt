@@ -17,6 +17,7 @@ add_library(simpnet_core
   src/sphere_backend.cpp
   src/sphere_kernels.cpp
   src/motion.cpp
+  src/motion_schedule.cpp
   src/resources.cpp
   src/fcl_shapes.cpp
   src/plan_result.cpp

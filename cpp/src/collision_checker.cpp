@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "collision_backend.h"
+#include "motion_schedule.h"
 #include "simpnet/interrupt.h"
 #include "simpnet/motion.h"
 
@@ -187,13 +188,14 @@ struct CollisionChecker::Impl {
 
   /// States lo..hi of the n-step motion a -> b. The first batch takes lo, hi and the states that
   /// split the range into equal parts (so it samples the whole range, and a collision anywhere
-  /// is usually found at once); every later batch takes the middle states of the largest runs of
-  /// states not yet decided. A batch found valid decides its states and, with a backend that
+  /// is usually found at once); every later batch takes the states detail::next_batch picks from
+  /// the runs of states not yet decided (the middles of the longest, the lanes left over
+  /// splitting them further, so a batch is full while states are open). A batch found valid decides its states and, with a backend that
   /// certifies (CollisionBackend::certify), the states within its states' clearance, asking each
   /// for the radius that covers its run. States are counted as they are decided. No allocation
   /// once the context has held a window as long.
   bool range_valid(Context& c, const double* a, const double* b, int n, int lo, int hi) const {
-    constexpr int kMaxWidth = 64;
+    constexpr int kMaxWidth = detail::kMaxBatchLanes;
     const int lanes = width < kMaxWidth ? width : kMaxWidth;  // >= 2
     const int span = hi - lo;
     c.certified.assign(static_cast<std::size_t>(span) / 64 + 1, 0);
@@ -210,8 +212,10 @@ struct CollisionChecker::Impl {
       if (!batch_valid(c, a, b, n, ks, count)) return false;
       open -= decide(c, n, lo, hi, ks, want, count, open - count > lanes);
       if (batches % kStopPollStates == 0 && stop_requested()) return false;
-      count = largest_gaps(c, n, lo, hi, lanes, ks, want);
+      double part[kMaxWidth];
+      count = detail::next_batch(c.certified.data(), span, lanes, ks, part);
       if (count == 0) return true;
+      for (int i = 0; i < count; ++i) ks[i] += lo, want[i] = (0.5 * part[i] + 1.0) / n;
     }
   }
 
@@ -239,53 +243,6 @@ struct CollisionChecker::Impl {
     state_checks.fetch_add(added, std::memory_order_relaxed);
     certified_states.fetch_add(added, std::memory_order_relaxed);
     return count + static_cast<int>(added);
-  }
-
-  /// The middle states of the (at most `lanes`) largest runs of undecided states of lo..hi, into
-  /// ks, with the certificate radius that covers each run; returns how many (0: every state is
-  /// decided).
-  static int largest_gaps(const Context& c, int n, int lo, int hi, int lanes, int* ks, double* want) {
-    int count = 0, lengths[64];
-    const auto& bits = c.certified;
-    const int last = hi - lo;  // bit indices 0..last
-    int k = 0;
-    while (k <= last) {
-      // Skip decided states a word at a time.
-      const std::uint64_t open = ~bits[static_cast<unsigned>(k) >> 6] >> (k & 63);
-      if (open == 0) {
-        k = (k | 63) + 1;
-        continue;
-      }
-      k += __builtin_ctzll(open);
-      if (k > last) break;
-      int end = k;  // one past the run
-      for (;;) {
-        const std::uint64_t done = bits[static_cast<unsigned>(end) >> 6] >> (end & 63);
-        if (done != 0) {
-          end += __builtin_ctzll(done);
-          break;
-        }
-        end = (end | 63) + 1;
-        if (end > last) break;
-      }
-      end = std::min(end, last + 1);
-      const int length = end - k;
-      // Keep the `lanes` longest runs: replace the shortest kept when this one is longer.
-      int slot = count < lanes ? count++ : -1;
-      if (slot < 0) {
-        int shortest = 0;
-        for (int i = 1; i < count; ++i)
-          if (lengths[i] < lengths[shortest]) shortest = i;
-        if (lengths[shortest] < length) slot = shortest;
-      }
-      if (slot >= 0) {
-        lengths[slot] = length;
-        ks[slot] = lo + k + length / 2;
-        want[slot] = (length / 2 + 1.0) / n;
-      }
-      k = end;
-    }
-    return count;
   }
 };
 
