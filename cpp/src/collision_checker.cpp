@@ -21,6 +21,9 @@ struct Context {
   /// or covered by a clearance certificate), one bit per state (sized per window; it only grows).
   std::vector<std::uint64_t> certified;
   std::vector<double> delta;  ///< the motion's b - a
+  /// Counts of the call in flight, added to the checker's counters when its lease ends (one
+  /// atomic add per call, not one per state).
+  std::uint64_t checked = 0, certified_count = 0;
 };
 
 std::unique_ptr<detail::CollisionBackend> make_backend(const Robot& robot, const Scene& scene,
@@ -72,6 +75,10 @@ struct CollisionChecker::Impl {
       }
     }
     ~Lease() {
+      if (context_->checked) impl_.state_checks.fetch_add(context_->checked, std::memory_order_relaxed);
+      if (context_->certified_count)
+        impl_.certified_states.fetch_add(context_->certified_count, std::memory_order_relaxed);
+      context_->checked = context_->certified_count = 0;
       Context* empty = nullptr;
       if (impl_.spare.compare_exchange_strong(empty, context_.get(), std::memory_order_release,
                                               std::memory_order_relaxed)) {
@@ -100,18 +107,15 @@ struct CollisionChecker::Impl {
   /// State i of the posed batch: counted, then decided by the backend's screen of the batch
   /// or, for its suspects, by the obstacle then the self tests.
   bool posed_valid(Context& c, int i, const detail::CollisionBackend::Screen& screen = {~0u, 0u}) const {
-    state_checks.fetch_add(1, std::memory_order_relaxed);
+    ++c.checked;
     if ((screen.invalid >> i) & 1u) return false;
     return !((screen.suspects >> i) & 1u) ||
            (backend->scene_free(*c.backend, i) && backend->self_free(*c.backend, i));
   }
 
   bool valid(Context& c, const double* q) const {
-    if (!in_bounds(q)) {
-      state_checks.fetch_add(1, std::memory_order_relaxed);
-      return false;
-    }
-    state_checks.fetch_add(1, std::memory_order_relaxed);
+    ++c.checked;
+    if (!in_bounds(q)) return false;
     // What posed_valid(c, 0) decides after pose(q): the obstacle tests, then the self tests.
     return backend->pose_scene_free(*c.backend, q) && backend->self_free(*c.backend, 0);
   }
@@ -240,8 +244,8 @@ struct CollisionChecker::Impl {
         bit(k) |= mask(k);
       }
     }
-    state_checks.fetch_add(added, std::memory_order_relaxed);
-    certified_states.fetch_add(added, std::memory_order_relaxed);
+    c.checked += added;
+    c.certified_count += added;
     return count + static_cast<int>(added);
   }
 };
@@ -301,7 +305,7 @@ std::vector<bool> CollisionChecker::is_valid_batch(const RowMatrix& qs) const {
   };
   for (Eigen::Index r = 0; r < qs.rows(); ++r) {
     if (!impl.in_bounds(qs.row(r).data())) {
-      impl.state_checks.fetch_add(1, std::memory_order_relaxed);
+      ++context->checked;
       continue;
     }
     rows.push_back(r);

@@ -8,6 +8,7 @@
 // never valid where FCL finds a contact, and some that FCL calls valid are rejected.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "collision_backend.h"
 #include "fcl_shapes.h"
@@ -231,6 +232,30 @@ double max_obstacle_margin(const Scene& scene) {
   return m;
 }
 
+/// Largest off-axis entry treated as zero: a box turned by a quarter turn about a world axis has
+/// entries of about 1e-16 where its matrix should have zeros.
+constexpr double kAxisTolerance = 1e-9;
+
+/// For a box whose axes are the world's in some order (signs free, each off-axis entry of its
+/// rotation at most kAxisTolerance): its half extents `half` along the world axes, grown by
+/// what the off-axis entries can add (so the box stays inside); else nothing.
+std::optional<Eigen::Vector3d> world_half_extents(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& half) {
+  Eigen::Vector3d out;
+  for (int c = 0; c < 3; ++c) {  // world axis c: (R u)_c = sum_r R(c, r) u_r, |u_r| <= half_r
+    int aligned = -1;
+    for (int r = 0; r < 3; ++r)
+      if (std::abs(rotation(c, r)) > kAxisTolerance) {
+        if (aligned >= 0) return std::nullopt;
+        aligned = r;
+      }
+    if (aligned < 0) return std::nullopt;
+    out[c] = half[aligned];
+    for (int r = 0; r < 3; ++r)
+      if (r != aligned) out[c] += std::abs(rotation(c, r)) * half[r];
+  }
+  return out;
+}
+
 spheres::Obstacles build_obstacles(const Scene& scene) {
   spheres::Obstacles o;
   for (std::size_t index = 0; index < scene.obstacles().size(); ++index) {
@@ -240,6 +265,15 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
     const auto f = [](double v) { return static_cast<float>(v); };
     switch (ob.type) {
       case Shape::Type::Box:
+        if (const auto half = world_half_extents(rotation, ob.size / 2)) {
+          o.ux.push_back(f(ob.center.x())), o.uy.push_back(f(ob.center.y())), o.uz.push_back(f(ob.center.z()));
+          o.uhx.push_back(f(half->x() + margin));
+          o.uhy.push_back(f(half->y() + margin));
+          o.uhz.push_back(f(half->z() + margin));
+          o.aabb_index.push_back(static_cast<int>(index));
+          break;
+        }
+        [[fallthrough]];
       case Shape::Type::Mesh: {  // a mesh: its bound, a box that is not solid
         const bool solid = ob.type == Shape::Type::Box;
         const auto [center, half] = solid ? std::pair{ob.center, Eigen::Vector3d(ob.size / 2)} : mesh_box(ob);
@@ -271,12 +305,13 @@ spheres::Obstacles build_obstacles(const Scene& scene) {
         break;
     }
   }
+  pad({&o.ux, &o.uy, &o.uz, &o.uhx, &o.uhy, &o.uhz}, {kFar, kFar, kFar, 0, 0, 0});
   pad({&o.bx, &o.by, &o.bz, &o.r00, &o.r01, &o.r02, &o.r10, &o.r11, &o.r12, &o.r20, &o.r21, &o.r22,
        &o.hx, &o.hy, &o.hz},
       {kFar, kFar, kFar, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
   pad({&o.cx, &o.cy, &o.cz, &o.ax, &o.ay, &o.az, &o.chl, &o.cr}, {kFar, kFar, kFar, 0, 0, 1, 0, 0});
   pad({&o.sx, &o.sy, &o.sz, &o.sr}, {kFar, kFar, kFar, 0});
-  for (auto* index : {&o.box_index, &o.cylinder_index, &o.sphere_index})
+  for (auto* index : {&o.aabb_index, &o.box_index, &o.cylinder_index, &o.sphere_index})
     while (index->size() % spheres::kLanes != 0) index->push_back(-1);
   o.box_solid.resize(o.box_index.size(), 1);
   return o;

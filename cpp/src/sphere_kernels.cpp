@@ -234,6 +234,14 @@ inline float box_excess2(const Obstacles& o, int i, float x, float y, float z) {
   return ex * ex + ey * ey + ez * ez;
 }
 
+/// Squared distance from (x, y, z) to axis-aligned box i (0 inside).
+inline float aabb_excess2(const Obstacles& o, int i, float x, float y, float z) {
+  const float ex = clamp0(std::fabs(x - o.ux[i]) - o.uhx[i]);
+  const float ey = clamp0(std::fabs(y - o.uy[i]) - o.uhy[i]);
+  const float ez = clamp0(std::fabs(z - o.uz[i]) - o.uhz[i]);
+  return ex * ex + ey * ey + ez * ez;
+}
+
 /// Squared distance from (x, y, z) to cylinder i (0 inside).
 inline float cylinder_excess2(const Obstacles& o, int i, float x, float y, float z) {
   const float dx = x - o.cx[i], dy = y - o.cy[i], dz = z - o.cz[i];
@@ -257,20 +265,24 @@ inline float ball_distance(const Obstacles& o, int i, float x, float y, float z)
 }
 
 /// The one place that lists the obstacle types: visit(n, index, solid, touch, distance) for each
-/// type with entries, in the order boxes (mesh bounds among them), cylinders, spheres, until a
+/// type with entries, in the order axis-aligned boxes, boxes (mesh bounds among them), cylinders,
+/// spheres, until a
 /// visit returns true (then true). touch(k, x, y, z, r): whether the sphere (x, y, z, r) touches
 /// entry k; distance(k, x, y, z): from the point to entry k, 0 inside; index: the scene index per
 /// entry; solid: per entry, whether an inner sphere's contact with it is certain (nullptr: every
 /// entry).
 template <typename Visit>
 bool any_type(const Obstacles& o, Visit visit) {
+  const auto aabb = [&o](int k, float x, float y, float z, float r) { return aabb_excess2(o, k, x, y, z) <= r * r; };
+  const auto aabb_d = [&o](int k, float x, float y, float z) { return std::sqrt(aabb_excess2(o, k, x, y, z)); };
   const auto box = [&o](int k, float x, float y, float z, float r) { return box_excess2(o, k, x, y, z) <= r * r; };
   const auto box_d = [&o](int k, float x, float y, float z) { return std::sqrt(box_excess2(o, k, x, y, z)); };
   const auto cylinder = [&o](int k, float x, float y, float z, float r) { return cylinder_excess2(o, k, x, y, z) <= r * r; };
   const auto cylinder_d = [&o](int k, float x, float y, float z) { return std::sqrt(cylinder_excess2(o, k, x, y, z)); };
   const auto ball = [&o](int k, float x, float y, float z, float r) { return ball_touch(o, k, x, y, z, r); };
   const auto ball_d = [&o](int k, float x, float y, float z) { return ball_distance(o, k, x, y, z); };
-  return (o.boxes() && visit(o.boxes(), o.box_index, o.box_solid.data(), box, box_d)) ||
+  return (o.aabbs() && visit(o.aabbs(), o.aabb_index, nullptr, aabb, aabb_d)) ||
+         (o.boxes() && visit(o.boxes(), o.box_index, o.box_solid.data(), box, box_d)) ||
          (o.cylinders() && visit(o.cylinders(), o.cylinder_index, nullptr, cylinder, cylinder_d)) ||
          (o.spheres() && visit(o.spheres(), o.sphere_index, nullptr, ball, ball_d));
 }
@@ -418,9 +430,10 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   frames.assign(static_cast<std::size_t>(12) * l, 0.0);
   frame_f.assign(static_cast<std::size_t>(12) * m.links, 0.f);
   unplaced = 0;
-  hits.assign(std::max({o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
+  hits.assign(std::max({o.aabbs(), o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
   pair_free.assign(m.pair_a.size(), 0u);
   cells.assign(static_cast<std::size_t>(kBatch) * (m.dof + 1), 0);
+  table_cells.assign(static_cast<std::size_t>(kBatch) * m.tables().size(), -1);
 }
 
 namespace {
@@ -465,14 +478,16 @@ void table_lanes(const Model& m, const double* states, int count, Posed& out) {
   int* cells = out.cells.data();
   for (int j = 0; j < m.dof; ++j)
     for (int k = 0; k < count; ++k) cells[j * kBatch + k] = fine_cell(states[k * m.dof + j]);
-  for (const FreeTable& t : m.tables()) {
+  for (std::size_t n = 0; n < m.tables().size(); ++n) {
+    const FreeTable& t = m.tables()[n];
     const int* c0 = cells + (t.dims > 0 ? t.joint[0] : m.dof) * kBatch;
     const int* c1 = cells + (t.dims > 1 ? t.joint[1] : m.dof) * kBatch;
+    int* index = out.table_cells.data() + n * kBatch;
     if (count == 1) {  // one state (is_valid): no lanes to vectorise over
-      out.pair_free[t.pair] = table_bit(t, table_index(t, c0[0], c1[0]));
+      index[0] = table_index(t, c0[0], c1[0]);
+      out.pair_free[t.pair] = table_bit(t, index[0]);
       continue;
     }
-    int index[kBatch];
     for (int k = 0; k < kBatch; ++k) index[k] = table_index(t, c0[k], c1[k]);
     unsigned lanes = 0;
     for (int k = 0; k < count; ++k) lanes |= static_cast<unsigned>(table_bit(t, index[k])) << k;
@@ -590,6 +605,10 @@ unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const
         bad |= *invalid;
       }
   }
+  if (!confirm.scene && !confirm.self) {  // every sphere contact counts: a contact is the verdict
+    *invalid = bad & all;
+    return 0;
+  }
   return bad & ~*invalid & all;
 }
 
@@ -639,16 +658,14 @@ void FreeTable::index_runs() {
 
 namespace {
 
-/// How far in t (q(t) = q + t * delta, either way) state i of the posed batch may move with
-/// table t's pair still certified apart, up to `want`: 0 when its cell is not certified; else
+/// How far in t (q(t) = q + t * delta, either way) a state may move with table t's pair still
+/// certified apart, up to `want`; `index`: the state's cell of t (Posed::table_cells, -1 for
+/// one not placeable). 0 when its cell is not certified; else
 /// to the nearer edge of the certified arc (one joint) or block (two) around its cell, less the
 /// part of the state's own cell (so pose()'s whole cells suffice). `slowness[j]`: units of t per
 /// fine cell (of kTurnCells) of joint j's motion; inf for a joint the motion does not move.
-double table_reach(const FreeTable& t, const Posed& p, int i, const double* slowness, double want) {
+double table_reach(const FreeTable& t, int index, const double* slowness, double want) {
   if (t.dims == 0) return t.bit(0) ? want : 0.0;
-  const int* fine = p.cells.data();  // joint j of state i: fine[j * kBatch + i], -1 unplaceable
-  const int f0 = fine[t.joint[0] * kBatch + i], f1 = t.dims > 1 ? fine[t.joint[1] * kBatch + i] : 0;
-  const int index = table_index(t, f0, f1);
   if (!table_bit(t, index)) return 0.0;  // not certified, or not placeable (index < 0)
   double reach = want;
   for (int d = 0; d < t.dims; ++d) {
@@ -758,7 +775,7 @@ void certify(const Model& m, const Obstacles& o, const Posed& p, int count, cons
     double from_table[kBatch] = {};
     bool table_enough = table >= 0;
     for (int i = 0; table >= 0 && i < count; ++i) {
-      from_table[i] = table_reach(m.tables()[table], p, i, slowness, tau[i]);
+      from_table[i] = table_reach(m.tables()[table], p.table_cells[table * kBatch + i], slowness, tau[i]);
       table_enough &= from_table[i] >= tau[i];
     }
     if (table_enough) continue;

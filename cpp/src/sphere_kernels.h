@@ -114,6 +114,9 @@ struct Model {
 /// (oriented, in the mesh frame) among the boxes, marked not solid: a sphere inside that box
 /// may miss every triangle, so each of its contacts goes to the exact confirmation.
 struct Obstacles {
+  // axis-aligned boxes (a box whose axes are the world's, in some order): centre, half extents
+  // along the world axes. Tested without the rotation, so most scenes' boxes cost a third.
+  std::vector<float> ux, uy, uz, uhx, uhy, uhz;
   // boxes: centre, world->box rotation rows, half extents
   std::vector<float> bx, by, bz, r00, r01, r02, r10, r11, r12, r20, r21, r22, hx, hy, hz;
   /// Per box entry: 1 a box (an inner sphere touching it makes a contact certain), 0 a mesh's
@@ -124,7 +127,8 @@ struct Obstacles {
   // spheres: centre, radius
   std::vector<float> sx, sy, sz, sr;
   /// The scene index of each entry, per type (padding: -1).
-  std::vector<int> box_index, cylinder_index, sphere_index;
+  std::vector<int> aabb_index, box_index, cylinder_index, sphere_index;
+  int aabbs() const { return static_cast<int>(ux.size()); }
   int boxes() const { return static_cast<int>(bx.size()); }
   int cylinders() const { return static_cast<int>(cx.size()); }
   int spheres() const { return static_cast<int>(sx.size()); }
@@ -144,6 +148,9 @@ struct Posed {
   /// Per checked link pair: bit i when its FreeTable certifies the pair apart in state i.
   std::vector<unsigned> pair_free;
   std::vector<int> cells;  ///< scratch of pose(): each joint's cell of kTurnCells, per state
+  /// Per free table (Model::tables() order), per state: its cell index (-1: not placeable), as
+  /// pose() looked it up for pair_free; certify() reads it again.
+  std::vector<int> table_cells;
   /// pose_scene_free() places a link's spheres only when a test reads them: bit l set while
   /// link l's are not placed yet (its float frame waits in `frame_f`); 0 after pose().
   std::uint64_t unplaced = 0;
@@ -184,7 +191,8 @@ bool self_free(const Model& m, Posed& p, int i, const Confirm& confirm);
 /// (when set) at once: a contact it denies does not make the state a suspect (link pairs whose
 /// covers overlap in most states, such as a wrist's first and last links, would otherwise send most
 /// states to the per-state tests), and one it confirms sets the state's bit in `*invalid`, which
-/// needs no more tests.
+/// needs no more tests. Without `confirm` (both nullptr) the screen's contacts are the verdicts:
+/// every state it finds one in is set in `*invalid`, and none is a suspect.
 unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const Confirm& confirm,
                   unsigned* invalid);
 

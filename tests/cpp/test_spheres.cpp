@@ -175,6 +175,35 @@ TEST(SphereBackend, NeverCallsAStateValidThatFclFindsColliding) {
   EXPECT_LE(expect_no_false_valid(Scene(), 1000, 8), 0.001);  // self-collision alone
 }
 
+TEST(SphereBackend, BoxesTurnedByQuarterTurnsAreTestedAsTheBoxesTheyAre) {
+  // Long bars turned by quarter and half turns about the world axes (their rotations have
+  // entries of about 1e-16 where zeros belong; the backend tests such a box as an axis-aligned
+  // one, its extents along the world axes), and one turned a little off the axes (tested as an
+  // oriented box): the exact backend's verdicts are FCL's, the cover's conservative.
+  Scene scene;
+  const Eigen::Vector3d bar(0.9, 0.05, 0.08);
+  const double quarter = std::acos(-1.0) / 2;
+  const Eigen::Quaterniond turns[] = {
+      Eigen::Quaterniond(Eigen::AngleAxisd(quarter, Eigen::Vector3d::UnitZ())),
+      Eigen::Quaterniond(Eigen::AngleAxisd(quarter, Eigen::Vector3d::UnitX())),
+      Eigen::Quaterniond(Eigen::AngleAxisd(2 * quarter, Eigen::Vector3d::UnitY())),
+      Eigen::AngleAxisd(quarter, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(quarter, Eigen::Vector3d::UnitZ()),
+      Eigen::Quaterniond(Eigen::AngleAxisd(quarter + 1e-3, Eigen::Vector3d::UnitZ())),
+  };
+  const Eigen::Vector3d centres[] = {{0.45, 0.0, 0.35}, {-0.2, 0.45, 0.5}, {0.0, -0.45, 0.2},
+                                     {-0.45, -0.1, 0.6}, {0.3, 0.3, 0.8}};
+  for (int i = 0; i < 5; ++i) scene.add_box(centres[i], bar, turns[i]);
+  EXPECT_LE(expect_no_false_valid(scene, 3000, 41), 0.001);
+  const double rejected = expect_no_false_valid(scene, 3000, 42, "cover");
+  EXPECT_LT(rejected, 0.3);
+  // The bars are in the arm's way: a good share of the states collide with them.
+  const CollisionChecker fcl(ur5e(), scene, "fcl");
+  std::mt19937 rng(43);
+  int scene_hits = 0;
+  for (int i = 0; i < 1000; ++i) scene_hits += !fcl.is_collision_free_with_scene(random_config(rng, ur5e()));
+  EXPECT_GT(scene_hits, 100);
+}
+
 TEST(SphereBackend, KnownStatesAndNearMisses) {
   // The table under a folded arm: valid; a sphere at the elbow: not; far away: valid.
   const Config q = arm(0.3);
