@@ -1,10 +1,12 @@
 // Fixed motion-check workloads on a sphere backend (--backend spheres, the default, or cover; SPEC
 // complex workspace, UR5e): free 1 rad
-// motions, short 0.3 rad motions, long random motions (mostly colliding), at 0.01 rad. Prints
-// JSON (per workload: motions, valid, states decided, states certified, wall time per motion)
+// motions, short 0.3 rad motions, long random motions (mostly colliding), at 0.01 rad, and
+// is_valid of uniform random states (states_uniform). Prints
+// JSON (per workload: motions, valid, states decided, states certified, wall time per motion or state)
 // and writes it to --out; --only NAME runs one workload. Built for instruction counts, which this box's CPU steal does not
 // blur: each workload runs in a function of its own, so
 //   valgrind --tool=callgrind --toggle-collect='*run_workload*' build/bench/bench_motion_workloads
+// ('*run_states*' for states_uniform)
 // counts the motion checks alone (a build without -march=native: valgrind has no AVX-512;
 // cmake -DSIMPNET_NATIVE_ARCH=OFF).
 #include <simpnet/simpnet.h>
@@ -49,6 +51,14 @@ __attribute__((noinline)) int run_workload(const simpnet::CollisionChecker& c, c
   int valid = 0;
   for (int r = 0; r < repeats; ++r)
     for (const auto& [a, b] : motions) valid += c.check_motion(a, b, 0.01);
+  return valid;
+}
+
+/// is_valid of every state `repeats` times; returns how many were valid.
+__attribute__((noinline)) int run_states(const simpnet::CollisionChecker& c, const std::vector<Config>& states, int repeats) {
+  int valid = 0;
+  for (int r = 0; r < repeats; ++r)
+    for (const auto& q : states) valid += c.is_valid(q.data());
   return valid;
 }
 
@@ -114,6 +124,22 @@ int main(int argc, char** argv) {
                   k.state_checks / calls, k.certified_states / calls, 1e6 * seconds / calls);
     json += line;
     first = false;
+  }
+  // Single states: uniform random ones (most collide in this workspace), one is_valid each.
+  if (only.empty() || only == "states_uniform") {
+    std::vector<Config> states;
+    for (int i = 0; i < 16 * count; ++i) states.push_back(random_config(rng));
+    const_cast<simpnet::CollisionChecker&>(c).reset_counters();
+    const auto t0 = std::chrono::steady_clock::now();
+    const int valid = run_states(c, states, repeats);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double calls = static_cast<double>(states.size()) * repeats;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "%s\n  {\"workload\": \"states_uniform\", \"states\": %zu, \"repeats\": %d, \"valid_fraction\": %.4f, "
+                  "\"us_per_state\": %.3f}",
+                  first ? "" : ",", states.size(), repeats, valid / calls, 1e6 * seconds / calls);
+    json += line;
   }
   json += "\n]}\n";
   std::fputs(json.c_str(), stdout);

@@ -42,6 +42,7 @@ struct CollisionChecker::Impl {
   std::string backend_name;
   std::unique_ptr<detail::CollisionBackend> backend;
   int width;
+  int dof;  ///< robot.dof(), read in every check
   mutable std::mutex pool_mutex;
   mutable std::vector<std::unique_ptr<Context>> pool;
   /// One context kept beside the pool, taken and given back by one atomic exchange each, so a
@@ -51,7 +52,7 @@ struct CollisionChecker::Impl {
 
   Impl(const Robot& r, const Scene& s, const std::string& name)
       : robot(r), scene(s), backend_name(name), backend(make_backend(robot, scene, name)),
-        width(backend->batch_width()) {}
+        width(backend->batch_width()), dof(robot.dof()) {}
   ~Impl() { delete spare.load(); }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -97,9 +98,9 @@ struct CollisionChecker::Impl {
   };
 
   bool in_bounds(const double* q) const {
-    const Config& lo = robot.lower();
-    const Config& hi = robot.upper();
-    for (int j = 0; j < robot.dof(); ++j)
+    const double* lo = robot.lower().data();
+    const double* hi = robot.upper().data();
+    for (int j = 0; j < dof; ++j)
       if (!(q[j] >= lo[j] && q[j] <= hi[j])) return false;  // NaN fails too
     return true;
   }
@@ -124,7 +125,6 @@ struct CollisionChecker::Impl {
   /// in order, stopping at the first invalid one.
   bool batch_valid(Context& c, const double* a, const double* b, int n, const int* ks,
                    int count) const {
-    const int dof = robot.dof();
     for (int i = 0; i < count; ++i) {
       const double t = static_cast<double>(ks[i]) / n;
       double* q = c.states.data() + static_cast<std::size_t>(i) * dof;
@@ -165,7 +165,7 @@ struct CollisionChecker::Impl {
 
   int steps(const double* a, const double* b, double resolution) const {
     double sq = 0;
-    for (int j = 0; j < robot.dof(); ++j) sq += (b[j] - a[j]) * (b[j] - a[j]);
+    for (int j = 0; j < dof; ++j) sq += (b[j] - a[j]) * (b[j] - a[j]);
     return segment_steps(std::sqrt(sq), resolution);
   }
 
@@ -178,8 +178,8 @@ struct CollisionChecker::Impl {
   /// ends are tested, and counted, first, as one at a time would.
   bool batched_valid(Context& c, const double* a, const double* b, double resolution) const {
     const int n = steps(a, b, resolution);
-    c.delta.resize(robot.dof());
-    for (int j = 0; j < robot.dof(); ++j) c.delta[j] = b[j] - a[j];
+    c.delta.resize(dof);
+    for (int j = 0; j < dof; ++j) c.delta[j] = b[j] - a[j];
     if (n < kWindowStates) return range_valid(c, a, b, n, 0, n);
     const int ends[2] = {0, n};
     if (!batch_valid(c, a, b, n, ends, 2)) return false;

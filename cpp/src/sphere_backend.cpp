@@ -111,6 +111,30 @@ void set_speed_bounds(const Robot& robot, spheres::Model& m) {
   for (std::size_t p = 0; p < m.pair_a.size(); ++p) bound(m.pair_b[p], m.pair_a[p], &m.pair_speed[p * dof]);
 }
 
+/// Marks segment s permuted when its origin rotation o is a signed permutation to within 1e-12
+/// (spheres::Segment::permuted): column c of o is perm_sign[c] times unit axis perm[c]. Its p0
+/// becomes that permutation exactly (entries 0 and +-1, where o has 6e-17 for a quarter turn's
+/// zeros), so the matrix product of the batched kinematics and the one-state shortcut give the
+/// same floats, and a motion check agrees with is_valid to the last bit.
+void set_permutation(const Eigen::Matrix3d& o, spheres::Segment& s) {
+  constexpr double kTolerance = 1e-12;
+  for (int c = 0; c < 3; ++c) {
+    int axis = -1;
+    for (int r = 0; r < 3; ++r) {
+      const double v = o(r, c);
+      if (std::abs(v) <= kTolerance) continue;
+      if (axis >= 0 || std::abs(std::abs(v) - 1) > kTolerance) return;
+      axis = r;
+    }
+    if (axis < 0) return;
+    s.perm[c] = axis;
+    s.perm_sign[c] = o(axis, c) > 0 ? 1 : -1;
+  }
+  s.permuted = true;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) s.p0[3 * r + c] = s.perm[c] == r ? s.perm_sign[c] : 0.0;
+}
+
 /// `exact`: the model of the backend that confirms contacts exactly (double kinematics, link
 /// frames kept for the confirmations); else the cover's (float kinematics, no frames).
 spheres::Model build_model(const Robot& robot, const Scene& scene, double obstacle_margin, bool exact) {
@@ -135,7 +159,10 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
       cross << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
       store_matrix(o * cross, s.p1);
       store_matrix(o * (a * a.transpose()), s.p2);
-      if (a.x() == 0 && a.y() == 0 && std::abs(a.z()) == 1) s.z_axis = a.z() > 0 ? 1 : -1;
+      if (a.x() == 0 && a.y() == 0 && std::abs(a.z()) == 1) {
+        s.z_axis = a.z() > 0 ? 1 : -1;
+        set_permutation(o, s);
+      }
     } else if (seg.motion == Motion::Prismatic) {
       s.motion = spheres::Segment::kPrismatic;
       const Eigen::Vector3d axis = o * seg.axis;

@@ -173,10 +173,17 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
       const T sign = static_cast<T>(seg.z_axis);
       for (int r = 0; r < 3; ++r) {
         T FO[3][W];
-        for (int col = 0; col < 3; ++col)
-          for (int k = 0; k < W; ++k)
-            FO[col][k] = F.f[3 * r][k] * seg.p0[col] + F.f[3 * r + 1][k] * seg.p0[3 + col] +
-                         F.f[3 * r + 2][k] * seg.p0[6 + col];
+        if (W == 1 && seg.permuted) {
+          for (int col = 0; col < 3; ++col) {
+            const T* from = F.f[3 * r + seg.perm[col]];
+            for (int k = 0; k < W; ++k) FO[col][k] = seg.perm_sign[col] * from[k];
+          }
+        } else {
+          for (int col = 0; col < 3; ++col)
+            for (int k = 0; k < W; ++k)
+              FO[col][k] = F.f[3 * r][k] * seg.p0[col] + F.f[3 * r + 1][k] * seg.p0[3 + col] +
+                           F.f[3 * r + 2][k] * seg.p0[6 + col];
+        }
         for (int k = 0; k < W; ++k) {
           const T sk = sign * s[k];
           G.f[3 * r][k] = FO[0][k] * c[k] + FO[1][k] * sk;
@@ -312,20 +319,21 @@ bool link_touches(const Model& m, Posed& p, int i, int l, int n, std::vector<int
   const int at = l * kBatch + i;
   const float bx = p.lx[at], by = p.ly[at], bz = p.lz[at];
   int* __restrict hits = hits_.data();
-  int any = 0;
-  for (int k = 0; k < n; ++k) {
-    hits[k] = -static_cast<int>(touch(k, bx, by, bz, r_bound));  // 0 or -1
-    any |= hits[k];
+  unsigned any = 0;
+  for (int base = 0; base < n; base += kLanes) {  // n is a multiple of kLanes: whole vectors
+    for (int k = 0; k < kLanes; ++k) hits[base + k] = -static_cast<int>(touch(base + k, bx, by, bz, r_bound));
+    any |= pack(hits + base);
   }
   if (!any) return false;
   place_link(m, p, l);
-  for (int base = 0; base < n; base += kLanes) {  // n is a multiple of kLanes
+  for (int base = 0; base < n; base += kLanes) {
     if (!pack(hits + base)) continue;
     alignas(32) int touched[kLanes] = {};
     for (int s = m.first[l]; s < m.first[l + 1]; ++s) {
       const int a = s * kBatch + i;
       const float x = p.x[a], y = p.y[a], z = p.z[a], r = m.radius[s];
       for (int k = 0; k < kLanes; ++k) touched[k] |= hits[base + k] & -static_cast<int>(touch(base + k, x, y, z, r));
+      if (!confirm.scene && pack(touched)) return true;  // every contact counts: the first decides
     }
     const unsigned contacts = pack(touched);
     if (!contacts) continue;
@@ -402,10 +410,10 @@ inline Ball swept_bound(const Model& m, const Posed& p, int l) {
 template <typename Touch>
 unsigned link_lanes(const Model& m, const Posed& p, int l, int n, const std::vector<int>& index,
                     unsigned open, const Ball& ball, int* hits, Touch touch) {
-  int any = 0;
-  for (int k = 0; k < n; ++k) {
-    hits[k] = touch(k, ball.x, ball.y, ball.z, ball.r);
-    any |= hits[k];
+  unsigned any = 0;
+  for (int base = 0; base < n; base += kLanes) {  // n is a multiple of kLanes: whole vectors
+    for (int k = 0; k < kLanes; ++k) hits[base + k] = -static_cast<int>(touch(base + k, ball.x, ball.y, ball.z, ball.r));
+    any |= pack(hits + base);
   }
   if (!any) return 0;
   unsigned bad = 0;

@@ -27,11 +27,18 @@ struct SegmentOf {
   /// Revolute about +z (1) or -z (-1) of the joint frame exactly, else 0: then M's rotation is
   /// O Rz(+-q), two columns of O mixed, and pose() takes that shorter way.
   int z_axis = 0;
+  /// With z_axis: whether O is a signed permutation (each entry 0 or +-1 to within 1e-12, as the
+  /// quarter turns of most URDF origins are); then column c of F O is perm_sign[c] times column
+  /// perm[c] of F, and pose() takes that shorter way still.
+  bool permuted = false;
+  int perm[3] = {0, 1, 2};
+  T perm_sign[3] = {1, 1, 1};
   T p0[9] = {}, p1[9] = {}, p2[9] = {}, t[3] = {}, axis[3] = {};
   template <typename U>
   SegmentOf<U> as() const {
     SegmentOf<U> out;
-    out.motion = motion, out.joint = joint, out.z_axis = z_axis;
+    out.motion = motion, out.joint = joint, out.z_axis = z_axis, out.permuted = permuted;
+    for (int e = 0; e < 3; ++e) out.perm[e] = perm[e], out.perm_sign[e] = static_cast<U>(perm_sign[e]);
     for (int e = 0; e < 9; ++e)
       out.p0[e] = static_cast<U>(p0[e]), out.p1[e] = static_cast<U>(p1[e]), out.p2[e] = static_cast<U>(p2[e]);
     for (int e = 0; e < 3; ++e) out.t[e] = static_cast<U>(t[e]), out.axis[e] = static_cast<U>(axis[e]);
