@@ -177,7 +177,12 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
   const double margin = kRelativeMargin * (1 + reach + local_reach);
   m.first.push_back(0);
   for (const auto& link : *cover) {
-    for (const auto& s : link.spheres) {
+    // Farthest from the link's origin (its joint) first: a link's far end sweeps the most
+    // space, so a one-state test that stops at the first touching sphere finds it sooner.
+    std::vector<Sphere> order = link.spheres;
+    std::stable_sort(order.begin(), order.end(),
+                     [](const Sphere& a, const Sphere& b) { return a.center.norm() > b.center.norm(); });
+    for (const auto& s : order) {
       for (int e = 0; e < 3; ++e) m.local.push_back(s.center[e]);
       for (int e = 0; e < 3; ++e) m.local_f.push_back(static_cast<float>(s.center[e]));
       m.radius.push_back(static_cast<float>(s.radius + margin));

@@ -137,11 +137,13 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
     segments = &m.segments;
   else
     segments = &m.segments_f;
-  Frames<W, T> F;
+  Frames<W, T> frames[2];  // the current link frame and the next one, in turn (no copy)
+  Frames<W, T>* Fp = &frames[0];
+  Frames<W, T>* Gp = &frames[1];
   for (int e = 0; e < 12; ++e)
-    for (int k = 0; k < W; ++k) F.f[e][k] = (e == 0 || e == 4 || e == 8) ? T(1) : T(0);
+    for (int k = 0; k < W; ++k) Fp->f[e][k] = (e == 0 || e == 4 || e == 8) ? T(1) : T(0);
   out.unplaced = 0;
-  emit(m, 0, F, out, lazy);
+  emit(m, 0, *Fp, out, lazy);
   if (stop(0)) return false;
   double q[W] = {}, sd[W] = {}, cd[W] = {};
   T s[W] = {}, c[W] = {}, qt[W] = {};
@@ -166,7 +168,8 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
         for (int k = 0; k < W; ++k) qt[k] = static_cast<T>(q[k]);
       }
     }
-    Frames<W, T> G;
+    const Frames<W, T>& F = *Fp;
+    Frames<W, T>& G = *Gp;
     if (seg.z_axis != 0) {
       // G = F * (O Rz(+-q)), translation F * t: F O first (O = p0), then its first two columns
       // turned by the joint angle.
@@ -212,8 +215,8 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
                           F.f[3 * r + 2][k] * M[11][k] + F.f[9 + r][k];
       }
     }
-    F = G;
-    emit(m, static_cast<int>(seg_index) + 1, F, out, lazy);
+    std::swap(Fp, Gp);
+    emit(m, static_cast<int>(seg_index) + 1, *Fp, out, lazy);
     if (stop(static_cast<int>(seg_index) + 1)) return false;
   }
   return true;
