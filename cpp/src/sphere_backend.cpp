@@ -135,6 +135,28 @@ void set_permutation(const Eigen::Matrix3d& o, spheres::Segment& s) {
     for (int c = 0; c < 3; ++c) s.p0[3 * r + c] = s.perm[c] == r ? s.perm_sign[c] : 0.0;
 }
 
+/// Appends the groups of one link's spheres (`spheres`, stored from index `first` on) to m
+/// (spheres::Model::group_first): none for a link of kGroupedSpheres or fewer, else runs of
+/// kGroupSize, each bound by the ball about its centres' mean that holds its spheres, grown by
+/// twice the rounding margin.
+void add_groups(const std::vector<Sphere>& spheres, std::size_t first, double margin, spheres::Model& m) {
+  const int n = static_cast<int>(spheres.size());
+  if (n > spheres::kGroupedSpheres)
+    for (int a = 0; a < n; a += spheres::kGroupSize) {
+      const int b = std::min(n, a + spheres::kGroupSize);
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (int s = a; s < b; ++s) centre += spheres[s].center;
+      centre /= b - a;
+      double radius = 0;
+      for (int s = a; s < b; ++s) radius = std::max(radius, (spheres[s].center - centre).norm() + spheres[s].radius);
+      for (int e = 0; e < 3; ++e) m.group_local.push_back(static_cast<float>(centre[e]));
+      m.group_radius.push_back(static_cast<float>(radius + 2 * margin));
+      m.group_begin.push_back(static_cast<int>(first) + a);
+      m.group_end.push_back(static_cast<int>(first) + b);
+    }
+  m.group_first.push_back(static_cast<int>(m.group_radius.size()));
+}
+
 /// `exact`: the model of the backend that confirms contacts exactly (double kinematics, link
 /// frames kept for the confirmations); else the cover's (float kinematics, no frames).
 spheres::Model build_model(const Robot& robot, const Scene& scene, double obstacle_margin, bool exact) {
@@ -176,6 +198,7 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
     for (const auto& s : link.spheres) local_reach = std::max(local_reach, s.center.norm() + s.radius);
   const double margin = kRelativeMargin * (1 + reach + local_reach);
   m.first.push_back(0);
+  m.group_first.push_back(0);
   for (const auto& link : *cover) {
     // Farthest from the link's origin (its joint) first: a link's far end sweeps the most
     // space, so a one-state test that stops at the first touching sphere finds it sooner.
@@ -187,6 +210,7 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
       for (int e = 0; e < 3; ++e) m.local_f.push_back(static_cast<float>(s.center[e]));
       m.radius.push_back(static_cast<float>(s.radius + margin));
     }
+    add_groups(order, m.radius.size() - order.size(), margin, m);
     m.first.push_back(static_cast<int>(m.radius.size()));
     for (int e = 0; e < 3; ++e) m.bound_local.push_back(link.bound.center[e]);
     m.bound_radius.push_back(link.spheres.empty() ? -1.f

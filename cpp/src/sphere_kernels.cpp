@@ -328,6 +328,35 @@ bool link_touches(const Model& m, Posed& p, int i, int l, int n, std::vector<int
     any |= pack(hits + base);
   }
   if (!any) return false;
+  if (!confirm.scene && (p.unplaced >> l & 1u) && m.group_first[l] < m.group_first[l + 1]) {
+    // One state, the cover, a link of grouped spheres not placed yet: each group's bound placed
+    // and tested first, then, where it touches, its spheres, placed as place() places them. The
+    // first contact decides. The link stays unplaced: place_link() places it when a test reads it.
+    const float* f = &p.frame_f[12 * l];
+    const float* c = m.local_f.data();
+    for (int g = m.group_first[l]; g < m.group_first[l + 1]; ++g) {
+      const float* gc = &m.group_local[3 * g];
+      const float gx = f[0] * gc[0] + f[1] * gc[1] + f[2] * gc[2] + f[9];
+      const float gy = f[3] * gc[0] + f[4] * gc[1] + f[5] * gc[2] + f[10];
+      const float gz = f[6] * gc[0] + f[7] * gc[1] + f[8] * gc[2] + f[11];
+      for (int base = 0; base < n; base += kLanes) {
+        if (!pack(hits + base)) continue;
+        alignas(32) int near[kLanes];
+        for (int k = 0; k < kLanes; ++k) near[k] = hits[base + k] & -static_cast<int>(touch(base + k, gx, gy, gz, m.group_radius[g]));
+        if (!pack(near)) continue;
+        for (int s = m.group_begin[g]; s < m.group_end[g]; ++s) {
+          const float c0 = c[3 * s], c1 = c[3 * s + 1], c2 = c[3 * s + 2];
+          const float x = f[0] * c0 + f[1] * c1 + f[2] * c2 + f[9];
+          const float y = f[3] * c0 + f[4] * c1 + f[5] * c2 + f[10];
+          const float z = f[6] * c0 + f[7] * c1 + f[8] * c2 + f[11];
+          alignas(32) int touched[kLanes];
+          for (int k = 0; k < kLanes; ++k) touched[k] = near[k] & -static_cast<int>(touch(base + k, x, y, z, m.radius[s]));
+          if (pack(touched)) return true;
+        }
+      }
+    }
+    return false;
+  }
   place_link(m, p, l);
   for (int base = 0; base < n; base += kLanes) {
     if (!pack(hits + base)) continue;

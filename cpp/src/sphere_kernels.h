@@ -13,6 +13,9 @@ namespace simpnet::detail::spheres {
 inline constexpr int kBatch = 8;
 /// Obstacle arrays are padded to a multiple of this with entries far away.
 inline constexpr int kLanes = 8;
+/// A link of more spheres than this has its spheres grouped, kGroupSize to a group (Model).
+inline constexpr int kGroupedSpheres = 4;
+inline constexpr int kGroupSize = 3;
 
 /// One chain segment: frame(link s+1) = frame(link s) * M(q), M's rotation
 /// c * p0 + s * p1 + (1 - c) * p2 (revolute: Rodrigues with p0 = O, p1 = O [a]x, p2 = O a a^T for
@@ -87,6 +90,14 @@ struct Model {
   std::vector<float> radius;      ///< per sphere
   std::vector<double> bound_local;  ///< 3 per link
   std::vector<float> bound_radius;  ///< per link; < 0: the link has no spheres
+  /// Groups of a link's consecutive spheres (a link of more than kGroupedSpheres spheres has
+  /// groups of kGroupSize; any other has none): link l's groups are [group_first[l],
+  /// group_first[l + 1]), group g's spheres [group_begin[g], group_end[g]), its bound
+  /// (link frame, float) group_local[3 g..] and group_radius[g], grown by twice the rounding
+  /// margin so that it holds its spheres as placed in float. The one-state test of the cover
+  /// tests a group's spheres only where its bound touches an obstacle.
+  std::vector<int> group_first, group_begin, group_end;
+  std::vector<float> group_local, group_radius;
   std::vector<int> pair_a, pair_b;  ///< link pairs tested for self-collision
   /// For some of those pairs; one copy per robot, shared (pair_tables.h's cache).
   std::shared_ptr<const std::vector<FreeTable>> free_tables = std::make_shared<const std::vector<FreeTable>>();
