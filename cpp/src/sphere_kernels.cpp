@@ -22,19 +22,25 @@ constexpr double kPiOver2Lo = 6.07710050650619224932e-11;
 /// Beyond this |q| the reduction below loses accuracy: the libm functions take over.
 constexpr double kFastAngleLimit = 1e4;
 
-/// sin and cos of x, |x| <= kFastAngleLimit, to about 1e-13: range reduction to
+/// sin and cos of x, |x| <= kFastAngleLimit, to about 1e-13 (`Float`: to about 2e-9, for
+/// kinematics that run in float, whose rounding is 60 times that): range reduction to
 /// [-pi/4, pi/4] and Taylor polynomials, branch-free and in doubles only (the quadrant too), so
 /// that a loop over lanes vectorises.
+template <bool Float = false>
 inline void sincos_fast(double x, double& s, double& c) {
   const double k = std::floor(x * kTwoOverPi + 0.5);
   const double r = (x - k * kPiOver2Hi) - k * kPiOver2Lo;
   const double r2 = r * r;
-  const double sp =
-      r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
-          r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0))))));
-  const double cp =
-      1 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
-          r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600.0))))));
+  double sp, cp;
+  if constexpr (Float) {  // the first terms left out: (pi/4)^11 / 11! < 2e-9, (pi/4)^12 / 12! < 2e-10
+    sp = r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880))));
+    cp = 1 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800)))));
+  } else {
+    sp = r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
+             r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0))))));
+    cp = 1 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
+             r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600.0))))));
+  }
   // The quadrant's bits as 0.0 or 1.0, and the selections as arithmetic: GCC vectorises
   // floor and fused multiply-adds, not a branch on the quadrant.
   const double quadrant = k - 4 * std::floor(k * 0.25);  // 0, 1, 2 or 3, exactly
@@ -159,7 +165,7 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
       }
       if (seg.motion == Seg::kRevolute) {
         if (fast) {
-          for (int k = 0; k < W; ++k) sincos_fast(q[k], sd[k], cd[k]);
+          for (int k = 0; k < W; ++k) sincos_fast<std::is_same_v<T, float>>(q[k], sd[k], cd[k]);
         } else {
           for (int k = 0; k < W; ++k) sd[k] = std::sin(q[k]), cd[k] = std::cos(q[k]);
         }
