@@ -171,6 +171,7 @@ struct CollisionChecker::Impl {
 
   /// Most states one window of a batched motion check decides at once (its bit set: 8 KiB).
   static constexpr int kWindowStates = 1 << 16;
+  static_assert(kWindowStates <= detail::kMaxScheduleStates, "a window the schedule takes");
 
   /// A batching backend's motion check, both ends in bounds, `width` states to a batch: the
   /// states of a window (the whole motion, or for a motion of more than kWindowStates states
@@ -209,7 +210,7 @@ struct CollisionChecker::Impl {
     ks[count++] = lo;
     if (hi > lo) ks[count++] = hi;
     const int parts = std::min(lanes - 1, span);  // the interior states that split it in `parts`
-    for (int i = 1; i < parts; ++i) ks[count++] = lo + static_cast<int>((static_cast<long long>(i) * span) / parts);
+    for (int i = 1; i < parts; ++i) ks[count++] = lo + i * span / parts;  // < 64 * 65,536: 32-bit
     for (int i = 0; i < count; ++i) want[i] = (parts > 0 ? 0.5 * span / parts + 1.0 : 1.0) / n;
     int open = span + 1;  // states not yet decided
     for (int batches = 1;; ++batches) {

@@ -7,6 +7,8 @@ namespace simpnet::detail {
 
 int next_batch(const std::uint64_t* decided, int last, int lanes, int* states, double* part) {
   if (lanes < 1 || lanes > kMaxBatchLanes) throw std::invalid_argument("lanes: expected 1..64");
+  // (2 j + 1) * length below stays under 2^31 (32-bit division: a 64-bit one costs twice as long).
+  if (last < -1 || last >= kMaxScheduleStates) throw std::invalid_argument("last: expected -1..2^24 - 1");
   int count = 0, starts[kMaxBatchLanes], lengths[kMaxBatchLanes];
   int k = 0;
   while (k <= last) {
@@ -57,7 +59,7 @@ int next_batch(const std::uint64_t* decided, int last, int lanes, int* states, d
   for (int r = 0; r < count; ++r)
     for (int j = 0; j < picks[r]; ++j) {
       // The middle of part j of the run's picks[r] equal parts.
-      states[out] = starts[r] + static_cast<int>(((2 * j + 1) * static_cast<long long>(lengths[r])) / (2 * picks[r]));
+      states[out] = starts[r] + (2 * j + 1) * lengths[r] / (2 * picks[r]);
       part[out++] = static_cast<double>(lengths[r]) / picks[r];
     }
   return out;

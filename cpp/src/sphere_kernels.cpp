@@ -480,6 +480,8 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   pair_free.assign(m.pair_a.size(), 0u);
   cells.assign(static_cast<std::size_t>(kBatch) * (m.dof + 1), 0);
   table_cells.assign(static_cast<std::size_t>(kBatch) * m.tables().size(), -1);
+  table_pending.assign(m.tables().size(), 1);
+  posed_count = 0;
 }
 
 namespace {
@@ -498,7 +500,9 @@ inline int fine_cell(double q) {
 /// negative value when either is -1. A table's grid divides kTurnCells: its cell is the fine one
 /// shifted down.
 inline int table_index(const FreeTable& t, int c0, int c1) {
-  const int s0 = __builtin_ctz(kTurnCells / t.cells[0]), s1 = __builtin_ctz(kTurnCells / t.cells[1]);
+  // Both powers of two: the shift is the difference of their logs (no division).
+  const int s0 = __builtin_ctz(kTurnCells) - __builtin_ctz(t.cells[0]);
+  const int s1 = __builtin_ctz(kTurnCells) - __builtin_ctz(t.cells[1]);
   // Shifts on unsigned values (a negative cell must not be shifted left); either cell negative
   // makes the index -1.
   const unsigned index = (static_cast<unsigned>(c0) >> s0) | ((static_cast<unsigned>(c1) >> s1) << __builtin_ctz(t.cells[0]));
@@ -516,30 +520,40 @@ bool FreeTable::free_at(const double* state) const {
 }
 
 namespace {
-/// Each free table's lanes of the posed batch (Posed::pair_free), from its states' joint cells.
-void table_lanes(const Model& m, const double* states, int count, Posed& out) {
+/// The joint cells of the posed batch (Posed::cells) for the free tables, whose lookups wait
+/// until a test asks for them (table_free).
+void table_cells_of(const Model& m, const double* states, int count, Posed& out) {
+  out.posed_count = count;
   if (m.tables().empty()) return;
   // Joint j of state k in a grid of kTurnCells per turn at cells[j * kBatch + k] (-1: not
   // placeable); row dof is all 0, the second axis of a one-joint table.
   int* cells = out.cells.data();
   for (int j = 0; j < m.dof; ++j)
     for (int k = 0; k < count; ++k) cells[j * kBatch + k] = fine_cell(states[k * m.dof + j]);
-  for (std::size_t n = 0; n < m.tables().size(); ++n) {
-    const FreeTable& t = m.tables()[n];
-    const int* c0 = cells + (t.dims > 0 ? t.joint[0] : m.dof) * kBatch;
-    const int* c1 = cells + (t.dims > 1 ? t.joint[1] : m.dof) * kBatch;
-    int* index = out.table_cells.data() + n * kBatch;
-    if (count == 1) {  // one state (is_valid): no lanes to vectorise over
-      index[0] = table_index(t, c0[0], c1[0]);
-      out.pair_free[t.pair] = table_bit(t, index[0]);
-      continue;
-    }
-    for (int k = 0; k < kBatch; ++k) index[k] = table_index(t, c0[k], c1[k]);
-    unsigned lanes = 0;
-    for (int k = 0; k < count; ++k) lanes |= static_cast<unsigned>(table_bit(t, index[k])) << k;
-    out.pair_free[t.pair] = lanes;
-  }
+  std::fill(out.table_pending.begin(), out.table_pending.end(), 1);
 }
+}  // namespace
+
+unsigned table_free(const Model& m, Posed& p, int n) {
+  const FreeTable& t = m.tables()[n];
+  if (!p.table_pending[n]) return p.pair_free[t.pair];
+  const int* cells = p.cells.data();
+  const int* c0 = cells + (t.dims > 0 ? t.joint[0] : m.dof) * kBatch;
+  const int* c1 = cells + (t.dims > 1 ? t.joint[1] : m.dof) * kBatch;
+  int* index = p.table_cells.data() + n * kBatch;
+  unsigned lanes = 0;
+  if (p.posed_count == 1) {  // one state (is_valid): no lanes to vectorise over
+    index[0] = table_index(t, c0[0], c1[0]);
+    lanes = table_bit(t, index[0]);
+  } else {
+    for (int k = 0; k < kBatch; ++k) index[k] = table_index(t, c0[k], c1[k]);
+    for (int k = 0; k < p.posed_count; ++k) lanes |= static_cast<unsigned>(table_bit(t, index[k])) << k;
+  }
+  p.table_pending[n] = 0;
+  return p.pair_free[t.pair] = lanes;
+}
+
+namespace {
 
 /// Whether a sphere of link l of posed state i touches a scene obstacle (confirmed).
 bool link_in_contact(const Model& m, const Obstacles& o, Posed& p, int i, int l, const Confirm& confirm) {
@@ -557,7 +571,7 @@ void pose(const Model& m, const double* states, int count, Posed& out) {
     pose_lanes_of<1>(m, states, 1, out, kNoStop);
   else
     pose_lanes_of<kBatch>(m, states, count, out, kNoStop);
-  table_lanes(m, states, count, out);
+  table_cells_of(m, states, count, out);
 }
 
 bool pose_scene_free(const Model& m, const Obstacles& o, const double* state, Posed& out, const Confirm& confirm) {
@@ -565,7 +579,7 @@ bool pose_scene_free(const Model& m, const Obstacles& o, const double* state, Po
   const auto contact = [&](int l) { return link_in_contact(m, o, out, 0, l, confirm); };
   const bool lazy = m.links <= 64;
   if (!pose_lanes_of<1>(m, state, 1, out, contact, lazy)) return false;
-  table_lanes(m, state, 1, out);
+  table_cells_of(m, state, 1, out);
   return true;
 }
 
@@ -582,12 +596,12 @@ bool scene_free(const Model& m, const Obstacles& o, Posed& p, int i, const Confi
 
 bool self_free(const Model& m, Posed& p, int i, const Confirm& confirm) {
   for (std::size_t pair = 0; pair < m.pair_a.size(); ++pair) {
-    if (p.pair_free[pair] >> i & 1u) continue;  // certified apart
     const int a = m.pair_a[pair], b = m.pair_b[pair];
     const int la = a * kBatch + i, lb = b * kBatch + i;
     if (!spheres_touch(p.lx[la], p.ly[la], p.lz[la], m.bound_radius[a], p.lx[lb], p.ly[lb],
                        p.lz[lb], m.bound_radius[b]))
       continue;
+    if (m.pair_table[pair] >= 0 && (table_free(m, p, m.pair_table[pair]) >> i & 1u)) continue;  // certified apart
     place_link(m, p, a), place_link(m, p, b);
     bool touch = false;
     for (int sa = m.first[a]; sa < m.first[a + 1] && !touch; ++sa) {
@@ -632,8 +646,8 @@ unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const
     const int a = m.pair_a[pair], b = m.pair_b[pair];
     const int la = a * kBatch, lb = b * kBatch;
     unsigned near = lanes_spheres_touch(&p.lx[la], &p.ly[la], &p.lz[la], m.bound_radius[a], &p.lx[lb],
-                                        &p.ly[lb], &p.lz[lb], m.bound_radius[b]) & all & ~bad &
-                    ~p.pair_free[pair];
+                                        &p.ly[lb], &p.lz[lb], m.bound_radius[b]) & all & ~bad;
+    if (near && m.pair_table[pair] >= 0) near &= ~table_free(m, p, m.pair_table[pair]);
     for (int sa = m.first[a]; sa < m.first[a + 1] && near; ++sa)
       for (int sb = m.first[b]; sb < m.first[b + 1] && near; ++sb) {
         const int ka = sa * kBatch, kb = sb * kBatch;
@@ -768,8 +782,7 @@ inline float clearance_slack(float x, float y, float z, float r) {
 
 }  // namespace
 
-void certify(const Model& m, const Obstacles& o, const Posed& p, int count, const double* delta,
-             double* tau) {
+void certify(const Model& m, const Obstacles& o, Posed& p, int count, const double* delta, double* tau) {
   if (m.static_scene_hit || m.dof > 64) {  // the second: beyond slowness[]; no such robot is loaded
     std::fill(tau, tau + count, 0.0);
     return;
@@ -810,16 +823,32 @@ void certify(const Model& m, const Obstacles& o, const Posed& p, int count, cons
     for (int i = 0; i < count; ++i)
       tau[i] = std::min(tau[i], std::max(static_cast<double>(clear[i] - slack[i]), 0.0) * inverse);
   }
-  // Link pairs: the arc a pair's free table certifies or, where that falls short, the sphere
-  // clearance over the relative speed.
+  // Link pairs: a pair whose bounds stay farther apart than tau asks (with the rounding's slack)
+  // cannot lower it; else the arc a pair's free table certifies or, where that falls short, the
+  // sphere clearance over the relative speed.
   for (std::size_t pair = 0; pair < m.pair_a.size(); ++pair) {
     const double v = speed_along(&m.pair_speed[pair * m.dof], delta, m.dof);
     if (v == 0) continue;  // the pair keeps its relative pose along the motion
+    const int a = m.pair_a[pair], b = m.pair_b[pair];
+    const int la = a * kBatch, lb = b * kBatch;
     const int table = m.pair_table[pair];
-    // The table first (0 without one): where it certifies every state's whole tau, the spheres
+    for (int k = 0; k < kBatch; ++k) slack[k] = clearance_slack(p.lx[lb + k], p.ly[lb + k], p.lz[lb + k], m.bound_radius[b]);
+    if (std::isfinite(v)) {
+      for (int k = 0; k < kBatch; ++k) clear[k] = static_cast<float>(tau[last(k)] * v);
+      const float bounds = m.bound_radius[a] + m.bound_radius[b];
+      int near = 0;
+      for (int k = 0; k < kBatch; ++k) {
+        const float dx = p.lx[la + k] - p.lx[lb + k], dy = p.ly[la + k] - p.ly[lb + k], dz = p.lz[la + k] - p.lz[lb + k];
+        const float reach = clear[k] + bounds + slack[k];
+        near |= dx * dx + dy * dy + dz * dz < reach * reach;
+      }
+      if (!near) continue;  // every lane's spheres are farther apart than its tau asks
+    }
+    // The table next (0 without one): where it certifies every state's whole tau, the spheres
     // cannot add to it; with no finite speed bound, it is all there is.
     double from_table[kBatch] = {};
     bool table_enough = table >= 0;
+    if (table >= 0) table_free(m, p, table);  // looks the batch's cells up (table_cells)
     for (int i = 0; table >= 0 && i < count; ++i) {
       from_table[i] = table_reach(m.tables()[table], p.table_cells[table * kBatch + i], slowness, tau[i]);
       table_enough &= from_table[i] >= tau[i];
@@ -829,23 +858,11 @@ void certify(const Model& m, const Obstacles& o, const Posed& p, int count, cons
       for (int i = 0; i < count; ++i) tau[i] = std::min(tau[i], from_table[i]);
       continue;
     }
-    const int a = m.pair_a[pair], b = m.pair_b[pair];
-    const int la = a * kBatch, lb = b * kBatch;
-    for (int k = 0; k < kBatch; ++k) clear[k] = static_cast<float>(tau[last(k)] * v);
-    const float bounds = m.bound_radius[a] + m.bound_radius[b];
-    int near = 0;
-    for (int k = 0; k < kBatch; ++k) {
-      const float dx = p.lx[la + k] - p.lx[lb + k], dy = p.ly[la + k] - p.ly[lb + k], dz = p.lz[la + k] - p.lz[lb + k];
-      const float reach = clear[k] + bounds;
-      near |= dx * dx + dy * dy + dz * dz < reach * reach;
-    }
-    if (near)
-      for (int sa = m.first[a]; sa < m.first[a + 1]; ++sa)
-        for (int sb = m.first[b]; sb < m.first[b + 1]; ++sb) {
-          const int ka = sa * kBatch, kb = sb * kBatch;
-          lanes_min_gap(&p.x[ka], &p.y[ka], &p.z[ka], &p.x[kb], &p.y[kb], &p.z[kb], m.radius[sa] + m.radius[sb], clear);
-        }
-    for (int k = 0; k < kBatch; ++k) slack[k] = clearance_slack(p.lx[lb + k], p.ly[lb + k], p.lz[lb + k], m.bound_radius[b]);
+    for (int sa = m.first[a]; sa < m.first[a + 1]; ++sa)
+      for (int sb = m.first[b]; sb < m.first[b + 1]; ++sb) {
+        const int ka = sa * kBatch, kb = sb * kBatch;
+        lanes_min_gap(&p.x[ka], &p.y[ka], &p.z[ka], &p.x[kb], &p.y[kb], &p.z[kb], m.radius[sa] + m.radius[sb], clear);
+      }
     const double inverse = 1 / v;
     for (int i = 0; i < count; ++i) {
       double certified = std::max(static_cast<double>(clear[i] - slack[i]), 0.0) * inverse;

@@ -163,12 +163,16 @@ struct Posed {
   /// Model::keep_frames).
   std::vector<double> frames;
   std::vector<int> hits;          ///< per obstacle of one type: touched by the link bound
-  /// Per checked link pair: bit i when its FreeTable certifies the pair apart in state i.
+  /// Per checked link pair: bit i when its FreeTable certifies the pair apart in state i (0 for
+  /// a pair without a table; a table's pair only once table_free() looked it up for the batch).
   std::vector<unsigned> pair_free;
   std::vector<int> cells;  ///< scratch of pose(): each joint's cell of kTurnCells, per state
   /// Per free table (Model::tables() order), per state: its cell index (-1: not placeable), as
-  /// pose() looked it up for pair_free; certify() reads it again.
+  /// table_free() looked it up for pair_free; certify() reads it again.
   std::vector<int> table_cells;
+  /// Per free table: 1 while the posed batch's lookup waits (pose() sets it, table_free() clears it).
+  std::vector<char> table_pending;
+  int posed_count = 0;  ///< how many states pose() posed
   /// pose_scene_free() places a link's spheres only when a test reads them: bit l set while
   /// link l's are not placed yet (its float frame waits in `frame_f`); 0 after pose().
   std::uint64_t unplaced = 0;
@@ -223,7 +227,10 @@ unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const
 /// state, where that reaches farther. The cover is conservative and a certified state lies within
 /// the clearance of a tested one, so it is as valid as a tested one. Vectorised over the batch;
 /// allocation-free.
-void certify(const Model& m, const Obstacles& o, const Posed& p, int count, const double* delta,
-             double* tau);
+void certify(const Model& m, const Obstacles& o, Posed& p, int count, const double* delta, double* tau);
+
+/// Free table n's lanes for the posed batch (bit i: the table certifies its pair apart in state
+/// i), looked up on the first call after pose() (pair_free, table_cells), read back after.
+unsigned table_free(const Model& m, Posed& p, int n);
 
 }  // namespace simpnet::detail::spheres

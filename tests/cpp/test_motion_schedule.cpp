@@ -118,12 +118,13 @@ TEST(MotionSchedule, PicksOnlyOpenStatesEachOnceAndStopsWhenAllAreDecided) {
   EXPECT_TRUE(Window(129, all).next(8).first.empty());
 }
 
-TEST(MotionSchedule, RefusesALaneCountOutsideItsRange) {
+TEST(MotionSchedule, RefusesALaneCountOrAWindowOutsideItsRange) {
   const Window w(10, {});
   int states[kMaxBatchLanes];
   double part[kMaxBatchLanes];
   EXPECT_THROW(next_batch(w.bits.data(), 10, 0, states, part), std::invalid_argument);
   EXPECT_THROW(next_batch(w.bits.data(), 10, kMaxBatchLanes + 1, states, part), std::invalid_argument);
+  EXPECT_THROW(next_batch(w.bits.data(), kMaxScheduleStates, 8, states, part), std::invalid_argument);
 }
 
 }  // namespace
