@@ -481,6 +481,7 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   cells.assign(static_cast<std::size_t>(kBatch) * (m.dof + 1), 0);
   table_cells.assign(static_cast<std::size_t>(kBatch) * m.tables().size(), -1);
   table_pending.assign(m.tables().size(), 1);
+  slack.assign(l, 0.f);
   posed_count = 0;
 }
 
@@ -791,7 +792,12 @@ void certify(const Model& m, const Obstacles& o, Posed& p, int count, const doub
   double slowness[64];  // table_reach's: t per fine cell of each joint
   for (int j = 0; j < m.dof; ++j)
     slowness[j] = 1 / (std::abs(delta[j]) * (kTurnCells / 6.28318530717958647692));
-  alignas(32) float clear[kBatch], slack[kBatch];
+  alignas(32) float clear[kBatch];
+  // Each link's bound's rounding slack per lane, for the scene's and the pairs' clearances.
+  float* __restrict slacks = p.slack.data();
+  for (int l = 0; l < m.links; ++l)
+    for (int k = 0; k < kBatch; ++k)
+      slacks[l * kBatch + k] = clearance_slack(p.lx[l * kBatch + k], p.ly[l * kBatch + k], p.lz[l * kBatch + k], m.bound_radius[l]);
   // Link vs scene: clearance over speed, the distal links first (the fastest: they lower tau
   // most, so the slower links' searches skip more). clear[] starts at the clearance tau already
   // asks for (no farther one can lower tau), so obstacles far from a link's bound are skipped.
@@ -806,7 +812,7 @@ void certify(const Model& m, const Obstacles& o, Posed& p, int count, const doub
     const int at = l * kBatch;
     const float rb = m.bound_radius[l];
     for (int k = 0; k < kBatch; ++k) clear[k] = static_cast<float>(tau[last(k)] * v);
-    for (int k = 0; k < kBatch; ++k) slack[k] = clearance_slack(p.lx[at + k], p.ly[at + k], p.lz[at + k], rb);
+    const float* slack = slacks + at;
     any_type(o, [&](int n, const std::vector<int>& index, const char*, auto touch, auto distance) {
       for (int e = 0; e < n; ++e) {
         if (index[e] < 0) continue;
@@ -832,7 +838,7 @@ void certify(const Model& m, const Obstacles& o, Posed& p, int count, const doub
     const int a = m.pair_a[pair], b = m.pair_b[pair];
     const int la = a * kBatch, lb = b * kBatch;
     const int table = m.pair_table[pair];
-    for (int k = 0; k < kBatch; ++k) slack[k] = clearance_slack(p.lx[lb + k], p.ly[lb + k], p.lz[lb + k], m.bound_radius[b]);
+    const float* slack = slacks + lb;
     if (std::isfinite(v)) {
       for (int k = 0; k < kBatch; ++k) clear[k] = static_cast<float>(tau[last(k)] * v);
       const float bounds = m.bound_radius[a] + m.bound_radius[b];

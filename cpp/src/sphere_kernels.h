@@ -173,6 +173,7 @@ struct Posed {
   /// Per free table: 1 while the posed batch's lookup waits (pose() sets it, table_free() clears it).
   std::vector<char> table_pending;
   int posed_count = 0;  ///< how many states pose() posed
+  std::vector<float> slack;  ///< scratch of certify(): kBatch x links, each link bound's rounding slack
   /// pose_scene_free() places a link's spheres only when a test reads them: bit l set while
   /// link l's are not placed yet (its float frame waits in `frame_f`); 0 after pose().
   std::uint64_t unplaced = 0;
