@@ -58,23 +58,45 @@ struct Frames {
   T f[12][W];
 };
 
+/// Points [first, last) of `c` (3 per point, link frame) in the world frame of each lane of the
+/// frames F (W lanes): point s of lane k at x[s * kBatch + k]. Restrict parameters (GCC honours
+/// them on parameters, not on local pointers), so the loop has no run-time overlap checks.
+template <int W>
+inline void place_points(const float* __restrict F, const float* __restrict c, int first, int last,
+                         float* __restrict px, float* __restrict py, float* __restrict pz) {
+  for (int s = first; s < last; ++s) {
+    const float c0 = c[3 * s], c1 = c[3 * s + 1], c2 = c[3 * s + 2];
+    for (int k = 0; k < W; ++k) {
+      const int at = s * kBatch + k;
+      px[at] = F[0 * W + k] * c0 + F[1 * W + k] * c1 + F[2 * W + k] * c2 + F[9 * W + k];
+      py[at] = F[3 * W + k] * c0 + F[4 * W + k] * c1 + F[5 * W + k] * c2 + F[10 * W + k];
+      pz[at] = F[6 * W + k] * c0 + F[7 * W + k] * c1 + F[8 * W + k] * c2 + F[11 * W + k];
+    }
+  }
+}
+
 /// Points [first, last) of `local` (3 per point, link frame) in the world frame of each lane:
 /// point s of lane k at x[s * kBatch + k]. All W lanes are written (lanes past the batch's
 /// count hold a copy of its last state).
 template <int W>
 void place(const float (&f)[12][W], const std::vector<float>& local, int first, int last,
            std::vector<float>& x, std::vector<float>& y, std::vector<float>& z) {
-  float* __restrict px = x.data();
-  float* __restrict py = y.data();
-  float* __restrict pz = z.data();
-  const float* __restrict c = local.data();
-  for (int s = first; s < last; ++s) {
-    const float c0 = c[3 * s], c1 = c[3 * s + 1], c2 = c[3 * s + 2];
-    for (int k = 0; k < W; ++k) {
-      const int at = s * kBatch + k;
-      px[at] = f[0][k] * c0 + f[1][k] * c1 + f[2][k] * c2 + f[9][k];
-      py[at] = f[3][k] * c0 + f[4][k] * c1 + f[5][k] * c2 + f[10][k];
-      pz[at] = f[6][k] * c0 + f[7][k] * c1 + f[8][k] * c2 + f[11][k];
+  if constexpr (W > 1) {
+    place_points<W>(&f[0][0], local.data(), first, last, x.data(), y.data(), z.data());
+  } else {  // one lane: a loop of its own (measured: the helper's call costs more here)
+    float* __restrict px = x.data();
+    float* __restrict py = y.data();
+    float* __restrict pz = z.data();
+    const float* __restrict c = local.data();
+    const float* __restrict F = &f[0][0];
+    for (int s = first; s < last; ++s) {
+      const float c0 = c[3 * s], c1 = c[3 * s + 1], c2 = c[3 * s + 2];
+      for (int k = 0; k < W; ++k) {
+        const int at = s * kBatch + k;
+        px[at] = F[0 * W + k] * c0 + F[1 * W + k] * c1 + F[2 * W + k] * c2 + F[9 * W + k];
+        py[at] = F[3 * W + k] * c0 + F[4 * W + k] * c1 + F[5 * W + k] * c2 + F[10 * W + k];
+        pz[at] = F[6 * W + k] * c0 + F[7 * W + k] * c1 + F[8 * W + k] * c2 + F[11 * W + k];
+      }
     }
   }
 }
@@ -93,11 +115,16 @@ void emit(const Model& m, int link, const Frames<W, T>& F, Posed& out, bool lazy
         for (int k = 0; k < W; ++k) out.frames[(12 * link + e) * kBatch + k] = F.f[e][k];
   const T b[3] = {static_cast<T>(m.bound_local[3 * link]), static_cast<T>(m.bound_local[3 * link + 1]),
                   static_cast<T>(m.bound_local[3 * link + 2])};
-  for (int k = 0; k < W; ++k) {
-    const int at = link * kBatch + k;
-    out.lx[at] = static_cast<float>(F.f[0][k] * b[0] + F.f[1][k] * b[1] + F.f[2][k] * b[2] + F.f[9][k]);
-    out.ly[at] = static_cast<float>(F.f[3][k] * b[0] + F.f[4][k] * b[1] + F.f[5][k] * b[2] + F.f[10][k]);
-    out.lz[at] = static_cast<float>(F.f[6][k] * b[0] + F.f[7][k] * b[1] + F.f[8][k] * b[2] + F.f[11][k]);
+  if constexpr (std::is_same_v<T, float> && W > 1) {  // the same sums, without overlap checks
+    const int at = link * kBatch;
+    place_points<W>(&f[0][0], b, 0, 1, out.lx.data() + at, out.ly.data() + at, out.lz.data() + at);
+  } else {
+    for (int k = 0; k < W; ++k) {
+      const int at = link * kBatch + k;
+      out.lx[at] = static_cast<float>(F.f[0][k] * b[0] + F.f[1][k] * b[1] + F.f[2][k] * b[2] + F.f[9][k]);
+      out.ly[at] = static_cast<float>(F.f[3][k] * b[0] + F.f[4][k] * b[1] + F.f[5][k] * b[2] + F.f[10][k]);
+      out.lz[at] = static_cast<float>(F.f[6][k] * b[0] + F.f[7][k] * b[1] + F.f[8][k] * b[2] + F.f[11][k]);
+    }
   }
   if constexpr (W == 1) {
     if (lazy) {
