@@ -134,6 +134,9 @@ void emit(const Model& m, int link, const Frames<W, T>& F, Posed& out, bool lazy
     }
   }
   place(f, m.local_f, m.first[link], m.first[link + 1], out.x, out.y, out.z);
+  if constexpr (W > 1)
+    place_points<W>(&f[0][0], m.group_local.data(), m.group_first[link], m.group_first[link + 1], out.gx.data(),
+                    out.gy.data(), out.gz.data());
 }
 
 /// Link l's spheres of the one state pose_scene_free() posed, placed if they were not yet.
@@ -487,8 +490,17 @@ unsigned link_lanes(const Model& m, const Posed& p, int l, int n, const std::vec
     if (!hits[k] || index[k] < 0) continue;
     const auto t = [&touch, k](float x, float y, float z, float r) { return touch(k, x, y, z, r); };
     const unsigned near = lanes_touching(&p.lx[at], &p.ly[at], &p.lz[at], m.bound_radius[l], t) & open & ~bad;
-    for (int s = m.first[l]; s < m.first[l + 1] && near & ~bad; ++s)
-      bad |= lanes_touching(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], t) & near;
+    if (m.group_first[l] < m.group_first[l + 1]) {  // a group's spheres where its bound touches
+      for (int g = m.group_first[l]; g < m.group_first[l + 1] && near & ~bad; ++g) {
+        const int kg = g * kBatch;
+        const unsigned lanes = lanes_touching(&p.gx[kg], &p.gy[kg], &p.gz[kg], m.group_radius[g], t) & near & ~bad;
+        for (int s = m.group_begin[g]; s < m.group_end[g] && lanes & ~bad; ++s)
+          bad |= lanes_touching(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], t) & lanes;
+      }
+    } else {
+      for (int s = m.first[l]; s < m.first[l + 1] && near & ~bad; ++s)
+        bad |= lanes_touching(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], t) & near;
+    }
   }
   return bad;
 }
@@ -500,6 +512,8 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   const std::size_t l = static_cast<std::size_t>(kBatch) * m.links;
   x.assign(n, 0.f), y.assign(n, 0.f), z.assign(n, 0.f);
   lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
+  const std::size_t g = static_cast<std::size_t>(kBatch) * m.group_radius.size();
+  gx.assign(g, 0.f), gy.assign(g, 0.f), gz.assign(g, 0.f);
   frames.assign(static_cast<std::size_t>(12) * l, 0.0);
   frame_f.assign(static_cast<std::size_t>(12) * m.links, 0.f);
   unplaced = 0;
@@ -847,8 +861,22 @@ void certify(const Model& m, const Obstacles& o, Posed& p, int count, const doub
         for (int k = 0; k < kBatch; ++k) near |= touch(e, p.lx[at + k], p.ly[at + k], p.lz[at + k], rb + clear[k]);
         if (!near) continue;
         const auto to_e = [&distance, e](float x, float y, float z) { return distance(e, x, y, z); };
-        for (int s = m.first[l]; s < m.first[l + 1]; ++s)
-          lanes_min_distance(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], to_e, clear);
+        if (m.group_first[l] < m.group_first[l + 1]) {
+          // A group's bound holds its spheres: where it stays farther from the obstacle than every
+          // lane's clearance so far, none of them can lower it.
+          for (int g = m.group_first[l]; g < m.group_first[l + 1]; ++g) {
+            const int kg = g * kBatch;
+            int closer = 0;
+            for (int k = 0; k < kBatch; ++k)
+              closer |= distance(e, p.gx[kg + k], p.gy[kg + k], p.gz[kg + k]) - m.group_radius[g] < clear[k];
+            if (!closer) continue;
+            for (int s = m.group_begin[g]; s < m.group_end[g]; ++s)
+              lanes_min_distance(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], to_e, clear);
+          }
+        } else {
+          for (int s = m.first[l]; s < m.first[l + 1]; ++s)
+            lanes_min_distance(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], to_e, clear);
+        }
       }
       return false;
     });

@@ -95,7 +95,8 @@ struct Model {
   /// group_first[l + 1]), group g's spheres [group_begin[g], group_end[g]), its bound
   /// (link frame, float) group_local[3 g..] and group_radius[g], grown by twice the rounding
   /// margin so that it holds its spheres as placed in float. The one-state test of the cover
-  /// tests a group's spheres only where its bound touches an obstacle.
+  /// tests a group's spheres only where its bound touches an obstacle; the batch screen and the
+/// certificates skip the groups whose bound stays clear.
   std::vector<int> group_first, group_begin, group_end;
   std::vector<float> group_local, group_radius;
   std::vector<int> pair_a, pair_b;  ///< link pairs tested for self-collision
@@ -158,6 +159,7 @@ struct Obstacles {
 struct Posed {
   std::vector<float> x, y, z;     ///< kBatch x spheres
   std::vector<float> lx, ly, lz;  ///< kBatch x links (the link bounds)
+  std::vector<float> gx, gy, gz;  ///< kBatch x groups (the group bounds; batches of more than one state)
   /// Link frames of the batch, double: frames[(12 * l + e) * kBatch + i] is element e (the
   /// rotation row-major, then the translation) of link l's frame in state i (when
   /// Model::keep_frames).
