@@ -81,24 +81,7 @@ inline void place_points(const float* __restrict F, const float* __restrict c, i
 template <int W>
 void place(const float (&f)[12][W], const std::vector<float>& local, int first, int last,
            std::vector<float>& x, std::vector<float>& y, std::vector<float>& z) {
-  if constexpr (W > 1) {
-    place_points<W>(&f[0][0], local.data(), first, last, x.data(), y.data(), z.data());
-  } else {  // one lane: a loop of its own (measured: the helper's call costs more here)
-    float* __restrict px = x.data();
-    float* __restrict py = y.data();
-    float* __restrict pz = z.data();
-    const float* __restrict c = local.data();
-    const float* __restrict F = &f[0][0];
-    for (int s = first; s < last; ++s) {
-      const float c0 = c[3 * s], c1 = c[3 * s + 1], c2 = c[3 * s + 2];
-      for (int k = 0; k < W; ++k) {
-        const int at = s * kBatch + k;
-        px[at] = F[0 * W + k] * c0 + F[1 * W + k] * c1 + F[2 * W + k] * c2 + F[9 * W + k];
-        py[at] = F[3 * W + k] * c0 + F[4 * W + k] * c1 + F[5 * W + k] * c2 + F[10 * W + k];
-        pz[at] = F[6 * W + k] * c0 + F[7 * W + k] * c1 + F[8 * W + k] * c2 + F[11 * W + k];
-      }
-    }
-  }
+  place_points<W>(&f[0][0], local.data(), first, last, x.data(), y.data(), z.data());
 }
 
 /// Places link `link`'s frame (`out.frames` when Model::keep_frames) and its bound and, unless
@@ -142,9 +125,7 @@ void emit(const Model& m, int link, const Frames<W, T>& F, Posed& out, bool lazy
 /// Link l's spheres of the one state pose_scene_free() posed, placed if they were not yet.
 inline void place_link(const Model& m, Posed& p, int l) {
   if (!(p.unplaced >> l & 1u)) return;
-  float f[12][1];
-  for (int e = 0; e < 12; ++e) f[e][0] = p.frame_f[12 * l + e];
-  place(f, m.local_f, m.first[l], m.first[l + 1], p.x, p.y, p.z);
+  place_points<1>(&p.frame_f[12 * l], m.local_f.data(), m.first[l], m.first[l + 1], p.x.data(), p.y.data(), p.z.data());
   p.unplaced &= ~(std::uint64_t{1} << l);
 }
 
