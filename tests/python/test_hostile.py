@@ -186,7 +186,9 @@ def test_cli_errors_are_one_line_unless_debug(tmp_path):
 
 _LONG_CALLS = {
     "rrt-star": "simpnet.plan(Q0, Q1, checker, 'rrt-star', time_limit=30)",
-    "neural": "_core.plan_neural(checker, Q0, Q1, lambda f, q, t, *a: q, feature_kind='none', "
+    # A box on the pan's circle (opposite the tool) blocks the connection, so the planner steps
+    # until its time limit: the free pan is decided in milliseconds since the certificates.
+    "neural": "_core.plan_neural(blocked, Q0, Q1, lambda f, q, t, *a: q, feature_kind='none', "
               "try_direct=False, max_steps=10**9, time_limit=30, resolution=1e-4)",
     # FCL: the spheres backend's clearance certificates decide this free pan in milliseconds
     # (its stop polling is tested in C++, tests/cpp/test_certify.cpp).
@@ -207,6 +209,10 @@ def test_ctrl_c_ends_a_long_call_promptly(tmp_path, call):
         "checker = simpnet.CollisionChecker(robot, simpnet.Scene())\n"
         "Q0 = np.array([0.0, -1.2, 1.0, -1.4, -1.5, 0.0]); Q1 = Q0 + [900, 0, 0, 0, 0, 0]\n"
         "assert checker.is_valid(Q0) and checker.is_valid(Q1)\n"
+        "tool = robot.ee_position(Q0); scene = simpnet.Scene()\n"
+        "scene.add_box([-tool[0], -tool[1], tool[2]], [0.1, 0.1, 0.1])\n"
+        "blocked = simpnet.CollisionChecker(robot, scene)\n"
+        "assert blocked.is_valid(Q0) and blocked.is_valid(Q1) and not blocked.check_motion(Q0, Q1, 1e-4)\n"
         "print('ready', flush=True)\n"
         "try:\n"
         f"    {_LONG_CALLS[call]}\n"
