@@ -202,9 +202,16 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
   for (const auto& link : *cover) {
     // Farthest from the link's origin (its joint) first: a link's far end sweeps the most
     // space, so a one-state test that stops at the first touching sphere finds it sooner.
-    std::vector<Sphere> order = link.spheres;
-    std::stable_sort(order.begin(), order.end(),
-                     [](const Sphere& a, const Sphere& b) { return a.center.norm() > b.center.norm(); });
+    // (std::sort on indices, ties in cover order: stable_sort's temporary buffer trips
+    // AddressSanitizer's alloc-dealloc check in GCC 12's libstdc++.)
+    std::vector<int> by_reach(link.spheres.size());
+    for (std::size_t s = 0; s < by_reach.size(); ++s) by_reach[s] = static_cast<int>(s);
+    std::sort(by_reach.begin(), by_reach.end(), [&link](int a, int b) {
+      const double ra = link.spheres[a].center.norm(), rb = link.spheres[b].center.norm();
+      return ra > rb || (ra == rb && a < b);
+    });
+    std::vector<Sphere> order;
+    for (int s : by_reach) order.push_back(link.spheres[s]);
     for (const auto& s : order) {
       for (int e = 0; e < 3; ++e) m.local.push_back(s.center[e]);
       for (int e = 0; e < 3; ++e) m.local_f.push_back(static_cast<float>(s.center[e]));
