@@ -7,6 +7,7 @@
 // Cover ("cover", VAMP's model): every sphere contact counts, with no confirmation, so a state is
 // never valid where FCL finds a contact, and some that FCL calls valid are rejected.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -111,6 +112,23 @@ void set_speed_bounds(const Robot& robot, spheres::Model& m) {
   for (std::size_t p = 0; p < m.pair_a.size(); ++p) bound(m.pair_b[p], m.pair_a[p], &m.pair_speed[p * dof]);
 }
 
+/// For a rotation m whose every column has exactly one entry above `tolerance` in magnitude (a
+/// signed permutation, up to such entries): that entry's row, per column; else nothing.
+std::optional<std::array<int, 3>> permutation_rows(const Eigen::Matrix3d& m, double tolerance) {
+  std::array<int, 3> rows{};
+  for (int c = 0; c < 3; ++c) {
+    int row = -1;
+    for (int r = 0; r < 3; ++r)
+      if (std::abs(m(r, c)) > tolerance) {
+        if (row >= 0) return std::nullopt;
+        row = r;
+      }
+    if (row < 0) return std::nullopt;
+    rows[c] = row;
+  }
+  return rows;
+}
+
 /// Marks segment s permuted when its origin rotation o is a signed permutation to within 1e-12
 /// (spheres::Segment::permuted): column c of o is perm_sign[c] times unit axis perm[c]. Its p0
 /// becomes that permutation exactly (entries 0 and +-1, where o has 6e-17 for a quarter turn's
@@ -118,17 +136,13 @@ void set_speed_bounds(const Robot& robot, spheres::Model& m) {
 /// same floats, and a motion check agrees with is_valid to the last bit.
 void set_permutation(const Eigen::Matrix3d& o, spheres::Segment& s) {
   constexpr double kTolerance = 1e-12;
+  const auto rows = permutation_rows(o, kTolerance);
+  if (!rows) return;
   for (int c = 0; c < 3; ++c) {
-    int axis = -1;
-    for (int r = 0; r < 3; ++r) {
-      const double v = o(r, c);
-      if (std::abs(v) <= kTolerance) continue;
-      if (axis >= 0 || std::abs(std::abs(v) - 1) > kTolerance) return;
-      axis = r;
-    }
-    if (axis < 0) return;
-    s.perm[c] = axis;
-    s.perm_sign[c] = o(axis, c) > 0 ? 1 : -1;
+    const double v = o((*rows)[c], c);
+    if (std::abs(std::abs(v) - 1) > kTolerance) return;
+    s.perm[c] = (*rows)[c];
+    s.perm_sign[c] = v > 0 ? 1 : -1;
   }
   s.permuted = true;
   for (int r = 0; r < 3; ++r)
@@ -303,15 +317,12 @@ constexpr double kAxisTolerance = 1e-9;
 /// rotation at most kAxisTolerance): its half extents `half` along the world axes, grown by
 /// what the off-axis entries can add (so the box stays inside); else nothing.
 std::optional<Eigen::Vector3d> world_half_extents(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& half) {
+  // Row c of the rotation (column c of its transpose): the box axis along world axis c.
+  const auto axes = permutation_rows(rotation.transpose(), kAxisTolerance);
+  if (!axes) return std::nullopt;
   Eigen::Vector3d out;
   for (int c = 0; c < 3; ++c) {  // world axis c: (R u)_c = sum_r R(c, r) u_r, |u_r| <= half_r
-    int aligned = -1;
-    for (int r = 0; r < 3; ++r)
-      if (std::abs(rotation(c, r)) > kAxisTolerance) {
-        if (aligned >= 0) return std::nullopt;
-        aligned = r;
-      }
-    if (aligned < 0) return std::nullopt;
+    const int aligned = (*axes)[c];
     out[c] = half[aligned];
     for (int r = 0; r < 3; ++r)
       if (r != aligned) out[c] += std::abs(rotation(c, r)) * half[r];

@@ -347,25 +347,23 @@ bool link_touches(const Model& m, Posed& p, int i, int l, int n, std::vector<int
   if (!any) return false;
   if (!confirm.scene && (p.unplaced >> l & 1u) && m.group_first[l] < m.group_first[l + 1]) {
     // One state, the cover, a link of grouped spheres not placed yet: each group's bound placed
-    // and tested first, then, where it touches, its spheres, placed as place() places them. The
-    // first contact decides. The link stays unplaced: place_link() places it when a test reads it.
+    // and tested first, then, where it touches, its spheres (place_points, as place_link() would
+    // place them). The first contact decides. The link stays unplaced: place_link() places it
+    // whole when a test reads it.
     const float* f = &p.frame_f[12 * l];
-    const float* c = m.local_f.data();
     for (int g = m.group_first[l]; g < m.group_first[l + 1]; ++g) {
-      const float* gc = &m.group_local[3 * g];
-      const float gx = f[0] * gc[0] + f[1] * gc[1] + f[2] * gc[2] + f[9];
-      const float gy = f[3] * gc[0] + f[4] * gc[1] + f[5] * gc[2] + f[10];
-      const float gz = f[6] * gc[0] + f[7] * gc[1] + f[8] * gc[2] + f[11];
+      place_points<1>(f, m.group_local.data(), g, g + 1, p.gx.data(), p.gy.data(), p.gz.data());
+      const int kg = g * kBatch;
+      const float gx = p.gx[kg], gy = p.gy[kg], gz = p.gz[kg];
       for (int base = 0; base < n; base += kLanes) {
         if (!pack(hits + base)) continue;
         alignas(32) int near[kLanes];
         for (int k = 0; k < kLanes; ++k) near[k] = hits[base + k] & -static_cast<int>(touch(base + k, gx, gy, gz, m.group_radius[g]));
         if (!pack(near)) continue;
         for (int s = m.group_begin[g]; s < m.group_end[g]; ++s) {
-          const float c0 = c[3 * s], c1 = c[3 * s + 1], c2 = c[3 * s + 2];
-          const float x = f[0] * c0 + f[1] * c1 + f[2] * c2 + f[9];
-          const float y = f[3] * c0 + f[4] * c1 + f[5] * c2 + f[10];
-          const float z = f[6] * c0 + f[7] * c1 + f[8] * c2 + f[11];
+          place_points<1>(f, m.local_f.data(), s, s + 1, p.x.data(), p.y.data(), p.z.data());
+          const int a = s * kBatch;
+          const float x = p.x[a], y = p.y[a], z = p.z[a];
           alignas(32) int touched[kLanes];
           for (int k = 0; k < kLanes; ++k) touched[k] = near[k] & -static_cast<int>(touch(base + k, x, y, z, m.radius[s]));
           if (pack(touched)) return true;
@@ -842,6 +840,10 @@ void certify(const Model& m, const Obstacles& o, Posed& p, int count, const doub
         for (int k = 0; k < kBatch; ++k) near |= touch(e, p.lx[at + k], p.ly[at + k], p.lz[at + k], rb + clear[k]);
         if (!near) continue;
         const auto to_e = [&distance, e](float x, float y, float z) { return distance(e, x, y, z); };
+        const auto spheres = [&](int from, int to) {  // spheres [from, to)
+          for (int s = from; s < to; ++s)
+            lanes_min_distance(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], to_e, clear);
+        };
         if (m.group_first[l] < m.group_first[l + 1]) {
           // A group's bound holds its spheres: where it stays farther from the obstacle than every
           // lane's clearance so far, none of them can lower it.
@@ -850,13 +852,10 @@ void certify(const Model& m, const Obstacles& o, Posed& p, int count, const doub
             int closer = 0;
             for (int k = 0; k < kBatch; ++k)
               closer |= distance(e, p.gx[kg + k], p.gy[kg + k], p.gz[kg + k]) - m.group_radius[g] < clear[k];
-            if (!closer) continue;
-            for (int s = m.group_begin[g]; s < m.group_end[g]; ++s)
-              lanes_min_distance(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], to_e, clear);
+            if (closer) spheres(m.group_begin[g], m.group_end[g]);
           }
         } else {
-          for (int s = m.first[l]; s < m.first[l + 1]; ++s)
-            lanes_min_distance(&p.x[s * kBatch], &p.y[s * kBatch], &p.z[s * kBatch], m.radius[s], to_e, clear);
+          spheres(m.first[l], m.first[l + 1]);
         }
       }
       return false;
