@@ -108,12 +108,16 @@ int main(int argc, char** argv) {
   const std::pair<const char*, const Motions*> workloads[] = {
       {"free_1rad", &free_motions}, {"short_0.3rad", &short_motions}, {"long_random", &long_motions}};
   bool first = true;
-  for (const auto& [name, motions] : workloads) {
-    if (!only.empty() && only != name) continue;
+  // Runs one workload with the counters reset: how many calls were valid, and the seconds.
+  const auto timed = [&c](auto run) {
     const_cast<simpnet::CollisionChecker&>(c).reset_counters();
     const auto t0 = std::chrono::steady_clock::now();
-    const int valid = run_workload(c, *motions, repeats);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const int valid = run();
+    return std::pair{valid, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+  };
+  for (const auto& [name, motions] : workloads) {
+    if (!only.empty() && only != name) continue;
+    const auto [valid, seconds] = timed([&, m = motions] { return run_workload(c, *m, repeats); });
     const auto k = c.counters();
     const double calls = static_cast<double>(motions->size()) * repeats;
     char line[512];
@@ -129,10 +133,7 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "states_uniform") {
     std::vector<Config> states;
     for (int i = 0; i < 16 * count; ++i) states.push_back(random_config(rng));
-    const_cast<simpnet::CollisionChecker&>(c).reset_counters();
-    const auto t0 = std::chrono::steady_clock::now();
-    const int valid = run_states(c, states, repeats);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto [valid, seconds] = timed([&] { return run_states(c, states, repeats); });
     const double calls = static_cast<double>(states.size()) * repeats;
     char line[512];
     std::snprintf(line, sizeof line,
