@@ -160,6 +160,19 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
   for (int e = 0; e < 12; ++e)
     for (int k = 0; k < W; ++k) Fp->f[e][k] = (e == 0 || e == 4 || e == 8) ? T(1) : T(0);
   out.unplaced = 0;
+  if constexpr (W == 1) {
+    // One state: every joint's sine and cosine first, in one pass vectorised over the joints, so
+    // that no link's frame waits for its joint's polynomials (a long chain of dependent
+    // operations). The same values as one joint at a time.
+    double* q = out.joint_q.data();
+    double* sine = out.joint_sin.data();
+    double* cosine = out.joint_cos.data();
+    const int padded = static_cast<int>(out.joint_q.size());  // a multiple of kBatch
+    for (int j = 0; j < m.dof; ++j) q[j] = states[j];
+    for (int j = 0; j < padded; ++j) sincos_fast<std::is_same_v<T, float>>(q[j], sine[j], cosine[j]);
+    for (int j = 0; j < m.dof; ++j)
+      if (!(std::abs(q[j]) <= kFastAngleLimit)) sine[j] = std::sin(q[j]), cosine[j] = std::cos(q[j]);
+  }
   emit(m, 0, *Fp, out, lazy);
   if (stop(0)) return false;
   double q[W] = {}, sd[W] = {}, cd[W] = {};
@@ -167,7 +180,9 @@ bool pose_lanes(const Model& m, const double* states, int count, Posed& out, Sto
   T M[12][W];
   for (std::size_t seg_index = 0; seg_index < segments->size(); ++seg_index) {
     const Seg& seg = (*segments)[seg_index];
-    if (seg.motion != Seg::kFixed) {
+    if (W == 1 && seg.motion == Seg::kRevolute) {
+      s[0] = static_cast<T>(out.joint_sin[seg.joint]), c[0] = static_cast<T>(out.joint_cos[seg.joint]);
+    } else if (seg.motion != Seg::kFixed) {
       bool fast = true;
       for (int k = 0; k < W; ++k) {
         // Lanes past `count` repeat the last state: computed, never read.
@@ -499,6 +514,8 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   hits.assign(std::max({o.aabbs(), o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
   pair_free.assign(m.pair_a.size(), 0u);
   cells.assign(static_cast<std::size_t>(kBatch) * (m.dof + 1), 0);
+  const std::size_t padded = static_cast<std::size_t>((m.dof + kBatch - 1) / kBatch * kBatch);
+  joint_q.assign(padded, 0.0), joint_sin.assign(padded, 0.0), joint_cos.assign(padded, 0.0);
   table_cells.assign(static_cast<std::size_t>(kBatch) * m.tables().size(), -1);
   table_pending.assign(m.tables().size(), 1);
   slack.assign(l, 0.f);

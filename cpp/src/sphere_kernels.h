@@ -169,6 +169,9 @@ struct Posed {
   /// a pair without a table; a table's pair only once table_free() looked it up for the batch).
   std::vector<unsigned> pair_free;
   std::vector<int> cells;  ///< scratch of pose(): each joint's cell of kTurnCells, per state
+  /// Scratch of the one-state kinematics: the joint values, padded with zeros to a multiple of
+  /// kBatch, and their sines and cosines.
+  std::vector<double> joint_q, joint_sin, joint_cos;
   /// Per free table (Model::tables() order), per state: its cell index (-1: not placeable), as
   /// table_free() looked it up for pair_free; certify() reads it again.
   std::vector<int> table_cells;
