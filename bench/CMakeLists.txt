@@ -91,3 +91,19 @@ simpnet_add_python_benchmark(bench_anytime --queries 3 --per-workspace 0 --time-
 # simplifier's share, checks per plan (the measured run: OMP_NUM_THREADS=1 python
 # bench/bench_classical_plans.py, defaults).
 simpnet_add_python_benchmark(bench_classical_plans --queries 5)
+
+# Two builds or two backends timed in alternating windows in one process (bench_interleaved.json):
+# the workloads are a module loaded once per side, each bound by dlmopen to its own build.
+add_library(interleaved_workloads MODULE interleaved_workloads.cpp)
+target_link_libraries(interleaved_workloads PRIVATE simpnet::core)
+target_compile_options(interleaved_workloads PRIVATE -Wall -Wextra)
+add_executable(bench_interleaved bench_interleaved.cpp)
+target_link_libraries(bench_interleaved PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(bench_interleaved PRIVATE SIMPNET_INTERLEAVED_MODULE="$<TARGET_FILE:interleaved_workloads>"
+                                                     SIMPNET_CORE_SONAME="$<TARGET_SONAME_FILE_NAME:simpnet_core>")
+add_dependencies(bench_interleaved interleaved_workloads)
+simpnet_bench_uses_commit(bench_interleaved)
+target_compile_options(bench_interleaved PRIVATE -Wall -Wextra)
+add_test(NAME bench_interleaved
+         COMMAND bench_interleaved --backend-a cover --backend-b fcl --rounds 4 --out ${CMAKE_BINARY_DIR}/bench_interleaved.json)
+set_tests_properties(bench_interleaved PROPERTIES LABELS bench TIMEOUT 300)
