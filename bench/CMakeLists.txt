@@ -93,7 +93,8 @@ simpnet_add_python_benchmark(bench_anytime --queries 3 --per-workspace 0 --time-
 simpnet_add_python_benchmark(bench_classical_plans --queries 5)
 
 # Two builds or two backends timed in alternating windows in one process (bench_interleaved.json):
-# the workloads are a module loaded once per side, each bound by dlmopen to its own build.
+# the workloads are a module loaded once per side, each bound by dlmopen to its own build (in
+# ctest: A the module's own library, B the same build loaded from its folder, as --b DIR does).
 add_library(interleaved_workloads MODULE interleaved_workloads.cpp)
 target_link_libraries(interleaved_workloads PRIVATE simpnet::core)
 target_compile_options(interleaved_workloads PRIVATE -Wall -Wextra)
@@ -105,5 +106,6 @@ add_dependencies(bench_interleaved interleaved_workloads)
 simpnet_bench_uses_commit(bench_interleaved)
 target_compile_options(bench_interleaved PRIVATE -Wall -Wextra)
 add_test(NAME bench_interleaved
-         COMMAND bench_interleaved --backend-a cover --backend-b fcl --rounds 4 --out ${CMAKE_BINARY_DIR}/bench_interleaved.json)
+         COMMAND bench_interleaved --backend-a cover --backend-b fcl --b $<TARGET_FILE_DIR:simpnet_core> --rounds 4
+                 --out ${CMAKE_BINARY_DIR}/bench_interleaved.json)
 set_tests_properties(bench_interleaved PROPERTIES LABELS bench TIMEOUT 300)

@@ -119,7 +119,7 @@ def tool_point_note(states: int = 1000) -> list[str]:
 
 
 #: The variants whose paths are compared with Bi-RRT's (1 s) query by query.
-COST_VARIANTS = ["simpnet", "simpnet-anytime", "simpnet-hybrid", "informed-rrt-star-1s"]
+COST_VARIANTS = ["simpnet", "simpnet-anytime", "simpnet-hybrid", "simpnet-anytime-hybrid", "informed-rrt-star-1s"]
 
 
 def cost_section(run_dir: str = "results/paper", reference: str = "rrt-connect-1s") -> list[str]:

@@ -334,7 +334,7 @@ def evaluate(suite: str = typer.Option("paper", help="paper | obstacles | extend
              seed: Optional[int] = typer.Option(None, help="Base seed of every plan."),
              checker: str = typer.Option("spheres", help="Collision backend of every planner and the re-check. " + _CHECKER_HELP),
              sampler_backend: str = typer.Option("auto", help="Neural planners' sampler: auto (native where the model's .simpnet file is) | native | torchscript."),
-             anytime: bool = typer.Option(False, help="Also run SIMPNet in anytime mode (simpnet-anytime)."),
+             anytime: bool = typer.Option(False, help="Also run SIMPNet in anytime mode (simpnet-anytime) and the anytime hybrid with the library's defaults (simpnet-anytime-hybrid)."),
              doc: Optional[Path] = typer.Option(None, help="Also write the results document here."),
              make_suites: Optional[Path] = typer.Option(None, metavar="DIR",
                                                         help="Write the suite files to DIR and exit."),

@@ -466,19 +466,25 @@ def test_variants_come_from_the_registry():
 
     neural = [v for v in ev.VARIANTS.values() if v.neural and dict(v.options) == {"proposals": 1}]
     assert [v.id for v in neural] == list(NEURAL_PLANNERS)
-    # Every neural variant plans the paper's algorithm: one proposal per network call.
-    assert all(dict(v.options)["proposals"] == 1 for v in ev.VARIANTS.values() if v.neural)
+    # Every neural variant plans the paper's algorithm, one proposal per network call, but the
+    # anytime hybrid, which is simpnet.plan's with the library's defaults (4 proposals).
+    assert all(dict(v.options)["proposals"] == 1 for v in ev.VARIANTS.values()
+               if v.neural and v.id != "simpnet-anytime-hybrid")
+    assert dict(ev.VARIANTS["simpnet-anytime-hybrid"].options) == {"anytime": True, "fallback": True,
+                                                                  "fallback_after": 0.05}
     for v in ev.VARIANTS.values():
         assert v.label.startswith(REGISTRY[v.planner].label)
     assert [v for v in ev.VARIANTS if v.endswith("-1s")] == ["rrt-connect-1s", "informed-rrt-star-1s"]
     assert dict(ev.VARIANTS["simpnet-hybrid"].options) == {"fallback": True, "proposals": 1}
     assert dict(ev.VARIANTS["simpnet-anytime"].options) == {"anytime": True, "proposals": 1}
     # Only the two variants beyond the paper hold their paths to the evaluator's re-check.
-    assert [v.id for v in ev.VARIANTS.values() if v.verify] == ["simpnet-hybrid", "simpnet-anytime"]
+    assert [v.id for v in ev.VARIANTS.values() if v.verify] == ["simpnet-hybrid", "simpnet-anytime",
+                                                                 "simpnet-anytime-hybrid"]
     # The paper's fixed rounds are the default; anytime mode runs when asked for.
-    assert "simpnet-anytime" not in ev.DEFAULT_VARIANTS
-    assert "simpnet-anytime" in variants.select_variants(None, quick=False, anytime=True)
-    assert variants.select_variants(["simpnet"], quick=True, anytime=True) == ["simpnet", "simpnet-anytime"]
+    assert "simpnet-anytime" not in ev.DEFAULT_VARIANTS and "simpnet-anytime-hybrid" not in ev.DEFAULT_VARIANTS
+    assert {"simpnet-anytime", "simpnet-anytime-hybrid"} <= set(variants.select_variants(None, quick=False, anytime=True))
+    assert variants.select_variants(["simpnet"], quick=True, anytime=True) == ["simpnet", "simpnet-anytime",
+                                                                                "simpnet-anytime-hybrid"]
 
 
 def test_anytime_variant_plans_until_its_limit(tiny_suite, models_dir, tmp_path):
@@ -488,9 +494,10 @@ def test_anytime_variant_plans_until_its_limit(tiny_suite, models_dir, tmp_path)
     runs = current_runs(run_dir)
     paper_mode = [r for r in runs if r["variant"] == "simpnet"]
     anytime = [r for r in runs if r["variant"] == "simpnet-anytime"]
-    assert len(paper_mode) == len(anytime) == 6
+    hybrid = [r for r in runs if r["variant"] == "simpnet-anytime-hybrid"]
+    assert len(paper_mode) == len(anytime) == len(hybrid) == 6
     assert all(r["stats"]["restarts"] == 0 for r in paper_mode)
-    assert all(r["status"] in ("solved", "timeout") for r in anytime)
+    assert all(r["status"] in ("solved", "timeout") for r in anytime + hybrid)
     assert all(r["stats"]["restarts"] >= 1 for r in anytime if not r["stats"]["direct"])
 
 
@@ -499,12 +506,14 @@ def test_hybrid_and_anytime_jobs_verify_at_the_re_check_resolution(tiny_suite, m
 
     config = ev.EvalConfig(validate_resolution=0.003)
     suite = ev.load_suite(tiny_suite)
-    evaluation = runner._Evaluation(suite, ["simpnet", "simpnet-hybrid", "simpnet-anytime", "rrt-connect-1s"],
-                                    config, tmp_path, quick=False, models_dir=models_dir, resume=False, workers=0)
+    ids = ("simpnet", "simpnet-hybrid", "simpnet-anytime", "simpnet-anytime-hybrid", "rrt-connect-1s")
+    evaluation = runner._Evaluation(suite, list(ids), config, tmp_path, quick=False, models_dir=models_dir,
+                                    resume=False, workers=0)
     env = suite.environments[0]
-    options = {vid: evaluation.jobs_for(env, vid, 5.0)[0][0].options
-               for vid in ("simpnet", "simpnet-hybrid", "simpnet-anytime", "rrt-connect-1s")}
-    assert options["simpnet-hybrid"]["verify_resolution"] == options["simpnet-anytime"]["verify_resolution"] == 0.003
+    options = {vid: evaluation.jobs_for(env, vid, 5.0)[0][0].options for vid in ids}
+    assert {options[v]["verify_resolution"] for v in ("simpnet-hybrid", "simpnet-anytime", "simpnet-anytime-hybrid")} == {0.003}
+    # The anytime hybrid plans with the library's proposals per call, the others with the paper's one.
+    assert "proposals" not in options["simpnet-anytime-hybrid"] and options["simpnet-anytime"]["proposals"] == 1
     assert "verify_resolution" not in options["simpnet"] and "verify_resolution" not in options["rrt-connect-1s"]
     assert all(o["resolution"] == config.plan_resolution for o in options.values())
 
@@ -518,7 +527,7 @@ def test_anytime_runs_where_simpnet_runs_and_table_iii_reports_both(paper_suite,
     run_dir = ev.run_eval(suite, planners=["simpnet", "rrt-connect-1s"], anytime=True, out_dir=tmp_path,
                           workers=0, models_dir=models_dir, progress=False,
                           config=ev.EvalConfig(neural_time_limit=0.3, fixed_budget=0.2))
-    assert {r["variant"] for r in current_runs(run_dir)} == {"simpnet", "simpnet-anytime"}
+    assert {r["variant"] for r in current_runs(run_dir)} == {"simpnet", "simpnet-anytime", "simpnet-anytime-hybrid"}
     table = (run_dir / "table3.md").read_text()
     assert "S all, anytime (%)" in table and "not run" not in table
     row = json.loads((run_dir / "results.json").read_text())["tables"]["table3"][0]

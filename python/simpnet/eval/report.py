@@ -21,7 +21,8 @@ from simpnet.eval import figures, ompl_log
 from simpnet.eval.metrics import SUBSETS, summarize
 from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S, PAPER_TABLE3_S, paper_figure
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
-from simpnet.eval.variants import ANYTIME_VARIANT, VARIANTS, runs_here
+from simpnet.eval.variants import ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, VARIANTS, runs_here
+from simpnet.neural import DEFAULT_PROPOSALS
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
 
@@ -371,8 +372,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "queries with Bi-RRT (1 s): planned at 0.05 rad, 18 of 200 paths fail a 0.01 rad re-check "
             "and 20 fail at 0.002; planned at 0.01 rad, 6 of 200 fail at 0.002 and no more at 0.001 "
             "(so 0.002 is as strict as a finer check), at about 4x the planning time (54 vs 12 ms "
-            "mean). Both are options: `--plan-resolution`, `--validate-resolution`. The two variants "
-            "beyond the paper (SIMPNet hybrid and anytime) hold their own paths to the re-check's "
+            "mean). Both are options: `--plan-resolution`, `--validate-resolution`. The variants "
+            "beyond the paper (SIMPNet hybrid, anytime and anytime hybrid) hold their own paths to the re-check's "
             f"resolution (`verify_resolution` {c['validate_resolution']:g}: planned at "
             f"{c['plan_resolution']:g}, then re-checked; the hybrid replans a failing segment with "
             "RRTConnect at the fine resolution, anytime restarts); the paper-mode variants and the "
@@ -381,7 +382,11 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "the time left; a path RRTConnect helped build (some segment it joined) is shortened "
             "as a whole by OMPL's simplifier (`simplify_fallback`, the library's default; before "
             "d27611d such paths were returned as joined, and the hybrid's median cost over Bi-RRT's "
-            "on the hard complex-unseen queries was 0.947 at 15f5182).",
+            "on the hard complex-unseen queries was 0.947 at 15f5182). Every neural variant draws the "
+            "paper's one proposal per network call but the anytime hybrid (library defaults), which is "
+            f"`simpnet.plan(..., anytime=True, fallback=True, fallback_after={ANYTIME_HYBRID_WAIT:g})` as a user "
+            f"runs it: {DEFAULT_PROPOSALS} proposals per call, the network's restarts alone for the first {ANYTIME_HYBRID_WAIT:g} s, "
+            "then RRTConnect joining what the network cannot.",
             f"- Budget rule (the paper's): in each environment Bi-RRT and IRRT* get SIMPNet's mean "
             f"planning time there as their time limit; the \"({c['fixed_budget']:g} s)\" rows give them a "
             f"fixed budget instead. Neural planners are capped at {c['neural_time_limit']:g} s per query. "

@@ -90,7 +90,8 @@ def run_eval(suite: str | os.PathLike | Suite = "paper", *, quick: bool = False,
             UR5e) and its SRDF. For another robot a suite name is built for it (its queries
             sampled for that robot, see ``load_suite``) and named ``<suite>-<robot>``; every
             model found must have been trained for it (ValueError naming both otherwise).
-        anytime: also run SIMPNet in anytime mode (variant "simpnet-anytime", SPEC 5.7).
+        anytime: also run SIMPNet in anytime mode (variant "simpnet-anytime", SPEC 5.7) and the
+            anytime hybrid with the library's defaults ("simpnet-anytime-hybrid").
 
     Returns:
         The run folder: ``runs.jsonl`` (every run), ``config.json`` and, with ``report``,

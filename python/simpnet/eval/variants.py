@@ -2,8 +2,9 @@
 
 A variant is one planner setting the evaluation runs: every neural planner of the registry
 (:data:`simpnet.planners.REGISTRY`), SIMPNet with the hybrid fallback, SIMPNet in anytime
-mode (SPEC 5.7: restarts until the time limit; not in the default set, which is the paper's
-fixed-rounds mode: ``select_variants(anytime=True)`` or ``simpnet eval --anytime`` adds it), and
+mode (SPEC 5.7: restarts until the time limit) and the anytime hybrid as ``simpnet.plan`` runs it
+with the library's defaults (these two are not in the default set, which is the paper's
+fixed-rounds mode: ``select_variants(anytime=True)`` or ``simpnet eval --anytime`` adds them), and
 the paper's two classical baselines under the budget rule plus their fixed-budget "-1s" twins.
 """
 
@@ -18,7 +19,8 @@ from simpnet.eval.paper import PAPER_PLANNER
 from simpnet.neural import BACKENDS as SAMPLER_BACKENDS, replan_resolutions_for
 from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
-__all__ = ["ANYTIME_VARIANT", "DEFAULT_VARIANTS", "QUICK_QUERIES", "QUICK_VARIANTS", "VARIANTS", "EvalConfig", "Variant",
+__all__ = ["ANYTIME_HYBRID_VARIANT", "ANYTIME_VARIANT", "ANYTIME_VARIANTS", "DEFAULT_VARIANTS", "QUICK_QUERIES",
+           "QUICK_VARIANTS", "VARIANTS", "EvalConfig", "Variant",
            "select_variants"]
 
 
@@ -53,6 +55,15 @@ PAPER_CLASSICAL = ("rrt-connect", "informed-rrt-star")
 FIXED_SUFFIX = "-1s"
 #: SIMPNet restarting until its time limit (SPEC 5.7) instead of stopping after the paper's rounds.
 ANYTIME_VARIANT = f"{BUDGET_PLANNER}-anytime"
+#: The anytime hybrid with the library's defaults (README, "Python"): DEFAULT_PROPOSALS per network
+#: call, restarts of the network alone for the first ANYTIME_HYBRID_WAIT seconds, then RRTConnect
+#: joining what the network cannot. What a user of ``simpnet.plan(..., anytime=True,
+#: fallback=True, fallback_after=0.05)`` gets; the wait was chosen on the seen workspaces
+#: (bench/bench_anytime.py --seen).
+ANYTIME_HYBRID_VARIANT = f"{BUDGET_PLANNER}-anytime-hybrid"
+ANYTIME_HYBRID_WAIT = 0.05
+#: The variants ``anytime=True`` adds.
+ANYTIME_VARIANTS = (ANYTIME_VARIANT, ANYTIME_HYBRID_VARIANT)
 
 
 def _variants() -> dict[str, Variant]:
@@ -65,6 +76,9 @@ def _variants() -> dict[str, Variant]:
                             (("fallback", True),) + one, verify=True))
     variants.append(Variant(ANYTIME_VARIANT, f"{label[budget]} anytime", budget, "neural",
                             (("anytime", True),) + one, verify=True))
+    variants.append(Variant(ANYTIME_HYBRID_VARIANT, f"{label[budget]} anytime hybrid (library defaults)", budget,
+                            "neural", (("anytime", True), ("fallback", True), ("fallback_after", ANYTIME_HYBRID_WAIT)),
+                            verify=True))
     variants += [Variant(name, label[name], name, "simpnet-mean") for name in PAPER_CLASSICAL]
     variants += [Variant(name + FIXED_SUFFIX, f"{label[name]} (fixed)", name, "fixed")
                  for name in PAPER_CLASSICAL]
@@ -74,7 +88,7 @@ def _variants() -> dict[str, Variant]:
 VARIANTS: dict[str, Variant] = _variants()
 """Every variant id ``run_eval(planners=...)`` accepts, in table order."""
 
-DEFAULT_VARIANTS = tuple(v for v in VARIANTS if v != ANYTIME_VARIANT)
+DEFAULT_VARIANTS = tuple(v for v in VARIANTS if v not in ANYTIME_VARIANTS)
 #: ``quick=True`` runs these unless ``planners`` says otherwise.
 QUICK_VARIANTS = (BUDGET_PLANNER, *PAPER_CLASSICAL)
 #: Queries per environment in quick mode.
@@ -83,19 +97,19 @@ QUICK_QUERIES = 5
 
 def runs_here(variant: str, planners: Sequence[str] | None) -> bool:
     """Whether ``variant`` runs in an environment whose suite lists ``planners`` (None: every
-    variant). The anytime variant runs wherever SIMPNet's paper mode does: it is that planner
+    variant). The anytime variants run wherever SIMPNet's paper mode does: they are that planner
     using its time limit (so Table III reports both)."""
     if planners is None or variant in planners:
         return True
-    return variant == ANYTIME_VARIANT and BUDGET_PLANNER in planners
+    return variant in ANYTIME_VARIANTS and BUDGET_PLANNER in planners
 
 
 def select_variants(planners: Sequence[str] | None, quick: bool, anytime: bool = False) -> list[str]:
     """The variant ids to run, in table order, without duplicates (``anytime``: plus
-    :data:`ANYTIME_VARIANT`); ValueError naming ``planners`` for an unknown id or none at all."""
+    :data:`ANYTIME_VARIANTS`); ValueError naming ``planners`` for an unknown id or none at all."""
     chosen = list(QUICK_VARIANTS if quick else DEFAULT_VARIANTS) if planners is None else list(planners)
     if anytime:
-        chosen.append(ANYTIME_VARIANT)
+        chosen += ANYTIME_VARIANTS
     unknown = [p for p in chosen if p not in VARIANTS]
     if unknown or not chosen:
         raise ValueError(f"planners: expected some of {', '.join(VARIANTS)}, got {chosen!r}")
