@@ -213,6 +213,7 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
   const double margin = kRelativeMargin * (1 + reach + local_reach);
   m.first.push_back(0);
   m.group_first.push_back(0);
+  m.lane_first.push_back(0);
   for (const auto& link : *cover) {
     // Farthest from the link's origin (its joint) first: a link's far end sweeps the most
     // space, so a one-state test that stops at the first touching sphere finds it sooner.
@@ -232,6 +233,12 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
       m.radius.push_back(static_cast<float>(s.radius + margin));
     }
     add_groups(order, m.radius.size() - order.size(), margin, m);
+    for (std::size_t s = 0; s < order.size() || (!order.empty() && m.lane_r.size() % spheres::kLanes != 0); ++s) {
+      const std::size_t from = m.radius.size() - order.size() + std::min(s, order.size() - 1);
+      m.lane_x.push_back(m.local_f[3 * from]), m.lane_y.push_back(m.local_f[3 * from + 1]);
+      m.lane_z.push_back(m.local_f[3 * from + 2]), m.lane_r.push_back(m.radius[from]);
+    }
+    m.lane_first.push_back(static_cast<int>(m.lane_r.size()));
     m.first.push_back(static_cast<int>(m.radius.size()));
     for (int e = 0; e < 3; ++e) m.bound_local.push_back(link.bound.center[e]);
     m.bound_radius.push_back(link.spheres.empty() ? -1.f

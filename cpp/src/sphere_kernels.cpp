@@ -360,30 +360,28 @@ bool link_touches(const Model& m, Posed& p, int i, int l, int n, std::vector<int
     any |= pack(hits + base);
   }
   if (!any) return false;
-  if (!confirm.scene && (p.unplaced >> l & 1u) && m.group_first[l] < m.group_first[l + 1]) {
-    // One state, the cover, a link of grouped spheres not placed yet: each group's bound placed
-    // and tested first, then, where it touches, its spheres (place_points, as place_link() would
-    // place them). The first contact decides. The link stays unplaced: place_link() places it
-    // whole when a test reads it.
+  if (!confirm.scene && (p.unplaced >> l & 1u)) {
+    // One state, the cover, a link whose spheres are not placed yet: kLanes of its spheres at a
+    // time (Model::lane_x...), placed by its float frame (the sums place_points writes, sphere
+    // for sphere) and tested against each obstacle the bound touches, vectorised over the
+    // spheres. The first contact decides. The link stays unplaced: place_link() places it when
+    // a test reads it.
     const float* f = &p.frame_f[12 * l];
-    for (int g = m.group_first[l]; g < m.group_first[l + 1]; ++g) {
-      place_points<1>(f, m.group_local.data(), g, g + 1, p.gx.data(), p.gy.data(), p.gz.data());
-      const int kg = g * kBatch;
-      const float gx = p.gx[kg], gy = p.gy[kg], gz = p.gz[kg];
-      for (int base = 0; base < n; base += kLanes) {
-        if (!pack(hits + base)) continue;
-        alignas(32) int near[kLanes];
-        for (int k = 0; k < kLanes; ++k) near[k] = hits[base + k] & -static_cast<int>(touch(base + k, gx, gy, gz, m.group_radius[g]));
-        if (!pack(near)) continue;
-        for (int s = m.group_begin[g]; s < m.group_end[g]; ++s) {
-          place_points<1>(f, m.local_f.data(), s, s + 1, p.x.data(), p.y.data(), p.z.data());
-          const int a = s * kBatch;
-          const float x = p.x[a], y = p.y[a], z = p.z[a];
+    for (int b = m.lane_first[l]; b < m.lane_first[l + 1]; b += kLanes) {
+      alignas(32) float x[kLanes], y[kLanes], z[kLanes];
+      const float *sx = &m.lane_x[b], *sy = &m.lane_y[b], *sz = &m.lane_z[b], *sr = &m.lane_r[b];
+      for (int k = 0; k < kLanes; ++k) {
+        x[k] = f[0] * sx[k] + f[1] * sy[k] + f[2] * sz[k] + f[9];
+        y[k] = f[3] * sx[k] + f[4] * sy[k] + f[5] * sz[k] + f[10];
+        z[k] = f[6] * sx[k] + f[7] * sy[k] + f[8] * sz[k] + f[11];
+      }
+      for (int base = 0; base < n; base += kLanes)
+        for (unsigned open = pack(hits + base); open; open &= open - 1) {
+          const int k = base + __builtin_ctz(open);
           alignas(32) int touched[kLanes];
-          for (int k = 0; k < kLanes; ++k) touched[k] = near[k] & -static_cast<int>(touch(base + k, x, y, z, m.radius[s]));
+          for (int s = 0; s < kLanes; ++s) touched[s] = -static_cast<int>(touch(k, x[s], y[s], z[s], sr[s]));
           if (pack(touched)) return true;
         }
-      }
     }
     return false;
   }

@@ -94,11 +94,18 @@ struct Model {
   /// groups of kGroupSize; any other has none): link l's groups are [group_first[l],
   /// group_first[l + 1]), group g's spheres [group_begin[g], group_end[g]), its bound
   /// (link frame, float) group_local[3 g..] and group_radius[g], grown by twice the rounding
-  /// margin so that it holds its spheres as placed in float. The one-state test of the cover
-  /// tests a group's spheres only where its bound touches an obstacle; the batch screen and the
-/// certificates skip the groups whose bound stays clear.
+  /// margin so that it holds its spheres as placed in float. The batch screen tests a group's
+  /// spheres only where its bound touches an obstacle, and the certificates skip the groups
+  /// whose bound stays clear (the cover's one-state test takes a link's spheres in lanes
+  /// instead: lane_first).
   std::vector<int> group_first, group_begin, group_end;
   std::vector<float> group_local, group_radius;
+  /// The same spheres by link in lanes (structure of arrays, link frame, float): link l's at
+  /// [lane_first[l], lane_first[l + 1]), padded to a multiple of kLanes with repeats of its last
+  /// sphere (a repeat changes no verdict). The cover's one-state test places and tests a link's
+  /// spheres kLanes at a time against each obstacle its bound touches.
+  std::vector<int> lane_first;
+  std::vector<float> lane_x, lane_y, lane_z, lane_r;
   std::vector<int> pair_a, pair_b;  ///< link pairs tested for self-collision
   /// For some of those pairs; one copy per robot, shared (pair_tables.h's cache).
   std::shared_ptr<const std::vector<FreeTable>> free_tables = std::make_shared<const std::vector<FreeTable>>();

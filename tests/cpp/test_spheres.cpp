@@ -303,6 +303,28 @@ TEST(SphereBackend, BatchAgreesWithSingleStates) {
   for (int i = 0; i < qs.rows(); ++i) EXPECT_EQ(batch[i], c.is_valid(Config(qs.row(i).transpose()))) << i;
 }
 
+// The cover's one-state test places and tests a link's spheres in lanes of eight (padded with
+// repeats), the batch screen group by group across the states: the same verdicts on every state,
+// in the complex workspace and in scenes of oriented boxes and cylinders (and no scene at all).
+TEST(CoverBackend, OneStateAndBatchAgreeOnEveryState) {
+  std::mt19937 rng(41);
+  std::vector<Scene> scenes{bench::complex_workspace(), random_scene(rng, 12), random_scene(rng, 25), Scene()};
+  int valid = 0, total = 0;
+  for (const Scene& scene : scenes) {
+    const CollisionChecker c(ur5e(), scene, "cover");
+    RowMatrix qs(3000, 6);
+    for (int i = 0; i < qs.rows(); ++i) qs.row(i) = random_config(rng, ur5e()).transpose();
+    const auto batch = c.is_valid_batch(qs);
+    for (int i = 0; i < qs.rows(); ++i) {
+      const bool one = c.is_valid(qs.row(i).data());
+      EXPECT_EQ(batch[i], one) << i;
+      valid += one, ++total;
+    }
+  }
+  EXPECT_GT(valid, total / 10);  // both verdicts occur
+  EXPECT_LT(valid, total * 9 / 10);
+}
+
 TEST(SphereBackend, SingleStatesStopAtTheirFirstContactAndLeaveTheScratchSound) {
   // is_valid poses one state link by link and stops at the first link in contact; the scene and
   // self tests (which pose every link) must give the same verdict, on the same checker, with
