@@ -233,11 +233,13 @@ spheres::Model build_model(const Robot& robot, const Scene& scene, double obstac
       m.radius.push_back(static_cast<float>(s.radius + margin));
     }
     add_groups(order, m.radius.size() - order.size(), margin, m);
-    for (std::size_t s = 0; s < order.size() || (!order.empty() && m.lane_r.size() % spheres::kLanes != 0); ++s) {
-      const std::size_t from = m.radius.size() - order.size() + std::min(s, order.size() - 1);
-      m.lane_x.push_back(m.local_f[3 * from]), m.lane_y.push_back(m.local_f[3 * from + 1]);
-      m.lane_z.push_back(m.local_f[3 * from + 2]), m.lane_r.push_back(m.radius[from]);
-    }
+    // The same spheres in lanes (Model::lane_x...), the last one repeated to fill the last lanes.
+    const auto to_lanes = [&m](std::size_t s) {
+      m.lane_x.push_back(m.local_f[3 * s]), m.lane_y.push_back(m.local_f[3 * s + 1]);
+      m.lane_z.push_back(m.local_f[3 * s + 2]), m.lane_r.push_back(m.radius[s]);
+    };
+    for (std::size_t s = m.radius.size() - order.size(); s < m.radius.size(); ++s) to_lanes(s);
+    while (m.lane_r.size() % spheres::kLanes != 0) to_lanes(m.radius.size() - 1);
     m.lane_first.push_back(static_cast<int>(m.lane_r.size()));
     m.first.push_back(static_cast<int>(m.radius.size()));
     for (int e = 0; e < 3; ++e) m.bound_local.push_back(link.bound.center[e]);
