@@ -9,6 +9,7 @@
 
 #include "bench_commit.h"  // SIMPNET_GIT_COMMIT, the commit this binary was built from
 #include "complex_workspace.h"
+#include "random_config.h"
 
 namespace {
 
@@ -24,13 +25,6 @@ const simpnet::CollisionChecker& checker() {
   return c;
 }
 
-Config random_config(std::mt19937& rng) {
-  const auto& r = robot();
-  Config q(r.dof());
-  for (int j = 0; j < r.dof(); ++j)
-    q[j] = std::uniform_real_distribution<double>(r.lower()[j], r.upper()[j])(rng);
-  return q;
-}
 
 constexpr int kSetSize = 256;
 
@@ -40,7 +34,7 @@ struct StateSets {
   StateSets() {
     std::mt19937 rng(2025);
     while (static_cast<int>(valid.size()) < kSetSize || static_cast<int>(invalid.size()) < kSetSize) {
-      Config q = random_config(rng);
+      Config q = simpnet::bench::random_config(rng, robot());
       auto& set = checker().is_valid(q) ? valid : invalid;
       if (static_cast<int>(set.size()) < kSetSize) set.push_back(q);
       if (static_cast<int>(mixed.size()) < kSetSize) mixed.push_back(q);  // natural proportion

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "complex_workspace.h"
+#include "random_config.h"
 
 namespace {
 
@@ -32,12 +33,6 @@ const simpnet::Robot& robot() {
   return r;
 }
 
-Config random_config(std::mt19937& rng) {
-  Config q(robot().dof());
-  for (int j = 0; j < robot().dof(); ++j)
-    q[j] = std::uniform_real_distribution<double>(robot().lower()[j], robot().upper()[j])(rng);
-  return q;
-}
 
 Config random_direction(std::mt19937& rng) {
   std::normal_distribution<double> normal;
@@ -91,18 +86,18 @@ int main(int argc, char** argv) {
   std::mt19937 rng(7);
   Motions free_motions, short_motions, long_motions;
   while (static_cast<int>(free_motions.size()) < count) {
-    const Config a = random_config(rng);
+    const Config a = simpnet::bench::random_config(rng, robot());
     if (!c.is_valid(a)) continue;
     const Config b = a + random_direction(rng);
     if (c.check_motion(a, b, 0.01)) free_motions.emplace_back(a, b);
   }
   while (static_cast<int>(short_motions.size()) < count) {
-    const Config a = random_config(rng);
+    const Config a = simpnet::bench::random_config(rng, robot());
     if (c.is_valid(a)) short_motions.emplace_back(a, a + 0.3 * random_direction(rng));
   }
   while (static_cast<int>(long_motions.size()) < count) {
-    const Config a = random_config(rng);
-    if (c.is_valid(a)) long_motions.emplace_back(a, random_config(rng));
+    const Config a = simpnet::bench::random_config(rng, robot());
+    if (c.is_valid(a)) long_motions.emplace_back(a, simpnet::bench::random_config(rng, robot()));
   }
   std::string json = "{\"commit\": \"" SIMPNET_GIT_COMMIT "\", \"backend\": \"" + backend + "\", \"workloads\": [";
   const std::pair<const char*, const Motions*> workloads[] = {
@@ -132,7 +127,7 @@ int main(int argc, char** argv) {
   // Single states: uniform random ones (most collide in this workspace), one is_valid each.
   if (only.empty() || only == "states_uniform") {
     std::vector<Config> states;
-    for (int i = 0; i < 16 * count; ++i) states.push_back(random_config(rng));
+    for (int i = 0; i < 16 * count; ++i) states.push_back(simpnet::bench::random_config(rng, robot()));
     const auto [valid, seconds] = timed([&] { return run_states(c, states, repeats); });
     const double calls = static_cast<double>(states.size()) * repeats;
     char line[512];

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "complex_workspace.h"
+#include "random_config.h"
 
 namespace {
 
@@ -28,19 +29,13 @@ const simpnet::CollisionChecker& checker(const std::string& backend) {
   return *c;
 }
 
-Config random_config(std::mt19937& rng) {
-  Config q(robot().dof());
-  for (int j = 0; j < robot().dof(); ++j)
-    q[j] = std::uniform_real_distribution<double>(robot().lower()[j], robot().upper()[j])(rng);
-  return q;
-}
 
 /// 1024 uniform random states (the natural valid/invalid mix), the same for both backends.
 const simpnet::RowMatrix& mixed_states() {
   static const simpnet::RowMatrix qs = [] {
     std::mt19937 rng(2025);
     simpnet::RowMatrix out(1024, robot().dof());
-    for (int i = 0; i < out.rows(); ++i) out.row(i) = random_config(rng).transpose();
+    for (int i = 0; i < out.rows(); ++i) out.row(i) = simpnet::bench::random_config(rng, robot()).transpose();
     return out;
   }();
   return qs;
@@ -53,7 +48,7 @@ const std::vector<std::pair<Config, Config>>& free_segments() {
     std::mt19937 rng(7);
     std::normal_distribution<double> normal;
     while (out.size() < 64) {
-      const Config a = random_config(rng);
+      const Config a = simpnet::bench::random_config(rng, robot());
       if (!checker("spheres").is_valid(a)) continue;
       Config d(a.size());
       for (int j = 0; j < a.size(); ++j) d[j] = normal(rng);

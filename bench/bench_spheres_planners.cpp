@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "complex_workspace.h"
+#include "random_config.h"
 #include "mbm_like_scenes.h"
 
 namespace {
@@ -28,12 +29,6 @@ struct Query {
   Config start, goal;
 };
 
-Config random_config(const simpnet::Robot& robot, std::mt19937& rng) {
-  Config q(robot.dof());
-  for (int j = 0; j < robot.dof(); ++j)
-    q[j] = std::uniform_real_distribution<double>(robot.lower()[j], robot.upper()[j])(rng);
-  return q;
-}
 
 /// The SPEC's query rule (simpnet.queries: QUERY_REGION and UR5E_QUERY_SHOULDER_LIFT).
 bool spec_query_state(const simpnet::Robot& robot, const Config& q) {
@@ -50,7 +45,7 @@ bool make_query(const simpnet::Robot& robot, const simpnet::Scene& scene, std::m
   const simpnet::CollisionChecker fcl(robot, scene, "fcl"), cover(robot, scene, "cover");
   auto sample = [&](Config& q) {
     for (int attempt = 0; attempt < 20000; ++attempt) {
-      q = random_config(robot, rng);
+      q = simpnet::bench::random_config(rng, robot);
       if (spec_rule && !spec_query_state(robot, q)) continue;
       if (cover.is_valid(q) && fcl.is_valid(q)) return true;
     }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "complex_workspace.h"
+#include "random_config.h"
 
 namespace {
 
@@ -37,14 +38,8 @@ extern "C" {
 void* simpnet_interleaved_make(const char* backend) try {
   auto w = std::make_unique<Workloads>();
   w->checker = std::make_unique<simpnet::CollisionChecker>(w->robot, simpnet::bench::complex_workspace(), backend);
-  const auto& lo = w->robot.lower();
-  const auto& hi = w->robot.upper();
   std::mt19937 rng(2025);  // bench_spheres' mixed states
-  const auto random_state = [&] {
-    simpnet::Config q(w->robot.dof());
-    for (int j = 0; j < q.size(); ++j) q[j] = std::uniform_real_distribution<double>(lo[j], hi[j])(rng);
-    return q;
-  };
+  const auto random_state = [&] { return simpnet::bench::random_config(rng, w->robot); };
   std::vector<simpnet::Config> uniform, valid, invalid, motions;
   while (uniform.size() < 1024 || valid.size() < 1024 || invalid.size() < 1024) {
     const simpnet::Config q = random_state();

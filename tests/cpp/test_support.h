@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "random_config.h"
+
 namespace simpnet::test {
 
 /// The shipped UR5e, loaded once per test binary.
@@ -61,13 +63,7 @@ inline Config config(std::initializer_list<double> values) {
   return q;
 }
 
-/// A uniform random configuration inside the robot's planning bounds.
-inline Config random_config(std::mt19937& rng, const Robot& robot) {
-  Config q(robot.dof());
-  for (int j = 0; j < robot.dof(); ++j)
-    q[j] = std::uniform_real_distribution<double>(robot.lower()[j], robot.upper()[j])(rng);
-  return q;
-}
+using bench::random_config;  // random_config.h (tests/support), shared with the benchmarks
 
 /// The UR5e folded above the table, panned to `pan` (shoulder lift `lift`).
 inline Config arm(double pan, double lift = -1.2) { return config({pan, lift, 1.2, -1.57, -1.57, 0.0}); }
