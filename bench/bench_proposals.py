@@ -9,6 +9,8 @@ from simpnet.neural import replan_resolutions_for
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--queries", type=int, default=60)
+parser.add_argument("--k", type=int, action="append", default=[],
+                    help="a K to run (repeatable; default 1, 2, 4, 6, 8)")
 parser.add_argument("--out", default="bench_proposals.json")
 args = parser.parse_args()
 n = args.queries
@@ -20,7 +22,7 @@ for env_name in ("complex-unseen", "complex-seen"):
     opts = dict(resolution=0.01, replan_resolutions=replan_resolutions_for(0.01),
                 obstacles=workspaces.network_boxes(scene), backend="native",
                 model=str(simpnet.planners.find_model("simpnet", "complex")))
-    for k in (1, 2, 4, 8):
+    for k in args.k or (1, 2, 4, 6, 8):
         rs = [simpnet.plan(*env.query_set.queries[q], checker, "simpnet", time_limit=5.0, seed=q, proposals=k, **opts)
               for q in range(n)]
         ok = [r.success and checker.check_path(r.path, 0.01) for r in rs]

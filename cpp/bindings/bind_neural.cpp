@@ -151,6 +151,9 @@ struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
       .field("anytime", &NeuralPlannerOptions::anytime,
              "Restart after the last replanning round fails, until the time limit (SPEC 5.7); "
              "False: the paper's fixed rounds.")
+      .field("corner_cuts", &NeuralPlannerOptions::corner_cuts,
+             "Halvings per interior state of cut_corners on a path that passes at resolution, kept "
+             "when the cut path passes the same checks (0..16; 0 = off, the paper's algorithm).")
       .field("proposals", &NeuralPlannerOptions::proposals, "Proposals per sampler call (1..1024).")
       .field("time_limit", &NeuralPlannerOptions::time_limit, "Wall-clock seconds of the whole call (> 0).")
       .field("seed", &NeuralPlannerOptions::seed, "None or an integer in [0, 2**32).")
@@ -213,6 +216,29 @@ terms; "none" (F = 0).)doc");
       R"doc(Lazy states contraction: from each kept waypoint, jump to the farthest later waypoint
 it reaches collision-free at `resolution` and drop those between. Keeps both ends, never
 lengthens the path and never makes a valid path invalid.)doc");
+  m.def(
+      "cut_corners",
+      [](const CollisionChecker& c, const py::object& path, const py::object& resolution, const py::object& halvings,
+         const py::object& verify_resolution) {
+        const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);
+        const double r = to_double(resolution, "resolution");
+        const int k = to_int(halvings, "halvings");
+        const double v = to_double(verify_resolution, "verify_resolution");
+        RowMatrix out;
+        {
+          py::gil_scoped_release release;
+          out = cut_corners(c, p, r, k, v);
+        }
+        return to_numpy(out);
+      },
+      py::arg("checker"), py::arg("path"), py::arg("resolution") = 0.05, py::arg("halvings") = 3,
+      py::arg("verify_resolution") = 0.0,
+      R"doc(Corner cutting: each interior waypoint v (neighbours a, b on the path as cut so far) is
+replaced by v + t (a - v) and v + t (b - v) for the largest t of 1/2, 1/4, ..., 2**-halvings whose
+segment is collision-free at `resolution` (and at `verify_resolution` where finer; 0 = off). Keeps
+both ends, never lengthens the path and checks every segment it adds; the other segments lie on
+the old ones but interpolate other states (check_path the result where that matters; the neural
+planner's `corner_cuts` does). ValueError naming `halvings` outside [1, 16] or a bad resolution.)doc");
   m.def(
       "drop_invalid_states",
       [](const CollisionChecker& c, const py::object& path) {

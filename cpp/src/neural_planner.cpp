@@ -1,6 +1,7 @@
 #include "simpnet/neural_planner.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -8,6 +9,7 @@
 #include <sstream>
 #include <utility>
 
+#include "simpnet/interrupt.h"
 #include "simpnet/motion.h"
 #include "simpnet/node_features.h"
 #include "simpnet/ompl_planner.h"
@@ -42,6 +44,9 @@ void validate(const NeuralPlannerOptions& o) {
             << o.verify_resolution;
     throw std::invalid_argument(message.str());
   }
+  if (o.corner_cuts < 0 || o.corner_cuts > 16)
+    throw std::invalid_argument("corner_cuts: expected an integer in [0, 16] (0: off), got " +
+                                std::to_string(o.corner_cuts));
   if (o.proposals < 1 || o.proposals > NeuralPlannerOptions::kMaxProposals)
     throw std::invalid_argument("proposals: expected an integer in [1, " +
                                 std::to_string(NeuralPlannerOptions::kMaxProposals) + "], got " +
@@ -228,9 +233,11 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
                                       {"fallback_calls", 0}, {"sampler_error", 0},
                                       {"sampler_time", 0}, {"restarts", 0},
                                       {"restarts_from_partial", 0}, {"simplified", 0},
-                                      {"simplify_time", 0}, {"whole_query_fallback", 0}};
+                                      {"simplify_time", 0}, {"whole_query_fallback", 0},
+                                      {"corner_cut", 0}, {"cut_time", 0}};
   double replans = 0, fallback_used = 0, fallback_calls = 0, whole_query_fallback = 0;
   int restarts = 0, restarts_from_partial = 0;
+  double corner_cut = 0, cut_time = 0;
   auto finish = [&](PlanStatus status, const std::vector<Config>& path = {}) {
     stats["steps"] = search.steps;
     stats["network_calls"] = search.network_calls;
@@ -242,6 +249,8 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     stats["whole_query_fallback"] = whole_query_fallback;
     stats["restarts"] = restarts;
     stats["restarts_from_partial"] = restarts_from_partial;
+    stats["corner_cut"] = corner_cut;
+    stats["cut_time"] = cut_time;
     return call.finish(status, path.empty() ? Path() : to_path(path), stats);
   };
 
@@ -291,7 +300,28 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
   // it passes; else, with the fallback, each segment from the first failing one on that fails
   // is replanned by RRTConnect at `fine` (whose paths pass check_path at `fine`, its contract);
   // Failed when one cannot be.
+  // Corner cutting (corner_cuts > 0) of a path that passes at `resolution`: the cut path is
+  // kept when the segments cut_corners did not add (pieces of the old ones) pass at `resolution`
+  // and `fine`, so the whole path passes both checks; it then stands for the path's own check at
+  // `fine` (its added segments were checked at both).
+  std::vector<bool> added;
+  auto cut = [&](std::vector<Config>& path) {
+    if (options.corner_cuts == 0 || path.size() <= 2) return false;
+    const auto cut_start = std::chrono::steady_clock::now();
+    std::vector<Config> shorter =
+        cut_corners(checker, path, options.resolution, options.corner_cuts, verifies ? fine : 0, &added);
+    bool kept = shorter.size() > path.size();
+    for (std::size_t i = 0; kept && i + 1 < shorter.size(); ++i)
+      if (!added[i]) kept = motion_free(shorter[i], shorter[i + 1]);
+    if (kept) {
+      path = std::move(shorter);
+      corner_cut = 1;
+    }
+    cut_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - cut_start).count();
+    return kept;
+  };
   auto verified = [&](std::vector<Config>& path) -> End {
+    if (cut(path)) return End::Solved;
     const int bad = verifies ? checker.first_invalid_segment(to_path(path), fine) : -1;
     if (bad < 0) return End::Solved;
     if (!hybrid_now()) return End::Failed;

@@ -165,6 +165,9 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
          verify_resolution: Optional[float] = typer.Option(
              None, help="Neural planners: also hold the path to this finer check (rad, e.g. 0.002): "
              "failing segments go to the --fallback, or the plan fails (restarts with --anytime)."),
+         corner_cuts: Optional[int] = typer.Option(
+             None, help="Neural planners: corner-cutting halvings of the path (0: off, the paper's lazy "
+             "contraction alone; default 3, README \"corner cutting\")."),
          checker: str = typer.Option("spheres", help=_CHECKER_HELP),
          robot_urdf: Optional[str] = _robot_option(),
          srdf: Optional[Path] = _srdf_option()) -> None:
@@ -193,6 +196,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
         raise ValueError("--fallback-after: only with --fallback and --anytime (the anytime hybrid's wait)")
     if verify_resolution is not None and not neural:
         raise ValueError(f"--verify-resolution: only for the neural planners; {planner!r} is classical")
+    if corner_cuts is not None and not neural:
+        raise ValueError(f"--corner-cuts: only for the neural planners; {planner!r} is classical")
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
     # A generated workspace is the paper's: its network does not see the furniture.
     seen = {"obstacles": workspaces.network_boxes(world)} if neural and not scene else {}
@@ -203,7 +208,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
                           seed=plan_seed, **seen, **({"fallback": True} if fallback else {}),
                           **({"anytime": True} if anytime else {}),
                           **({"fallback_after": fallback_after} if fallback_after is not None else {}),
-                          **({"verify_resolution": verify_resolution} if verify_resolution is not None else {}))
+                          **({"verify_resolution": verify_resolution} if verify_resolution is not None else {}),
+                          **({"corner_cuts": corner_cuts} if corner_cuts is not None else {}))
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}
     typer.echo(json.dumps(summary, indent=1))

@@ -426,6 +426,10 @@ def _backend_for(model: Any, planner: str, backend: str | None) -> str:
 #: caller does not say (``_core.NeuralPlannerOptions`` keeps 1, the paper's algorithm). Measured:
 #: README "proposals" (``bench/bench_proposals.py``: k = 4 solved more, faster, than 1, 2 and 8).
 DEFAULT_PROPOSALS = 4
+#: Corner-cutting halvings (``_core.cut_corners``) that ``simpnet.plan`` asks a neural planner for
+#: when the caller does not say (``_core.NeuralPlannerOptions`` keeps 0, the paper's algorithm).
+#: Measured: README "corner cutting" (``bench/bench_anytime.py --corner-cuts``).
+DEFAULT_CORNER_CUTS = 3
 
 
 def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner: str = "simpnet",
@@ -446,8 +450,9 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     native when that file exists, else torchscript. ``options``
     are fields of ``_core.NeuralPlannerOptions`` (defaults and ranges there): max_steps,
     resolution, replan_attempts, replan_resolutions, try_direct, fallback, fallback_time,
-    fallback_after, verify_resolution, simplify, simplify_fallback, proposals (default here
-    :data:`DEFAULT_PROPOSALS`, 4), anytime. An unknown option or a bad value is a ValueError
+    fallback_after, verify_resolution, simplify, simplify_fallback, corner_cuts (default here
+    :data:`DEFAULT_CORNER_CUTS`, 3), proposals (default here :data:`DEFAULT_PROPOSALS`, 4),
+    anytime. An unknown option or a bad value is a ValueError
     naming it.
 
     A sampler failure (exception, NaN, wrong shape) gives status "failed" with
@@ -461,7 +466,8 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
         raise ValueError(f"model: expected a sampler file path, a TorchSampler or None, got "
                          f"{type(model).__name__}")
     config = _core.NeuralPlannerOptions(time_limit=time_limit, seed=seed,
-                                        **{"proposals": DEFAULT_PROPOSALS, **options})
+                                        **{"proposals": DEFAULT_PROPOSALS, "corner_cuts": DEFAULT_CORNER_CUTS,
+                                           **options})
     config.obstacles = obstacles if obstacles is not None else box_rows(
         checker.scene, argument="obstacles", hint="; pass obstacles=(n, 6) boxes [cx, cy, cz, L, W, H] to say what it sees")
     if _backend_for(model, planner, backend) == "native":

@@ -296,6 +296,82 @@ TEST(NeuralPathOps, ContractionShortcutsAFreeDetour) {
   EXPECT_EQ(out.rows(), 2);
 }
 
+TEST(NeuralPathOps, CornerCuttingShortensADetourAndChecksWhatItAdds) {
+  // arm(-1) -> arm(1) collides with the pillar; the detour over it through a shoulder raised to
+  // -1.32 does not. A cut at t passes the pillar at lift -1.32 + 0.12 t: at t = 1/2 (-1.26) the
+  // wrist still hits it, at t = 1/4 (-1.29) it clears (the clearance is near -1.27).
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  const Config a = arm(-1.0), v = arm(0.0, -1.32), b = arm(1.0);
+  auto at = [&](double t, const Config& end) -> Config { return v + t * (end - v); };
+  ASSERT_FALSE(checker.check_motion(a, b, 0.05));
+  ASSERT_TRUE(checker.check_path(to_path({a, v, b}), 0.002));
+  ASSERT_FALSE(checker.check_motion(at(0.5, a), at(0.5, b), 0.01));
+  ASSERT_TRUE(checker.check_motion(at(0.25, a), at(0.25, b), 0.002));
+  std::vector<bool> added;
+  const std::vector<Config> cut = cut_corners(checker, {a, v, b}, 0.01, 3, 0.002, &added);
+  ASSERT_EQ(cut.size(), 4u);
+  EXPECT_EQ(added, (std::vector<bool>{false, true, false}));
+  EXPECT_EQ(cut.front(), a);
+  EXPECT_EQ(cut.back(), b);
+  EXPECT_TRUE(cut[1].isApprox(at(0.25, a), 1e-12));
+  EXPECT_TRUE(cut[2].isApprox(at(0.25, b), 1e-12));
+  // The cut saves t of the corner's excess over the straight segment (similar triangles).
+  const double before = path_cost(to_path({a, v, b}));
+  EXPECT_NEAR(before - path_cost(to_path(cut)), 0.25 * (before - (b - a).norm()), 1e-12);
+  EXPECT_TRUE(checker.check_path(to_path(cut), 0.01));
+  // One halving tries t = 1/2 alone, which collides: the corner stays.
+  EXPECT_EQ(cut_corners(checker, {a, v, b}, 0.01, 1), (std::vector<Config>{a, v, b}));
+  // Two states: nothing to cut.
+  EXPECT_EQ(cut_corners(checker, std::vector<Config>{a, b}, 0.05, 3).size(), 2u);
+}
+
+TEST(NeuralPathOps, CornerCuttingNeverLengthensNorAddsAnUncheckedSegment) {
+  const CollisionChecker checker(ur5e(), bench::complex_workspace());
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  int cut_some = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Config q0 = random_config(rng, ur5e());
+    while (!checker.is_valid(q0)) q0 = random_config(rng, ur5e());
+    std::vector<Config> path{q0};
+    for (int k = 0; k < 4; ++k) {
+      Config q = path.back();
+      for (int j = 0; j < 6; ++j) q[j] += noise(rng);
+      if (checker.check_motion(path.back(), q, 0.02)) path.push_back(q);
+    }
+    if (path.size() < 3) continue;
+    std::vector<bool> added;
+    const std::vector<Config> out = cut_corners(checker, path, 0.02, 3, 0.005, &added);
+    ASSERT_EQ(added.size(), out.size() - 1);
+    EXPECT_EQ(out.front(), path.front());
+    EXPECT_EQ(out.back(), path.back());
+    EXPECT_LE(path_cost(to_path(out)), path_cost(to_path(path)) + 1e-9);
+    for (std::size_t i = 0; i + 1 < out.size(); ++i)
+      if (added[i]) {
+        EXPECT_TRUE(checker.check_motion(out[i], out[i + 1], 0.02));
+        EXPECT_TRUE(checker.check_motion(out[i], out[i + 1], 0.005));
+      }
+    cut_some += out.size() > path.size();
+  }
+  EXPECT_GT(cut_some, 5);
+}
+
+TEST(NeuralPathOps, CornerCuttingRejectsBadHalvings) {
+  const CollisionChecker checker(ur5e(), Scene());
+  const std::vector<Config> path{arm(-1.0), arm(0.0, -1.7), arm(1.0)};
+  for (int bad : {0, -1, 17})
+    EXPECT_THROW(
+        {
+          try {
+            cut_corners(checker, path, 0.05, bad);
+          } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find("halvings: expected an integer in [1, 16]"), std::string::npos);
+            throw;
+          }
+        },
+        std::invalid_argument);
+}
+
 TEST(NeuralPathOps, DropInvalidStatesKeepsEnds) {
   const CollisionChecker checker(ur5e(), pillar_scene());
   const std::vector<Config> path{arm(-1.0), arm(0.0), arm(0.5), arm(0.0), arm(1.0)};
@@ -356,6 +432,48 @@ TEST(NeuralPlanner, ReplanningRepairsASegmentThroughABox) {
   EXPECT_GE(r.stats.at("replans"), 1);
   EXPECT_TRUE(checker.check_path(r.path, 0.05));
   EXPECT_EQ(r.stats.at("fallback_used"), 0);
+}
+
+TEST(NeuralPlanner, CornerCutsShortenTheSamePlanAndKeepItsChecks) {
+  // The repair above (paper mode, seeded: the same plan every time) with and without corner
+  // cutting: the same path before the cut, so the cut one is shorter and passes both checks.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  auto plan = [&](int corner_cuts, double verify) {
+    DetourSampler detour(checker);
+    JumpThenSampler sampler(arm(0.6), detour);
+    NeuralPlannerOptions o = no_direct();
+    o.corner_cuts = corner_cuts;
+    o.verify_resolution = verify;
+    return plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  };
+  for (double verify : {0.0, 0.01}) {
+    const PlanResult plain = plan(0, verify), cut = plan(3, verify);
+    ASSERT_EQ(plain.status, PlanStatus::Solved);
+    ASSERT_EQ(cut.status, PlanStatus::Solved);
+    ASSERT_GT(plain.path.rows(), 2);
+    EXPECT_EQ(plain.stats.at("corner_cut"), 0);
+    EXPECT_EQ(cut.stats.at("corner_cut"), 1);
+    EXPECT_GT(cut.stats.at("cut_time"), 0);
+    EXPECT_GT(cut.path.rows(), plain.path.rows());
+    EXPECT_LT(cut.cost, plain.cost - 1e-6);
+    EXPECT_TRUE(checker.check_path(cut.path, 0.05));
+    if (verify > 0) {
+      EXPECT_TRUE(checker.check_path(cut.path, verify));
+    }
+    EXPECT_EQ(cut.path.row(0), plain.path.row(0));
+    EXPECT_EQ(cut.path.row(cut.path.rows() - 1), plain.path.row(plain.path.rows() - 1));
+  }
+  // Out of range: an error naming the option.
+  for (int bad : {-1, 17}) {
+    NeuralPlannerOptions o;
+    o.corner_cuts = bad;
+    try {
+      validate(o);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("corner_cuts: expected an integer in [0, 16]"), std::string::npos);
+    }
+  }
 }
 
 TEST(NeuralPlanner, ReplanningGivesUpCleanlyWithoutFallback) {

@@ -168,6 +168,29 @@ def test_cli_plan_verify_resolution():
         assert r.returncode == 2 and message in r.stderr, r.stderr
 
 
+
+def test_cli_plan_corner_cuts():
+    import subprocess
+
+    base = [sys.executable, "-m", "simpnet.cli", "plan", "--start", "-1.0,-1.2,1.2,-1.57,-1.57,0",
+            "--goal", "1.0,-1.2,1.2,-1.57,-1.57,0", "--family", "complex", "--seed", "1000",
+            "--time-limit", "2", "--plan-seed", "1", "--fallback"]
+    cut = {}
+    for halvings in ("0", "3"):
+        r = subprocess.run(base + ["--planner", "simpnet", "--corner-cuts", halvings], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        cut[halvings] = json.loads(r.stdout)
+        assert cut[halvings]["status"] == "solved"
+    # Off: no corner is cut. The cost of the cut path is no more than the uncut one's would be
+    # (asserted in C++ on one plan); here the option reaches the planner.
+    assert cut["0"]["stats"]["corner_cut"] == 0 and cut["0"]["stats"]["cut_time"] == 0
+    assert "corner_cut" in cut["3"]["stats"]
+    for args, message in ((["--planner", "rrt-connect", "--corner-cuts", "2"], "--corner-cuts: only for the neural planners"),
+                          (["--planner", "simpnet", "--corner-cuts", "17"], "corner_cuts: expected an integer in [0, 16]")):
+        r = subprocess.run(base[:-1] + args, capture_output=True, text=True)
+        assert r.returncode == 2 and message in r.stderr, r.stderr
+
+
 if __name__ == "__main__" and "--regenerate" in sys.argv:
     GOLDEN.write_text(json.dumps(golden_runs(), indent=0) + "\n")
     print(f"wrote {GOLDEN}")

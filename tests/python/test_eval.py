@@ -464,19 +464,21 @@ def test_a_report_refuses_a_config_whose_suite_name_leaves_the_folder(tiny_suite
 def test_variants_come_from_the_registry():
     from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
-    neural = [v for v in ev.VARIANTS.values() if v.neural and dict(v.options) == {"proposals": 1}]
+    paper = {"proposals": 1, "corner_cuts": 0}
+    neural = [v for v in ev.VARIANTS.values() if v.neural and dict(v.options) == paper]
     assert [v.id for v in neural] == list(NEURAL_PLANNERS)
-    # Every neural variant plans the paper's algorithm, one proposal per network call, but the
-    # anytime hybrid, which is simpnet.plan's with the library's defaults (4 proposals).
-    assert all(dict(v.options)["proposals"] == 1 for v in ev.VARIANTS.values()
-               if v.neural and v.id != "simpnet-anytime-hybrid")
+    # Every neural variant plans the paper's algorithm, one proposal per network call and no
+    # corner cutting, but the anytime hybrid, which is simpnet.plan's with the library's defaults
+    # (4 proposals, 3 halvings of corner cutting).
+    assert all(dict(v.options)["proposals"] == 1 and dict(v.options)["corner_cuts"] == 0
+               for v in ev.VARIANTS.values() if v.neural and v.id != "simpnet-anytime-hybrid")
     assert dict(ev.VARIANTS["simpnet-anytime-hybrid"].options) == {"anytime": True, "fallback": True,
                                                                   "fallback_after": 0.05}
     for v in ev.VARIANTS.values():
         assert v.label.startswith(REGISTRY[v.planner].label)
     assert [v for v in ev.VARIANTS if v.endswith("-1s")] == ["rrt-connect-1s", "informed-rrt-star-1s"]
-    assert dict(ev.VARIANTS["simpnet-hybrid"].options) == {"fallback": True, "proposals": 1}
-    assert dict(ev.VARIANTS["simpnet-anytime"].options) == {"anytime": True, "proposals": 1}
+    assert dict(ev.VARIANTS["simpnet-hybrid"].options) == {"fallback": True, **paper}
+    assert dict(ev.VARIANTS["simpnet-anytime"].options) == {"anytime": True, **paper}
     # Only the two variants beyond the paper hold their paths to the evaluator's re-check.
     assert [v.id for v in ev.VARIANTS.values() if v.verify] == ["simpnet-hybrid", "simpnet-anytime",
                                                                  "simpnet-anytime-hybrid"]

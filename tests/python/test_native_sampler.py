@@ -331,10 +331,12 @@ def test_plan_backends(robot):
         planning.plan(start, goal, checker, simpnet_classical(), backend="native")
     with pytest.raises(FileNotFoundError, match="native"):
         neural.load_native(MODELS / "nothing.pt")
-    # simpnet.plan asks for neural.DEFAULT_PROPOSALS per call; the core's own default is 1.
+    # simpnet.plan asks for neural.DEFAULT_PROPOSALS per call and DEFAULT_CORNER_CUTS halvings of
+    # corner cutting; the core's own defaults are the paper's algorithm (1 and 0).
     assert _core.NeuralPlannerOptions().proposals == 1 and neural.DEFAULT_PROPOSALS == 4
+    assert _core.NeuralPlannerOptions().corner_cuts == 0 and neural.DEFAULT_CORNER_CUTS == 3
     result = _core.plan_neural(checker, start, goal, neural.load_native(None), seed=1, obstacles=boxes,
-                               proposals=neural.DEFAULT_PROPOSALS)
+                               proposals=neural.DEFAULT_PROPOSALS, corner_cuts=neural.DEFAULT_CORNER_CUTS)
     np.testing.assert_array_equal(result.path, native_plan.path)
 
 

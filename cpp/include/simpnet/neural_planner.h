@@ -66,6 +66,16 @@ struct NeuralPlannerOptions {
   /// already), nor a path the network built alone (that one only with `simplify`). Off: the
   /// path as joined.
   bool simplify_fallback = true;
+  /// Corner cutting (beyond the paper): a path that passes the check at `resolution` goes through
+  /// cut_corners (path_ops.h) with this many halvings per interior state before the check at
+  /// `verify_resolution`; the cut segments are checked at both resolutions as they are made, the
+  /// rest of the cut path after, and the cut path is kept only if all pass (else the path goes on
+  /// uncut), so a returned path meets the same checks. The direct segment and a whole-query
+  /// fallback's path (plan_classical's, simplified) are not cut. 0: off, the paper's algorithm,
+  /// whose only shortening is the lazy contraction; at most 16. simpnet.plan asks for 3, by
+  /// measurement (README, "corner cutting"). Records "corner_cut" (1 when a cut path was kept)
+  /// and "cut_time" (s).
+  int corner_cuts = 0;
   /// Proposals per sampler call (batch k, 1..kMaxProposals). With k > 1 the planner keeps the
   /// valid proposal nearest the target (the first proposal when none is valid). 1 here, the
   /// paper's algorithm and what any sampler callback handles; simpnet.plan asks the shipped

@@ -25,6 +25,25 @@ Path contract_path(const CollisionChecker& checker, const Path& path, double res
 std::vector<Config> contract_path(const CollisionChecker& checker,
                                   const std::vector<Config>& path, double resolution);
 
+/// Corner cutting (beyond the paper; simpnet.plan's neural planners do it by default): each
+/// interior state v in turn, with a the state before it on the path as cut so far and b the one
+/// after, is replaced by the two states a' = v + t (a - v) and b' = v + t (b - v) for the largest
+/// t of 1/2, 1/4, ..., 2^-halvings whose segment a' -> b' is collision-free at `resolution` (and,
+/// where `verify_resolution` is finer, at that one too); v stays where none is. Lazy contraction
+/// leaves states that see no later state but the next; this shortens the path at their corners,
+/// at most `halvings` motion checks per interior state (the first free t ends the search).
+/// Guarantees: both ends kept, the cost never grows (|a' - b'| <= |a' - v| + |v - b'|), every
+/// segment a' -> b' it adds was checked as it is. The other segments lie on the old ones (a -> a'
+/// on a -> v, b' -> b on v -> b) but interpolate other states, so a caller that needs the path to
+/// pass check_path re-checks those: `cut_segments`, when given, gets one flag per segment of the
+/// result, true for the segments the cut added. Throws std::invalid_argument naming `halvings`
+/// outside [1, 16] or a bad resolution.
+std::vector<Config> cut_corners(const CollisionChecker& checker, const std::vector<Config>& path,
+                                double resolution, int halvings, double verify_resolution = 0,
+                                std::vector<bool>* cut_segments = nullptr);
+Path cut_corners(const CollisionChecker& checker, const Path& path, double resolution, int halvings,
+                 double verify_resolution = 0);
+
 /// The waypoints that are valid states, in order; the first and the last are always kept.
 std::vector<Config> drop_invalid_states(const CollisionChecker& checker,
                                         const std::vector<Config>& path);

@@ -22,7 +22,7 @@ from simpnet.eval.metrics import SUBSETS, summarize
 from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S, PAPER_TABLE3_S, paper_figure
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
 from simpnet.eval.variants import ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, VARIANTS, runs_here
-from simpnet.neural import DEFAULT_PROPOSALS
+from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
 
@@ -383,10 +383,15 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "as a whole by OMPL's simplifier (`simplify_fallback`, the library's default; before "
             "d27611d such paths were returned as joined, and the hybrid's median cost over Bi-RRT's "
             "on the hard complex-unseen queries was 0.947 at 15f5182). Every neural variant draws the "
-            "paper's one proposal per network call but the anytime hybrid (library defaults), which is "
+            "paper's one proposal per network call and shortens by the lazy contraction alone, but the "
+            "anytime hybrid (library defaults), which is "
             f"`simpnet.plan(..., anytime=True, fallback=True, fallback_after={ANYTIME_HYBRID_WAIT:g})` as a user "
             f"runs it: {DEFAULT_PROPOSALS} proposals per call, the network's restarts alone for the first {ANYTIME_HYBRID_WAIT:g} s, "
-            "then RRTConnect joining what the network cannot.",
+            "then RRTConnect joining what the network cannot, and corner cutting "
+            f"(`corner_cuts` {DEFAULT_CORNER_CUTS}: each interior state v, between a and b, replaced by "
+            "v + t (a - v) and v + t (b - v) for the largest t of "
+            f"{', '.join(f'1/{2 ** i}' for i in range(1, DEFAULT_CORNER_CUTS + 1))} whose segment is free; the cut "
+            "path checked at both resolutions).",
             f"- Budget rule (the paper's): in each environment Bi-RRT and IRRT* get SIMPNet's mean "
             f"planning time there as their time limit; the \"({c['fixed_budget']:g} s)\" rows give them a "
             f"fixed budget instead. Neural planners are capped at {c['neural_time_limit']:g} s per query. "
