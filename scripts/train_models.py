@@ -4,6 +4,7 @@
     python scripts/train_models.py --recheck simpnet-complex ...          # only the planning check
     python scripts/train_models.py --check-queries 200 ...                # a larger planning check
     python scripts/train_models.py --max-epochs 90 mpnet-simple           # stop at 90 epochs in all
+    python scripts/train_models.py --cards mpnet-simple ...               # only the cards, from their json
 
 For each name: what `simpnet train configs/<name>.toml --export models/<name>.pt` does, then the planning
 check of the card (50 queries in unseen workspaces of the model's families, pure neural mode),
@@ -101,7 +102,20 @@ def against_simpnet(name: str, m: dict, t: dict) -> list[str]:
             f"{BASELINE_BOUND:.0f}x: {'met' if ratio <= BASELINE_BOUND else 'not met'}."
             + (f" It was still improving when it stopped at {epoch_limit(t)} ("
                f"the curve: `runs/{name}/metrics.jsonl`), so more epochs would lower the ratio."
-               if stopped_at_limit(t) and ratio > BASELINE_BOUND else "")]
+               if stopped_at_limit(t) and ratio > BASELINE_BOUND else "")] + (
+        MPNET_WHY if m["planner"] == "mpnet" and ratio > BASELINE_BOUND and not stopped_at_limit(t) else [])
+
+
+#: Why an MPNet trained until early stopping stays above the bound (docs/baselines.md).
+MPNET_WHY = [
+    "", "## Why its validation loss is high",
+    "It was trained until early stopping, so more epochs would not close the gap. The original PNet "
+    "(SPEC section 4) keeps Dropout 0.5 after nine of its ten hidden layers. `docs/baselines.md` "
+    "(\"At a higher rate, SPEC's architecture\") shows by a one-batch overfit check (`python "
+    "scripts/overfit_check.py --steps 1000 --lr 1e-3 --only mpnet`) that the architecture can fit "
+    "(eval loss 0.0070 without dropout, 0.0095 with dropout 0.1) but with SPEC's dropout 0.5 stays at "
+    "0.204 against SIMPNet's 0.0037: the dropout holds it near the mean. SPEC's architecture is kept as "
+    "the baseline, as the paper compares against it."]
 
 
 def card(name: str, info: dict) -> str:
@@ -294,6 +308,8 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     parser.add_argument("names", nargs="+", help="names of configs/*.toml")
     parser.add_argument("--recheck", action="store_true", help="only the planning check of the shipped model")
+    parser.add_argument("--cards", action="store_true",
+                        help="only rewrite each models/<name>.md from its models/<name>.json (no training, no check)")
     parser.add_argument("--check-queries", type=int, default=CARD_QUERIES,
                         help=f"queries of the card's planning check (default {CARD_QUERIES}; a multiple of 2)")
     parser.add_argument("--max-epochs", type=int, default=None,
@@ -306,5 +322,10 @@ if __name__ == "__main__":
         parser.error(f"--max-epochs: expected >= 1, got {args.max_epochs}")
     if args.max_epochs is not None and args.recheck:
         parser.error("--max-epochs: not with --recheck (which trains nothing)")
+    if args.cards:
+        for card_name in args.names:
+            info = json.loads((ROOT / "models" / f"{card_name}.json").read_text())
+            (ROOT / "models" / f"{card_name}.md").write_text(card(card_name, info))
+        sys.exit(0)
     sys.exit(recheck(args.names, args.check_queries) if args.recheck
              else main(args.names, args.check_queries, args.max_epochs))

@@ -35,6 +35,23 @@ def test_a_card_of_a_run_cut_by_max_epochs_names_the_flag_and_says_it_was_still_
     plain = tm.card("mpnet-simple", _baseline_info(None))
     assert "--max-epochs" not in plain
     assert "it stopped at the config's epoch cap, still improving" in plain
+    # Still improving: more epochs would help, so no reason is claimed.
+    assert "## Why its validation loss is high" not in cut + plain
+
+
+def test_an_mpnet_card_over_the_bound_after_early_stopping_says_why(repo_module):
+    tm = repo_module("scripts/train_models.py")
+    info = _baseline_info(None)
+    info["train"].update(stopped_early=True, best_epoch=34)
+    text = tm.card("mpnet-simple", info)
+    assert "4.0x SIMPNet's" in text and "not met" in text
+    assert "## Why its validation loss is high" in text and "trained until early stopping" in text
+    assert "scripts/overfit_check.py" in text and "docs/baselines.md" in text
+    # Within the bound: nothing to explain.
+    info["train"]["best_val_loss"] = 2 * json.loads((ROOT / "models" / "simpnet-simple.json").read_text())["train"][
+        "best_val_loss"]
+    within = tm.card("mpnet-simple", info)
+    assert "2.0x SIMPNet's" in within and ": met." in within and "## Why" not in within
 
 
 def test_max_epochs_must_be_positive_and_not_with_recheck():
