@@ -84,9 +84,10 @@ simpnet_add_python_benchmark(bench_ik --poses 100)
 # Mesh links (the UR5e's cylinders as prism STLs) under both backends against their primitives:
 # no state valid under the spheres may collide under FCL (python bench/bench_mesh.py --states 20000).
 simpnet_add_python_benchmark(bench_mesh --states 4000)
-# SIMPNet paper mode vs anytime mode (and RRTConnect) on hard unseen complex queries; a few in
-# CI (the measured run: OMP_NUM_THREADS=1 python bench/bench_anytime.py, defaults).
-simpnet_add_python_benchmark(bench_anytime --queries 3 --per-workspace 0 --time-limit 1)
+# SIMPNet paper mode vs anytime mode (and RRTConnect) on hard unseen complex queries, with and
+# without corner cutting; a few in CI (the measured runs: README, "anytime" and "Corner cutting").
+simpnet_add_python_benchmark(bench_anytime --queries 3 --per-workspace 0 --time-limit 1 --corner-cuts 0 --cut-rrt
+                             --repeats 2)
 # RRTConnect with and without OMPL's simplifier on hard complex-unseen queries: plan time, the
 # simplifier's share, checks per plan (the measured run: OMP_NUM_THREADS=1 python
 # bench/bench_classical_plans.py, defaults).
