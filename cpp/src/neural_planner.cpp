@@ -9,7 +9,6 @@
 #include <sstream>
 #include <utility>
 
-#include "simpnet/interrupt.h"
 #include "simpnet/motion.h"
 #include "simpnet/node_features.h"
 #include "simpnet/ompl_planner.h"
@@ -44,9 +43,9 @@ void validate(const NeuralPlannerOptions& o) {
             << o.verify_resolution;
     throw std::invalid_argument(message.str());
   }
-  if (o.corner_cuts < 0 || o.corner_cuts > 16)
-    throw std::invalid_argument("corner_cuts: expected an integer in [0, 16] (0: off), got " +
-                                std::to_string(o.corner_cuts));
+  if (o.corner_cuts < 0 || o.corner_cuts > kMaxCornerHalvings)
+    throw std::invalid_argument("corner_cuts: expected an integer in [0, " + std::to_string(kMaxCornerHalvings) +
+                                "] (0: off), got " + std::to_string(o.corner_cuts));
   if (o.proposals < 1 || o.proposals > NeuralPlannerOptions::kMaxProposals)
     throw std::invalid_argument("proposals: expected an integer in [1, " +
                                 std::to_string(NeuralPlannerOptions::kMaxProposals) + "], got " +
@@ -296,10 +295,6 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
   // replanning rounds. Solved leaves the valid path in `path`; Failed leaves there the best the
   // episode reached (empty when the search joined nothing), the anytime restarts' material.
   enum class End { Solved, Timeout, Failed };
-  // A path that passes at `resolution`, re-checked at `fine` (verify_resolution): Solved when
-  // it passes; else, with the fallback, each segment from the first failing one on that fails
-  // is replanned by RRTConnect at `fine` (whose paths pass check_path at `fine`, its contract);
-  // Failed when one cannot be.
   // Corner cutting (corner_cuts > 0) of a path that passes at `resolution`: the cut path is
   // kept when the segments cut_corners did not add (pieces of the old ones) pass at `resolution`
   // and `fine`, so the whole path passes both checks; it then stands for the path's own check at
@@ -320,6 +315,10 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     cut_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - cut_start).count();
     return kept;
   };
+  // A path that passes at `resolution`, cut (above) or else re-checked at `fine`
+  // (verify_resolution): Solved when it passes; else, with the fallback, each segment from the
+  // first failing one on that fails is replanned by RRTConnect at `fine` (whose paths pass
+  // check_path at `fine`, its contract); Failed when one cannot be.
   auto verified = [&](std::vector<Config>& path) -> End {
     if (cut(path)) return End::Solved;
     const int bad = verifies ? checker.first_invalid_segment(to_path(path), fine) : -1;

@@ -47,9 +47,6 @@ Path contract_path(const CollisionChecker& checker, const Path& path, double res
   return to_path(contract_path(checker, to_waypoints(path), resolution));
 }
 
-/// The most halvings cut_corners accepts: past 16 a cut is under 2e-5 of the corner.
-constexpr int kMaxCornerHalvings = 16;
-
 std::vector<Config> cut_corners(const CollisionChecker& checker, const std::vector<Config>& path,
                                 double resolution, int halvings, double verify_resolution,
                                 std::vector<bool>* cut_segments) {

@@ -25,6 +25,10 @@ Path contract_path(const CollisionChecker& checker, const Path& path, double res
 std::vector<Config> contract_path(const CollisionChecker& checker,
                                   const std::vector<Config>& path, double resolution);
 
+/// The most halvings cut_corners (and NeuralPlannerOptions::corner_cuts) accepts: past 16 a cut
+/// is under 2e-5 of the corner.
+inline constexpr int kMaxCornerHalvings = 16;
+
 /// Corner cutting (beyond the paper; simpnet.plan's neural planners do it by default): each
 /// interior state v in turn, with a the state before it on the path as cut so far and b the one
 /// after, is replaced by the two states a' = v + t (a - v) and b' = v + t (b - v) for the largest
