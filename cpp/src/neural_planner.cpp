@@ -304,7 +304,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
     if (options.corner_cuts == 0 || path.size() <= 2) return false;
     const auto cut_start = std::chrono::steady_clock::now();
     std::vector<Config> shorter =
-        cut_corners(checker, path, options.resolution, options.corner_cuts, verifies ? fine : 0, &added);
+        cut_corners(checker, path, options.resolution, options.corner_cuts, fine, &added);
     bool kept = shorter.size() > path.size();
     for (std::size_t i = 0; kept && i + 1 < shorter.size(); ++i)
       if (!added[i]) kept = motion_free(shorter[i], shorter[i + 1]);
