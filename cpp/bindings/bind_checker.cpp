@@ -85,6 +85,19 @@ checks.)doc")
           py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.05,
           "True when every interpolated state of the straight segment q0 -> q1 is valid.")
       .def(
+          "check_motion_conservative",
+          [](const CollisionChecker& c, const py::object& q0, const py::object& q1,
+             const py::object& resolution) {
+            const Config a = to_config(q0, c.robot().dof(), "q0");
+            const Config b = to_config(q1, c.robot().dof(), "q1");
+            const double r = to_double(resolution, "resolution");
+            return interruptible([&] { return c.check_motion_conservative(a, b, r); });
+          },
+          py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.05,
+          "check_motion with no exact confirmation: on 'spheres' every contact of the sphere cover counts "
+          "(as on 'cover'), so it is True only where check_motion is True, and may be False where it is "
+          "True. Cheaper near obstacles. On 'cover' and 'fcl' it is check_motion.")
+      .def(
           "check_path",
           [](const CollisionChecker& c, const py::object& path, const py::object& resolution) {
             const RowMatrix p = to_matrix(path, c.robot().dof(), "path", 1);

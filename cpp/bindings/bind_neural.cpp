@@ -235,7 +235,9 @@ lengthens the path and never makes a valid path invalid.)doc");
       py::arg("verify_resolution") = 0.0,
       R"doc(Corner cutting: each interior waypoint v (neighbours a, b on the path as cut so far) is
 replaced by v + t (a - v) and v + t (b - v) for the largest t of 1/2, 1/4, ..., 2**-halvings whose
-segment is collision-free at `resolution` (and at `verify_resolution` where finer; 0 = off). Keeps
+segment passes checker.check_motion_conservative at `resolution` (and at `verify_resolution` where
+finer; 0 = off): clear of the sphere cover itself, so a cut that would graze an obstacle is tried
+smaller. Keeps
 both ends, never lengthens the path and checks every segment it adds; the other segments lie on
 the old ones but interpolate other states (check_path the result where that matters; the neural
 planner's `corner_cuts` does). ValueError naming `halvings` outside [1, 16] or a bad resolution.)doc");

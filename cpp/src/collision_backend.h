@@ -46,6 +46,13 @@ class CollisionBackend {
   virtual Screen screen(BackendScratch& /*scratch*/, int count) const {
     return {count >= 32 ? ~0u : (1u << count) - 1, 0u};
   }
+  /// Whether the backend confirms the contacts of a conservative cover on the exact geometry
+  /// (the spheres backend) and may be asked not to for a while (set_confirmations).
+  virtual bool confirms() const { return false; }
+  /// With `on` false, the scratch's later tests count every contact of the cover as a collision
+  /// (no confirmation: conservative, never valid where the exact test is not) until it is set
+  /// back on. Backends whose tests are exact or whose cover is the verdict ignore it.
+  virtual void set_confirmations(BackendScratch& /*scratch*/, bool /*on*/) const {}
   /// Whether certify() gives clearance certificates (the default gives none).
   virtual bool certifies() const { return false; }
   /// For the posed batch (pose()'s last `count` states, each valid) on the motion

@@ -324,6 +324,23 @@ bool CollisionChecker::check_motion(const Config& a, const Config& b, double res
   return impl_->motion_valid(*context, a.data(), b.data(), resolution);
 }
 
+bool CollisionChecker::check_motion_conservative(const Config& a, const Config& b, double resolution) const {
+  impl_->robot.check_config(a, "q0");
+  impl_->robot.check_config(b, "q1");
+  check_resolution(resolution, "resolution");
+  Impl::Lease context(*impl_);
+  const detail::CollisionBackend& backend = *impl_->backend;
+  if (!backend.confirms()) return impl_->motion_valid(*context, a.data(), b.data(), resolution);
+  // Confirmations back on however the check ends: the context goes back to the pool.
+  struct Unconfirmed {
+    const detail::CollisionBackend& backend;
+    detail::BackendScratch& scratch;
+    ~Unconfirmed() { backend.set_confirmations(scratch, true); }
+  } unconfirmed{backend, *context->backend};
+  backend.set_confirmations(*context->backend, false);
+  return impl_->motion_valid(*context, a.data(), b.data(), resolution);
+}
+
 int CollisionChecker::first_invalid_segment(const Path& path, double resolution) const {
   check_path_shape(path, impl_->robot.dof(), "path");
   check_resolution(resolution, "resolution");

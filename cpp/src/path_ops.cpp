@@ -74,8 +74,8 @@ std::vector<Config> cut_corners(const CollisionChecker& checker, const std::vect
       const Config& a = out.back();  // the previous corner's b', or the state before v
       cut_a = v + t * (a - v);
       cut_b = v + t * (b - v);
-      cut = checker.check_motion(cut_a, cut_b, resolution) &&
-            (!verifies || checker.check_motion(cut_a, cut_b, verify_resolution));
+      cut = checker.check_motion_conservative(cut_a, cut_b, resolution) &&
+            (!verifies || checker.check_motion_conservative(cut_a, cut_b, verify_resolution));
     }
     if (!cut) {
       out.push_back(v);

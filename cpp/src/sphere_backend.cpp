@@ -413,6 +413,8 @@ struct SphereScratch : BackendScratch {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> parts;  ///< per robot primitive
   /// Per primitive, for the state frames_of: bit 0 `bounds`, bit 1 `parts` posed.
   std::vector<unsigned char> posed_flags;
+  /// Off: every contact of the cover counts, as in "cover" (CollisionBackend::set_confirmations).
+  bool confirmations = true;
 };
 
 /// The sphere cover decides every free state and pair. With `exact`, a contact it reports is
@@ -490,6 +492,12 @@ class SphereBackend final : public CollisionBackend {
     return spheres::self_free(model_, c.posed, i, query.confirm());
   }
 
+  bool confirms() const override { return exact_; }
+
+  void set_confirmations(BackendScratch& scratch, bool on) const override {
+    static_cast<SphereScratch&>(scratch).confirmations = on;
+  }
+
   bool certifies() const override { return true; }
 
   void certify(BackendScratch& scratch, int count, const double* delta, double* tau) const override {
@@ -503,7 +511,7 @@ class SphereBackend final : public CollisionBackend {
     SphereScratch* scratch;
     spheres::Confirm confirm() {
       spheres::Confirm out;
-      if (!backend->exact_) return out;  // every sphere contact counts
+      if (!backend->exact_ || !scratch->confirmations) return out;  // every sphere contact counts
       out.scene = &scene_contact;
       out.self = &self_contact;
       out.context = this;

@@ -80,7 +80,9 @@ class StepTowardSampler : public Sampler {
 /// random step (seeded by the query) that ends nearest the target.
 class DetourSampler : public Sampler {
  public:
-  DetourSampler(const CollisionChecker& checker, double step = 0.3) : checker_(checker), step_(step) {}
+  /// `clear`: candidates must be clear of the sphere cover (check_motion_conservative).
+  DetourSampler(const CollisionChecker& checker, double step = 0.3, bool clear = false)
+      : checker_(checker), step_(step), clear_(clear) {}
   FeatureKind feature_kind() const override { return FeatureKind::Relaxed; }
   void propose(const SamplerQuery& q, float* out) override {
     std::mt19937_64 rng(q.seed);
@@ -89,13 +91,13 @@ class DetourSampler : public Sampler {
       const Config from = from_floats(q.q + b * q.dof, q.dof);
       const Config to = from_floats(q.q_target + b * q.dof, q.dof);
       Config best = from + std::min(1.0, step_ / std::max(1e-9, distance(from, to))) * (to - from);
-      if (!checker_.check_motion(from, best, 0.05)) {
+      if (!free(from, best)) {
         double best_distance = std::numeric_limits<double>::infinity();
         for (int trial = 0; trial < 60; ++trial) {
           Config dir(q.dof);
           for (int j = 0; j < q.dof; ++j) dir[j] = normal(rng);
           const Config cand = from + step_ * dir.normalized();
-          if (!checker_.check_motion(from, cand, 0.05)) continue;
+          if (!free(from, cand)) continue;
           const double dd = distance(cand, to);
           if (dd < best_distance) best_distance = dd, best = cand;
         }
@@ -105,8 +107,12 @@ class DetourSampler : public Sampler {
   }
 
  private:
+  bool free(const Config& a, const Config& b) const {
+    return clear_ ? checker_.check_motion_conservative(a, b, 0.05) : checker_.check_motion(a, b, 0.05);
+  }
   const CollisionChecker& checker_;
   double step_;
+  bool clear_;
 };
 
 /// Answers its first call with a fixed state (a jump that crosses the pillar), then delegates.
@@ -298,15 +304,17 @@ TEST(NeuralPathOps, ContractionShortcutsAFreeDetour) {
 
 TEST(NeuralPathOps, CornerCuttingShortensADetourAndChecksWhatItAdds) {
   // arm(-1) -> arm(1) collides with the pillar; the detour over it through a shoulder raised to
-  // -1.32 does not. A cut at t passes the pillar at lift -1.32 + 0.12 t: at t = 1/2 (-1.26) the
-  // wrist still hits it, at t = 1/4 (-1.29) it clears (the clearance is near -1.27).
+  // -1.36 does not. A cut at t passes the pillar at lift -1.36 + 0.16 t: at t = 1/2 (-1.28) the
+  // wrist clears the pillar but not by the sphere cover's margin, at t = 1/4 (-1.32) the cover
+  // clears it too. The cut takes the largest t the cover clears (check_motion_conservative).
   const CollisionChecker checker(ur5e(), pillar_scene());
-  const Config a = arm(-1.0), v = arm(0.0, -1.32), b = arm(1.0);
+  const Config a = arm(-1.0), v = arm(0.0, -1.36), b = arm(1.0);
   auto at = [&](double t, const Config& end) -> Config { return v + t * (end - v); };
   ASSERT_FALSE(checker.check_motion(a, b, 0.05));
   ASSERT_TRUE(checker.check_path(to_path({a, v, b}), 0.002));
-  ASSERT_FALSE(checker.check_motion(at(0.5, a), at(0.5, b), 0.01));
-  ASSERT_TRUE(checker.check_motion(at(0.25, a), at(0.25, b), 0.002));
+  ASSERT_TRUE(checker.check_motion(at(0.5, a), at(0.5, b), 0.002));
+  ASSERT_FALSE(checker.check_motion_conservative(at(0.5, a), at(0.5, b), 0.01));
+  ASSERT_TRUE(checker.check_motion_conservative(at(0.25, a), at(0.25, b), 0.002));
   std::vector<bool> added;
   const std::vector<Config> cut = cut_corners(checker, {a, v, b}, 0.01, 3, 0.002, &added);
   ASSERT_EQ(cut.size(), 4u);
@@ -319,8 +327,14 @@ TEST(NeuralPathOps, CornerCuttingShortensADetourAndChecksWhatItAdds) {
   const double before = path_cost(to_path({a, v, b}));
   EXPECT_NEAR(before - path_cost(to_path(cut)), 0.25 * (before - (b - a).norm()), 1e-12);
   EXPECT_TRUE(checker.check_path(to_path(cut), 0.01));
-  // One halving tries t = 1/2 alone, which collides: the corner stays.
+  // One halving tries t = 1/2 alone, which touches the cover: the corner stays.
   EXPECT_EQ(cut_corners(checker, {a, v, b}, 0.01, 1), (std::vector<Config>{a, v, b}));
+  // Through -1.32 the cut at 1/2 collides and those at 1/4 and 1/8 are free but touch the cover:
+  // the corner stays.
+  const Config low = arm(0.0, -1.32);
+  ASSERT_FALSE(checker.check_motion(low + 0.5 * (a - low), low + 0.5 * (b - low), 0.01));
+  ASSERT_TRUE(checker.check_motion(low + 0.25 * (a - low), low + 0.25 * (b - low), 0.002));
+  EXPECT_EQ(cut_corners(checker, {a, low, b}, 0.01, 3, 0.002).size(), 3u);
   // Two states: nothing to cut.
   EXPECT_EQ(cut_corners(checker, std::vector<Config>{a, b}, 0.05, 3).size(), 2u);
 }
@@ -348,7 +362,8 @@ TEST(NeuralPathOps, CornerCuttingNeverLengthensNorAddsAnUncheckedSegment) {
     EXPECT_LE(path_cost(to_path(out)), path_cost(to_path(path)) + 1e-9);
     for (std::size_t i = 0; i + 1 < out.size(); ++i)
       if (added[i]) {
-        EXPECT_TRUE(checker.check_motion(out[i], out[i + 1], 0.02));
+        EXPECT_TRUE(checker.check_motion_conservative(out[i], out[i + 1], 0.02));
+        EXPECT_TRUE(checker.check_motion_conservative(out[i], out[i + 1], 0.005));
         EXPECT_TRUE(checker.check_motion(out[i], out[i + 1], 0.005));
       }
     cut_some += out.size() > path.size();
@@ -436,10 +451,11 @@ TEST(NeuralPlanner, ReplanningRepairsASegmentThroughABox) {
 
 TEST(NeuralPlanner, CornerCutsShortenTheSamePlanAndKeepItsChecks) {
   // The repair above (paper mode, seeded: the same plan every time) with and without corner
-  // cutting: the same path before the cut, so the cut one is shorter and passes both checks.
+  // cutting: the same path before the cut, so the cut one is shorter and passes both checks. (The
+  // detour keeps clear of the sphere cover, so that some of its corners can be cut.)
   const CollisionChecker checker(ur5e(), pillar_scene());
   auto plan = [&](int corner_cuts, double verify) {
-    DetourSampler detour(checker);
+    DetourSampler detour(checker, 0.3, /*clear=*/true);
     JumpThenSampler sampler(arm(0.6), detour);
     NeuralPlannerOptions o = no_direct();
     o.corner_cuts = corner_cuts;

@@ -425,6 +425,33 @@ TEST(CoverBackend, MotionsAndBatchesAreConservative) {
   EXPECT_GT(free, 10);
 }
 
+TEST(SphereBackend, ConservativeMotionsAreFreeUnderFclAndLeaveTheChecksExact) {
+  // check_motion_conservative counts every contact of the cover: it is true only where FCL finds
+  // the motion free, false for some motions FCL finds free (grazing ones), and the exact checks
+  // after it on the same checker (the same pooled scratch) still confirm contacts.
+  std::mt19937 rng(23);
+  std::vector<Scene> scenes{bench::complex_workspace(), random_scene(rng, 20)};
+  int free_both = 0, stricter = 0;
+  for (const Scene& scene : scenes) {
+    const CollisionChecker fcl(ur5e(), scene, "fcl"), spheres(ur5e(), scene, "spheres"), cover(ur5e(), scene, "cover");
+    for (int i = 0; i < 300; ++i) {
+      const Config a = random_config(rng, ur5e()), b = random_config(rng, ur5e());
+      const Config c = a + 0.1 * (b - a);
+      const bool conservative = spheres.check_motion_conservative(a, c, 0.01);
+      const bool exact = fcl.check_motion(a, c, 0.01);
+      EXPECT_FALSE(conservative && !exact) << a.transpose() << " -> " << c.transpose();
+      EXPECT_EQ(spheres.check_motion(a, c, 0.01), exact) << a.transpose() << " -> " << c.transpose();
+      // Where nothing confirms, it is check_motion.
+      EXPECT_EQ(cover.check_motion_conservative(a, c, 0.01), cover.check_motion(a, c, 0.01));
+      EXPECT_EQ(fcl.check_motion_conservative(a, c, 0.01), exact);
+      free_both += conservative;
+      stricter += exact && !conservative;
+    }
+  }
+  EXPECT_GT(free_both, 10);
+  EXPECT_GT(stricter, 0);  // not check_motion under another name
+}
+
 TEST(SphereBackend, RrtConnectPlansAValidPathOnItAndOnTheCover) {
   const Scene scene = bench::complex_workspace();
   const CollisionChecker fcl(ur5e(), scene, "fcl");

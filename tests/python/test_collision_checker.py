@@ -91,6 +91,28 @@ def test_motion_through_a_thin_wall(robot):
     assert free.first_invalid_segment(np.stack([a, b])) == -1
 
 
+def test_conservative_motion_is_the_cover_without_confirmations(robot):
+    # Near the wall above, the sphere cover touches where the links do not: the conservative check
+    # rejects motions check_motion accepts, and accepts only motions check_motion accepts.
+    scene = simpnet.Scene()
+    scene.add_box([0.0, -0.45, 0.4], [0.6, 0.1, 0.8])
+    spheres, cover = simpnet.CollisionChecker(robot, scene), simpnet.CollisionChecker(robot, scene, backend="cover")
+    fcl = simpnet.CollisionChecker(robot, scene, backend="fcl")
+    rng = np.random.default_rng(4)
+    stricter = free = 0
+    for _ in range(300):
+        a = rng.uniform(-np.pi, np.pi, 6)
+        b = a + rng.normal(0, 0.2, 6)
+        conservative, exact = spheres.check_motion_conservative(a, b, 0.02), spheres.check_motion(a, b, 0.02)
+        assert not conservative or exact
+        assert exact == fcl.check_motion(a, b, 0.02)  # the confirmations are back on after it
+        assert cover.check_motion_conservative(a, b, 0.02) == cover.check_motion(a, b, 0.02)
+        assert fcl.check_motion_conservative(a, b, 0.02) == exact
+        stricter += exact and not conservative
+        free += conservative
+    assert stricter > 0 and free > 10
+
+
 def test_counters(checker_free):
     checker_free.reset_counters()
     a, b = HOME.copy(), HOME.copy()
@@ -118,6 +140,8 @@ def test_checker_copies_the_scene(robot):
     (lambda c: c.check_motion(np.zeros(6), np.zeros(7)), r"q1: expected shape \(6,\)"),
     (lambda c: c.check_motion(np.zeros(6), np.zeros(6), resolution=0.0), "resolution: expected a finite value >= 0.0001 rad"),
     (lambda c: c.check_motion(np.zeros(6), np.zeros(6), resolution=-1), "resolution"),
+    (lambda c: c.check_motion_conservative(np.zeros(5), np.zeros(6)), r"q0: expected shape \(6,\)"),
+    (lambda c: c.check_motion_conservative(np.zeros(6), np.zeros(6), resolution=0.0), "resolution: expected a finite value >= 0.0001 rad"),
     (lambda c: c.check_path(np.zeros((0, 6))), r"path: expected shape \(N >= 1, 6\)"),
     (lambda c: c.check_path(np.zeros((3, 5))), r"path: expected shape"),
     (lambda c: c.check_path(np.zeros((2, 6)), resolution=float("nan")), "resolution"),

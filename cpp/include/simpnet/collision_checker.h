@@ -68,6 +68,12 @@ class CollisionChecker {
   std::vector<bool> is_valid_batch(const RowMatrix& qs) const;
 
   bool check_motion(const Config& a, const Config& b, double resolution = 0.05) const;
+  /// check_motion with no exact confirmation: on "spheres", every contact of the sphere cover
+  /// counts, as on "cover", so it is true only where check_motion is true and may be false where
+  /// check_motion is true (a state whose spheres touch an obstacle its primitives do not).
+  /// Cheaper near obstacles, where the exact test confirms contacts on the primitives (FCL). On
+  /// "cover" and "fcl" it is check_motion.
+  bool check_motion_conservative(const Config& a, const Config& b, double resolution = 0.05) const;
   /// Every waypoint and every segment at `resolution`.
   bool check_path(const Path& path, double resolution = 0.05) const;
   /// Index of the first segment of `path` that is not valid (waypoints included), or -1.

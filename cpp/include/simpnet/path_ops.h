@@ -32,8 +32,11 @@ inline constexpr int kMaxCornerHalvings = 16;
 /// Corner cutting (beyond the paper; simpnet.plan's neural planners do it by default): each
 /// interior state v in turn, with a the state before it on the path as cut so far and b the one
 /// after, is replaced by the two states a' = v + t (a - v) and b' = v + t (b - v) for the largest
-/// t of 1/2, 1/4, ..., 2^-halvings whose segment a' -> b' is collision-free at `resolution` (and,
-/// where `verify_resolution` is finer, at that one too); v stays where none is. Lazy contraction
+/// t of 1/2, 1/4, ..., 2^-halvings whose segment a' -> b' passes check_motion_conservative at
+/// `resolution` (and, where `verify_resolution` is finer, at that one too): free of the sphere
+/// cover itself, with no exact confirmation, so it is collision-free, and a cut that would graze
+/// an obstacle (where the exact test confirms contact after contact on the primitives) is tried
+/// smaller instead. v stays where none is. Lazy contraction
 /// leaves states that see no later state but the next; this shortens the path at their corners,
 /// at most `halvings` motion checks per interior state (the first free t ends the search).
 /// Guarantees: both ends kept, the cost never grows (|a' - b'| <= |a' - v| + |v - b'|), every

@@ -390,8 +390,9 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "then RRTConnect joining what the network cannot, and corner cutting "
             f"(`corner_cuts` {DEFAULT_CORNER_CUTS}: each interior state v, between a and b, replaced by "
             "v + t (a - v) and v + t (b - v) for the largest t of "
-            f"{', '.join(f'1/{2 ** i}' for i in range(1, DEFAULT_CORNER_CUTS + 1))} whose segment is free; the cut "
-            "path checked at both resolutions).",
+            f"{', '.join(f'1/{2 ** i}' for i in range(1, DEFAULT_CORNER_CUTS + 1))} whose segment the robot's collision-sphere "
+            "cover itself clears (`check_motion_conservative`: no exact confirmation, so no cut grazes an "
+            "obstacle); the cut path checked at both resolutions).",
             f"- Budget rule (the paper's): in each environment Bi-RRT and IRRT* get SIMPNet's mean "
             f"planning time there as their time limit; the \"({c['fixed_budget']:g} s)\" rows give them a "
             f"fixed budget instead. Neural planners are capped at {c['neural_time_limit']:g} s per query. "
