@@ -16,6 +16,7 @@ add_library(simpnet_core
   src/sphere_model.cpp
   src/sphere_backend.cpp
   src/sphere_kernels.cpp
+  src/sphere_dispatch.cpp
   src/motion.cpp
   src/motion_schedule.cpp
   src/resources.cpp
@@ -76,6 +77,16 @@ if(SIMPNET_NATIVE_ARCH)
   endif()
 endif()
 set_source_files_properties(src/sphere_kernels.cpp PROPERTIES COMPILE_OPTIONS "${_simpnet_kernel_flags}")
+# A portable build (a wheel) compiles the kernels a second time for x86-64-v3 (AVX2, FMA, BMI2;
+# GCC's target pragma, sphere_kernels_v3.cpp) and runs that copy where the CPU has it
+# (sphere_dispatch.cpp): a wheel's checks then run at the native build's speed on such CPUs.
+if(SIMPNET_NATIVE_ARCH AND SIMPNET_HAS_MARCH_NATIVE)
+  set_source_files_properties(src/sphere_dispatch.cpp PROPERTIES COMPILE_DEFINITIONS SIMPNET_SPHERE_KERNELS_NATIVE)
+elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(simpnet_core PRIVATE src/sphere_kernels_v3.cpp)
+  set_source_files_properties(src/sphere_kernels_v3.cpp PROPERTIES COMPILE_OPTIONS "${_simpnet_kernel_flags}")
+  set_source_files_properties(src/sphere_dispatch.cpp PROPERTIES COMPILE_DEFINITIONS SIMPNET_SPHERE_KERNELS_V3)
+endif()
 # The native sampler's dense kernels: multiply-adds may fuse (FMA) there; the rest of the core
 # keeps ISO C++'s no-contraction rounding.
 set_source_files_properties(src/native_kernels.cpp src/native_linear_avx2.cpp src/native_linear_avx512.cpp src/native_attention.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")

@@ -6,6 +6,11 @@
 namespace simpnet::bindings {
 
 void bind_checker(py::module_& m) {
+  m.def("sphere_kernels", &sphere_kernels,
+        "The copy of the spheres/cover backends' SIMD kernels this process runs: 'native' (built with "
+        "-march=native), 'x86-64-v3' (a portable build, such as a wheel, on a CPU with AVX2, FMA and BMI2) or "
+        "'baseline' (a portable build elsewhere, or SIMPNET_SPHERE_KERNELS=baseline set before the first check). "
+        "Every copy gives the same verdicts.");
   py::class_<CollisionChecker>(m, "CollisionChecker", R"doc(
 Collision checking of a robot against a scene and against itself. A state is valid when it lies
 in the planning bounds and touches no obstacle and no non-skipped link. Motions are checked by

@@ -9,6 +9,7 @@
 #include "motion_schedule.h"
 #include "simpnet/interrupt.h"
 #include "simpnet/motion.h"
+#include "sphere_kernels.h"
 
 namespace simpnet {
 namespace {
@@ -355,6 +356,8 @@ int CollisionChecker::first_invalid_segment(const Path& path, double resolution)
 bool CollisionChecker::check_path(const Path& path, double resolution) const {
   return first_invalid_segment(path, resolution) < 0;
 }
+
+const char* sphere_kernels() { return detail::spheres::kernels_in_use(); }
 
 CheckCounters CollisionChecker::counters() const {
   return {impl_->state_checks.load(), impl_->motion_checks.load(), impl_->certified_states.load()};

@@ -1,6 +1,7 @@
 // The spheres backend's kernels. Written as plain loops over lanes (batched forward kinematics:
 // the states of a batch; obstacle tests: the obstacles of one type) that GCC vectorises at -O3
-// (AVX2 with -march=native on a CPU that has it, SSE2 otherwise). Every test errs towards
+// (AVX2 with -march=native on a CPU that has it, or in the x86-64-v3 copy, sphere_kernels_v3.cpp;
+// SSE2 otherwise). Every test errs towards
 // "touching": radii and sizes carry a rounding margin (sphere_backend.cpp), so float32
 // rounding never makes a colliding state valid.
 #include "sphere_kernels.h"
@@ -13,7 +14,13 @@
 #include <immintrin.h>
 #endif
 
-namespace simpnet::detail::spheres {
+// The copy this compilation makes (sphere_kernels.h): baseline, or v3 from sphere_kernels_v3.cpp.
+#ifndef SIMPNET_SPHERE_KERNELS_ISA
+#define SIMPNET_SPHERE_KERNELS_ISA baseline
+#define SIMPNET_SPHERE_KERNELS_MEMBERS 1
+#endif
+
+namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA {
 namespace {
 
 constexpr double kTwoOverPi = 0.63661977236758134308;
@@ -499,6 +506,9 @@ unsigned link_lanes(const Model& m, const Posed& p, int l, int n, const std::vec
 
 }  // namespace
 
+}  // namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA
+#if SIMPNET_SPHERE_KERNELS_MEMBERS  // the header's types' members: once, in the baseline copy
+namespace simpnet::detail::spheres {
 void Posed::resize(const Model& m, const Obstacles& o) {
   const std::size_t n = static_cast<std::size_t>(kBatch) * m.spheres();  // lane-major
   const std::size_t l = static_cast<std::size_t>(kBatch) * m.links;
@@ -519,6 +529,9 @@ void Posed::resize(const Model& m, const Obstacles& o) {
   slack.assign(l, 0.f);
   posed_count = 0;
 }
+}  // namespace simpnet::detail::spheres
+#endif
+namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA {
 
 namespace {
 /// The cell of angle q in a grid of kTurnCells over one turn, or -1 for |q| too large to place
@@ -550,10 +563,16 @@ inline bool table_bit(const FreeTable& t, int index) {
 }
 }  // namespace
 
+}  // namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA
+#if SIMPNET_SPHERE_KERNELS_MEMBERS  // the header's types' members: once, in the baseline copy
+namespace simpnet::detail::spheres {
 bool FreeTable::free_at(const double* state) const {
-  const int c0 = dims > 0 ? fine_cell(state[joint[0]]) : 0, c1 = dims > 1 ? fine_cell(state[joint[1]]) : 0;
-  return table_bit(*this, table_index(*this, c0, c1));
+  const int c0 = dims > 0 ? SIMPNET_SPHERE_KERNELS_ISA::fine_cell(state[joint[0]]) : 0, c1 = dims > 1 ? SIMPNET_SPHERE_KERNELS_ISA::fine_cell(state[joint[1]]) : 0;
+  return SIMPNET_SPHERE_KERNELS_ISA::table_bit(*this, SIMPNET_SPHERE_KERNELS_ISA::table_index(*this, c0, c1));
 }
+}  // namespace simpnet::detail::spheres
+#endif
+namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA {
 
 namespace {
 /// The joint cells of the posed batch (Posed::cells) for the free tables, whose lookups wait
@@ -637,7 +656,7 @@ bool self_free(const Model& m, Posed& p, int i, const Confirm& confirm) {
     if (!spheres_touch(p.lx[la], p.ly[la], p.lz[la], m.bound_radius[a], p.lx[lb], p.ly[lb],
                        p.lz[lb], m.bound_radius[b]))
       continue;
-    if (m.pair_table[pair] >= 0 && (table_free(m, p, m.pair_table[pair]) >> i & 1u)) continue;  // certified apart
+    if (m.pair_table[pair] >= 0 && (SIMPNET_SPHERE_KERNELS_ISA::table_free(m, p, m.pair_table[pair]) >> i & 1u)) continue;  // certified apart
     place_link(m, p, a), place_link(m, p, b);
     bool touch = false;
     for (int sa = m.first[a]; sa < m.first[a + 1] && !touch; ++sa) {
@@ -683,7 +702,7 @@ unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const
     const int la = a * kBatch, lb = b * kBatch;
     unsigned near = lanes_spheres_touch(&p.lx[la], &p.ly[la], &p.lz[la], m.bound_radius[a], &p.lx[lb],
                                         &p.ly[lb], &p.lz[lb], m.bound_radius[b]) & all & ~bad;
-    if (near && m.pair_table[pair] >= 0) near &= ~table_free(m, p, m.pair_table[pair]);
+    if (near && m.pair_table[pair] >= 0) near &= ~SIMPNET_SPHERE_KERNELS_ISA::table_free(m, p, m.pair_table[pair]);
     for (int sa = m.first[a]; sa < m.first[a + 1] && near; ++sa)
       for (int sb = m.first[b]; sb < m.first[b + 1] && near; ++sb) {
         const int ka = sa * kBatch, kb = sb * kBatch;
@@ -708,6 +727,9 @@ unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const
   return bad & ~*invalid & all;
 }
 
+}  // namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA
+#if SIMPNET_SPHERE_KERNELS_MEMBERS  // the header's types' members: once, in the baseline copy
+namespace simpnet::detail::spheres {
 void FreeTable::index_runs() {
   ahead.clear(), behind.clear(), margin.clear();
   if (dims == 2) {
@@ -751,6 +773,9 @@ void FreeTable::index_runs() {
     behind[c] = bit(previous) ? static_cast<std::uint16_t>(behind[previous] + 1) : 0;
   }
 }
+}  // namespace simpnet::detail::spheres
+#endif
+namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA {
 
 namespace {
 
@@ -904,7 +929,7 @@ void certify(const Model& m, const Obstacles& o, Posed& p, int count, const doub
     // cannot add to it; with no finite speed bound, it is all there is.
     double from_table[kBatch] = {};
     bool table_enough = table >= 0;
-    if (table >= 0) table_free(m, p, table);  // looks the batch's cells up (table_cells)
+    if (table >= 0) SIMPNET_SPHERE_KERNELS_ISA::table_free(m, p, table);  // looks the batch's cells up (table_cells)
     for (int i = 0; table >= 0 && i < count; ++i) {
       from_table[i] = table_reach(m.tables()[table], p.table_cells[table * kBatch + i], slowness, tau[i]);
       table_enough &= from_table[i] >= tau[i];
@@ -928,4 +953,4 @@ void certify(const Model& m, const Obstacles& o, Posed& p, int count, const doub
   }
 }
 
-}  // namespace simpnet::detail::spheres
+}  // namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA

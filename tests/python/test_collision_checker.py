@@ -1,3 +1,7 @@
+import json
+import os
+import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -111,6 +115,39 @@ def test_conservative_motion_is_the_cover_without_confirmations(robot):
         stricter += exact and not conservative
         free += conservative
     assert stricter > 0 and free > 10
+
+
+_VERDICTS = """
+import json, numpy as np, simpnet
+from simpnet import _core, workspaces
+robot = simpnet.Robot.ur5e()
+scene = workspaces.generate("complex", 3)
+scene.add_cylinder([0.4, 0.3, 0.6], 0.05, 0.4, quat_xyzw=[0.3, 0.0, 0.0, 0.954])
+scene.add_sphere([-0.3, 0.4, 0.5], 0.08)
+rng = np.random.default_rng(8)
+qs = rng.uniform(-np.pi, np.pi, (3000, 6))
+out = {"kernels": _core.sphere_kernels()}
+for backend in ("spheres", "cover"):
+    c = simpnet.CollisionChecker(robot, scene, backend=backend)
+    out[backend] = [[bool(v) for v in c.is_valid_batch(qs)], [c.check_motion(a, a + 0.1 * (b - a), 0.01) for a, b in zip(qs[:300], qs[300:600])]]
+print(json.dumps(out))
+"""
+
+
+def test_every_copy_of_the_sphere_kernels_gives_the_same_verdicts():
+    # A portable build (the wheel) runs the kernels' x86-64-v3 copy on a CPU that has AVX2, FMA
+    # and BMI2, and SIMPNET_SPHERE_KERNELS=baseline keeps its baseline copy: same verdicts.
+    assert simpnet._core.sphere_kernels() in ("native", "x86-64-v3", "baseline")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    runs = [json.loads(subprocess.run([sys.executable, "-c", _VERDICTS], env={**env, **extra}, check=True,
+                                      capture_output=True, text=True).stdout)
+            for extra in ({}, {"SIMPNET_SPHERE_KERNELS": "baseline"})]
+    assert runs[1]["kernels"] in ("native", "baseline")  # a native build has one copy
+    assert runs[0]["kernels"] == simpnet._core.sphere_kernels()
+    for backend in ("spheres", "cover"):
+        assert runs[0][backend] == runs[1][backend]
+        valid, motions = runs[0][backend]
+        assert 0 < sum(valid) < len(valid) and 0 < sum(motions) < len(motions)
 
 
 def test_counters(checker_free):

@@ -88,4 +88,11 @@ class CollisionChecker {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The copy of the "spheres"/"cover" backends' SIMD kernels this process runs: "native" (a build
+/// with SIMPNET_NATIVE_ARCH, -march=native), "x86-64-v3" (a portable build, such as a wheel, on a
+/// CPU with AVX2, FMA and BMI2) or "baseline" (a portable build elsewhere, or with the environment
+/// variable SIMPNET_SPHERE_KERNELS=baseline when the first check ran). Every copy gives the same
+/// verdicts.
+const char* sphere_kernels();
+
 }  // namespace simpnet
