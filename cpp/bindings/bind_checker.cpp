@@ -5,6 +5,21 @@
 
 namespace simpnet::bindings {
 
+namespace {
+
+/// A motion check's binding: q0, q1 and resolution converted and named in errors, the check run
+/// without the GIL and interruptible.
+auto motion_check(bool (CollisionChecker::*check)(const Config&, const Config&, double) const) {
+  return [check](const CollisionChecker& c, const py::object& q0, const py::object& q1, const py::object& resolution) {
+    const Config a = to_config(q0, c.robot().dof(), "q0");
+    const Config b = to_config(q1, c.robot().dof(), "q1");
+    const double r = to_double(resolution, "resolution");
+    return interruptible([&] { return (c.*check)(a, b, r); });
+  };
+}
+
+}  // namespace
+
 void bind_checker(py::module_& m) {
   m.def("sphere_kernels", &sphere_kernels,
         "The copy of the spheres/cover backends' SIMD kernels this process runs: 'native' (built with "
@@ -78,30 +93,14 @@ checks.)doc")
             return c.is_self_collision_free(cq);
           },
           py::arg("q"), "True when no non-skipped pair of links touches (bounds and obstacles ignored).")
-      .def(
-          "check_motion",
-          [](const CollisionChecker& c, const py::object& q0, const py::object& q1,
-             const py::object& resolution) {
-            const Config a = to_config(q0, c.robot().dof(), "q0");
-            const Config b = to_config(q1, c.robot().dof(), "q1");
-            const double r = to_double(resolution, "resolution");
-            return interruptible([&] { return c.check_motion(a, b, r); });
-          },
-          py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.05,
-          "True when every interpolated state of the straight segment q0 -> q1 is valid.")
-      .def(
-          "check_motion_conservative",
-          [](const CollisionChecker& c, const py::object& q0, const py::object& q1,
-             const py::object& resolution) {
-            const Config a = to_config(q0, c.robot().dof(), "q0");
-            const Config b = to_config(q1, c.robot().dof(), "q1");
-            const double r = to_double(resolution, "resolution");
-            return interruptible([&] { return c.check_motion_conservative(a, b, r); });
-          },
-          py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.05,
-          "check_motion with no exact confirmation: on 'spheres' every contact of the sphere cover counts "
-          "(as on 'cover'), so it is True only where check_motion is True, and may be False where it is "
-          "True. Cheaper near obstacles. On 'cover' and 'fcl' it is check_motion.")
+      .def("check_motion", motion_check(&CollisionChecker::check_motion), py::arg("q0"), py::arg("q1"),
+           py::arg("resolution") = 0.05,
+           "True when every interpolated state of the straight segment q0 -> q1 is valid.")
+      .def("check_motion_conservative", motion_check(&CollisionChecker::check_motion_conservative), py::arg("q0"),
+           py::arg("q1"), py::arg("resolution") = 0.05,
+           "check_motion with no exact confirmation: on 'spheres' every contact of the sphere cover counts "
+           "(as on 'cover'), so it is True only where check_motion is True, and may be False where it is "
+           "True. Cheaper near obstacles. On 'cover' and 'fcl' it is check_motion.")
       .def(
           "check_path",
           [](const CollisionChecker& c, const py::object& path, const py::object& resolution) {
