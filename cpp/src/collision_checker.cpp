@@ -164,6 +164,24 @@ struct CollisionChecker::Impl {
     return true;
   }
 
+  /// check_motion (`confirm`) or check_motion_conservative: the arguments checked and named,
+  /// then the motion on a leased context, with the backend's confirmations off for the
+  /// conservative one (back on however the check ends, before the context goes back to the pool).
+  bool checked_motion(const Config& a, const Config& b, double resolution, bool confirm) const {
+    robot.check_config(a, "q0");
+    robot.check_config(b, "q1");
+    check_resolution(resolution, "resolution");
+    Lease context(*this);
+    if (confirm || !backend->confirms()) return motion_valid(*context, a.data(), b.data(), resolution);
+    struct Unconfirmed {
+      const detail::CollisionBackend& backend;
+      detail::BackendScratch& scratch;
+      ~Unconfirmed() { backend.set_confirmations(scratch, true); }
+    } unconfirmed{*backend, *context->backend};
+    backend->set_confirmations(*context->backend, false);
+    return motion_valid(*context, a.data(), b.data(), resolution);
+  }
+
   int steps(const double* a, const double* b, double resolution) const {
     double sq = 0;
     for (int j = 0; j < dof; ++j) sq += (b[j] - a[j]) * (b[j] - a[j]);
@@ -318,29 +336,13 @@ std::vector<bool> CollisionChecker::is_valid_batch(const RowMatrix& qs) const {
 }
 
 bool CollisionChecker::check_motion(const Config& a, const Config& b, double resolution) const {
-  impl_->robot.check_config(a, "q0");
-  impl_->robot.check_config(b, "q1");
-  check_resolution(resolution, "resolution");
-  Impl::Lease context(*impl_);
-  return impl_->motion_valid(*context, a.data(), b.data(), resolution);
+  return impl_->checked_motion(a, b, resolution, /*confirm=*/true);
 }
 
 bool CollisionChecker::check_motion_conservative(const Config& a, const Config& b, double resolution) const {
-  impl_->robot.check_config(a, "q0");
-  impl_->robot.check_config(b, "q1");
-  check_resolution(resolution, "resolution");
-  Impl::Lease context(*impl_);
-  const detail::CollisionBackend& backend = *impl_->backend;
-  if (!backend.confirms()) return impl_->motion_valid(*context, a.data(), b.data(), resolution);
-  // Confirmations back on however the check ends: the context goes back to the pool.
-  struct Unconfirmed {
-    const detail::CollisionBackend& backend;
-    detail::BackendScratch& scratch;
-    ~Unconfirmed() { backend.set_confirmations(scratch, true); }
-  } unconfirmed{backend, *context->backend};
-  backend.set_confirmations(*context->backend, false);
-  return impl_->motion_valid(*context, a.data(), b.data(), resolution);
+  return impl_->checked_motion(a, b, resolution, /*confirm=*/false);
 }
+
 
 int CollisionChecker::first_invalid_segment(const Path& path, double resolution) const {
   check_path_shape(path, impl_->robot.dof(), "path");

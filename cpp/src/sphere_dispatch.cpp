@@ -1,7 +1,9 @@
 // Which copy of the spheres kernels runs (sphere_kernels.h): the build's own (baseline x86-64,
 // or -march=native), or in a portable build the x86-64-v3 copy where the CPU has AVX2, FMA and
 // BMI2. The choice is made once, at the first check: SIMPNET_SPHERE_KERNELS=baseline in the
-// environment keeps the baseline copy (to compare the two, or for a tool without AVX2).
+// environment keeps the baseline copy (to compare the two, or for a tool without AVX2); any other
+// value is named in a warning on stderr and ignored.
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -15,6 +17,8 @@ namespace {
   static const bool v3 = [] {
     const char* asked = std::getenv("SIMPNET_SPHERE_KERNELS");
     if (asked && std::strcmp(asked, "baseline") == 0) return false;
+    if (asked && *asked)  // not dropped silently: said once, on stderr, and the CPU decides
+      std::fprintf(stderr, "simpnet: SIMPNET_SPHERE_KERNELS: expected 'baseline' or unset, got '%s'; ignored\n", asked);
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2") &&
            __builtin_cpu_supports("bmi") && __builtin_cpu_supports("popcnt") && __builtin_cpu_supports("f16c") &&

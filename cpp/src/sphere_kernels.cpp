@@ -506,33 +506,6 @@ unsigned link_lanes(const Model& m, const Posed& p, int l, int n, const std::vec
 
 }  // namespace
 
-}  // namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA
-#if SIMPNET_SPHERE_KERNELS_MEMBERS  // the header's types' members: once, in the baseline copy
-namespace simpnet::detail::spheres {
-void Posed::resize(const Model& m, const Obstacles& o) {
-  const std::size_t n = static_cast<std::size_t>(kBatch) * m.spheres();  // lane-major
-  const std::size_t l = static_cast<std::size_t>(kBatch) * m.links;
-  x.assign(n, 0.f), y.assign(n, 0.f), z.assign(n, 0.f);
-  lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
-  const std::size_t g = static_cast<std::size_t>(kBatch) * m.group_radius.size();
-  gx.assign(g, 0.f), gy.assign(g, 0.f), gz.assign(g, 0.f);
-  frames.assign(static_cast<std::size_t>(12) * l, 0.0);
-  frame_f.assign(static_cast<std::size_t>(12) * m.links, 0.f);
-  unplaced = 0;
-  hits.assign(std::max({o.aabbs(), o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
-  pair_free.assign(m.pair_a.size(), 0u);
-  cells.assign(static_cast<std::size_t>(kBatch) * (m.dof + 1), 0);
-  const std::size_t padded = static_cast<std::size_t>((m.dof + kBatch - 1) / kBatch * kBatch);
-  joint_q.assign(padded, 0.0), joint_sin.assign(padded, 0.0), joint_cos.assign(padded, 0.0);
-  table_cells.assign(static_cast<std::size_t>(kBatch) * m.tables().size(), -1);
-  table_pending.assign(m.tables().size(), 1);
-  slack.assign(l, 0.f);
-  posed_count = 0;
-}
-}  // namespace simpnet::detail::spheres
-#endif
-namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA {
-
 namespace {
 /// The cell of angle q in a grid of kTurnCells over one turn, or -1 for |q| too large to place
 /// (its fraction of a turn no longer exact to well inside a cell's slack, see pair_tables.cpp)
@@ -562,17 +535,6 @@ inline bool table_bit(const FreeTable& t, int index) {
   return index >= 0 && (t.bits[static_cast<unsigned>(index) >> 6] >> (index & 63) & 1u);
 }
 }  // namespace
-
-}  // namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA
-#if SIMPNET_SPHERE_KERNELS_MEMBERS  // the header's types' members: once, in the baseline copy
-namespace simpnet::detail::spheres {
-bool FreeTable::free_at(const double* state) const {
-  const int c0 = dims > 0 ? SIMPNET_SPHERE_KERNELS_ISA::fine_cell(state[joint[0]]) : 0, c1 = dims > 1 ? SIMPNET_SPHERE_KERNELS_ISA::fine_cell(state[joint[1]]) : 0;
-  return SIMPNET_SPHERE_KERNELS_ISA::table_bit(*this, SIMPNET_SPHERE_KERNELS_ISA::table_index(*this, c0, c1));
-}
-}  // namespace simpnet::detail::spheres
-#endif
-namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA {
 
 namespace {
 /// The joint cells of the posed batch (Posed::cells) for the free tables, whose lookups wait
@@ -726,56 +688,6 @@ unsigned suspects(const Model& m, const Obstacles& o, Posed& p, int count, const
   }
   return bad & ~*invalid & all;
 }
-
-}  // namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA
-#if SIMPNET_SPHERE_KERNELS_MEMBERS  // the header's types' members: once, in the baseline copy
-namespace simpnet::detail::spheres {
-void FreeTable::index_runs() {
-  ahead.clear(), behind.clear(), margin.clear();
-  if (dims == 2) {
-    // Chebyshev distance (8-neighbour steps, round both axes) from each cell to the nearest
-    // cell not certified, by a breadth-first search from all of those: r = distance - 1.
-    const int n0 = cells[0], n1 = cells[1], total = n0 * n1;
-    std::vector<int> distance(total, -1), queue;
-    queue.reserve(total);
-    for (int c = 0; c < total; ++c)
-      if (!bit(c)) distance[c] = 0, queue.push_back(c);
-    margin.assign(total, 255);
-    if (queue.empty()) return;  // every cell
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      const int c = queue[head], i = c % n0, j = c / n0;
-      const int is[3] = {i == 0 ? n0 - 1 : i - 1, i, i == n0 - 1 ? 0 : i + 1};
-      const int js[3] = {j == 0 ? n1 - 1 : j - 1, j, j == n1 - 1 ? 0 : j + 1};
-      for (const int nj : js)
-        for (const int ni : is) {
-          const int next = ni + n0 * nj;
-          if (distance[next] < 0) distance[next] = distance[c] + 1, queue.push_back(next);
-        }
-    }
-    for (int c = 0; c < total; ++c) margin[c] = static_cast<std::uint8_t>(std::min(std::max(distance[c] - 1, 0), 255));
-    return;
-  }
-  if (dims != 1) return;
-  const int n = cells[0];
-  int gap = -1;  // a cell not certified, where the runs start
-  for (int c = 0; c < n && gap < 0; ++c)
-    if (!bit(c)) gap = c;
-  ahead.assign(n, static_cast<std::uint16_t>(n - 1));
-  behind.assign(n, static_cast<std::uint16_t>(n - 1));
-  if (gap < 0) return;  // every cell: the whole turn
-  // Backwards from the gap for `ahead`, forwards for `behind`, once round the turn each.
-  for (int step = 1; step <= n; ++step) {
-    const int c = ((gap - step) % n + n) % n, next = (c + 1) % n;
-    ahead[c] = bit(next) ? static_cast<std::uint16_t>(ahead[next] + 1) : 0;  // the gap's bit is clear
-  }
-  for (int step = 1; step <= n; ++step) {
-    const int c = (gap + step) % n, previous = (c + n - 1) % n;
-    behind[c] = bit(previous) ? static_cast<std::uint16_t>(behind[previous] + 1) : 0;
-  }
-}
-}  // namespace simpnet::detail::spheres
-#endif
-namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA {
 
 namespace {
 
@@ -954,3 +866,82 @@ void certify(const Model& m, const Obstacles& o, Posed& p, int count, const doub
 }
 
 }  // namespace simpnet::detail::spheres::SIMPNET_SPHERE_KERNELS_ISA
+
+// The header's types' members: defined once, in the baseline copy (the v3 copy must not define
+// them again), from the baseline copy's helpers.
+#if SIMPNET_SPHERE_KERNELS_MEMBERS
+namespace simpnet::detail::spheres {
+
+void Posed::resize(const Model& m, const Obstacles& o) {
+  const std::size_t n = static_cast<std::size_t>(kBatch) * m.spheres();  // lane-major
+  const std::size_t l = static_cast<std::size_t>(kBatch) * m.links;
+  x.assign(n, 0.f), y.assign(n, 0.f), z.assign(n, 0.f);
+  lx.assign(l, 0.f), ly.assign(l, 0.f), lz.assign(l, 0.f);
+  const std::size_t g = static_cast<std::size_t>(kBatch) * m.group_radius.size();
+  gx.assign(g, 0.f), gy.assign(g, 0.f), gz.assign(g, 0.f);
+  frames.assign(static_cast<std::size_t>(12) * l, 0.0);
+  frame_f.assign(static_cast<std::size_t>(12) * m.links, 0.f);
+  unplaced = 0;
+  hits.assign(std::max({o.aabbs(), o.boxes(), o.cylinders(), o.spheres(), 1}), 0);
+  pair_free.assign(m.pair_a.size(), 0u);
+  cells.assign(static_cast<std::size_t>(kBatch) * (m.dof + 1), 0);
+  const std::size_t padded = static_cast<std::size_t>((m.dof + kBatch - 1) / kBatch * kBatch);
+  joint_q.assign(padded, 0.0), joint_sin.assign(padded, 0.0), joint_cos.assign(padded, 0.0);
+  table_cells.assign(static_cast<std::size_t>(kBatch) * m.tables().size(), -1);
+  table_pending.assign(m.tables().size(), 1);
+  slack.assign(l, 0.f);
+  posed_count = 0;
+}
+
+bool FreeTable::free_at(const double* state) const {
+  const int c0 = dims > 0 ? baseline::fine_cell(state[joint[0]]) : 0;
+  const int c1 = dims > 1 ? baseline::fine_cell(state[joint[1]]) : 0;
+  return baseline::table_bit(*this, baseline::table_index(*this, c0, c1));
+}
+
+void FreeTable::index_runs() {
+  ahead.clear(), behind.clear(), margin.clear();
+  if (dims == 2) {
+    // Chebyshev distance (8-neighbour steps, round both axes) from each cell to the nearest
+    // cell not certified, by a breadth-first search from all of those: r = distance - 1.
+    const int n0 = cells[0], n1 = cells[1], total = n0 * n1;
+    std::vector<int> distance(total, -1), queue;
+    queue.reserve(total);
+    for (int c = 0; c < total; ++c)
+      if (!bit(c)) distance[c] = 0, queue.push_back(c);
+    margin.assign(total, 255);
+    if (queue.empty()) return;  // every cell
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const int c = queue[head], i = c % n0, j = c / n0;
+      const int is[3] = {i == 0 ? n0 - 1 : i - 1, i, i == n0 - 1 ? 0 : i + 1};
+      const int js[3] = {j == 0 ? n1 - 1 : j - 1, j, j == n1 - 1 ? 0 : j + 1};
+      for (const int nj : js)
+        for (const int ni : is) {
+          const int next = ni + n0 * nj;
+          if (distance[next] < 0) distance[next] = distance[c] + 1, queue.push_back(next);
+        }
+    }
+    for (int c = 0; c < total; ++c) margin[c] = static_cast<std::uint8_t>(std::min(std::max(distance[c] - 1, 0), 255));
+    return;
+  }
+  if (dims != 1) return;
+  const int n = cells[0];
+  int gap = -1;  // a cell not certified, where the runs start
+  for (int c = 0; c < n && gap < 0; ++c)
+    if (!bit(c)) gap = c;
+  ahead.assign(n, static_cast<std::uint16_t>(n - 1));
+  behind.assign(n, static_cast<std::uint16_t>(n - 1));
+  if (gap < 0) return;  // every cell: the whole turn
+  // Backwards from the gap for `ahead`, forwards for `behind`, once round the turn each.
+  for (int step = 1; step <= n; ++step) {
+    const int c = ((gap - step) % n + n) % n, next = (c + 1) % n;
+    ahead[c] = bit(next) ? static_cast<std::uint16_t>(ahead[next] + 1) : 0;  // the gap's bit is clear
+  }
+  for (int step = 1; step <= n; ++step) {
+    const int c = (gap + step) % n, previous = (c + n - 1) % n;
+    behind[c] = bit(previous) ? static_cast<std::uint16_t>(behind[previous] + 1) : 0;
+  }
+}
+
+}  // namespace simpnet::detail::spheres
+#endif

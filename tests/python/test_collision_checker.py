@@ -144,6 +144,12 @@ def test_every_copy_of_the_sphere_kernels_gives_the_same_verdicts():
             for extra in ({}, {"SIMPNET_SPHERE_KERNELS": "baseline"})]
     assert runs[1]["kernels"] in ("native", "baseline")  # a native build has one copy
     assert runs[0]["kernels"] == simpnet._core.sphere_kernels()
+    # Any other value is not dropped silently: a warning naming it, and the CPU decides.
+    odd = subprocess.run([sys.executable, "-c", "from simpnet import _core; print(_core.sphere_kernels())"],
+                         env={**env, "SIMPNET_SPHERE_KERNELS": "avx9"}, check=True, capture_output=True, text=True)
+    assert odd.stdout.strip() == runs[0]["kernels"]
+    if runs[0]["kernels"] != "native":
+        assert "SIMPNET_SPHERE_KERNELS: expected 'baseline' or unset, got 'avx9'" in odd.stderr
     for backend in ("spheres", "cover"):
         assert runs[0][backend] == runs[1][backend]
         valid, motions = runs[0][backend]
