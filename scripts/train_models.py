@@ -131,8 +131,10 @@ def card(name: str, info: dict) -> str:
         + f" (data hash `{t['data_hash']}`), families: "
         f"{', '.join(t['families'])}; {t['n_train']} training / {t['n_val']} validation samples "
         "(waypoint t, last waypoint, boxes) -> waypoint t+1, paths and reversed paths, split by path.",
-        "- Collected with `simpnet collect --out data/oracle` (the default settings: RRT* oracle, "
-        "see the data set manifest)"
+        (f"- Collected with `{t['collect_command']}` (the settings in the data set manifest)"
+         if t.get("collect_command") else  # cards written before the command was recorded
+         "- Collected with `simpnet collect --out data/oracle` (the default settings: RRT* oracle, "
+         "see the data set manifest)")
         + ("; the rounds with `simpnet collect --learner` (docs/data.md)." if t.get("extra_roots") else "."), "",
         "## Command",
         f"```\npython scripts/train_models.py {name}"
@@ -288,7 +290,16 @@ def train_info(data: dict, result, out: Path, runs: list[dict], threads: int) ->
             "file_bytes": out.stat().st_size}
     if extra:
         info["train"]["extra_roots"] = extra
+    info["train"]["collect_command"] = collect_command(data["root"])
     return info
+
+
+def collect_command(root: str) -> str:
+    """The command that collects the data set at ``root`` (relative to the repository), from its
+    manifest's settings."""
+    from simpnet.data import CollectConfig, load_manifest
+
+    return CollectConfig.from_dict(load_manifest(ROOT / root)["config"]).command(root)
 
 
 def write_card(name: str, info: dict, models: Path = ROOT / "models", queries: int = CARD_QUERIES,

@@ -190,3 +190,32 @@ def test_a_manifest_naming_a_file_outside_the_data_set_is_refused(reference, tmp
     (copy / "manifest.json").write_text(json.dumps(manifest))
     with pytest.raises(ValueError, match=r"manifest\['shards'\]\[0\]\['file'\]"):
         list(iter_paths(copy))
+
+
+def test_the_recorded_command_collects_the_same_settings(reference, tmp_path):
+    # What a model card names as its data's command: run through the CLI, it must collect the
+    # manifest's settings (the same digest), not a default data set.
+    import shlex
+
+    from typer.testing import CliRunner
+
+    from simpnet.cli import app
+
+    root, _ = reference
+    command = SMALL.command(tmp_path / "again")
+    assert command.startswith("simpnet collect --out ") and "--family simple" in command
+    assert "--paths 6" in command and "--min-iterations 50" in command and "--learner" not in command
+    result = CliRunner().invoke(app, shlex.split(command)[1:] + ["--backend", "serial"])
+    assert result.exit_code == 0, result.output
+    assert load_manifest(tmp_path / "again")["config_digest"] == SMALL.digest()
+    assert shard_bytes(tmp_path / "again") == shard_bytes(root)
+    assert CollectConfig().command("data/oracle") == "simpnet collect --out data/oracle"
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"workspace_seeds": (1, 2)}, "workspace_seeds"),
+    ({"oracle": OracleConfig(resolution=0.01)}, "oracle.resolution"),
+])
+def test_a_command_line_cannot_name_every_setting(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        CollectConfig(**kwargs).command("data/x")

@@ -88,3 +88,22 @@ def test_card_runs_list_the_resumed_runs_and_not_a_rerun_that_trained_nothing(re
     # A rerun of a finished checkpoint trains 0 epochs: the card keeps the earlier runs alone.
     done = {"runs": [{"epochs": 5, "wall_time_s": 70.0}]}
     assert tm.card_runs(done, history, 0, 3.0) == [{"epochs": 5, "wall_time_s": 70.0}]
+
+
+def test_a_card_names_the_command_that_collected_its_data(repo_module, tmp_path):
+    # The command comes from the data set's manifest, so a card of a larger or one-family data
+    # set does not claim the default collection.
+    from simpnet.data import CollectConfig, OracleConfig, collect
+
+    tm = repo_module("scripts/train_models.py")
+    config = CollectConfig(families=("complex",), workspace_seeds=(0,), paths_per_workspace=2, shard_size=2,
+                           oracle=OracleConfig(min_iterations=50, max_iterations=3000))
+    collect(config, tmp_path / "big", backend="serial", progress=False)
+    command = tm.collect_command(str(tmp_path / "big"))
+    assert command == config.command(tmp_path / "big")
+    assert "--family complex --workspaces 1 --paths 2 --shard-size 2 --min-iterations 50" in command
+    info = _baseline_info(None)
+    info["train"]["collect_command"] = command
+    assert f"- Collected with `{command}` (the settings in the data set manifest)" in tm.card("mpnet-simple", info)
+    info["train"].pop("collect_command")
+    assert "- Collected with `simpnet collect --out data/oracle` (the default settings" in tm.card("mpnet-simple", info)

@@ -14,6 +14,7 @@ import dataclasses
 import hashlib
 import json
 import os
+import shlex
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -120,6 +121,41 @@ class CollectConfig:
 
     def load_robot(self) -> _core.Robot:
         return robot_spec.load_robot(self.robot, self.srdf or None)
+
+    def command(self, out: str | Path) -> str:
+        """The ``simpnet collect`` command line that collects these settings into ``out``: the
+        flags whose values are not the defaults. A setting the command line cannot express
+        (workspace seeds other than 0..n-1, the oracle's resolution or range) is an error,
+        not a shorter command that would collect other data."""
+        default, oracle_default = CollectConfig(), OracleConfig()
+        n = len(self.workspace_seeds)
+        if self.workspace_seeds != tuple(range(n)):
+            raise ValueError(f"workspace_seeds: simpnet collect takes seeds 0..n-1, not {list(self.workspace_seeds)}")
+        for name in ("resolution", "range"):
+            if getattr(self.oracle, name) != getattr(oracle_default, name):
+                raise ValueError(f"oracle.{name}: simpnet collect has no flag for {getattr(self.oracle, name)!r}")
+        args = ["simpnet", "collect", "--out", str(out)]
+        if self.families != default.families:
+            args += [a for fam in self.families for a in ("--family", fam)]
+        flags = [("--workspaces", n, len(default.workspace_seeds)),
+                 ("--paths", self.paths_per_workspace, default.paths_per_workspace),
+                 ("--shard-size", self.shard_size, default.shard_size), ("--seed", self.seed, default.seed),
+                 *((f"--{name.replace('_', '-')}", getattr(self.oracle, name), getattr(oracle_default, name))
+                   for name in ("planner", "min_iterations", "max_iterations", "time_limit", "checker"))]
+        args += [a for flag, value, usual in flags if value != usual for a in (flag, str(value))]
+        if not self.oracle.simplify:
+            args.append("--no-simplify")
+        if self.robot != default.robot:
+            args += ["--robot", self.robot]
+        if self.srdf:
+            args += ["--srdf", self.srdf]
+        if self.learner.model:
+            args += ["--learner", self.learner.model]
+            if self.learner.time_limit != LearnerConfig().time_limit:
+                args += ["--learner-time-limit", str(self.learner.time_limit)]
+            if self.learner.anytime:
+                args.append("--learner-anytime")
+        return shlex.join(args)
 
 
 @dataclass(frozen=True)
