@@ -1,11 +1,11 @@
-"""Write docs/results.md from the two evaluations it reports, listing the commands that made
+"""Write docs/results.md from the evaluations it reports, listing the commands that made
 them: the paper suite with the default sampler backend (auto: every shipped model has its
 native engine file), and its neural variants again on the TorchScript sampler, side by side;
 then the complex-family models' training figures and planning checks from their cards
 (models/*.json: ablations of the obstacle encoder and the node features, the baselines, the
-DAgger rounds).
+DAgger rounds), and those ablations again on the paper suite's complex queries (ablation_evaluations).
 
-    python scripts/results_doc.py --run    # runs the two evaluations (EVALUATIONS), then writes it
+    python scripts/results_doc.py --run    # runs the evaluations (EVALUATIONS, the ablations), then writes it
     python scripts/results_doc.py          # writes it from the evaluations already in results/
 
 With --run it refuses a checkout with local changes to tracked inputs (the document names the
@@ -14,6 +14,7 @@ commit the evaluations ran on, and a "+dirty" one cannot be rebuilt).
 import argparse
 import json
 import shlex
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -28,8 +29,16 @@ EVALUATIONS = [
     "--planner kg-planner --planner simpnet-hybrid --sampler-backend torchscript --workers 2 "
     "--out results/torchscript --no-progress --no-resume",
 ]
+#: The complex-family models planned on the paper suite in paper mode, each as `simpnet-complex`
+#: (ablation_evaluations): the shipped model, then ABLATIONS.
+SUITE_ABLATION_ENVS = ["complex-seen", "complex-unseen", "complex-unseen-4obs", "complex-unseen-5obs",
+                       "complex-unseen-6obs"]
 #: What the document lists as the command that made it, and what that command runs.
-COMMANDS = ["python scripts/results_doc.py --run", "# = these two evaluations, then the document:", *EVALUATIONS]
+COMMANDS = ["python scripts/results_doc.py --run", "# = these evaluations, then the document:", *EVALUATIONS,
+            "# and, for the shipped simpnet-complex and every ablation NAME below, with models/ but NAME as "
+            "simpnet-complex (symlinks in results/tmp/models-NAME):",
+            "simpnet eval --suite paper --planner simpnet --models results/tmp/models-NAME --workers 2 "
+            "--out results/ablations/NAME --no-progress --no-resume"]
 #: The complex-family models compared by their cards, and what each varies.
 CARDS = [("simpnet-complex", "SIMPNet (shipped: concat encoder)"),
          ("simpnet-tokens-complex", "SIMPNet, tokens obstacle encoder"),
@@ -81,7 +90,70 @@ def ablation_section() -> list[str]:
     seed = next((r for r in rows if r[0] == SEED_ABLATION), None)
     if seed is not None:
         out += ["", seed_reading(rows[0], seed, [r for r in rows[1:] if r is not seed])]
-    return out + ["", *tool_point_note(), ""]
+    return out + ["", *tool_point_note(), "", *suite_ablation_section()]
+
+
+def ablation_models() -> list[str]:
+    """The complex-family models of the suite ablation: the shipped one, then every ablation shipped."""
+    names = ["simpnet-complex", *(name for name, _ in ABLATIONS)]
+    return [n for n in names if (ROOT / "models" / f"{n}.pt").is_file()]
+
+
+def ablation_evaluations() -> list[list[str]]:
+    """The suite ablation's evaluations (COMMANDS' last line per model): each plans with models/
+    but NAME as simpnet-complex, linked into results/tmp/models-NAME (rebuilt here)."""
+    commands, names = [], ablation_models()
+    for name in names:
+        folder = ROOT / "results" / "tmp" / f"models-{name}"
+        if folder.exists():
+            for link in folder.iterdir():
+                link.unlink()
+        folder.mkdir(parents=True, exist_ok=True)
+        for f in (ROOT / "models").iterdir():
+            stem, _, ext = f.name.partition(".")
+            source = ROOT / "models" / f"{name}.{ext}" if stem == "simpnet-complex" else f
+            if stem == "simpnet-complex" or stem not in names:  # the other ablations are not linked
+                (folder / f.name).symlink_to(source)
+        commands.append(["simpnet", "eval", "--suite", "paper", "--planner", "simpnet", "--models",
+                         str(folder.relative_to(ROOT)), "--workers", "2", "--out", f"results/ablations/{name}",
+                         "--no-progress", "--no-resume"])
+    return commands
+
+
+def suite_ablation_section() -> list[str]:
+    """The ablation models on the paper suite's complex environments (paper mode, identical queries)."""
+    rows = []
+    for name in ablation_models():
+        path = ROOT / "results" / "ablations" / name / "paper" / "results.json"
+        if not path.is_file():
+            continue
+        summary = json.loads(path.read_text())["summary"]
+        stats = [summary[env]["simpnet"] for env in SUITE_ABLATION_ENVS]
+        solved = {s: sum(st[s]["solved"] for st in stats) for s in ("all", "hard")}
+        total = {s: sum(st[s]["n"] for st in stats) for s in ("all", "hard")}
+        what = "the shipped model (round 0's settings + 1 DAgger round)" if name == "simpnet-complex" else \
+            dict(ABLATIONS)[name]
+        rows.append((name, solved, total, f"| [{name}](../models/{name}.md) | {what} | "
+                     + " | ".join(f"{st['all']['S']:.1f} ({st['hard']['S']:.1f})" for st in stats)
+                     + f" | {100 * solved['all'] / total['all']:.1f} % of {total['all']} | "
+                     f"{100 * solved['hard'] / total['hard']:.1f} % of {total['hard']} |"))
+    if not rows:
+        return []
+    best = {s: max(rows, key=lambda r: r[1][s])[0] for s in ("all", "hard")}
+    shipped = next((r for r in rows if r[0] == "simpnet-complex"), None)
+    gaps = {s: (max(r[1][s] for r in rows) - shipped[1][s]) * 100 / shipped[2][s] for s in ("all", "hard")} \
+        if shipped else None
+    return ["### Ablations on the paper suite (identical queries)", "",
+            "The shipped simpnet-complex and each ablation above, planned as SIMPNet in paper mode on the paper "
+            "suite's five complex environments (`results/ablations/NAME`, the last command at the top): the same "
+            f"{total['all']} queries ({total['hard']} hard) and re-check for every model, five times the planning "
+            "check's queries. Round 0's own model is not kept (the DAgger round replaced it). S all (S hard), %.",
+            "", "| model | varies | " + " | ".join(SUITE_ABLATION_ENVS) + " | all | hard |",
+            "|---|---|" + "---|" * (len(SUITE_ABLATION_ENVS) + 2), *(r[3] for r in rows), "",
+            f"Reading: most solved, all queries: {best['all']}; hard queries: {best['hard']}"
+            + (f"; the shipped model solves {gaps['all']:.1f} and {gaps['hard']:.1f} points fewer." if gaps else ".")
+            + " The 4-, 5- and 6-obstacle environments are the complex unseen layout with fewer obstacles, so the "
+            "queries are not independent draws; two models differing by a few points here are not ranked.", ""]
 
 
 def seed_reading(base: tuple, seed: tuple, others: list[tuple]) -> str:
@@ -95,8 +167,9 @@ def seed_reading(base: tuple, seed: tuple, others: list[tuple]) -> str:
             + (f"Success differs by more for {', '.join(wider)}. " if wider
                else "No ablation's success differs from round 0's by more than that. ")
             + (f"Validation MSE differs by more for {', '.join(loss_out)}. " if loss_out else "")
-            + "One run per setting cannot rank these settings by planning success, so the shipped default stays "
-            "the paper's (concat encoder, one message-passing layer, all paths).")
+            + "One run per setting and 200 queries cannot rank these settings by planning success (see the "
+            "suite ablation below for 1,000 queries), so the shipped default stays the paper's settings "
+            "(concat encoder, one message-passing layer) on the default data set.")
 
 
 def tool_point_note(states: int = 1000) -> list[str]:
@@ -199,11 +272,21 @@ def run_evaluations() -> None:
             argv[0] = str(simpnet_cli)
         print("+", command, flush=True)
         subprocess.run(argv, cwd=ROOT, check=True)
+    for argv in ablation_evaluations():
+        print("+", shlex.join(argv), flush=True)
+        if simpnet_cli.is_file():
+            argv[0] = str(simpnet_cli)
+        subprocess.run(argv, cwd=ROOT, check=True)
+        # The document reads results.json; the figures and OMPL logs of these runs are not kept.
+        run = ROOT / argv[argv.index("--out") + 1] / "paper"
+        shutil.rmtree(run / "figures", ignore_errors=True)
+        shutil.rmtree(run / "ompl", ignore_errors=True)
+        (run / "paper.ompl.log").unlink(missing_ok=True)
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--run", action="store_true", help="run the two evaluations first (about 30 min on 2 cores)")
+    parser.add_argument("--run", action="store_true", help="run the evaluations first (about 15 min on 2 cores)")
     if parser.parse_args().run:
         run_evaluations()
     doc = ev.write_results_doc(["results/paper", "results/torchscript/paper"], "docs/results.md",

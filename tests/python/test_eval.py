@@ -646,12 +646,23 @@ def test_cost_ratios_compare_the_same_queries():
     assert got["all"]["n"] == 3 and got["all"]["median"] == pytest.approx(1.0)
 
 
-def test_results_doc_run_refuses_a_dirty_checkout_and_runs_both_evaluations_on_a_clean_one(monkeypatch, repo_module):
+def _fake_models(root: Path, names: list[str]) -> None:
+    (root / "models").mkdir(parents=True)
+    for name in names:
+        for ext in ("pt", "simpnet", "json", "md"):
+            (root / "models" / f"{name}.{ext}").write_text(f"{name}.{ext}")
+
+
+def test_results_doc_run_refuses_a_dirty_checkout_and_runs_both_evaluations_on_a_clean_one(monkeypatch, repo_module,
+                                                                                           tmp_path):
     import subprocess
 
     import simpnet._provenance as provenance
 
     script = repo_module("scripts/results_doc.py")
+    # A checkout with the shipped model, one ablation and a model of another planner.
+    _fake_models(tmp_path, ["simpnet-complex", "simpnet-complex-3x", "mpnet-complex"])
+    monkeypatch.setattr(script, "ROOT", tmp_path)
     calls = []
     monkeypatch.setattr(subprocess, "run", lambda argv, **kw: calls.append((argv, kw)))
     monkeypatch.setattr(provenance, "git_commit", lambda **kw: "abc1234+dirty")
@@ -660,9 +671,43 @@ def test_results_doc_run_refuses_a_dirty_checkout_and_runs_both_evaluations_on_a
     assert calls == []  # nothing ran on a dirty checkout
     monkeypatch.setattr(provenance, "git_commit", lambda **kw: "abc1234")
     script.run_evaluations()
-    assert len(calls) == 2 == len(script.EVALUATIONS)
+    assert len(calls) == 2 + 2 and len(script.EVALUATIONS) == 2
     for (argv, kw), command in zip(calls, script.EVALUATIONS):
         assert argv[1:] == command.split()[1:] and Path(argv[0]).name == "simpnet"
         assert kw["cwd"] == script.ROOT and kw["check"] is True
+    # Then the suite ablation: the shipped model and each ablation, as simpnet-complex beside the other models.
+    for (argv, kw), name in zip(calls[2:], ["simpnet-complex", "simpnet-complex-3x"]):
+        assert argv[1:4] == ["eval", "--suite", "paper"] and argv[argv.index("--out") + 1] == f"results/ablations/{name}"
+        folder = tmp_path / argv[argv.index("--models") + 1]
+        assert sorted(f.name for f in folder.iterdir()) == sorted(f"{m}.{e}" for m in ("simpnet-complex", "mpnet-complex")
+                                                                 for e in ("pt", "simpnet", "json", "md"))
+        assert (folder / "simpnet-complex.pt").read_text() == f"{name}.pt"
+        assert (folder / "simpnet-complex.simpnet").read_text() == f"{name}.simpnet"
+        assert (folder / "mpnet-complex.pt").read_text() == "mpnet-complex.pt"
     assert "--sampler-backend torchscript" in script.EVALUATIONS[1]
     assert script.COMMANDS[0] == "python scripts/results_doc.py --run"
+
+
+def test_the_suite_ablation_counts_every_complex_environment_and_names_the_best(monkeypatch, repo_module, tmp_path):
+    script = repo_module("scripts/results_doc.py")
+    _fake_models(tmp_path, ["simpnet-complex", "simpnet-complex-3x", "simpnet-complex-half"])
+    monkeypatch.setattr(script, "ROOT", tmp_path)
+
+    def results(name, solved):  # solved: (all, hard) per environment; 100 queries, 50 hard each
+        summary = {env: {"simpnet": {"all": {"n": 100, "solved": a, "S": float(a)},
+                                     "hard": {"n": 50, "solved": h, "S": 2.0 * h}}}
+                   for env, (a, h) in zip(script.SUITE_ABLATION_ENVS, solved)}
+        out = tmp_path / "results" / "ablations" / name / "paper"
+        out.mkdir(parents=True)
+        (out / "results.json").write_text(json.dumps({"summary": summary}))
+
+    results("simpnet-complex", [(80, 30)] * 5)
+    results("simpnet-complex-3x", [(90, 40)] * 4 + [(70, 20)])  # 430 of 500, 180 of 250
+    # simpnet-complex-half has no results: it is left out, not counted as zero.
+    text = "\n".join(script.suite_ablation_section())
+    assert "simpnet-complex-half" not in text
+    assert "| 80.0 (60.0) | 80.0 (60.0) | 80.0 (60.0) | 80.0 (60.0) | 80.0 (60.0) | 80.0 % of 500 | 60.0 % of 250 |" in text
+    assert "| 70.0 (40.0) | 86.0 % of 500 | 72.0 % of 250 |" in text
+    assert "most solved, all queries: simpnet-complex-3x; hard queries: simpnet-complex-3x" in text
+    assert "the shipped model solves 6.0 and 12.0 points fewer" in text
+    assert "the same 500 queries (250 hard)" in text
