@@ -65,6 +65,25 @@ def _stop(pool: ProcessPoolExecutor) -> None:
     pool.shutdown(wait=True, cancel_futures=True)
 
 
+def _close(pool: ProcessPoolExecutor, timeout: float = 5.0) -> None:
+    """End a pool whose jobs have all returned: each worker gets its sentinel and exits, and one
+    still alive ``timeout`` seconds later is killed. A worker killed while it read the call queue
+    leaves the queue's lock held, and the others then wait on it for ever: a plain
+    ``shutdown(wait=True)`` would hang."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    manager = getattr(pool, "_executor_manager_thread", None)  # it joins the workers
+    pool.shutdown(wait=False)
+    for process in processes:
+        process.join(timeout=timeout)
+    for process in processes:
+        if process.is_alive():
+            _log.warning("worker %d did not exit with the pool; killed", process.pid)
+            process.kill()
+            process.join()
+    if manager is not None:
+        manager.join()
+
+
 def run_jobs(fn: Callable[[Job], Any], jobs: Iterable[Job], workers: int, *,
              initializer: Callable[..., None] | None = None, initargs: tuple[Any, ...] = (),
              follow_up: Callable[[], Iterable[Job]] | None = None,
@@ -99,7 +118,7 @@ def run_jobs(fn: Callable[[Job], Any], jobs: Iterable[Job], workers: int, *,
                 for future in sorted(done, key=lambda f: f.exception() is not None):
                     result = future.result()
                     yield todo.pop(futures.pop(future)), result
-            pool.shutdown(wait=True)
+            _close(pool)
             return
         except BrokenProcessPool:
             _stop(pool)

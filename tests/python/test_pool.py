@@ -55,6 +55,40 @@ def test_a_failing_job_ends_the_pool_at_once():
     assert time.monotonic() - t0 < 20  # the 30 s jobs were killed
 
 
+def mark_and_sleep(path: str) -> int:
+    Path(path).write_text("started")
+    time.sleep(0.3)
+    return os.getpid()
+
+
+def test_a_pool_whose_call_queue_stays_locked_is_still_closed(tmp_path):
+    """A worker killed while it reads the call queue leaves the queue's lock held, and the other
+    workers wait on it for ever (CI once hung so, in the killed-worker test). The parent holding
+    the lock stands in for the dead worker here: run_jobs' close still ends the pool."""
+    import multiprocessing
+    import threading
+    from concurrent.futures import ProcessPoolExecutor
+
+    pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+    marker = tmp_path / "started"
+    future = pool.submit(mark_and_sleep, str(marker))
+    deadline = time.monotonic() + 60
+    while not marker.exists() and time.monotonic() < deadline:  # the worker has read its job
+        time.sleep(0.01)
+    lock = pool._call_queue._rlock
+    assert lock.acquire(timeout=10)
+    try:
+        pid = future.result(timeout=60)  # the worker now waits on the lock for its next job
+        closer = threading.Thread(target=_pool._close, args=(pool,), kwargs={"timeout": 1.0}, daemon=True)
+        closer.start()
+        closer.join(timeout=30)
+        assert not closer.is_alive(), "closing the pool hung"
+        assert not Path(f"/proc/{pid}").exists() or \
+            Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "Z"
+    finally:
+        lock.release()
+
+
 def test_closing_the_results_stops_the_workers():
     results = _pool.run_jobs(worker_pid, list(range(8)), 2)
     _, pid = next(results)
