@@ -242,6 +242,19 @@ def test_drawings_show_the_triangles(tmp_path, robot):
     assert out.is_file()
 
 
+def test_faces_of_different_sizes_are_drawn_padded_with_their_own_vertices():
+    """matplotlib pads a ragged face list with uninitialised memory (CI once failed on the
+    overflow warning its garbage raised); the drawing passes it padded and masked instead."""
+    from simpnet.viz.static import uniform_faces
+
+    tri = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    quad = np.arange(12.0).reshape(4, 3)
+    faces = uniform_faces([tri, quad])
+    assert faces.shape == (2, 4, 3) and np.isfinite(faces.data).all()
+    assert faces.mask[0, 3].all() and not faces.mask[0, :3].any() and not faces.mask[1].any()
+    assert np.array_equal(faces.data[0], [*tri, tri[-1]]) and np.array_equal(faces.data[1], quad)
+
+
 def test_neural_planning_refuses_meshes_unless_told_what_the_network_sees(robot):
     scene = l_scene()
     q = np.zeros(robot.dof)

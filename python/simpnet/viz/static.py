@@ -76,6 +76,21 @@ def plot_bounds(scene: Any, arm: geo.ArmGeometry, poses: np.ndarray) -> np.ndarr
     return np.stack([lo, hi])
 
 
+def uniform_faces(polys: list) -> np.ma.MaskedArray:
+    """Faces of 3 or more vertices as one (faces, most vertices, 3) array, each padded with its
+    last vertex and the padding masked. Given a ragged list, matplotlib pads it itself with
+    uninitialised memory, whose garbage can overflow its projection (a RuntimeWarning)."""
+    most = max((len(f) for f in polys), default=3)
+    data = np.zeros((len(polys), most, 3))
+    mask = np.zeros(data.shape, dtype=bool)
+    for i, face in enumerate(polys):
+        face = np.asarray(face, dtype=float)
+        data[i, :len(face)] = face
+        data[i, len(face):] = face[-1]
+        mask[i, len(face):] = True
+    return np.ma.MaskedArray(data, mask=mask)
+
+
 def plot_plan(scene: Any, path: Any, out_png: str | os.PathLike, *, robot: Any = None,
               geometry: str = "primitives",
               title: str | None = None, waypoints: Any = None,
@@ -128,7 +143,7 @@ def plot_plan(scene: Any, path: Any, out_png: str | os.PathLike, *, robot: Any =
         face_rgba.append(c)
         edge_rgba.append(np.zeros((len(p), 4)))
     # One collection, so matplotlib depth-sorts arm and obstacle faces together.
-    ax.add_collection3d(Poly3DCollection(polys, facecolors=np.concatenate(face_rgba),
+    ax.add_collection3d(Poly3DCollection(uniform_faces(polys), facecolors=np.concatenate(face_rgba),
                                          edgecolors=np.concatenate(edge_rgba), linewidths=0.6))
     if len(trace) > 1:
         ax.plot(trace[:, 0], trace[:, 1], trace[:, 2], color=geo.TRACE_RGB, lw=2.0, zorder=10,
