@@ -29,16 +29,18 @@ EVALUATIONS = [
     "--planner kg-planner --planner simpnet-hybrid --sampler-backend torchscript --workers 2 "
     "--out results/torchscript --no-progress --no-resume",
 ]
-#: The complex-family models planned on the paper suite in paper mode, each as `simpnet-complex`
-#: (ablation_evaluations): the shipped model, then ABLATIONS.
+#: The suite ablation's evaluation of one model NAME (ablation_evaluations): models/ but NAME as
+#: simpnet-complex, SIMPNet in paper mode on the paper suite.
+ABLATION_EVALUATION = ("simpnet eval --suite paper --planner simpnet --models results/tmp/models-{name} --workers 2 "
+                       "--out results/ablations/{name} --no-progress --no-resume")
+#: The paper suite's complex environments, the suite ablation's table columns.
 SUITE_ABLATION_ENVS = ["complex-seen", "complex-unseen", "complex-unseen-4obs", "complex-unseen-5obs",
                        "complex-unseen-6obs"]
 #: What the document lists as the command that made it, and what that command runs.
 COMMANDS = ["python scripts/results_doc.py --run", "# = these evaluations, then the document:", *EVALUATIONS,
             "# and, for the shipped simpnet-complex and every ablation NAME below, with models/ but NAME as "
             "simpnet-complex (symlinks in results/tmp/models-NAME):",
-            "simpnet eval --suite paper --planner simpnet --models results/tmp/models-NAME --workers 2 "
-            "--out results/ablations/NAME --no-progress --no-resume"]
+            ABLATION_EVALUATION.format(name="NAME")]
 #: The complex-family models compared by their cards, and what each varies.
 CARDS = [("simpnet-complex", "SIMPNet (shipped: concat encoder)"),
          ("simpnet-tokens-complex", "SIMPNet, tokens obstacle encoder"),
@@ -114,9 +116,7 @@ def ablation_evaluations() -> list[list[str]]:
             source = ROOT / "models" / f"{name}.{ext}" if stem == "simpnet-complex" else f
             if stem == "simpnet-complex" or stem not in names:  # the other ablations are not linked
                 (folder / f.name).symlink_to(source)
-        commands.append(["simpnet", "eval", "--suite", "paper", "--planner", "simpnet", "--models",
-                         str(folder.relative_to(ROOT)), "--workers", "2", "--out", f"results/ablations/{name}",
-                         "--no-progress", "--no-resume"])
+        commands.append(shlex.split(ABLATION_EVALUATION.format(name=name)))
     return commands
 
 
