@@ -5,7 +5,7 @@ checker, same plan resolution (0.01 rad) and the evaluator's re-check (0.002 rad
 default model, interleaved per query; anytime and the hybrid hold their paths to the re-check
 themselves (verify_resolution, as `simpnet eval` runs them), paper mode and RRTConnect return what
 they planned; every neural variant otherwise has simpnet.plan's defaults (4 proposals per network
-call, 3 halvings of corner cutting) unless its name says. Run with OMP_NUM_THREADS=1; writes JSON."""
+call, the obstacle encoder without dropout, 3 halvings of corner cutting) unless its name says. Run with OMP_NUM_THREADS=1; writes JSON."""
 import argparse
 import json
 import os
@@ -33,6 +33,9 @@ parser.add_argument("--fallback-after", type=float, action="append", default=[],
 parser.add_argument("--corner-cuts", type=int, action="append", default=[],
                     help="also the anytime hybrid (fallback_after 0.05 s) with this many corner-cutting "
                          "halvings (repeatable; 0: none, as before corner cutting; simpnet.plan's default: 3)")
+parser.add_argument("--encoder-dropout", action="store_true",
+                    help="also the anytime hybrid (fallback_after 0.05 s) with dropout in the obstacle encoder "
+                         "(encoder_dropout=True, the paper's sampler; simpnet.plan's default: False)")
 parser.add_argument("--cut-rrt", action="store_true",
                     help="also RRTConnect's returned path with the same corner cutting (_core.cut_corners, the "
                          "default halvings, checked at both resolutions; its time added): what the cut would "
@@ -72,6 +75,9 @@ if not args.no_rrt:
     for cuts in args.corner_cuts:
         variants[f"hybrid-anytime-cuts{cuts}"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
                                                   "corner_cuts": cuts}
+    if args.encoder_dropout:
+        variants["hybrid-anytime-encoder-dropout"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
+                                                      "encoder_dropout": True}
     variants["rrt-connect"] = None
     if args.cut_rrt:
         variants["rrt-connect-cut"] = None  # RRTConnect's run above, its path then cut

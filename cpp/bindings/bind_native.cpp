@@ -59,12 +59,16 @@ are drawn from a generator seeded by each call's seed, so a seed gives the same 
                              "Box slots the model expects (0 = any count).")
       .def_property_readonly("dropout_probability", [](const NativeSampler& s) { return s.info().dropout; })
       .def_property_readonly("dropout", &NativeSampler::dropout, "Whether dropout is on at inference.")
+      .def_property_readonly("has_obstacle_encoder", &NativeSampler::has_obstacle_encoder,
+                             "Whether the network has an obstacle encoder (encoder_dropout applies; "
+                             "False for KG-Planner, whose boxes are graph nodes).")
       .def_property_readonly("parameters", [](const NativeSampler& s) { return s.info().parameters; },
                              "Floats in the file (weights and normalisation buffers).")
       .def(
           "__call__",
           [](NativeSampler& s, const py::object& node_features, const py::object& q, const py::object& q_target,
-             const py::object& obstacles, const py::object& obstacle_mask, std::optional<std::uint64_t> seed) {
+             const py::object& obstacles, const py::object& obstacle_mask, std::optional<std::uint64_t> seed,
+             bool encoder_dropout) {
             const py::ssize_t dof = s.info().dof, f = feature_count(s.feature_kind());
             FloatArray qa = float_array(q, {-1, dof}, "q", "(B, dof)");
             const py::ssize_t b = qa.shape(0);
@@ -92,6 +96,7 @@ are drawn from a generator seeded by each call's seed, so a seed gives the same 
             query.q_target = ta.data();
             query.boxes = oa.data();
             query.mask = mask.data();
+            query.encoder_dropout = encoder_dropout;
             if (seed) {
               query.seed = *seed;
             } else {
@@ -111,10 +116,12 @@ are drawn from a generator seeded by each call's seed, so a seed gives the same 
             return out;
           },
           py::arg("node_features"), py::arg("q"), py::arg("q_target"), py::arg("obstacles"),
-          py::arg("obstacle_mask"), py::arg("seed") = py::none(),
+          py::arg("obstacle_mask"), py::arg("seed") = py::none(), py::kw_only(), py::arg("encoder_dropout") = true,
           R"doc(Proposals (B, dof) float32, radians, for the sampler contract's inputs (docs/sampler_contract.md):
 node_features (B, dof, F), q and q_target (B, dof), obstacles (B, n_obs, 6), obstacle_mask (B, n_obs)
-bool. `seed` seeds this call's dropout (None: a random seed). Runs without the GIL. ValueError for
+bool. `seed` seeds this call's dropout (None: a random seed). `encoder_dropout=False`: the obstacle encoder
+without dropout, computed once and reused while the boxes stay the same (ValueError on a sampler without
+an encoder). Runs without the GIL. ValueError for
 shapes that do not fit the model (a concat model takes at most max_obstacles boxes).)doc")
       .def("__repr__", [](const NativeSampler& s) {
         return "<NativeSampler " + s.info().planner + " (" + s.info().obstacle_encoder + ", " +

@@ -25,7 +25,7 @@ py::array_t<T> copy_array(const T* data, std::vector<py::ssize_t> shape) {
 
 // The Python backend: any callable
 //   fn(node_features, q, q_target, obstacles, obstacle_mask, seed) -> (B, dof) array
-// (float32 numpy arrays in, the shapes of docs/sampler_contract.md). The planner runs without
+// (called with the keyword encoder_dropout=False too when the options ask for it; float32 numpy arrays in, the shapes of docs/sampler_contract.md). The planner runs without
 // the GIL; propose() takes it only around the call and the conversions.
 class PythonSampler : public Sampler {
  public:
@@ -41,9 +41,11 @@ class PythonSampler : public Sampler {
       const py::ssize_t b = q.batch, dof = q.dof, f = q.features, n = q.obstacles;
       py::array_t<bool> mask({b, n});
       for (py::ssize_t i = 0; i < b * n; ++i) mask.mutable_data()[i] = q.mask[i] != 0;
-      py::object result = fn_(copy_array(q.node_features, {b, dof, f}), copy_array(q.q, {b, dof}),
-                              copy_array(q.q_target, {b, dof}), copy_array(q.boxes, {b, n, 6}),
-                              mask, py::int_(q.seed));
+      py::tuple args = py::make_tuple(copy_array(q.node_features, {b, dof, f}), copy_array(q.q, {b, dof}),
+                                      copy_array(q.q_target, {b, dof}), copy_array(q.boxes, {b, n, 6}),
+                                      mask, py::int_(q.seed));
+      // encoder_dropout=False goes as a keyword (a callable that takes none keeps the six arguments).
+      py::object result = q.encoder_dropout ? fn_(*args) : fn_(*args, py::arg("encoder_dropout") = false);
       py::array raw;
       try {
         raw = py::module_::import("numpy").attr("asarray")(result, "float32");
@@ -155,6 +157,10 @@ struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
              "Halvings per interior state of cut_corners on a path that passes at resolution, kept "
              "when the cut path passes the same checks (0..16; 0 = off, the paper's algorithm).")
       .field("proposals", &NeuralPlannerOptions::proposals, "Proposals per sampler call (1..1024).")
+      .field("encoder_dropout", &NeuralPlannerOptions::encoder_dropout,
+             "Dropout in the sampler's obstacle encoder (True: the paper's sampler). False: the encoder's "
+             "expected output, computed once per plan by the native engine; dropout stays on in the rest "
+             "of the network. A sampler without an encoder (KG-Planner) fails the plan on False.")
       .field("time_limit", &NeuralPlannerOptions::time_limit, "Wall-clock seconds of the whole call (> 0).")
       .field("seed", &NeuralPlannerOptions::seed, "None or an integer in [0, 2**32).")
       .field("obstacles", &NeuralPlannerOptions::obstacles,
@@ -284,7 +290,8 @@ planner's `corner_cuts` does). ValueError naming `halvings` outside [1, 16] or a
       R"doc(The bidirectional neural planner (SPEC.md section 5) with a NativeSampler (the whole
 call then runs without the GIL; feature_kind and max_obstacles come from the model) or a Python sampler callable
 `sampler(node_features, q, q_target, obstacles, obstacle_mask, seed) -> (B, dof)` (float32 numpy
-in, see docs/sampler_contract.md). `options` is a NeuralPlannerOptions, or its fields are given
+in, see docs/sampler_contract.md; with encoder_dropout=False in the options it is also passed the
+keyword `encoder_dropout=False`). `options` is a NeuralPlannerOptions, or its fields are given
 as keywords (not both); feature_kind and max_obstacles describe the sampler (0 = any count of
 boxes). Runs with the GIL released; the GIL is taken only around each sampler call. Returns a
 PlanResult; when the sampler failed its status is "failed", stats["sampler_error"] is a

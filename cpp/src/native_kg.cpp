@@ -63,7 +63,11 @@ class KgNetwork : public Network {
            Arena::rounded(b * (first_terms(s.obstacles) + second_terms(s.obstacles)));
   }
 
-  void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, float* out) const override {
+  // The boxes are graph nodes (their top corners), read by the same GCN layers as the joints.
+  bool has_encoder() const override { return false; }
+
+  void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, EncoderCache* /*cache*/,
+               float* out) const override {
     const int b = q.batch, n = dof_, obs = q.obstacles, nn = nodes(n, obs), j2 = 2 * n;
     const std::size_t rows = static_cast<std::size_t>(b) * nn;
     float* h = arena.take(rows * width_);

@@ -155,6 +155,20 @@ float* Arena::take(std::size_t floats) {
   return p;
 }
 
+const float* EncoderCache::find(const float* key, std::size_t n, std::size_t width) const {
+  if (!valid_ || n != n_ || width != width_ || std::memcmp(key_.data(), key, n * sizeof(float)) != 0)
+    return nullptr;
+  return value_.data();
+}
+
+float* EncoderCache::store(const float* key, std::size_t n, std::size_t width) {
+  if (key_.size() < n) key_.resize(n);
+  if (value_.size() < width) value_.resize(width);
+  std::copy_n(key, n, key_.data());
+  n_ = n, width_ = width, valid_ = true;
+  return value_.data();
+}
+
 int* Arena::take_ints(std::size_t ints) {
   ints = rounded(ints);
   if (used_ints_ + ints > limit_ints_) throw std::logic_error("native sampler: workspace undersized");

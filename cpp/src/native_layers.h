@@ -124,6 +124,25 @@ class Arena {
   std::size_t used_ = 0, limit_ = 0, used_ints_ = 0, limit_ints_ = 0;
 };
 
+// The obstacle encoder's output for one row of boxes, kept by a workspace between calls when the
+// encoder runs without dropout (SamplerQuery::encoder_dropout false): every call of a plan passes
+// the same boxes, so the encoder runs once per plan. Its buffers grow on a larger size only (no
+// allocation per call once sized).
+class EncoderCache {
+ public:
+  /// The `width` floats stored for input `key` (n floats), or null when the cache holds another
+  /// input (or none).
+  const float* find(const float* key, std::size_t n, std::size_t width) const;
+  /// Makes room for `width` floats computed from `key` (n floats) and returns it; the caller
+  /// writes them before the next find().
+  float* store(const float* key, std::size_t n, std::size_t width);
+
+ private:
+  std::vector<float> key_, value_;
+  std::size_t n_ = 0, width_ = 0;
+  bool valid_ = false;
+};
+
 // The shape a forward pass sees.
 struct PassShape {
   int batch, dof, obstacles;
@@ -135,7 +154,12 @@ class Network {
   virtual ~Network() = default;
   virtual std::size_t workspace_floats(const PassShape& s) const = 0;
   virtual std::size_t workspace_ints(const PassShape&) const { return 0; }
-  virtual void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, float* out) const = 0;
+  /// `cache` null: the obstacle encoder runs with `dropout` (SPEC). Else without it, its output
+  /// taken from (or put in) the cache; the rest of the network still runs with `dropout`.
+  virtual void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, EncoderCache* cache,
+                       float* out) const = 0;
+  /// Whether the network has an obstacle encoder (SamplerQuery::encoder_dropout applies).
+  virtual bool has_encoder() const { return true; }
 };
 
 std::unique_ptr<Network> make_simpnet(TensorSet& t, const NativeModelInfo& info);

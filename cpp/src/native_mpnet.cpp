@@ -25,14 +25,35 @@ class MpNetNetwork : public Network {
     return Arena::rounded(b * slots_ * 6) + Arena::rounded(b * net_.in()) + Arena::rounded(b * 2 * dof_) +
            Arena::rounded(2 * b * max_width_);
   }
-  void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, float* out) const override {
+  void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, EncoderCache* cache,
+               float* out) const override {
     const int b = q.batch, n = dof_, width = net_.in(), enc = encoder_.out();
     float* boxes = arena.take(static_cast<std::size_t>(b) * slots_ * 6);
     float* x = arena.take(static_cast<std::size_t>(b) * width);
     float* sincos = arena.take(static_cast<std::size_t>(b) * 2 * n);
     float* scratch = arena.take(2 * static_cast<std::size_t>(b) * max_width_);
     norm_.boxes(q, slots_, boxes);
-    encoder_.run_shared_input(b, boxes, 6 * slots_, x, width, scratch, dropout);
+    if (cache == nullptr) {
+      encoder_.run_shared_input(b, boxes, 6 * slots_, x, width, scratch, dropout);
+    } else {
+      // Without the encoder's dropout: one sample's encoding (cached per plan), copied to every
+      // sample with the same boxes; others computed on their own.
+      const std::size_t in = static_cast<std::size_t>(slots_) * 6;
+      const float* hit = cache->find(boxes, in, enc);
+      if (hit == nullptr) {
+        encoder_.run(1, boxes, 6 * slots_, x, width, scratch, Dropout{});
+        float* stored = cache->store(boxes, in, enc);
+        std::copy_n(x, enc, stored);
+        hit = stored;
+      }
+      for (int r = 0; r < b; ++r) {
+        float* row = x + static_cast<std::size_t>(r) * width;
+        if (r == 0 || std::equal(boxes + r * in, boxes + (r + 1) * in, boxes))
+          std::copy_n(hit, enc, row);
+        else
+          encoder_.run(1, boxes + r * in, 6 * slots_, row, width, scratch, Dropout{});
+      }
+    }
     for (int r = 0; r < b; ++r) {
       float* row = x + static_cast<std::size_t>(r) * width + enc;
       for (int j = 0; j < n; ++j) {

@@ -21,6 +21,7 @@ namespace {
 
 using native::Arena;
 using native::Dropout;
+using native::EncoderCache;
 using native::DropoutRng;
 using native::PassShape;
 using native::Tensor;
@@ -122,6 +123,7 @@ struct NativeSampler::Impl {
 
   struct Workspace {
     Arena arena;
+    EncoderCache encoder;  // the encoder's output of the last boxes seen without encoder dropout
   };
   std::mutex pool_mutex;
   std::vector<std::unique_ptr<Workspace>> pool;
@@ -264,6 +266,7 @@ std::unique_ptr<NativeSampler> NativeSampler::from_bytes(const std::string& byte
 
 const NativeModelInfo& NativeSampler::info() const { return impl_->info; }
 bool NativeSampler::dropout() const { return impl_->dropout; }
+bool NativeSampler::has_obstacle_encoder() const { return impl_->network->has_encoder(); }
 FeatureKind NativeSampler::feature_kind() const { return impl_->info.feature_kind; }
 int NativeSampler::max_obstacles() const { return impl_->info.max_obstacles; }
 
@@ -279,6 +282,9 @@ void NativeSampler::propose(const SamplerQuery& q, float* out) {
     bad("the model reads at most " + std::to_string(info.max_obstacles) + " boxes, the query has " +
         std::to_string(q.obstacles));
   if (q.obstacles > kMaxObstacleSlots) bad("more than 4096 boxes");
+  if (!q.encoder_dropout && !has_obstacle_encoder())
+    throw std::invalid_argument("encoder_dropout: a " + info.planner +
+                                " sampler has no obstacle encoder (its boxes are graph nodes); expected true");
   if (out == nullptr || q.q == nullptr || q.q_target == nullptr || (q.features > 0 && q.node_features == nullptr) ||
       (q.obstacles > 0 && (q.boxes == nullptr || q.mask == nullptr)))
     bad("null input or output buffer");
@@ -296,7 +302,7 @@ void NativeSampler::propose(const SamplerQuery& q, float* out) {
     dropout.rng = &rng;
     dropout.keep = 1.0f - info.dropout;
   }
-  impl_->network->forward(q, ws->arena, dropout, out);
+  impl_->network->forward(q, ws->arena, dropout, q.encoder_dropout ? nullptr : &ws->encoder, out);
 }
 
 }  // namespace simpnet

@@ -187,6 +187,43 @@ class SimpNetNetwork : public Network {
     }
   }
 
+  // The obstacle encoder on `rows` samples' boxes (m slots each) -> their tokens.
+  void encode(int rows, int m, const float* boxes, float* tok, float* scratch, const Dropout& dropout) const {
+    if (tokens_encoder_)
+      encoder_.run(rows * m, boxes, 6, tok, d_, scratch, dropout);
+    else
+      encoder_.run_shared_input(rows, boxes, 6 * m, tok, dof_ * d_, scratch, dropout);
+  }
+
+  // Tokens and values without the encoder's dropout: one sample's from the cache when its boxes
+  // are the cached ones (else computed and cached), copied to every sample with the same boxes;
+  // samples with other boxes (not what the planner asks) are computed on their own.
+  template <class Bufs>
+  void encode_cached(int b, int m, int t, const Bufs& u, EncoderCache& cache) const {
+    const std::size_t in = static_cast<std::size_t>(m) * 6, width = static_cast<std::size_t>(t) * d_;
+    const float* hit = cache.find(u.boxes, in, 2 * width);
+    if (hit == nullptr) {
+      encode(1, m, u.boxes, u.tok, u.scratch, Dropout{});
+      if (t > 0) value_.apply(t, u.tok, d_, u.val, d_);
+      float* stored = cache.store(u.boxes, in, 2 * width);
+      std::copy_n(u.tok, width, stored);
+      std::copy_n(u.val, width, stored + width);
+      hit = stored;
+    }
+    for (int r = 0; r < b; ++r) {
+      const float* boxes = u.boxes + r * in;
+      float* tok = u.tok + r * width;
+      float* val = u.val + r * width;
+      if (r == 0 || std::memcmp(boxes, u.boxes, in * sizeof(float)) == 0) {
+        std::copy_n(hit, width, tok);
+        std::copy_n(hit + width, width, val);
+      } else {
+        encode(1, m, boxes, tok, u.scratch, Dropout{});
+        if (t > 0) value_.apply(t, tok, d_, val, d_);
+      }
+    }
+  }
+
   int tokens(const PassShape& s) const { return tokens_encoder_ ? s.obstacles : dof_; }
   int box_slots(const PassShape& s) const { return tokens_encoder_ ? s.obstacles : slots_; }
 
@@ -218,7 +255,8 @@ class SimpNetNetwork : public Network {
     return total;
   }
 
-  void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, float* out) const override {
+  void forward(const SamplerQuery& q, Arena& arena, const Dropout& dropout, EncoderCache* cache,
+               float* out) const override {
     const PassShape s{q.batch, dof_, q.obstacles};
     const int b = q.batch, n = dof_, d = d_, t = tokens(s), m = box_slots(s), bn = b * n, ld = ld_fq_;
     const Buffers u = layout(s, [&arena](std::size_t floats) { return arena.take(floats); });
@@ -237,11 +275,12 @@ class SimpNetNetwork : public Network {
 
     // Obstacle tokens (the concat MLP's (B, dof * d) output is already (B, dof, d)), values.
     norm_.boxes(q, m, u.boxes);
-    if (tokens_encoder_)
-      encoder_.run(b * m, u.boxes, 6, u.tok, d, u.scratch, dropout);
-    else
-      encoder_.run_shared_input(b, u.boxes, 6 * m, u.tok, n * d, u.scratch, dropout);
-    if (t > 0) value_.apply(b * t, u.tok, d, u.val, d);
+    if (cache != nullptr) {
+      encode_cached(b, m, t, u, *cache);
+    } else {
+      encode(b, m, u.boxes, u.tok, u.scratch, dropout);
+      if (t > 0) value_.apply(b * t, u.tok, d, u.val, d);
+    }
 
     // Cross-attention, residual, LayerNorm, in place on f.
     for (int r = 0; r < b; ++r) {

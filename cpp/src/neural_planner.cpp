@@ -132,6 +132,7 @@ class NeuralSearch {
     query.boxes = boxes_.data();
     query.mask = mask_.data();
     query.seed = draw_seed();
+    query.encoder_dropout = options_.encoder_dropout;
     const double t0 = deadline_.elapsed();
     try {
       ++network_calls;

@@ -198,6 +198,25 @@ void TorchScriptSampler::propose(const SamplerQuery& q, float* out) {
         g.set_state(s);
       }
     } restore{generator, state};
+    // encoder_dropout false: the `encoder` submodule in eval mode for this call only (the
+    // module's own flags restored after; the process-wide lock above serialises the calls).
+    std::optional<torch::jit::Module> encoder;
+    if (!q.encoder_dropout) {
+      for (const auto& child : impl_->module.named_children())
+        if (child.name == "encoder") encoder = child.value;
+      if (!encoder)
+        throw std::invalid_argument("encoder_dropout: the " + impl_->metadata.planner +
+                                    " sampler has no obstacle encoder (no `encoder` submodule); expected true");
+    }
+    const bool encoder_training = encoder && encoder->is_training();
+    struct RestoreEncoder {
+      std::optional<torch::jit::Module>& m;
+      bool training;
+      ~RestoreEncoder() {
+        if (m) m->train(training);
+      }
+    } restore_encoder{encoder, encoder_training};
+    if (encoder) encoder->eval();
     result = impl_->module.forward(inputs);
   } catch (const c10::Error& e) {
     throw SamplerError(SamplerError::Kind::Exception,

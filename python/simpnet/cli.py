@@ -168,6 +168,11 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
          corner_cuts: Optional[int] = typer.Option(
              None, help="Neural planners: corner-cutting halvings of the path (0: off, the paper's lazy "
              "contraction alone; default 3, README \"corner cutting\")."),
+         encoder_dropout: Optional[bool] = typer.Option(
+             None, "--encoder-dropout/--no-encoder-dropout",
+             help="Neural planners: dropout in the sampler's obstacle encoder too (the paper's sampler) or not "
+             "(the encoder computed once per plan; the default where the model has an encoder, README "
+             "\"encoder dropout\")."),
          checker: str = typer.Option("spheres", help=_CHECKER_HELP),
          robot_urdf: Optional[str] = _robot_option(),
          srdf: Optional[Path] = _srdf_option()) -> None:
@@ -198,6 +203,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
         raise ValueError(f"--verify-resolution: only for the neural planners; {planner!r} is classical")
     if corner_cuts is not None and not neural:
         raise ValueError(f"--corner-cuts: only for the neural planners; {planner!r} is classical")
+    if encoder_dropout is not None and not neural:
+        raise ValueError(f"--encoder-dropout: only for the neural planners; {planner!r} is classical")
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
     # A generated workspace is the paper's: its network does not see the furniture.
     seen = {"obstacles": workspaces.network_boxes(world)} if neural and not scene else {}
@@ -209,7 +216,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
                           **({"anytime": True} if anytime else {}),
                           **({"fallback_after": fallback_after} if fallback_after is not None else {}),
                           **({"verify_resolution": verify_resolution} if verify_resolution is not None else {}),
-                          **({"corner_cuts": corner_cuts} if corner_cuts is not None else {}))
+                          **({"corner_cuts": corner_cuts} if corner_cuts is not None else {}),
+                          **({"encoder_dropout": encoder_dropout} if encoder_dropout is not None else {}))
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}
     typer.echo(json.dumps(summary, indent=1))

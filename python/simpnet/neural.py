@@ -259,6 +259,12 @@ class TorchSampler:
         return self.metadata.feature_kind
 
     @property
+    def has_obstacle_encoder(self) -> bool:
+        """Whether the module has an ``encoder`` submodule (what ``encoder_dropout=False`` puts in
+        eval mode)."""
+        return isinstance(getattr(self.module, "encoder", None), _torch().nn.Module)
+
+    @property
     def dof(self) -> int:
         return self.metadata.dof
 
@@ -267,12 +273,21 @@ class TorchSampler:
         return self.metadata.max_obstacles
 
     def __call__(self, node_features: np.ndarray, q: np.ndarray, q_target: np.ndarray,
-                 obstacles: np.ndarray, obstacle_mask: np.ndarray, seed: int | None = None) -> np.ndarray:
+                 obstacles: np.ndarray, obstacle_mask: np.ndarray, seed: int | None = None, *,
+                 encoder_dropout: bool = True) -> np.ndarray:
         """Proposals (B, dof) float32 for float32 inputs of the contract's shapes.
 
+        ``encoder_dropout=False``: the module's ``encoder`` in eval mode for this call (its flag
+        restored after), dropout left as it is in the rest; ValueError for a module without one.
         Raises SamplerOutputError for output that is not a (B, dof) tensor of finite values.
         """
         torch = _torch()
+        encoder = None
+        if not encoder_dropout:
+            encoder = self.module.encoder if self.has_obstacle_encoder else None
+            if encoder is None:
+                raise ValueError(f"encoder_dropout: the {self.metadata.planner} sampler has no obstacle encoder "
+                                 "(no `encoder` submodule); expected True")
         inputs = [torch.from_numpy(np.ascontiguousarray(a, dtype=np.float32))
                   for a in (node_features, q, q_target, obstacles)]
         inputs.append(torch.from_numpy(np.ascontiguousarray(obstacle_mask, dtype=np.bool_)))
@@ -280,18 +295,25 @@ class TorchSampler:
             inputs = [t.to(self.device) for t in inputs]
         want = tuple(inputs[1].shape)
         with torch.no_grad():
-            if seed is None:
+            if seed is None and encoder is None:
                 out = self.module(*inputs)
             else:
                 # The CPU default generator only (torch.manual_seed would also seed every
-                # accelerator and costs ~100x more); its state is restored afterwards.
+                # accelerator and costs ~100x more); its state and the encoder's flag are
+                # restored afterwards, under the one lock.
                 generator = torch.default_generator
                 with _TORCH_RNG_LOCK:
                     state = generator.get_state()
+                    training = encoder.training if encoder is not None else False
                     try:
-                        generator.manual_seed(int(seed))
+                        if seed is not None:
+                            generator.manual_seed(int(seed))
+                        if encoder is not None:
+                            encoder.train(False)
                         out = self.module(*inputs)
                     finally:
+                        if encoder is not None:
+                            encoder.train(training)
                         generator.set_state(state)
         if not isinstance(out, torch.Tensor):
             raise SamplerOutputError(f"sampler output: expected a tensor of shape {want}, got "
@@ -426,6 +448,12 @@ def _backend_for(model: Any, planner: str, backend: str | None) -> str:
 #: caller does not say (``_core.NeuralPlannerOptions`` keeps 1, the paper's algorithm). Measured:
 #: README "proposals" (``bench/bench_proposals.py``: k = 4 solved more, faster, than 1, 2 and 8).
 DEFAULT_PROPOSALS = 4
+#: Dropout in the sampler's obstacle encoder that ``simpnet.plan`` asks for when the caller does not
+#: say and the sampler has an encoder (``_core.NeuralPlannerOptions`` keeps True, the paper's
+#: sampler; KG-Planner has no encoder and keeps True). Measured: README "encoder dropout"
+#: (``bench/bench_anytime.py --encoder-dropout``: the same queries solved, each network call about
+#: half the time, the encoder computed once per plan).
+DEFAULT_ENCODER_DROPOUT = False
 #: Corner-cutting halvings (``_core.cut_corners``) that ``simpnet.plan`` asks a neural planner for
 #: when the caller does not say (``_core.NeuralPlannerOptions`` keeps 0, the paper's algorithm).
 #: Measured: README "corner cutting" (``bench/bench_anytime.py --corner-cuts``).
@@ -452,8 +480,10 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     resolution, replan_attempts, replan_resolutions, try_direct, fallback, fallback_time,
     fallback_after, verify_resolution, simplify, simplify_fallback, corner_cuts (default here
     :data:`DEFAULT_CORNER_CUTS`, 3), proposals (default here :data:`DEFAULT_PROPOSALS`, 4),
-    anytime. An unknown option or a bad value is a ValueError
-    naming it.
+    encoder_dropout (default here :data:`DEFAULT_ENCODER_DROPOUT`, False, where the sampler has an
+    obstacle encoder; else True, and False a ValueError: KG-Planner and modules without an
+    ``encoder`` submodule), anytime. An
+    unknown option or a bad value is a ValueError naming it.
 
     A sampler failure (exception, NaN, wrong shape) gives status "failed" with
     stats["sampler_error"] set (``_core.SamplerErrorKind``), the reason in ``result.message``,
@@ -467,7 +497,7 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
                          f"{type(model).__name__}")
     config = _core.NeuralPlannerOptions(time_limit=time_limit, seed=seed,
                                         **{"proposals": DEFAULT_PROPOSALS, "corner_cuts": DEFAULT_CORNER_CUTS,
-                                           **options})
+                                           "encoder_dropout": DEFAULT_ENCODER_DROPOUT, **options})
     config.obstacles = obstacles if obstacles is not None else box_rows(
         checker.scene, argument="obstacles", hint="; pass obstacles=(n, 6) boxes [cx, cy, cz, L, W, H] to say what it sees")
     if _backend_for(model, planner, backend) == "native":
@@ -491,6 +521,11 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
                          f"computes {spec.feature_kind!r}")
     check_robot({"name": meta.robot, "dof": meta.dof, "urdf_sha256": meta.robot_sha256},
                 checker.robot, where)
+    if not config.encoder_dropout and not sampler.has_obstacle_encoder:
+        if "encoder_dropout" in options:
+            raise ValueError(f"encoder_dropout: the {planner} sampler ({where}) has no obstacle encoder "
+                             "(KG-Planner reads its boxes as graph nodes); expected True")
+        config.encoder_dropout = True  # the default asks only where there is an encoder
     result = _core.plan_neural(checker, start, goal, sampler, config, feature_kind=meta.feature_kind,
                                max_obstacles=meta.max_obstacles)
     if result.message:

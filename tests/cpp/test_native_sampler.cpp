@@ -115,9 +115,11 @@ struct Inputs {
   }
 };
 
-std::vector<float> run(NativeSampler& s, const Inputs& in, std::uint64_t seed) {
+std::vector<float> run(NativeSampler& s, const Inputs& in, std::uint64_t seed, bool encoder_dropout = true) {
   std::vector<float> out(static_cast<std::size_t>(in.batch) * in.dof);
-  s.propose(in.query(seed), out.data());
+  SamplerQuery q = in.query(seed);
+  q.encoder_dropout = encoder_dropout;
+  s.propose(q, out.data());
   return out;
 }
 
@@ -217,6 +219,40 @@ TEST(NativeSampler, ProposeAllocatesNothingOnceWarm) {
     s->propose(in.query(1), out.data());
     const long before = g_allocations.load();
     for (int i = 0; i < 20; ++i) s->propose(in.query(i), out.data());
+    EXPECT_EQ(g_allocations.load() - before, 0);
+  }
+}
+
+// encoder_dropout = false: the encoder's output is cached per workspace, keyed by the boxes. With
+// dropout off (the encoder deterministic either way) the cached pass must equal the uncached one
+// for boxes A, new boxes B, then A again; with dropout on it still samples, reproducibly; warm
+// calls allocate nothing; KG-Planner, without an encoder, refuses it.
+TEST(NativeSampler, WithoutEncoderDropoutTheEncoderIsCachedPerBoxes) {
+  for (const std::string& name : kModels) {
+    SCOPED_TRACE(name);
+    const auto off = NativeSampler::load(model_path(name), /*dropout=*/false);
+    const auto on = NativeSampler::load(model_path(name));
+    const Inputs a(*off, 4);
+    if (!off->has_obstacle_encoder()) {
+      EXPECT_EQ(off->info().planner, "kg-planner");
+      EXPECT_THROW(run(*on, a, 1, false), std::invalid_argument);
+      continue;
+    }
+    Inputs b = a;
+    for (std::size_t i = 0; i < b.boxes.size(); i += 6) b.boxes[i] += b.mask[i / 6] ? 0.05f : 0.0f;
+    for (const Inputs* in : {&a, static_cast<const Inputs*>(&b), &a}) {
+      const std::vector<float> cached = run(*off, *in, 0, false), plain = run(*off, *in, 0);
+      for (std::size_t k = 0; k < plain.size(); ++k) EXPECT_NEAR(cached[k], plain[k], 1e-5);
+    }
+    EXPECT_NE(run(*off, a, 0, false), run(*off, b, 0, false));
+    EXPECT_EQ(run(*on, a, 11, false), run(*on, a, 11, false));
+    EXPECT_NE(run(*on, a, 11, false), run(*on, a, 12, false));
+    std::vector<float> out(4 * 6);
+    SamplerQuery q = a.query(1);
+    q.encoder_dropout = false;
+    on->propose(q, out.data());
+    const long before = g_allocations.load();
+    for (int i = 0; i < 20; ++i) q.seed = i, on->propose(q, out.data());
     EXPECT_EQ(g_allocations.load() - before, 0);
   }
 }

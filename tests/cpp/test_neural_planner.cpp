@@ -825,6 +825,26 @@ TEST(NeuralPlanner, EndpointsAndMisuse) {
   EXPECT_THROW(plan_neural(checker, Config::Zero(5), arm(1.0), sampler), std::invalid_argument);
 }
 
+TEST(NeuralPlanner, EncoderDropoutReachesTheSampler) {
+  struct Recorder : StepTowardSampler {
+    int seen = 0, without = 0;
+    void propose(const SamplerQuery& q, float* out) override {
+      ++seen, without += q.encoder_dropout ? 0 : 1;
+      StepTowardSampler::propose(q, out);
+    }
+  };
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  for (const bool encoder_dropout : {true, false}) {
+    Recorder sampler;
+    NeuralPlannerOptions o = no_direct();
+    o.encoder_dropout = encoder_dropout;
+    EXPECT_EQ(NeuralPlannerOptions{}.encoder_dropout, true);  // the paper's sampler
+    plan_neural(checker, arm(-1.0), arm(-0.5), sampler, o);
+    ASSERT_GT(sampler.seen, 0);
+    EXPECT_EQ(sampler.without, encoder_dropout ? 0 : sampler.seen);
+  }
+}
+
 TEST(NeuralPlanner, ObstaclesReachTheSamplerPadded) {
   struct Recorder : Sampler {
     int slots = -1, real = -1;

@@ -191,6 +191,23 @@ def test_cli_plan_corner_cuts():
         assert r.returncode == 2 and message in r.stderr, r.stderr
 
 
+def test_cli_plan_encoder_dropout():
+    import subprocess
+
+    base = [sys.executable, "-m", "simpnet.cli", "plan", "--start", "-1.0,-1.2,1.2,-1.57,-1.57,0",
+            "--goal", "1.0,-1.2,1.2,-1.57,-1.57,0", "--family", "complex", "--seed", "1000",
+            "--time-limit", "2", "--plan-seed", "1"]
+    for flag in ("--encoder-dropout", "--no-encoder-dropout"):
+        r = subprocess.run(base + ["--planner", "simpnet", "--fallback", flag], capture_output=True, text=True)
+        assert r.returncode == 0 and json.loads(r.stdout)["status"] == "solved", r.stderr
+    for args, message in ((["--planner", "rrt-connect", "--encoder-dropout"],
+                           "--encoder-dropout: only for the neural planners"),
+                          (["--planner", "kg-planner", "--no-encoder-dropout"],
+                           "encoder_dropout: the kg-planner sampler")):
+        r = subprocess.run(base + args, capture_output=True, text=True)
+        assert r.returncode == 2 and message in r.stderr, r.stderr
+
+
 if __name__ == "__main__" and "--regenerate" in sys.argv:
     GOLDEN.write_text(json.dumps(golden_runs(), indent=0) + "\n")
     print(f"wrote {GOLDEN}")

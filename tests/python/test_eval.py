@@ -464,13 +464,15 @@ def test_a_report_refuses_a_config_whose_suite_name_leaves_the_folder(tiny_suite
 def test_variants_come_from_the_registry():
     from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
-    paper = {"proposals": 1, "corner_cuts": 0}
+    paper = {"proposals": 1, "corner_cuts": 0, "encoder_dropout": True}
     neural = [v for v in ev.VARIANTS.values() if v.neural and dict(v.options) == paper]
     assert [v.id for v in neural] == list(NEURAL_PLANNERS)
-    # Every neural variant plans the paper's algorithm, one proposal per network call and no
-    # corner cutting, but the anytime hybrid, which is simpnet.plan's with the library's defaults
-    # (4 proposals, 3 halvings of corner cutting).
+    # Every neural variant plans the paper's algorithm, one proposal per network call from the
+    # paper's sampler (dropout in its obstacle encoder too) and no corner cutting, but the anytime
+    # hybrid, which is simpnet.plan's with the library's defaults (4 proposals, the encoder without
+    # dropout, 3 halvings of corner cutting).
     assert all(dict(v.options)["proposals"] == 1 and dict(v.options)["corner_cuts"] == 0
+               and dict(v.options)["encoder_dropout"] is True
                for v in ev.VARIANTS.values() if v.neural and v.id != "simpnet-anytime-hybrid")
     assert dict(ev.VARIANTS["simpnet-anytime-hybrid"].options) == {"anytime": True, "fallback": True,
                                                                   "fallback_after": 0.05}

@@ -156,9 +156,9 @@ def test_shipped_model_matches_torchscript_without_dropout(name, robot):
                            float64_atol=FLOAT32_LIMIT.get(name))
 
 
-def assert_same_distribution(module, engine, n_obs: int, label: str) -> None:
+def assert_same_distribution(module, engine, n_obs: int, label: str, encoder_dropout: bool = True) -> None:
     """The engine with dropout draws from the module's (training mode) output distribution, per
-    joint, on 3 inputs repeated 4000 times (two-sample KS)."""
+    joint, on 3 inputs repeated 4000 times (two-sample KS); ``encoder_dropout`` goes to the engine."""
     draws = 4000
     # Bonferroni over 3 inputs x 6 outputs at a family-wise 1e-3: per test alpha 5.6e-5,
     # critical D = sqrt(-ln(alpha / 2) / 2) * sqrt(2 / draws) = 0.051.
@@ -168,7 +168,7 @@ def assert_same_distribution(module, engine, n_obs: int, label: str) -> None:
         args = [np.repeat(a, draws, axis=0) for a in one]
         torch.manual_seed(k)
         expected = torch_out(module, args)
-        got = engine(*args, seed=k)
+        got = engine(*args, seed=k, encoder_dropout=encoder_dropout)
         assert np.unique(got[:, 0]).size > 50  # dropout really samples
         for j in range(engine.dof):
             d = ks_statistic(got[:, j], expected[:, j])
@@ -243,6 +243,81 @@ def test_every_architecture_has_torchs_output_distribution_with_dropout(config, 
     path = native.write_native(tmp_path / "m.simpnet", model.state_dict(), meta.to_dict(), config.dropout)
     engine = _core.NativeSampler(str(path), dropout=True)
     assert_same_distribution(model, engine, model.max_obstacles or 4, f"{config.kind}-{config.obstacle_encoder}")
+
+
+ENCODER_ARCHITECTURES = [c for c in ARCHITECTURES if c.kind != "kg-planner"]
+
+
+def engine_for(model, config: ModelConfig, tmp_path, dropout: bool) -> _core.NativeSampler:
+    meta = SamplerMetadata(planner=config.kind, feature_kind=config.feature_kind, dof=6, robot="ur5e",
+                           obstacle_encoder=config.obstacle_encoder, max_obstacles=int(model.max_obstacles))
+    path = native.write_native(tmp_path / "m.simpnet", model.state_dict(), meta.to_dict(), config.dropout)
+    return _core.NativeSampler(str(path), dropout=dropout)
+
+
+@pytest.mark.parametrize("config", ENCODER_ARCHITECTURES, ids=architecture_id)
+def test_without_encoder_dropout_the_engine_draws_the_modules_distribution(config, tmp_path):
+    """encoder_dropout=False: the module with its obstacle encoder in eval mode and dropout on
+    everywhere else (what TorchSampler runs for it), through the engine's cached encoder. (These
+    small random networks' encoders matter too little for the test to tell the encoder's dropout
+    on from off; the shipped models' test below does.)"""
+    model = randomised(config).train()
+    engine = engine_for(model, config, tmp_path, dropout=True)
+    model.encoder.eval()
+    assert_same_distribution(model, engine, model.max_obstacles or 4, architecture_id(config), encoder_dropout=False)
+
+
+@pytest.mark.parametrize("name", ["simpnet", "mpnet-simple", "simpnet-tokens-complex"])
+def test_without_encoder_dropout_a_shipped_model_draws_its_modules_distribution(name):
+    ts = TorchSampler(MODELS / f"{name}.pt", dropout=True)
+    engine = _core.NativeSampler(str(MODELS / f"{name}.simpnet"), dropout=True)
+    ts.module.encoder.eval()
+    assert_same_distribution(ts.module, engine, ts.max_obstacles or 5, name, encoder_dropout=False)
+    if name != "simpnet-tokens-complex":  # the concat encoders' dropout shows (measured: KS D 0.07-0.10)
+        with pytest.raises(AssertionError, match="KS D"):
+            assert_same_distribution(ts.module, engine, ts.max_obstacles or 5, name, encoder_dropout=True)
+
+
+@pytest.mark.parametrize("config", ENCODER_ARCHITECTURES, ids=architecture_id)
+def test_the_cached_encoder_follows_the_boxes(config, tmp_path):
+    """With dropout off the encoder is deterministic either way, so encoder_dropout=False (its
+    output cached between calls) must give what the uncached pass gives: for boxes A, then new
+    boxes B, then A again, and a batch whose rows see different boxes."""
+    model = randomised(config).eval()
+    engine = engine_for(model, config, tmp_path, dropout=False)
+    n_obs = model.max_obstacles or 4
+    a, b = inputs(model, 8, n_obs, seed=1), inputs(model, 8, n_obs, seed=2)
+    for one in (a, b):  # every row of a call sees the same boxes, as the planner's do
+        one[3][:], one[4][:] = one[3][:1], one[4][:1]
+    mixed = [np.concatenate([x[:4], y[:4]]) for x, y in zip(a, b)]
+    for args in (a, b, a, mixed, b):
+        np.testing.assert_allclose(engine(*args, seed=0, encoder_dropout=False), engine(*args, seed=0),
+                                   atol=1e-5)
+
+
+def test_encoder_dropout_needs_an_obstacle_encoder():
+    args = inputs(TorchSampler(MODELS / "kg-planner-complex.pt").module, 2, 7, seed=3)
+    engine = _core.NativeSampler(str(MODELS / "kg-planner-complex.simpnet"))
+    with pytest.raises(ValueError, match="encoder_dropout: a kg-planner sampler has no obstacle encoder"):
+        engine(*args, seed=0, encoder_dropout=False)
+    with pytest.raises(ValueError, match="encoder_dropout: the kg-planner sampler has no obstacle encoder"):
+        TorchSampler(MODELS / "kg-planner-complex.pt")(*args, seed=0, encoder_dropout=False)
+    assert engine(*args, seed=0, encoder_dropout=True).shape == (2, 6)
+
+
+def test_torch_sampler_runs_only_its_encoder_in_eval_mode_and_restores_it():
+    ts = TorchSampler(MODELS / "simpnet.pt")
+    args = inputs(ts.module, 256, 7, seed=4)
+    assert ts.module.training and ts.module.encoder.training
+    for seed in (None, 7):
+        out = ts(*args, seed=seed, encoder_dropout=False)
+        assert ts.module.encoder.training  # restored
+        assert np.unique(out[:, 0]).size > 50  # the rest of the network still samples
+    ts.module.encoder.eval()
+    torch.manual_seed(7)
+    expected = torch_out(ts.module, args)
+    ts.module.encoder.train()
+    np.testing.assert_array_equal(ts(*args, seed=7, encoder_dropout=False), expected)
 
 
 def test_seeded_calls_are_reproducible_and_dropout_off_ignores_the_seed():
@@ -335,8 +410,10 @@ def test_plan_backends(robot):
     # corner cutting; the core's own defaults are the paper's algorithm (1 and 0).
     assert _core.NeuralPlannerOptions().proposals == 1 and neural.DEFAULT_PROPOSALS == 4
     assert _core.NeuralPlannerOptions().corner_cuts == 0 and neural.DEFAULT_CORNER_CUTS == 3
+    assert _core.NeuralPlannerOptions().encoder_dropout and not neural.DEFAULT_ENCODER_DROPOUT
     result = _core.plan_neural(checker, start, goal, neural.load_native(None), seed=1, obstacles=boxes,
-                               proposals=neural.DEFAULT_PROPOSALS, corner_cuts=neural.DEFAULT_CORNER_CUTS)
+                               proposals=neural.DEFAULT_PROPOSALS, corner_cuts=neural.DEFAULT_CORNER_CUTS,
+                               encoder_dropout=neural.DEFAULT_ENCODER_DROPOUT)
     np.testing.assert_array_equal(result.path, native_plan.path)
 
 

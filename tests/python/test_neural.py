@@ -548,6 +548,62 @@ def test_simpnet_plan_fallback_option(tmp_path, pillar_checker):
     assert r.success and r.stats["fallback_used"] >= 1
 
 
+class EncodedStep(nn.Module):
+    """StepToward with an ``encoder`` submodule: a dropout whose training flag the step reports
+    (1 rad added to joint 0 when it is in training mode)."""
+
+    def __init__(self):
+        super().__init__()
+        self.encoder = nn.Dropout(0.5)
+
+    def forward(self, node_features: Tensor, q: Tensor, q_target: Tensor, obstacles: Tensor,
+                obstacle_mask: Tensor) -> Tensor:
+        step = q + 0.5 * (q_target - q)
+        if self.encoder.training:
+            step[:, 0] += 1.0
+        return step
+
+
+def test_encoder_dropout_reaches_the_sampler(tmp_path, open_checker):
+    seen = []
+
+    def fn(*args, **kwargs):
+        seen.append(kwargs)
+        return args[1] + 0.5 * (args[2] - args[1])
+
+    for options, kwargs in (({}, {}), ({"encoder_dropout": False}, {"encoder_dropout": False})):
+        seen.clear()
+        r = _core.plan_neural(open_checker, arm(-1.0), arm(1.0, -1.5), fn, feature_kind="full",
+                              try_direct=False, **options)
+        assert r.success and seen and all(k == kwargs for k in seen)
+    # simpnet.plan: the encoder without dropout by default where the module has one (TorchSampler
+    # puts it in eval mode for the call), the paper's sampler where asked; a module without an
+    # encoder keeps its dropout by default and refuses encoder_dropout=False by name.
+    class Recording(neural.TorchSampler):
+        def __call__(self, *args, **kwargs):
+            seen.append(kwargs)
+            return super().__call__(*args, **kwargs)
+
+    ts = Recording(save(tmp_path, EncodedStep().train()))
+    assert ts.has_obstacle_encoder
+    start, goal = arm(-1.0), arm(1.0, -1.5)
+    for options, kwargs in (({}, {"encoder_dropout": False}), ({"encoder_dropout": True}, {})):
+        seen.clear()
+        assert simpnet.plan(start, goal, open_checker, planner="simpnet", model=ts, seed=1, try_direct=False,
+                            **options).success
+        assert seen and all(k == kwargs for k in seen)
+    inputs = [np.zeros((1, 6, 16), np.float32), start[None].astype(np.float32), goal[None].astype(np.float32),
+              np.zeros((1, 1, 6), np.float32), np.ones((1, 1), bool)]
+    half = 0.5 * (goal[0] - start[0])
+    assert ts(*inputs, seed=0, encoder_dropout=False)[0, 0] - start[0] == pytest.approx(half, abs=1e-5)
+    assert ts(*inputs, seed=0)[0, 0] - start[0] == pytest.approx(half + 1.0, abs=1e-5)
+    assert ts.module.encoder.training  # restored after the call
+    plain = save(tmp_path, StepToward(), obstacle_encoder="concat")
+    assert simpnet.plan(start, goal, open_checker, planner="simpnet", model=plain, seed=1, try_direct=False).success
+    with pytest.raises(ValueError, match="encoder_dropout: the simpnet sampler .* has no obstacle encoder"):
+        simpnet.plan(start, goal, open_checker, planner="simpnet", model=plain, encoder_dropout=False)
+
+
 def test_python_backend_reproduces_the_libtorch_fixture():
     """tests/torch/fixtures holds a sampler file and the proposals this backend gave for fixed
     inputs (make_fixtures.py); the libtorch test (ctest -L torch) checks it gets the same."""

@@ -48,6 +48,9 @@ class NativeSampler : public Sampler {
 
   const NativeModelInfo& info() const;
   bool dropout() const;
+  /// Whether the network has an obstacle encoder (SamplerQuery::encoder_dropout applies); false
+  /// for KG-Planner, whose boxes are graph nodes.
+  bool has_obstacle_encoder() const;
   FeatureKind feature_kind() const override;
   int max_obstacles() const override;
   /// Throws SamplerError(BadShape) when the query's dof, features or box count do not fit the

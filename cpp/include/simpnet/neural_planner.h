@@ -81,6 +81,12 @@ struct NeuralPlannerOptions {
   /// paper's algorithm and what any sampler callback handles; simpnet.plan asks the shipped
   /// samplers (batch-capable) for 4, by measurement (README, "proposals").
   int proposals = 1;
+  /// Dropout in the sampler's obstacle encoder (SamplerQuery::encoder_dropout): true here, the
+  /// paper's sampler (SPEC section 4). False: the encoder's expected output, computed once per
+  /// plan by the native engine (about half a SIMPNet call's time, the encoder's 78 % of the
+  /// weights), with dropout still on in the rest of the network. simpnet.plan asks for false
+  /// where the model has an encoder, by measurement (README, "encoder dropout").
+  bool encoder_dropout = true;
   /// The largest batch `proposals` accepts: the sampler's input buffers grow with it (10**6
   /// would mean about 10 GB), and past a few dozen extra proposals stop paying.
   static constexpr int kMaxProposals = 1024;

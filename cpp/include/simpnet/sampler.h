@@ -30,6 +30,13 @@ struct SamplerQuery {
   /// Seed for this call's randomness (dropout), drawn from the planner's seeded generator: a
   /// backend that seeds its generator with it makes a seeded plan reproducible.
   std::uint64_t seed = 0;
+  /// Dropout in the network's obstacle encoder (SPEC section 4: on, as everywhere else). False:
+  /// the encoder gives its expected output (no dropout there), the same for every call with the
+  /// same boxes, so a backend may compute it once and reuse it (the native engine does, per
+  /// workspace); dropout stays on in the rest of the network, which keeps the sampler stochastic
+  /// (as MPNet's deterministic encoder and stochastic planning network). A network without an
+  /// obstacle encoder (KG-Planner reads its boxes as graph nodes) throws on false.
+  bool encoder_dropout = true;
 };
 
 /// Why a sampler call produced no usable proposal. Planners turn it into PlanStatus::Failed

@@ -56,7 +56,7 @@ FIXED_SUFFIX = "-1s"
 #: SIMPNet restarting until its time limit (SPEC 5.7) instead of stopping after the paper's rounds.
 ANYTIME_VARIANT = f"{BUDGET_PLANNER}-anytime"
 #: The anytime hybrid with the library's defaults (README, "Python"): DEFAULT_PROPOSALS per network
-#: call, DEFAULT_CORNER_CUTS corner-cutting halvings, restarts of the network alone for the first ANYTIME_HYBRID_WAIT seconds, then RRTConnect
+#: call, the obstacle encoder without dropout (DEFAULT_ENCODER_DROPOUT), DEFAULT_CORNER_CUTS corner-cutting halvings, restarts of the network alone for the first ANYTIME_HYBRID_WAIT seconds, then RRTConnect
 #: joining what the network cannot. What a user of ``simpnet.plan(..., anytime=True,
 #: fallback=True, fallback_after=0.05)`` gets; the wait was chosen on the seen workspaces
 #: (bench/bench_anytime.py --seen).
@@ -69,9 +69,10 @@ ANYTIME_VARIANTS = (ANYTIME_VARIANT, ANYTIME_HYBRID_VARIANT)
 def _variants() -> dict[str, Variant]:
     label = {name: REGISTRY[name].label for name in (*NEURAL_PLANNERS, *PAPER_CLASSICAL)}
     budget = BUDGET_PLANNER
-    # The paper's planner draws one proposal per network call and shortens its paths by the lazy
-    # contraction alone (the library's defaults: 4 proposals, corner cutting).
-    one = (("proposals", 1), ("corner_cuts", 0))
+    # The paper's planner draws one proposal per network call from the paper's sampler (dropout in
+    # its obstacle encoder too) and shortens its paths by the lazy contraction alone (the
+    # library's defaults: 4 proposals, the encoder without dropout, corner cutting).
+    one = (("proposals", 1), ("corner_cuts", 0), ("encoder_dropout", True))
     variants = [Variant(name, label[name], name, "neural", one) for name in NEURAL_PLANNERS]
     variants.append(Variant(f"{budget}-hybrid", f"{label[budget]} hybrid", budget, "neural",
                             (("fallback", True),) + one, verify=True))
