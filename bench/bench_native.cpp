@@ -1,5 +1,6 @@
 // The native sampler engine's call (NativeSampler::propose) per shipped model and batch size,
-// dropout on (the planner's sampler), inputs of the SPEC's complex workspace. Counters:
+// dropout on (the planner's sampler), inputs of the SPEC's complex workspace; "/cached-encoder" the
+// same call with encoder_dropout false (the encoder's output cached, simpnet.plan's default). Counters:
 // median_us (median of per-call wall times) and us_per_row (median / batch). Beside them, the
 // engine's linear layer on the models' shapes and the core's float32 FMA peak (GFLOP/s
 // counters): the floor the sampler times are measured against (docs/native_format.md).
@@ -19,7 +20,7 @@
 
 namespace {
 
-void propose(benchmark::State& state, const std::string& name) {
+void propose(benchmark::State& state, const std::string& name, bool encoder_dropout) {
   const auto sampler = simpnet::NativeSampler::load(std::string(SIMPNET_MODELS_DIR) + "/" + name + ".simpnet");
   const int batch = static_cast<int>(state.range(0)), dof = 6;
   const int features = simpnet::feature_count(sampler->feature_kind());
@@ -36,6 +37,7 @@ void propose(benchmark::State& state, const std::string& name) {
   query.batch = batch, query.dof = dof, query.features = features, query.obstacles = boxes;
   query.node_features = nf.data(), query.q = q.data(), query.q_target = target.data();
   query.boxes = box.data(), query.mask = mask.data();
+  query.encoder_dropout = encoder_dropout;
   std::vector<double> times;
   times.reserve(1 << 20);
   std::uint64_t seed = 0;
@@ -116,8 +118,12 @@ void register_all() {
     benchmark::RegisterBenchmark((std::string("NativeLinear/") + s.name).c_str(), linear, s.rows, s.in, s.out, s.sparse);
   for (const char* name : {"simpnet", "simpnet-simple", "simpnet-complex", "simpnet-relaxedfk-complex",
                            "mpnet-complex", "kg-planner-complex"})
-    benchmark::RegisterBenchmark((std::string("NativeSampler/") + name).c_str(), propose, std::string(name))
+    benchmark::RegisterBenchmark((std::string("NativeSampler/") + name).c_str(), propose, std::string(name), true)
         ->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMicrosecond);
+  for (const char* name : {"simpnet-complex", "mpnet-complex"})
+    benchmark::RegisterBenchmark((std::string("NativeSampler/") + name + "/cached-encoder").c_str(), propose,
+                                 std::string(name), false)
+        ->Arg(1)->Arg(4)->Arg(16)->Unit(benchmark::kMicrosecond);
 }
 
 }  // namespace
