@@ -87,7 +87,8 @@ def main(argv: list[str]) -> int:
     rounds.append({"round": 0, "model": _rel(model, work), "planning": check, "paths_added": 0})
     card_json = model.with_suffix(".json")  # the base model's card figures, when it has one
     if card_json.is_file():
-        rounds[0]["best_val_loss"] = json.loads(card_json.read_text())["train"]["best_val_loss"]
+        base_train = json.loads(card_json.read_text())["train"]
+        rounds[0].update(best_val_loss=base_train["best_val_loss"], n_train=base_train["n_train"])
     for r in range(1, args.rounds + 2):
         collected = _collect(args.name, r, model, families, args.queries, Path(config.data.root),
                              args.workers, work)

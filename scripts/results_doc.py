@@ -63,6 +63,22 @@ ABLATIONS = [("simpnet-tokens-complex", "obstacle encoder: tokens (concat)"),
 SEED_ABLATION = "simpnet-complex-seed1"
 
 
+def before_dagger(info: dict) -> tuple:
+    """An ablation's own figures before any DAgger round (training samples, best val MSE, planning
+    check, rounds): its card's, or, for a model shipped after DAgger rounds, its run's round 0."""
+    dagger = info.get("dagger")
+    if not dagger:
+        return info["train"]["n_train"], info["train"]["best_val_loss"], info["planning"], 0
+    r0 = dagger["rounds"][0]
+    return r0.get("n_train"), r0["best_val_loss"], r0["planning"], len(dagger["rounds"]) - 1
+
+
+def dagger_rounds(name: str) -> int:
+    """The DAgger rounds shipped model NAME's card records (0: none)."""
+    dagger = json.loads((ROOT / "models" / f"{name}.json").read_text()).get("dagger")
+    return len(dagger["rounds"]) - 1 if dagger else 0
+
+
 def ablation_section() -> list[str]:
     base = json.loads((ROOT / "models" / "simpnet-complex.json").read_text()).get("dagger")
     if not base:
@@ -74,9 +90,9 @@ def ablation_section() -> list[str]:
     for name, what in ABLATIONS:
         path = ROOT / "models" / f"{name}.json"
         if path.is_file():
-            info = json.loads(path.read_text())
-            rows.append((name, f"[{name}](../models/{name}.md)", what, info["train"]["n_train"],
-                         info["train"]["best_val_loss"], info["planning"]))
+            n_train, loss, planning, rounds = before_dagger(json.loads(path.read_text()))
+            rows.append((name, f"[{name}](../models/{name}.md)" + (", DAgger round 0" if rounds else ""), what,
+                         n_train, loss, planning))
     out = ["### Ablations of SIMPNet (one data set)", "",
            "Each row changes one setting of round 0 (the oracle data set `data/oracle`, complex family, the "
            "same training config otherwise; the value in brackets is round 0's). Planning check: the cards' "
@@ -131,8 +147,9 @@ def suite_ablation_section() -> list[str]:
         stats = [summary[env]["simpnet"] for env in SUITE_ABLATION_ENVS]
         solved = {s: sum(st[s]["solved"] for st in stats) for s in ("all", "hard")}
         total = {s: sum(st[s]["n"] for st in stats) for s in ("all", "hard")}
-        what = "the shipped model (round 0's settings + 1 DAgger round)" if name == "simpnet-complex" else \
-            dict(ABLATIONS)[name]
+        rounds = dagger_rounds(name)
+        what = (f"the shipped model (round 0's settings + {rounds} DAgger round(s))" if name == "simpnet-complex"
+                else dict(ABLATIONS)[name] + (f" + {rounds} DAgger round(s)" if rounds else ""))
         rows.append((name, solved, total, f"| [{name}](../models/{name}.md) | {what} | "
                      + " | ".join(f"{st['all']['S']:.1f} ({st['hard']['S']:.1f})" for st in stats)
                      + f" | {100 * solved['all'] / total['all']:.1f} % of {total['all']} | "
@@ -147,7 +164,7 @@ def suite_ablation_section() -> list[str]:
             "The shipped simpnet-complex and each ablation above, planned as SIMPNet in paper mode on the paper "
             "suite's five complex environments (`results/ablations/NAME`, the last command at the top): the same "
             f"{total['all']} queries ({total['hard']} hard) and re-check for every model, five times the planning "
-            "check's queries. Round 0's own model is not kept (the DAgger round replaced it). S all (S hard), %.",
+            "check's queries. A model shipped after DAgger rounds replaced its round 0's file (those figures are not kept). S all (S hard), %.",
             "", "| model | varies | " + " | ".join(SUITE_ABLATION_ENVS) + " | all | hard |",
             "|---|---|" + "---|" * (len(SUITE_ABLATION_ENVS) + 2), *(r[3] for r in rows), "",
             f"Reading: most solved, all queries: {best['all']}; hard queries: {best['hard']}"

@@ -694,6 +694,8 @@ def test_the_suite_ablation_counts_every_complex_environment_and_names_the_best(
     script = repo_module("scripts/results_doc.py")
     _fake_models(tmp_path, ["simpnet-complex", "simpnet-complex-3x", "simpnet-complex-half"])
     monkeypatch.setattr(script, "ROOT", tmp_path)
+    for name, rounds in (("simpnet-complex", 1), ("simpnet-complex-3x", 2)):  # the cards' DAgger rounds
+        (tmp_path / "models" / f"{name}.json").write_text(json.dumps({"dagger": {"rounds": [{}] * (rounds + 1)}}))
 
     def results(name, solved):  # solved: (all, hard) per environment; 100 queries, 50 hard each
         summary = {env: {"simpnet": {"all": {"n": 100, "solved": a, "S": float(a)},
@@ -713,3 +715,14 @@ def test_the_suite_ablation_counts_every_complex_environment_and_names_the_best(
     assert "most solved, all queries: simpnet-complex-3x; hard queries: simpnet-complex-3x" in text
     assert "the shipped model solves 6.0 and 12.0 points fewer" in text
     assert "the same 500 queries (250 hard)" in text
+    assert "the shipped model (round 0's settings + 1 DAgger round(s))" in text
+    assert "`data/oracle-3x` + 2 DAgger round(s) |" in text
+
+
+def test_an_ablation_shipped_after_dagger_rounds_is_compared_by_its_round_0(repo_module):
+    script = repo_module("scripts/results_doc.py")
+    plain = {"train": {"n_train": 10, "best_val_loss": 0.5}, "planning": {"success": 0.7}}
+    assert script.before_dagger(plain) == (10, 0.5, {"success": 0.7}, 0)
+    r0 = {"n_train": 30, "best_val_loss": 0.2, "planning": {"success": 0.8}}
+    dagged = {**plain, "dagger": {"rounds": [r0, {"n_train": 40, "best_val_loss": 0.1, "planning": {}}]}}
+    assert script.before_dagger(dagged) == (30, 0.2, {"success": 0.8}, 1)

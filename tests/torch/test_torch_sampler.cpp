@@ -107,6 +107,39 @@ TEST(TorchSampler, SameProposalsAsThePythonBackend) {
   }
 }
 
+// encoder_dropout = false: the module's `encoder` submodule alone in eval mode for the call. The
+// fixture's module has none (refused by name); the shipped SIMPNet's seeded calls repeat, other
+// seeds still differ (dropout elsewhere), they differ from the paper sampler's, and the encoder's
+// training flag is restored after each call.
+TEST(TorchSampler, EncoderDropoutOffEvaluatesOnlyTheEncoder) {
+  TorchScriptSampler small(fixture("small_sampler.pt"), true);
+  std::vector<std::uint8_t> mask;
+  const std::vector<Case> cases = read_cases();
+  SamplerQuery q = query_of(cases[0], mask);
+  q.encoder_dropout = false;
+  std::vector<float> out(static_cast<std::size_t>(q.batch) * q.dof);
+  EXPECT_THROW(small.propose(q, out.data()), std::invalid_argument);
+
+  TorchScriptSampler shipped(g_fixtures + "/../../../models/simpnet.pt", true);
+  const int b = 64, dof = 6, f = 16, n = 7;
+  std::vector<float> features(b * dof * f, 0.2f), from(b * dof, 0.3f), to(b * dof, -0.5f), boxes(b * n * 6, 0.4f);
+  std::vector<std::uint8_t> real(b * n, 1);
+  SamplerQuery s;
+  s.batch = b, s.dof = dof, s.features = f, s.obstacles = n;
+  s.node_features = features.data(), s.q = from.data(), s.q_target = to.data(), s.boxes = boxes.data(), s.mask = real.data();
+  auto run = [&](bool encoder_dropout, std::uint64_t seed) {
+    std::vector<float> proposals(b * dof);
+    s.encoder_dropout = encoder_dropout, s.seed = seed;
+    shipped.propose(s, proposals.data());
+    return proposals;
+  };
+  const std::vector<float> paper = run(true, 5), without = run(false, 5);
+  EXPECT_EQ(run(false, 5), without);
+  EXPECT_NE(run(false, 6), without);
+  EXPECT_NE(paper, without);
+  EXPECT_EQ(run(true, 5), paper);  // the encoder's flag restored
+}
+
 TEST(TorchSampler, BadFiles) {
   EXPECT_THROW(TorchScriptSampler(fixture("nothing.pt")), FileNotFoundError);
   EXPECT_THROW(TorchScriptSampler(fixture("proposals.txt")), std::invalid_argument);
