@@ -144,7 +144,11 @@ TEST(TorchSampler, BadFiles) {
   EXPECT_THROW(TorchScriptSampler(fixture("nothing.pt")), FileNotFoundError);
   EXPECT_THROW(TorchScriptSampler(fixture("proposals.txt")), std::invalid_argument);
   EXPECT_THROW(parse_sampler_metadata("{\"planner\": \"simpnet\"}", "x"), std::invalid_argument);
-  EXPECT_THROW(parse_sampler_metadata("{\"planner\": \"rrt\", \"feature_kind\": \"full\", \"dof\": 6}", "x"),
+  // The planner name is the Python registry's business (d4d540b): the core passes it through and
+  // checks what it computes for the sampler, the feature kind and the sizes.
+  EXPECT_EQ(parse_sampler_metadata("{\"planner\": \"rrt\", \"feature_kind\": \"full\", \"dof\": 6}", "x").planner,
+            "rrt");
+  EXPECT_THROW(parse_sampler_metadata("{\"planner\": \"simpnet\", \"feature_kind\": \"fullish\", \"dof\": 6}", "x"),
                std::invalid_argument);
   EXPECT_THROW(parse_sampler_metadata("{\"planner\": \"mpnet\", \"feature_kind\": \"none\", \"dof\": -1}", "x"),
                std::invalid_argument);
