@@ -114,6 +114,10 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
                                                    "failures get oracle paths. --paths then counts queries."),
             learner_time_limit: float = typer.Option(5.0, help="DAgger: the model's time limit per query (s)."),
             learner_anytime: bool = typer.Option(False, help="DAgger: plan anytime, not in paper mode."),
+            learner_encoder_dropout: bool = typer.Option(
+                True, "--learner-encoder-dropout/--learner-no-encoder-dropout",
+                help="DAgger: the model's obstacle encoder with dropout (the paper's sampler, the default) or "
+                "without (simpnet.plan's default)."),
             robot_urdf: Optional[str] = _robot_option(),
             srdf: Optional[Path] = _srdf_option()) -> None:
     """Collect the oracle training data set (sharded, resumable: rerun to continue)."""
@@ -130,7 +134,7 @@ def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder.
                            paths_per_workspace=paths, shard_size=shard_size, seed=seed, oracle=oracle,
                            robot=robot_urdf or "", srdf=str(srdf) if srdf else "",
                            learner=LearnerConfig(str(learner) if learner else "", learner_time_limit,
-                                                 learner_anytime))
+                                                 learner_anytime, learner_encoder_dropout))
     manifest = _resumable(lambda: run_collect(config, out, workers=workers, backend=backend,
                                               overwrite=overwrite), "shards")
     typer.echo(f"{manifest['paths']} paths in {len(manifest['shards'])} shards at {out} "

@@ -11,7 +11,7 @@ import pytest
 import torch
 
 import simpnet
-from simpnet import workspaces
+from simpnet import _core, workspaces
 from simpnet.data import CollectConfig, OracleConfig, collect, read_shard
 from simpnet.data.collect import _query_seed, plan_shards
 from simpnet.data.dagger import Learner, LearnerConfig
@@ -95,6 +95,28 @@ def test_learner_collections_are_seeded_resumable_and_keyed_by_the_model(learner
         collect(changed, root, backend="serial", progress=False)
     # A plain collection's settings (and so its digest) do not mention the learner.
     assert "learner" not in BASE.to_dict() and "learner" in config.to_dict()
+
+
+def test_the_learner_plans_with_the_sampler_its_settings_pin(monkeypatch):
+    """encoder_dropout: the paper's sampler unless the settings say otherwise (what the learner
+    collections before simpnet.plan's default changed planned with), so a collection repeated after
+    a library default changes plans as the stored one did; the default leaves the digest as it was."""
+    import simpnet.planning
+
+    seen = []
+    monkeypatch.setattr(simpnet.planning, "plan", lambda *a, **k: seen.append(k) or _core.PlanResult())
+    scene = workspaces.generate("complex", 0)
+    checker = simpnet.CollisionChecker(BASE.load_robot(), scene)
+    for learner, expected in ((LearnerConfig(str(MODEL)), True), (LearnerConfig(str(MODEL), encoder_dropout=False), False)):
+        Learner(learner, checker, scene).solves(np.zeros(6), np.ones(6), 1)
+        assert seen[-1]["encoder_dropout"] is expected
+    pinned = learner_config()
+    assert "encoder_dropout" not in pinned.to_dict()["learner"]
+    without = learner_config(LearnerConfig(str(MODEL), encoder_dropout=False))
+    assert without.to_dict()["learner"]["encoder_dropout"] is False and without.digest() != pinned.digest()
+    assert "--learner-no-encoder-dropout" in without.command("out") and "encoder" not in pinned.command("out")
+    with pytest.raises(ValueError, match="learner.encoder_dropout"):
+        LearnerConfig(str(MODEL), encoder_dropout="no")
 
 
 @pytest.mark.parametrize("kwargs, error, message", [

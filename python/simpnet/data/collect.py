@@ -99,6 +99,8 @@ class CollectConfig:
                 del d[key]
         if not self.learner.model:  # plain collections keep their digest
             del d["learner"]
+        else:
+            d["learner"] = self.learner.to_dict()
         return d
 
     @classmethod
@@ -155,6 +157,8 @@ class CollectConfig:
                 args += ["--learner-time-limit", str(self.learner.time_limit)]
             if self.learner.anytime:
                 args.append("--learner-anytime")
+            if not self.learner.encoder_dropout:
+                args.append("--learner-no-encoder-dropout")
         return shlex.join(args)
 
 

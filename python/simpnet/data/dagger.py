@@ -33,8 +33,15 @@ class LearnerConfig:
     #: False: the paper's fixed replanning rounds (the mode whose failures the tables count);
     #: True: restart until the time limit (``anytime=True``).
     anytime: bool = False
+    #: Dropout in the model's obstacle encoder (``encoder_dropout``): True, the paper's sampler and
+    #: what every learner collection before simpnet.plan's default changed to False planned with
+    #: (pinned here, so a resumed or repeated collection plans as the stored one did); False, the
+    #: library's default, where the model has an encoder.
+    encoder_dropout: bool = True
 
     def __post_init__(self) -> None:
+        if not isinstance(self.encoder_dropout, bool):
+            raise ValueError(f"learner.encoder_dropout: expected true or false, got {self.encoder_dropout!r}")
         if not self.model:
             return
         path = Path(self.model)
@@ -57,7 +64,10 @@ class LearnerConfig:
         return SamplerMetadata.from_dict(data, "learner.model metadata").planner
 
     def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        d = dataclasses.asdict(self)
+        if d["encoder_dropout"]:  # the settings before the field existed keep their digest
+            del d["encoder_dropout"]
+        return d
 
     def digest_fields(self) -> dict[str, Any]:
         """What the data set's digest covers: the settings and the model file's contents."""
@@ -80,5 +90,5 @@ class Learner:
 
         result = plan(start, goal, self.checker, planner=self.planner, model=self.config.model,
                       time_limit=self.config.time_limit, seed=seed, obstacles=self.obstacles,
-                      anytime=self.config.anytime)
+                      anytime=self.config.anytime, encoder_dropout=self.config.encoder_dropout)
         return bool(result.success)
