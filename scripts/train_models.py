@@ -33,7 +33,9 @@ CARD_WORKSPACES = (1000, 1001)
 def planning_check(model: Path, planner: str, families: list[str], commit: str | None = None,
                    queries: int = CARD_QUERIES) -> dict:
     """The card's planning check (``queries`` in all); ``commit``: the code it ran on (read
-    before this command rewrote any tracked file; default: now)."""
+    before this command rewrote any tracked file; default: now). The paper's sampler
+    (``encoder_dropout=True``), as every card's check before simpnet.plan's default changed, so
+    the cards stay comparable; simpnet.plan's other defaults (proposals, corner cutting)."""
     import numpy as np
 
     import simpnet
@@ -51,7 +53,7 @@ def planning_check(model: Path, planner: str, families: list[str], commit: str |
             seen = workspaces.network_boxes(scene)  # the paper's view: furniture hidden
             for i, (start, goal) in enumerate(pairs):
                 r = simpnet.plan(start, goal, checker, planner=planner, model=str(model),
-                                 time_limit=5.0, seed=i, obstacles=seen)
+                                 time_limit=5.0, seed=i, obstacles=seen, encoder_dropout=True)
                 rows.append({"family": family, "hard": bool(hard[i]), "success": r.success,
                              "fine": bool(r.success and checker.check_path(r.path, 0.01)),
                              "time": r.planning_time, "cost": r.cost if r.success else None})
@@ -60,6 +62,7 @@ def planning_check(model: Path, planner: str, families: list[str], commit: str |
     from simpnet._provenance import git_commit
 
     return {"queries": len(rows), "workspace_seeds": list(CARD_WORKSPACES), "families": families,
+            "encoder_dropout": True,
             "checker": checker.backend, "commit": commit or git_commit(short=True),
             "success": float(np.mean([r["success"] for r in rows])),
             "success_fine_0.01": float(np.mean([r["fine"] for r in rows])),
@@ -174,7 +177,9 @@ def card(name: str, info: dict) -> str:
               for r in info["dagger"]["rounds"]], ""]),
         "## Planning check",
         f"{p['queries']} queries in unseen workspaces (seeds {', '.join(map(str, p['workspace_seeds']))}) "
-        f"of the {', '.join(p['families'])} family, pure neural mode (no fallback), time limit 5 s, "
+        f"of the {', '.join(p['families'])} family, pure neural mode (no fallback"
+        + (", the paper's sampler: dropout in the obstacle encoder too" if p.get("encoder_dropout") else "")
+        + "), time limit 5 s, "
         f"resolution 0.05, collision backend {p.get('checker', 'fcl')}"
         + (f", commit {p['commit']}" if p.get("commit") else "") + ":",
         f"- Success {100 * p['success']:.0f} % ({100 * p['success_fine_0.01']:.0f} % also valid at 0.01 rad); "

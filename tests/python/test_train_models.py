@@ -107,3 +107,17 @@ def test_a_card_names_the_command_that_collected_its_data(repo_module, tmp_path)
     assert f"- Collected with `{command}` (the settings in the data set manifest)" in tm.card("mpnet-simple", info)
     info["train"].pop("collect_command")
     assert "- Collected with `simpnet collect --out data/oracle` (the default settings" in tm.card("mpnet-simple", info)
+
+
+def test_the_cards_planning_check_uses_the_papers_sampler(monkeypatch, repo_module):
+    """Every card's check plans with dropout in the obstacle encoder (encoder_dropout=True), as the
+    cards written before simpnet.plan's default changed did, so cards stay comparable."""
+    import simpnet
+    from simpnet import _core
+
+    script = repo_module("scripts/train_models.py")
+    seen = []
+    monkeypatch.setattr(simpnet, "plan", lambda *a, **k: seen.append(k) or _core.PlanResult())
+    check = script.planning_check(Path("models/simpnet-complex.pt"), "simpnet", ["complex"], commit="x", queries=4)
+    assert check["queries"] == 4 and check["encoder_dropout"] is True
+    assert seen and all(k["encoder_dropout"] is True for k in seen)
