@@ -103,7 +103,11 @@ def main(argv: list[str]) -> int:
         start = time.perf_counter()
         result = train(round_config)
         wall = time.perf_counter() - start
-        model = export(result.best_checkpoint, out_dir / "model.pt", overwrite=True)
+        model = out_dir / "model.pt"
+        # A resumed round whose best checkpoint is older than its export keeps that file: the next
+        # round's data set is keyed by its bytes (an export now would name another commit).
+        if not (model.is_file() and model.stat().st_mtime_ns >= result.best_checkpoint.stat().st_mtime_ns):
+            model = export(result.best_checkpoint, model, overwrite=True)
         rounds.append({"round": r, "model": _rel(model, work), "extra_roots": [_rel(e, work) for e in extra],
                        "paths_added": collected["paths_added"],
                        "n_train": result.n_train, "best_val_loss": result.best_val_loss,

@@ -196,3 +196,10 @@ def test_dagger_script_runs_a_round_end_to_end(base_root, tmp_path):
     assert (tmp_path / "tiny.pt").is_file() and (tmp_path / "tiny.simpnet").is_file()
     assert info["train"]["extra_roots"] == ["data/dagger/tiny/round-1"] and len(info["dagger"]["rounds"]) == 2
     assert "## DAgger rounds" in card and "python scripts/dagger.py tiny" in card and "--ship" not in card
+    # Run again, it resumes: the round's export is kept (the next round's data set is keyed by its
+    # bytes; an export at another commit would refuse that data set).
+    exported = tmp_path / "runs" / "tiny-dagger-r1" / "model.pt"
+    before = exported.stat().st_mtime_ns
+    again = subprocess.run(run.args, capture_output=True, text=True, timeout=600)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert exported.stat().st_mtime_ns == before
