@@ -119,7 +119,9 @@ def main(argv: list[str]) -> int:
     if args.ship:
         shipped = export(result.best_checkpoint, args.models / f"{args.name}.pt", overwrite=True)
         data = {"root": config.data.root, "families": families, "extra_roots": rounds[-1]["extra_roots"]}
-        info = train_models.train_info(data, result, shipped, [{"epochs": result.epochs_run, "wall_time_s": wall}], 1)
+        # A resumed last round (nothing trained by this call) is timed from its checkpoint's history.
+        runs = train_models.card_runs({}, result.history, result.epochs_run, wall)
+        info = train_models.train_info(data, result, shipped, runs, 1)
         shown = " ".join(a for a in argv if a not in ("--ship", args.name))
         info["dagger"] = {"args": shown, "check_queries": args.check_queries, "rounds": rounds}
         train_models.write_card(args.name, info, args.models, min(train_models.CARD_QUERIES, args.check_queries),

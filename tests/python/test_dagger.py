@@ -203,3 +203,6 @@ def test_dagger_script_runs_a_round_end_to_end(base_root, tmp_path):
     again = subprocess.run(run.args, capture_output=True, text=True, timeout=600)
     assert again.returncode == 0, again.stderr[-3000:]
     assert exported.stat().st_mtime_ns == before
+    # The shipped card of the resumed run times the training from the checkpoint, not this call.
+    runs = json.loads((tmp_path / "tiny.json").read_text())["train"]["runs"]
+    assert [r.get("from") for r in runs] == ["checkpoint history"] and runs[0]["epochs"] == 1
