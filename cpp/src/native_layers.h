@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <set>
@@ -136,6 +137,29 @@ class EncoderCache {
   /// Makes room for `width` floats computed from `key` (n floats) and returns it; the caller
   /// writes them before the next find().
   float* store(const float* key, std::size_t n, std::size_t width);
+  /// The encoder's output (`width` floats a row) for `b` rows of boxes `keys` (n floats a row),
+  /// without dropout: a row with the cached boxes gets the cached output (`load(r, cached)`); on a
+  /// miss row 0 is encoded (`encode(0)`) and stored (`save(0, slot)`) first; a row with other boxes
+  /// (not what a planner asks) is encoded on its own (`encode(r)`).
+  template <class Encode, class Save, class Load>
+  void fill(int b, const float* keys, std::size_t n, std::size_t width, Encode&& encode, Save&& save,
+            Load&& load) {
+    const float* hit = find(keys, n, width);
+    int r = 0;
+    if (hit == nullptr) {
+      encode(0);
+      float* slot = store(keys, n, width);
+      save(0, slot);
+      hit = slot;
+      r = 1;
+    }
+    for (; r < b; ++r) {
+      if (std::memcmp(keys + r * n, keys, n * sizeof(float)) == 0)  // bitwise, as find()
+        load(r, hit);
+      else
+        encode(r);
+    }
+  }
 
  private:
   std::vector<float> key_, value_;

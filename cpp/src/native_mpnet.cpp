@@ -36,23 +36,14 @@ class MpNetNetwork : public Network {
     if (cache == nullptr) {
       encoder_.run_shared_input(b, boxes, 6 * slots_, x, width, scratch, dropout);
     } else {
-      // Without the encoder's dropout: one sample's encoding (cached per plan), copied to every
-      // sample with the same boxes; others computed on their own.
+      // Without the encoder's dropout: the encoding cached per plan (EncoderCache::fill).
       const std::size_t in = static_cast<std::size_t>(slots_) * 6;
-      const float* hit = cache->find(boxes, in, enc);
-      if (hit == nullptr) {
-        encoder_.run(1, boxes, 6 * slots_, x, width, scratch, Dropout{});
-        float* stored = cache->store(boxes, in, enc);
-        std::copy_n(x, enc, stored);
-        hit = stored;
-      }
-      for (int r = 0; r < b; ++r) {
-        float* row = x + static_cast<std::size_t>(r) * width;
-        if (r == 0 || std::equal(boxes + r * in, boxes + (r + 1) * in, boxes))
-          std::copy_n(hit, enc, row);
-        else
-          encoder_.run(1, boxes + r * in, 6 * slots_, row, width, scratch, Dropout{});
-      }
+      auto row = [&](int r) { return x + static_cast<std::size_t>(r) * width; };
+      cache->fill(
+          b, boxes, in, enc,
+          [&](int r) { encoder_.run(1, boxes + r * in, 6 * slots_, row(r), width, scratch, Dropout{}); },
+          [&](int r, float* slot) { std::copy_n(row(r), enc, slot); },
+          [&](int r, const float* cached) { std::copy_n(cached, enc, row(r)); });
     }
     for (int r = 0; r < b; ++r) {
       float* row = x + static_cast<std::size_t>(r) * width + enc;

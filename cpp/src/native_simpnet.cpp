@@ -15,7 +15,6 @@
 //   model has more than one) is such a stage; the last one's update runs on into the head.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "native_layers.h"
 
@@ -195,33 +194,26 @@ class SimpNetNetwork : public Network {
       encoder_.run_shared_input(rows, boxes, 6 * m, tok, dof_ * d_, scratch, dropout);
   }
 
-  // Tokens and values without the encoder's dropout: one sample's from the cache when its boxes
-  // are the cached ones (else computed and cached), copied to every sample with the same boxes;
-  // samples with other boxes (not what the planner asks) are computed on their own.
+  // Tokens and values without the encoder's dropout: cached per plan (EncoderCache::fill), the
+  // cached row's tokens followed by their values.
   template <class Bufs>
   void encode_cached(int b, int m, int t, const Bufs& u, EncoderCache& cache) const {
     const std::size_t in = static_cast<std::size_t>(m) * 6, width = static_cast<std::size_t>(t) * d_;
-    const float* hit = cache.find(u.boxes, in, 2 * width);
-    if (hit == nullptr) {
-      encode(1, m, u.boxes, u.tok, u.scratch, Dropout{});
-      if (t > 0) value_.apply(t, u.tok, d_, u.val, d_);
-      float* stored = cache.store(u.boxes, in, 2 * width);
-      std::copy_n(u.tok, width, stored);
-      std::copy_n(u.val, width, stored + width);
-      hit = stored;
-    }
-    for (int r = 0; r < b; ++r) {
-      const float* boxes = u.boxes + r * in;
-      float* tok = u.tok + r * width;
-      float* val = u.val + r * width;
-      if (r == 0 || std::memcmp(boxes, u.boxes, in * sizeof(float)) == 0) {
-        std::copy_n(hit, width, tok);
-        std::copy_n(hit + width, width, val);
-      } else {
-        encode(1, m, boxes, tok, u.scratch, Dropout{});
-        if (t > 0) value_.apply(t, tok, d_, val, d_);
-      }
-    }
+    cache.fill(
+        b, u.boxes, in, 2 * width,
+        [&](int r) {
+          float* tok = u.tok + r * width;
+          encode(1, m, u.boxes + r * in, tok, u.scratch, Dropout{});
+          if (t > 0) value_.apply(t, tok, d_, u.val + r * width, d_);
+        },
+        [&](int r, float* slot) {
+          std::copy_n(u.tok + r * width, width, slot);
+          std::copy_n(u.val + r * width, width, slot + width);
+        },
+        [&](int r, const float* cached) {
+          std::copy_n(cached, width, u.tok + r * width);
+          std::copy_n(cached + width, width, u.val + r * width);
+        });
   }
 
   int tokens(const PassShape& s) const { return tokens_encoder_ ? s.obstacles : dof_; }
