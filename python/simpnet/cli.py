@@ -96,7 +96,7 @@ def demo(seed: int = typer.Option(1000, help="Workspace seed (an unseen complex 
 @app.command()
 def collect(out: Path = typer.Option(Path("data/oracle"), help="Data set folder."),
             families: List[str] = typer.Option(["simple", "complex"], "--family", help="Families (repeat)."),
-            workspaces_: int = typer.Option(10, "--workspaces", help="Seen workspaces per family (seeds 0..n-1, n <= 10)."),
+            workspaces_: int = typer.Option(10, "--workspaces", help="Training workspaces per family (seeds 0..n-1, n <= 1000; the default ten are the paper's seen ones)."),
             paths: int = typer.Option(1000, help="Paths per workspace."),
             shard_size: int = typer.Option(50, help="Paths per shard file."),
             planner: str = typer.Option("rrt-star", help="Oracle planner."),

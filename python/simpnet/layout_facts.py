@@ -10,8 +10,14 @@ from typing import Any, Mapping
 
 from simpnet._validate import _seed
 
-#: The ten training ("seen") workspaces of each family are the layouts of seeds 0..9.
+#: The ten training ("seen") workspaces of each family are the layouts of seeds 0..9: the
+#: default data set's and the seen evaluation's.
 SEEN_SEEDS = tuple(range(10))
+
+#: Seeds below this one are training workspaces: 0..9 the paper's ten, 10..999 more of them for
+#: wider data sets (``simpnet collect --workspaces N``), never evaluated. Unseen (test)
+#: workspaces are seeds from here on.
+UNSEEN_START = 1000
 
 #: Table slabs: name, centre, full extents (m).
 TABLE_SLABS = (
@@ -48,8 +54,9 @@ PAPER_UNSEEN_LAYOUT: Mapping[str, tuple[float, float]] = MappingProxyType({
 })
 
 def is_seen(seed: int) -> bool:
-    """True when ``seed`` is one of the ten training workspaces (:data:`SEEN_SEEDS`)."""
-    return _seed(seed) in SEEN_SEEDS
+    """True when ``seed`` is a training workspace (below :data:`UNSEEN_START`): one of the ten
+    :data:`SEEN_SEEDS` or one a wider data set may train on."""
+    return _seed(seed) < UNSEEN_START
 
 def _n_objects(family: str, n_objects: Any, name: str = "n_objects") -> int:
     allowed = range(len(TABLE_OBJECTS), len(TABLE_OBJECTS) + (len(RAISED_BOXES) if family == "complex" else 0) + 1)

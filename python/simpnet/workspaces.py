@@ -12,8 +12,9 @@ The table slabs and the wall are *furniture*: always present, never shown to the
 :func:`network_boxes` returns the other boxes, the ones a sampling network reads.
 
 Every layout comes from a seed. Seeds ``0..9`` (:data:`SEEN_SEEDS`) are the ten training
-("seen") workspaces of each family; any other seed gives an "unseen" workspace with the same
-obstacle count. The same seed gives the same table-object placement in both families. Layouts
+("seen") workspaces of each family; seeds ``10..999`` are further training workspaces a wider
+data set may use (never evaluated); seeds from :data:`UNSEEN_START` (1000) on give "unseen"
+workspaces with the same obstacle count. The same seed gives the same table-object placement in both families. Layouts
 and queries draw from numpy ``Generator`` streams (PCG64 via :class:`numpy.random.SeedSequence`),
 whose output numpy keeps stable across platforms and versions, so a seed names one workspace.
 
@@ -32,7 +33,7 @@ import numpy as np
 from simpnet import _core
 from simpnet._validate import FAMILIES, _count, _family, _finite, _pair, _seed
 from simpnet.layout_facts import (FURNITURE, PAPER_UNSEEN_LAYOUT, RAISED_BOXES, SEEN_SEEDS,
-                                  TABLE_OBJECTS, TABLE_SLABS, WALL, _n_objects, is_seen)
+                                  TABLE_OBJECTS, TABLE_SLABS, UNSEEN_START, WALL, _n_objects, is_seen)
 from simpnet.queries import (QUERY_REGION, QUERY_SET_FORMAT, QUERY_SET_VERSION,
                              QuerySet, hard_mask, is_hard,
                              query_joint_bounds, sample_queries, sample_with_hard)
@@ -47,6 +48,7 @@ __all__ = [
     "QUERY_SET_VERSION",
     "RAISED_BOXES",
     "SEEN_SEEDS",
+    "UNSEEN_START",
     "TABLE_OBJECTS",
     "LayoutRules",
     "QuerySet",
@@ -114,12 +116,13 @@ class LayoutRules:
 
 
 
-def unseen_seeds(n: int, start: int = 1000) -> tuple[int, ...]:
-    """``n`` consecutive seeds from ``start`` (default 1000), none of them seen."""
+def unseen_seeds(n: int, start: int = UNSEEN_START) -> tuple[int, ...]:
+    """``n`` consecutive seeds from ``start`` (default :data:`UNSEEN_START`), none of them a
+    training workspace."""
     n = _count(n, "n")
     start = _seed(start, "start")
-    if start <= SEEN_SEEDS[-1]:
-        raise ValueError(f"start: expected a seed above the seen seeds (> {SEEN_SEEDS[-1]}), got {start}")
+    if start < UNSEEN_START:
+        raise ValueError(f"start: expected a seed >= {UNSEEN_START} (below it are training workspaces), got {start}")
     return tuple(range(start, start + n))
 
 

@@ -169,15 +169,22 @@ def test_bad_backend(tmp_path):
 
 
 def test_unseen_workspace_seeds_are_refused():
-    """Seeds 0..9 are the training workspaces; collecting on seed 10 (``--workspaces 11``) would
-    train on an unseen test workspace."""
-    with pytest.raises(ValueError, match=r"workspace_seeds: .*\[10\]"):
-        CollectConfig(workspace_seeds=tuple(range(11)))
+    """Seeds 0..999 are training workspaces (0..9 the paper's ten); collecting on seed 1000
+    (``--workspaces 1001``) would train on an unseen test workspace."""
+    with pytest.raises(ValueError, match=r"workspace_seeds: expected training workspaces, seeds 0..999; \[1000\]"):
+        CollectConfig(workspace_seeds=tuple(range(1001)))
     with pytest.raises(ValueError, match="workspace_seeds"):
         CollectConfig(workspace_seeds=(1000,))
-    cmd = [sys.executable, "-m", "simpnet.cli", "collect", "--workspaces", "11", "--out", "unused"]
+    cmd = [sys.executable, "-m", "simpnet.cli", "collect", "--workspaces", "1001", "--out", "unused"]
     result = subprocess.run(cmd, capture_output=True, text=True)
     assert result.returncode == 2 and "workspace_seeds" in result.stderr
+
+
+def test_a_wider_data_set_spreads_its_paths_over_more_training_workspaces():
+    wide = CollectConfig(families=("complex",), workspace_seeds=tuple(range(100)), paths_per_workspace=100)
+    assert wide.command("data/oracle-wide") == ("simpnet collect --out data/oracle-wide --family complex "
+                                                "--workspaces 100 --paths 100")
+    assert wide.digest() != CollectConfig(families=("complex",), paths_per_workspace=100).digest()
 
 
 @pytest.mark.parametrize("name", ["../../evil.npz", "/tmp/evil.npz", ".."])

@@ -66,12 +66,15 @@ def test_families_share_table_layout_per_seed():
 
 def test_seen_seeds():
     assert ws.SEEN_SEEDS == tuple(range(10))
-    assert all(ws.is_seen(s) for s in range(10))
-    assert not ws.is_seen(10) and not ws.is_seen(1000)
+    # Seeds below UNSEEN_START are training workspaces (a wider data set trains on 10..999 too).
+    assert ws.UNSEEN_START == 1000
+    assert all(ws.is_seen(s) for s in (0, 9, 10, 99, 999))
+    assert not ws.is_seen(1000)
     assert ws.unseen_seeds(3) == (1000, 1001, 1002)
-    assert not any(ws.is_seen(s) for s in ws.unseen_seeds(5, start=10))
-    with pytest.raises(ValueError, match="start"):
-        ws.unseen_seeds(2, start=5)
+    assert not any(ws.is_seen(s) for s in ws.unseen_seeds(5, start=2000))
+    for start in (5, 10, 999):  # a training workspace is never handed out as unseen
+        with pytest.raises(ValueError, match="start: expected a seed >= 1000"):
+            ws.unseen_seeds(2, start=start)
     with pytest.raises(ValueError, match="seed"):
         ws.is_seen(-1)
 

@@ -78,9 +78,8 @@ class CollectConfig:
             raise ValueError("families, workspace_seeds: expected at least one of each")
         unseen = [s for s in self.workspace_seeds if not workspaces.is_seen(s)]
         if unseen:
-            raise ValueError(f"workspace_seeds: expected seen (training) workspaces, seeds "
-                             f"{min(workspaces.SEEN_SEEDS)}..{max(workspaces.SEEN_SEEDS)}; {unseen} "
-                             "would be unseen test workspaces")
+            raise ValueError(f"workspace_seeds: expected training workspaces, seeds "
+                             f"0..{workspaces.UNSEEN_START - 1}; {unseen} would be unseen test workspaces")
         if self.paths_per_workspace < 1 or self.shard_size < 1:
             raise ValueError("paths_per_workspace, shard_size: expected >= 1")
         if self.oracle.planner not in ("rrt-connect", "rrt-star", "informed-rrt-star", "bit-star"):
