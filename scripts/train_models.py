@@ -121,6 +121,15 @@ MPNET_WHY = [
     "the baseline, as the paper compares against it."]
 
 
+def run_dir(name: str, info: dict) -> str:
+    """The training run of the shipped file: the last DAgger round's (its model's folder), else
+    ``runs/<name>``."""
+    rounds = info.get("dagger", {}).get("rounds", [])
+    if len(rounds) > 1:
+        return str(Path(rounds[-1]["model"]).parent)
+    return f"runs/{name}"
+
+
 def card(name: str, info: dict) -> str:
     m, t, p = info["meta"], info["train"], info["planning"]
     check_flag = f" --check-queries {p['queries']}" if p["queries"] != CARD_QUERIES else ""
@@ -156,8 +165,8 @@ def card(name: str, info: dict) -> str:
         + (" (in " + " + ".join(f"{r['epochs']} epochs / {r['wall_time_s']:.0f} s" for r in t["runs"])
            + ": the later run resumed the first one's checkpoint, which gives the same weights as one run)"
            if len(t.get("runs", [])) > 1 else "") + ".",
-        "- Training curves: TensorBoard event files in `runs/" + name + "/tensorboard` "
-        "(`tensorboard --logdir runs`), the same scalars in `runs/" + name + "/metrics.jsonl`.",
+        f"- Training curves: TensorBoard event files in `{run_dir(name, info)}/tensorboard` "
+        f"(`tensorboard --logdir runs`), the same scalars in `{run_dir(name, info)}/metrics.jsonl`.",
         f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}"
         + (f" at the last epoch: it stopped at {epoch_limit(t)}, still improving, not by early stopping."
            if stopped_at_limit(t) else "."),

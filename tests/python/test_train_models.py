@@ -72,6 +72,18 @@ def test_every_shipped_card_is_what_card_writes_from_its_json(repo_module):
         assert (ROOT / "models" / f"{name}.md").read_text() == tm.card(name, json.loads(path.read_text())), name
 
 
+def test_a_card_after_dagger_rounds_points_at_the_last_rounds_training_curves(repo_module):
+    """The shipped file is the last round's model: its curves are in that round's run folder."""
+    tm = repo_module("scripts/train_models.py")
+    info = json.loads((ROOT / "models" / "simpnet-complex.json").read_text())
+    assert len(info["dagger"]["rounds"]) == 2
+    text = tm.card("simpnet-complex", info)
+    assert "TensorBoard event files in `runs/simpnet-complex-dagger-r1/tensorboard`" in text
+    assert "`runs/simpnet-complex-dagger-r1/metrics.jsonl`" in text
+    info.pop("dagger")
+    assert "TensorBoard event files in `runs/simpnet-complex/tensorboard`" in tm.card("simpnet-complex", info)
+
+
 def test_card_runs_list_the_resumed_runs_and_not_a_rerun_that_trained_nothing(repo_module):
     tm = repo_module("scripts/train_models.py")
     history = [{"epoch_time_s": 10.0}] * 5
