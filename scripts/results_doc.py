@@ -47,6 +47,7 @@ CARDS = [("simpnet-complex", "SIMPNet (shipped: concat encoder)"),
          ("simpnet-complex-mp2", "SIMPNet, 2 message-passing layers"),
          ("simpnet-complex-half", "SIMPNet, half the paths of every workspace"),
          ("simpnet-complex-3x", "SIMPNet, three times the paths of every workspace"),
+         ("simpnet-complex-wide", "SIMPNet, the same number of paths over 100 workspaces"),
          ("simpnet-complex-seed1", "SIMPNet, training seed 1"),
          ("simpnet-relaxedfk-complex", "RelaxedFK (no forward kinematics)"),
          ("mpnet-complex", "MPNet"), ("kg-planner-complex", "KG-Planner")]
@@ -58,6 +59,7 @@ ABLATIONS = [("simpnet-tokens-complex", "obstacle encoder: tokens (concat)"),
              ("simpnet-complex-mp2", "message-passing layers: 2 (1)"),
              ("simpnet-complex-half", "data: 500 paths per workspace (1,000)"),
              ("simpnet-complex-3x", "data: 3,000 paths per workspace (1,000), `data/oracle-3x`"),
+             ("simpnet-complex-wide", "data: 100 workspaces x 100 paths (10 x 1,000), `data/oracle-wide`"),
              ("simpnet-complex-seed1", "training seed: 1 (0), the run-to-run noise")]
 #: The ablation that changes only the training seed: its gap to round 0 is the run-to-run noise.
 SEED_ABLATION = "simpnet-complex-seed1"
