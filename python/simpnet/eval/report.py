@@ -21,7 +21,8 @@ from simpnet.eval import figures, ompl_log
 from simpnet.eval.metrics import SUBSETS, summarize
 from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S, PAPER_TABLE3_S, paper_figure
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
-from simpnet.eval.variants import ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, VARIANTS, runs_here
+from simpnet.eval.variants import (ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, MPNET_REPLAN_ROUNDS, ROUNDS_VARIANT, VARIANTS,
+                                   runs_here)
 from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
@@ -177,24 +178,28 @@ def _table2(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[
     return "\n".join(md), [{k: r.get(k) for k in columns} for r in rows]
 
 
+#: Table III's columns beside the paper mode, where their variant ran: (variant, heading, key suffix).
+TABLE3_EXTRA = ((ROUNDS_VARIANT, f"{MPNET_REPLAN_ROUNDS} rounds", "rounds"), (ANYTIME_VARIANT, "anytime", "anytime"))
+
+
 def _table3(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[dict[str, Any]]]:
     envs = sorted((e for e in config["environments"] if "III" in e["tables"]), key=lambda e: e["n_objects"])
-    # The anytime variant beside the paper mode, where it ran (simpnet eval --anytime).
-    anytime = ANYTIME_VARIANT in config["variants"]
-    extra = " S all, anytime (%) | S hard, anytime (%) |" if anytime else ""
+    # SIMPNet's other modes beside the paper mode, where they ran (simpnet eval --anytime adds anytime).
+    extras = [x for x in TABLE3_EXTRA if x[0] in config["variants"]]
+    extra = "".join(f" S all, {head} (%) | S hard, {head} (%) |" for _, head, _ in extras)
     md = ["## Table III: the complex-trained SIMPNet by obstacle count", "",
           "| Obstacles | Environment | S all (%) | S hard (%) | T (s) | Queries (hard) | Paper S |" + extra,
-          "|" + "---|" * (9 if anytime else 7)]
+          "|" + "---|" * (7 + 2 * len(extras))]
     rows = []
     for env in envs:
         more, late_s = "", {}
-        if anytime:
-            late = summary.get(env["name"], {}).get(ANYTIME_VARIANT)
+        for variant, _, key in extras:
+            late = summary.get(env["name"], {}).get(variant)
             if late and late["all"]["n"]:
-                late_s = {"S_anytime": late["all"]["S"], "S_hard_anytime": late["hard"]["S"]}
-                more = f" {_num(late_s['S_anytime'], 1)} | {_num(late_s['S_hard_anytime'], 1)} |"
+                late_s.update({f"S_{key}": late["all"]["S"], f"S_hard_{key}": late["hard"]["S"]})
+                more += f" {_num(late['all']['S'], 1)} | {_num(late['hard']['S'], 1)} |"
             else:
-                more = " not run | |"
+                more += " not run | |"
         stats = summary.get(env["name"], {}).get(PAPER_PLANNER)
         paper = PAPER_TABLE3_S.get(env["n_objects"])
         if stats is None or stats["all"]["n"] == 0:
@@ -211,8 +216,15 @@ def _table3(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[
                      "n_hard": h["n"], "S": a["S"], "S_hard": h["S"], "T_mean": a["T_mean"],
                      "T_std": a["T_std"], "note": None, "paper_S": paper, **late_s})
     md.append("")
+    drops = [(label, rows[0].get(key), rows[-1].get(key)) for label, key in
+             [("the paper mode", "S"), *((head, f"S_{key}") for _, head, key in extras)]] if len(rows) > 1 else []
+    drops = [f"{label} {_num(first - last, 1)}" for label, first, last in drops if first is not None and last is not None]
+    if drops:
+        md += [f"Drop in S (all) from {rows[0]['n_objects']} to {rows[-1]['n_objects']} obstacles, in points: "
+               + ", ".join(drops) + f" (the paper's: {_num(PAPER_TABLE3_S.get(rows[0]['n_objects']), 0)} -> "
+               f"{_num(PAPER_TABLE3_S.get(rows[-1]['n_objects']), 0)}).", ""]
     columns = ["n_objects", "environment", "n", "n_hard", "S", "S_hard", "T_mean", "T_std", "note", "paper_S",
-               *(["S_anytime", "S_hard_anytime"] if anytime else [])]
+               *(f"{s}_{key}" for _, _, key in extras for s in ("S", "S_hard"))]
     return "\n".join(md), [{k: r.get(k) for k in columns} for r in rows]
 
 
@@ -293,9 +305,14 @@ def write_report(run_dir: str | os.PathLike, suite: Any = None) -> dict[str, Any
         files["figures"] = "figures/"
     t3 = table_rows.get("table3", [])
     if any(r.get("S") is not None for r in t3):
+        series = {"SIMPNet, all": [(r["n_objects"], r["S"]) for r in t3 if r.get("S") is not None],
+                  "SIMPNet, hard": [(r["n_objects"], r["S_hard"]) for r in t3 if r.get("S_hard") is not None]}
+        for _, head, key in TABLE3_EXTRA:
+            if any(r.get(f"S_{key}") is not None for r in t3):
+                series[f"SIMPNet {head}, all"] = [(r["n_objects"], r[f"S_{key}"]) for r in t3
+                                                  if r.get(f"S_{key}") is not None]
         figures.plot_success_vs_obstacles(
-            {"SIMPNet, all": [(r["n_objects"], r["S"]) for r in t3 if r.get("S") is not None],
-             "SIMPNet, hard": [(r["n_objects"], r["S_hard"]) for r in t3 if r.get("S_hard") is not None]},
+            series,
             fig_dir / "success_vs_obstacles.png", paper=dict(PAPER_TABLE3_S))
     timed = [r for r in records if r.get("cpu_time")]
     contention = (sum(r["planning_time"] for r in timed) / sum(r["cpu_time"] for r in timed)
@@ -392,7 +409,11 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "v + t (a - v) and v + t (b - v) for the largest t of "
             f"{', '.join(f'1/{2 ** i}' for i in range(1, DEFAULT_CORNER_CUTS + 1))} whose segment the robot's collision-sphere "
             "cover itself clears (`check_motion_conservative`: no exact confirmation, so no cut grazes an "
-            "obstacle); the cut path checked at both resolutions).",
+            "obstacle); the cut path checked at both resolutions). The paper-mode variants replan "
+            "up to SPEC's 5 rounds (`replan_attempts`), but SIMPNet "
+            f"({MPNET_REPLAN_ROUNDS} rounds), the same planner with MPNet's replanning budget (its public "
+            f"code's `MAX_NEURAL_REPLAN = {MPNET_REPLAN_ROUNDS}`; rounds past the fifth at SPEC's last "
+            "resolution): how much of the drop with the obstacle count is the round budget.",
             f"- Budget rule (the paper's): in each environment Bi-RRT and IRRT* get SIMPNet's mean "
             f"planning time there as their time limit; the \"({c['fixed_budget']:g} s)\" rows give them a "
             f"fixed budget instead. Neural planners are capped at {c['neural_time_limit']:g} s per query. "

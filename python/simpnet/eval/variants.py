@@ -2,7 +2,8 @@
 
 A variant is one planner setting the evaluation runs: every neural planner of the registry
 (:data:`simpnet.planners.REGISTRY`), SIMPNet with the hybrid fallback, SIMPNet in anytime
-mode (SPEC 5.7: restarts until the time limit) and the anytime hybrid as ``simpnet.plan`` runs it
+mode (SPEC 5.7: restarts until the time limit), SIMPNet's paper mode with MPNet's replanning
+budget (:data:`ROUNDS_VARIANT`: 11 rounds, not SPEC's 5), and the anytime hybrid as ``simpnet.plan`` runs it
 with the library's defaults (these two are not in the default set, which is the paper's
 fixed-rounds mode: ``select_variants(anytime=True)`` or ``simpnet eval --anytime`` adds them), and
 the paper's two classical baselines under the budget rule plus their fixed-budget "-1s" twins.
@@ -19,8 +20,8 @@ from simpnet.eval.paper import PAPER_PLANNER
 from simpnet.neural import BACKENDS as SAMPLER_BACKENDS, replan_resolutions_for
 from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
-__all__ = ["ANYTIME_HYBRID_VARIANT", "ANYTIME_VARIANT", "ANYTIME_VARIANTS", "DEFAULT_VARIANTS", "QUICK_QUERIES",
-           "QUICK_VARIANTS", "VARIANTS", "EvalConfig", "Variant",
+__all__ = ["ANYTIME_HYBRID_VARIANT", "ANYTIME_VARIANT", "ANYTIME_VARIANTS", "DEFAULT_VARIANTS", "MPNET_REPLAN_ROUNDS",
+           "QUICK_QUERIES", "QUICK_VARIANTS", "ROUNDS_VARIANT", "VARIANTS", "EvalConfig", "Variant",
            "select_variants"]
 
 
@@ -64,6 +65,15 @@ ANYTIME_HYBRID_VARIANT = f"{BUDGET_PLANNER}-anytime-hybrid"
 ANYTIME_HYBRID_WAIT = 0.05
 #: The variants ``anytime=True`` adds.
 ANYTIME_VARIANTS = (ANYTIME_VARIANT, ANYTIME_HYBRID_VARIANT)
+#: MPNet's replanning budget: its public planning code stops after 11 neural replanning rounds
+#: (``MAX_NEURAL_REPLAN = 11``); SPEC's (SIMPNet's) is ``replan_attempts`` 5.
+MPNET_REPLAN_ROUNDS = 11
+#: SIMPNet's paper mode (one proposal, the paper's sampler, contraction alone, fixed rounds) with
+#: MPNet's replanning budget: how much of Table III's drop with the obstacle count is the round
+#: budget rather than the network. Rounds past SPEC's five use its last resolution.
+ROUNDS_VARIANT = f"{BUDGET_PLANNER}-{MPNET_REPLAN_ROUNDS}-rounds"
+#: The variants of SIMPNet's own planner that run wherever its paper mode does.
+SIMPNET_MODES = (ROUNDS_VARIANT, *ANYTIME_VARIANTS)
 
 
 def _variants() -> dict[str, Variant]:
@@ -76,6 +86,8 @@ def _variants() -> dict[str, Variant]:
     variants = [Variant(name, label[name], name, "neural", one) for name in NEURAL_PLANNERS]
     variants.append(Variant(f"{budget}-hybrid", f"{label[budget]} hybrid", budget, "neural",
                             (("fallback", True),) + one, verify=True))
+    variants.append(Variant(ROUNDS_VARIANT, f"{label[budget]} ({MPNET_REPLAN_ROUNDS} rounds)", budget, "neural",
+                            (("replan_attempts", MPNET_REPLAN_ROUNDS),) + one))
     variants.append(Variant(ANYTIME_VARIANT, f"{label[budget]} anytime", budget, "neural",
                             (("anytime", True),) + one, verify=True))
     variants.append(Variant(ANYTIME_HYBRID_VARIANT, f"{label[budget]} anytime hybrid (library defaults)", budget,
@@ -99,11 +111,11 @@ QUICK_QUERIES = 5
 
 def runs_here(variant: str, planners: Sequence[str] | None) -> bool:
     """Whether ``variant`` runs in an environment whose suite lists ``planners`` (None: every
-    variant). The anytime variants run wherever SIMPNet's paper mode does: they are that planner
-    using its time limit (so Table III reports both)."""
+    variant). The anytime variants and the 11-round one run wherever SIMPNet's paper mode does:
+    they are that planner using its time limit or MPNet's rounds (so Table III reports them)."""
     if planners is None or variant in planners:
         return True
-    return variant in ANYTIME_VARIANTS and BUDGET_PLANNER in planners
+    return variant in SIMPNET_MODES and BUDGET_PLANNER in planners
 
 
 def select_variants(planners: Sequence[str] | None, quick: bool, anytime: bool = False) -> list[str]:
