@@ -34,12 +34,14 @@ def planning_check(model: Path, planner: str, families: list[str], commit: str |
                    queries: int = CARD_QUERIES) -> dict:
     """The card's planning check (``queries`` in all); ``commit``: the code it ran on (read
     before this command rewrote any tracked file; default: now). The paper's sampler
-    (``encoder_dropout=True``), as every card's check before simpnet.plan's default changed, so
-    the cards stay comparable; simpnet.plan's other defaults (proposals, corner cutting)."""
+    (``encoder_dropout=True``) and SPEC's 5 replanning rounds, as every card's check before
+    simpnet.plan's defaults changed, so the cards stay comparable; simpnet.plan's other defaults
+    (proposals, corner cutting)."""
     import numpy as np
 
     import simpnet
     from simpnet import workspaces
+    from simpnet.neural import SPEC_REPLAN_ATTEMPTS
 
     robot = simpnet.Robot.ur5e()
     rows = []
@@ -53,7 +55,8 @@ def planning_check(model: Path, planner: str, families: list[str], commit: str |
             seen = workspaces.network_boxes(scene)  # the paper's view: furniture hidden
             for i, (start, goal) in enumerate(pairs):
                 r = simpnet.plan(start, goal, checker, planner=planner, model=str(model),
-                                 time_limit=5.0, seed=i, obstacles=seen, encoder_dropout=True)
+                                 time_limit=5.0, seed=i, obstacles=seen, encoder_dropout=True,
+                                 replan_attempts=SPEC_REPLAN_ATTEMPTS)
                 rows.append({"family": family, "hard": bool(hard[i]), "success": r.success,
                              "fine": bool(r.success and checker.check_path(r.path, 0.01)),
                              "time": r.planning_time, "cost": r.cost if r.success else None})

@@ -336,6 +336,16 @@ DEFAULT_ENCODER_DROPOUT = False
 #: when the caller does not say (``_core.NeuralPlannerOptions`` keeps 0, the paper's algorithm).
 #: Measured: README "corner cutting" (``bench/bench_anytime.py --corner-cuts``).
 DEFAULT_CORNER_CUTS = 3
+#: SPEC's (SIMPNet's) neural replanning rounds, ``_core.NeuralPlannerOptions``' default.
+SPEC_REPLAN_ATTEMPTS = _core.NeuralPlannerOptions().replan_attempts
+#: MPNet's replanning budget: its public planning code stops after 11 neural replanning rounds
+#: (``MAX_NEURAL_REPLAN = 11``, with SPEC's step schedule).
+MPNET_REPLAN_ROUNDS = 11
+#: Replanning rounds that ``simpnet.plan`` asks a neural planner for when the caller does not say:
+#: MPNet's 11, not SPEC's 5 (rounds past SPEC's five resolutions use its last). Measured: the
+#: evaluation's ``simpnet-11-rounds`` (docs/results.md Table III: 90 % at 7 obstacles against the
+#: paper mode's 78 %, at about the same median time) and README "Replanning rounds".
+DEFAULT_REPLAN_ATTEMPTS = MPNET_REPLAN_ROUNDS
 
 
 def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner: str = "simpnet",
@@ -355,7 +365,7 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     without the GIL), "torchscript" (the TorchScript module called back from C++), or None:
     native when that file exists, else torchscript. ``options``
     are fields of ``_core.NeuralPlannerOptions`` (defaults and ranges there): max_steps,
-    resolution, replan_attempts, replan_resolutions, try_direct, fallback, fallback_time,
+    resolution, replan_attempts (default here :data:`DEFAULT_REPLAN_ATTEMPTS`, 11), replan_resolutions, try_direct, fallback, fallback_time,
     fallback_after, verify_resolution, simplify, simplify_fallback, corner_cuts (default here
     :data:`DEFAULT_CORNER_CUTS`, 3), proposals (default here :data:`DEFAULT_PROPOSALS`, 4),
     encoder_dropout (default here :data:`DEFAULT_ENCODER_DROPOUT`, False, where the sampler has an
@@ -375,7 +385,8 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
                          f"{type(model).__name__}")
     config = _core.NeuralPlannerOptions(time_limit=time_limit, seed=seed,
                                         **{"proposals": DEFAULT_PROPOSALS, "corner_cuts": DEFAULT_CORNER_CUTS,
-                                           "encoder_dropout": DEFAULT_ENCODER_DROPOUT, **options})
+                                           "encoder_dropout": DEFAULT_ENCODER_DROPOUT,
+                                           "replan_attempts": DEFAULT_REPLAN_ATTEMPTS, **options})
     config.obstacles = obstacles if obstacles is not None else box_rows(
         checker.scene, argument="obstacles", hint="; pass obstacles=(n, 6) boxes [cx, cy, cz, L, W, H] to say what it sees")
     if _backend_for(model, planner, backend) == "native":

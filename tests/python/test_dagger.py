@@ -110,6 +110,7 @@ def test_the_learner_plans_with_the_sampler_its_settings_pin(monkeypatch):
     for learner, expected in ((LearnerConfig(str(MODEL)), True), (LearnerConfig(str(MODEL), encoder_dropout=False), False)):
         Learner(learner, checker, scene).solves(np.zeros(6), np.ones(6), 1)
         assert seen[-1]["encoder_dropout"] is expected
+        assert seen[-1]["replan_attempts"] == 5  # SPEC's rounds, as every stored collection planned
     pinned = learner_config()
     assert "encoder_dropout" not in pinned.to_dict()["learner"]
     without = learner_config(LearnerConfig(str(MODEL), encoder_dropout=False))

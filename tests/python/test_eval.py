@@ -464,7 +464,7 @@ def test_a_report_refuses_a_config_whose_suite_name_leaves_the_folder(tiny_suite
 def test_variants_come_from_the_registry():
     from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
-    paper = {"proposals": 1, "corner_cuts": 0, "encoder_dropout": True}
+    paper = {"proposals": 1, "corner_cuts": 0, "encoder_dropout": True, "replan_attempts": 5}
     neural = [v for v in ev.VARIANTS.values() if v.neural and dict(v.options) == paper]
     assert [v.id for v in neural] == list(NEURAL_PLANNERS)
     # Every neural variant plans the paper's algorithm, one proposal per network call from the
@@ -473,6 +473,9 @@ def test_variants_come_from_the_registry():
     # dropout, 3 halvings of corner cutting).
     assert all(dict(v.options)["proposals"] == 1 and dict(v.options)["corner_cuts"] == 0
                and dict(v.options)["encoder_dropout"] is True
+               for v in ev.VARIANTS.values() if v.neural and v.id != "simpnet-anytime-hybrid")
+    # SPEC's 5 replanning rounds (the library's default is MPNet's 11), but the 11-round variant.
+    assert all(dict(v.options)["replan_attempts"] == (11 if v.id == ev.ROUNDS_VARIANT else 5)
                for v in ev.VARIANTS.values() if v.neural and v.id != "simpnet-anytime-hybrid")
     assert dict(ev.VARIANTS["simpnet-anytime-hybrid"].options) == {"anytime": True, "fallback": True,
                                                                   "fallback_after": 0.05}
@@ -552,7 +555,7 @@ def test_the_11_round_variant_is_the_paper_mode_with_mpnets_replanning_budget(pa
                                     quick=False, models_dir=models_dir, resume=False, workers=0)
     paper = evaluation.options_for(suite.environments[0], "simpnet")
     rounds = evaluation.options_for(suite.environments[0], ev.ROUNDS_VARIANT)
-    assert rounds.pop("replan_attempts") == 11 and rounds == paper
+    assert rounds.pop("replan_attempts") == 11 and paper.pop("replan_attempts") == 5 and rounds == paper
     run_dir = ev.run_eval(suite_path, planners=["simpnet", ev.ROUNDS_VARIANT], out_dir=tmp_path, workers=0,
                           models_dir=models_dir, progress=False, config=ev.EvalConfig(neural_time_limit=0.3))
     assert {r["variant"] for r in current_runs(run_dir)} == {"simpnet", ev.ROUNDS_VARIANT}

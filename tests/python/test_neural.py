@@ -624,3 +624,20 @@ def test_python_backend_reproduces_the_libtorch_fixture():
         np.testing.assert_allclose(out, arrays[5].reshape(b, dof), atol=1e-5)
         cases += 1
     assert cases == 4
+
+
+def test_simpnet_plan_replans_mpnets_11_rounds_unless_told(monkeypatch, open_checker):
+    """The core keeps SPEC's 5 rounds; simpnet.plan asks for MPNet's 11 where the caller does not say."""
+    assert _core.NeuralPlannerOptions().replan_attempts == neural.SPEC_REPLAN_ATTEMPTS == 5
+    assert neural.DEFAULT_REPLAN_ATTEMPTS == neural.MPNET_REPLAN_ROUNDS == 11
+    seen = []
+
+    def record(**kwargs):
+        seen.append(kwargs)
+        raise RuntimeError("recorded")
+
+    monkeypatch.setattr(neural._core, "NeuralPlannerOptions", record)
+    for options, rounds in (({}, 11), ({"replan_attempts": 5}, 5)):
+        with pytest.raises(RuntimeError, match="recorded"):
+            simpnet.plan(arm(-1.0), arm(1.0, -1.5), open_checker, planner="simpnet", **options)
+        assert seen[-1]["replan_attempts"] == rounds

@@ -133,3 +133,4 @@ def test_the_cards_planning_check_uses_the_papers_sampler(monkeypatch, repo_modu
     check = script.planning_check(Path("models/simpnet-complex.pt"), "simpnet", ["complex"], commit="x", queries=4)
     assert check["queries"] == 4 and check["encoder_dropout"] is True
     assert seen and all(k["encoder_dropout"] is True for k in seen)
+    assert all(k["replan_attempts"] == 5 for k in seen)  # SPEC's rounds, not the library's 11

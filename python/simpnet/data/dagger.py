@@ -86,9 +86,11 @@ class Learner:
         self.obstacles = workspaces.network_boxes(scene)
 
     def solves(self, start: np.ndarray, goal: np.ndarray, seed: int) -> bool:
+        from simpnet.neural import SPEC_REPLAN_ATTEMPTS
         from simpnet.planning import plan
 
         result = plan(start, goal, self.checker, planner=self.planner, model=self.config.model,
                       time_limit=self.config.time_limit, seed=seed, obstacles=self.obstacles,
-                      anytime=self.config.anytime, encoder_dropout=self.config.encoder_dropout)
+                      anytime=self.config.anytime, encoder_dropout=self.config.encoder_dropout,
+                      replan_attempts=SPEC_REPLAN_ATTEMPTS)  # every stored learner collection's rounds
         return bool(result.success)

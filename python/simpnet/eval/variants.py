@@ -17,7 +17,8 @@ from typing import Any, Sequence
 
 from simpnet._validate import _collision_backend
 from simpnet.eval.paper import PAPER_PLANNER
-from simpnet.neural import BACKENDS as SAMPLER_BACKENDS, replan_resolutions_for
+from simpnet.neural import (BACKENDS as SAMPLER_BACKENDS, MPNET_REPLAN_ROUNDS, SPEC_REPLAN_ATTEMPTS,
+                            replan_resolutions_for)
 from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
 __all__ = ["ANYTIME_HYBRID_VARIANT", "ANYTIME_VARIANT", "ANYTIME_VARIANTS", "DEFAULT_VARIANTS", "MPNET_REPLAN_ROUNDS",
@@ -65,9 +66,6 @@ ANYTIME_HYBRID_VARIANT = f"{BUDGET_PLANNER}-anytime-hybrid"
 ANYTIME_HYBRID_WAIT = 0.05
 #: The variants ``anytime=True`` adds.
 ANYTIME_VARIANTS = (ANYTIME_VARIANT, ANYTIME_HYBRID_VARIANT)
-#: MPNet's replanning budget: its public planning code stops after 11 neural replanning rounds
-#: (``MAX_NEURAL_REPLAN = 11``); SPEC's (SIMPNet's) is ``replan_attempts`` 5.
-MPNET_REPLAN_ROUNDS = 11
 #: SIMPNet's paper mode (one proposal, the paper's sampler, contraction alone, fixed rounds) with
 #: MPNet's replanning budget: how much of Table III's drop with the obstacle count is the round
 #: budget rather than the network. Rounds past SPEC's five use its last resolution.
@@ -80,14 +78,16 @@ def _variants() -> dict[str, Variant]:
     label = {name: REGISTRY[name].label for name in (*NEURAL_PLANNERS, *PAPER_CLASSICAL)}
     budget = BUDGET_PLANNER
     # The paper's planner draws one proposal per network call from the paper's sampler (dropout in
-    # its obstacle encoder too) and shortens its paths by the lazy contraction alone (the
-    # library's defaults: 4 proposals, the encoder without dropout, corner cutting).
-    one = (("proposals", 1), ("corner_cuts", 0), ("encoder_dropout", True))
+    # its obstacle encoder too), shortens its paths by the lazy contraction alone and replans up to
+    # SPEC's 5 rounds (the library's defaults: 4 proposals, the encoder without dropout, corner
+    # cutting, MPNet's 11 rounds).
+    one = (("proposals", 1), ("corner_cuts", 0), ("encoder_dropout", True), ("replan_attempts", SPEC_REPLAN_ATTEMPTS))
+    rounds = tuple((k, MPNET_REPLAN_ROUNDS if k == "replan_attempts" else v) for k, v in one)
     variants = [Variant(name, label[name], name, "neural", one) for name in NEURAL_PLANNERS]
     variants.append(Variant(f"{budget}-hybrid", f"{label[budget]} hybrid", budget, "neural",
                             (("fallback", True),) + one, verify=True))
     variants.append(Variant(ROUNDS_VARIANT, f"{label[budget]} ({MPNET_REPLAN_ROUNDS} rounds)", budget, "neural",
-                            (("replan_attempts", MPNET_REPLAN_ROUNDS),) + one))
+                            rounds))
     variants.append(Variant(ANYTIME_VARIANT, f"{label[budget]} anytime", budget, "neural",
                             (("anytime", True),) + one, verify=True))
     variants.append(Variant(ANYTIME_HYBRID_VARIANT, f"{label[budget]} anytime hybrid (library defaults)", budget,
