@@ -23,7 +23,7 @@ from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S,
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
 from simpnet.eval.variants import (ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, MPNET_REPLAN_ROUNDS, ROUNDS_VARIANT, VARIANTS,
                                    runs_here)
-from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS
+from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS, DEFAULT_REPLAN_ATTEMPTS
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
 
@@ -403,13 +403,14 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "paper's one proposal per network call and shortens by the lazy contraction alone, but the "
             "anytime hybrid (library defaults), which is "
             f"`simpnet.plan(..., anytime=True, fallback=True, fallback_after={ANYTIME_HYBRID_WAIT:g})` as a user "
-            f"runs it: {DEFAULT_PROPOSALS} proposals per call, the network's restarts alone for the first {ANYTIME_HYBRID_WAIT:g} s, "
+            f"runs it: {DEFAULT_PROPOSALS} proposals per call, up to {DEFAULT_REPLAN_ATTEMPTS} replanning rounds per episode, "
+            f"the network's restarts alone for the first {ANYTIME_HYBRID_WAIT:g} s, "
             "then RRTConnect joining what the network cannot, and corner cutting "
             f"(`corner_cuts` {DEFAULT_CORNER_CUTS}: each interior state v, between a and b, replaced by "
             "v + t (a - v) and v + t (b - v) for the largest t of "
             f"{', '.join(f'1/{2 ** i}' for i in range(1, DEFAULT_CORNER_CUTS + 1))} whose segment the robot's collision-sphere "
             "cover itself clears (`check_motion_conservative`: no exact confirmation, so no cut grazes an "
-            "obstacle); the cut path checked at both resolutions). The paper-mode variants replan "
+            "obstacle); the cut path checked at both resolutions). The other neural variants replan "
             "up to SPEC's 5 rounds (`replan_attempts`), but SIMPNet "
             f"({MPNET_REPLAN_ROUNDS} rounds), the same planner with MPNet's replanning budget (its public "
             f"code's `MAX_NEURAL_REPLAN = {MPNET_REPLAN_ROUNDS}`; rounds past the fifth at SPEC's last "
