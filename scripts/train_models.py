@@ -90,6 +90,25 @@ def epoch_limit(t: dict) -> str:
     return f"`--max-epochs {t['max_epochs']}`" if t.get("max_epochs") else "the config's epoch cap"
 
 
+def stopping_rule(t: dict) -> str:
+    """The card's words for the early-stopping rule (cards before the rule was recorded: "from the config")."""
+    if "patience" not in t:
+        return "early stopping patience from the config"
+    rule = (f"early stopping after {t['patience']} epochs without a validation loss "
+            + (f"more than {t['min_delta']:g} below the best" if t.get("min_delta") else "below the best"))
+    return rule + (": it stopped by that rule" if t.get("stopped_early") else "")
+
+
+def curve_lines(t: dict) -> list[str]:
+    """The validation curve as a table row: every epoch up to 15, else every fifth and the last."""
+    curve = [v for v in t.get("val_curve", []) if v is not None]
+    if not curve:
+        return []
+    shown = range(len(curve)) if len(curve) <= 15 else sorted({*range(0, len(curve), 5), len(curve) - 1})
+    return ["", "| epoch | " + " | ".join(str(e + 1) for e in shown) + " |",
+            "|---|" + "---|" * len(shown), "| val MSE | " + " | ".join(f"{curve[e]:.4f}" for e in shown) + " |", ""]
+
+
 def against_simpnet(name: str, m: dict, t: dict) -> list[str]:
     """A baseline card's comparison with SIMPNet's best validation loss on the same data (the
     shipped models/simpnet-<family>.json), or nothing for SIMPNet itself or without that card."""
@@ -159,7 +178,7 @@ def card(name: str, info: dict) -> str:
         + (f"python scripts/dagger.py {name} {info['dagger']['args']}\n# the DAgger rounds from that model; "
            "the last round's model is this file\n" if "dagger" in info else "") + "```", "",
         "## Training",
-        f"- Epochs run: {t['epochs']} (best epoch {t['best_epoch'] + 1}, early stopping patience from the config"
+        f"- Epochs run: {t['epochs']} (best epoch {t['best_epoch'] + 1}, " + stopping_rule(t)
         + (f"; cut at `--max-epochs {t['max_epochs']}` to fit this machine's time, before the config's cap or "
            "patience ended it: the same command with a larger limit resumes the checkpoint" if t.get("max_epochs")
            else "") + "), "
@@ -170,6 +189,7 @@ def card(name: str, info: dict) -> str:
            if len(t.get("runs", [])) > 1 else "") + ".",
         f"- Training curves: TensorBoard event files in `{run_dir(name, info)}/tensorboard` "
         f"(`tensorboard --logdir runs`), the same scalars in `{run_dir(name, info)}/metrics.jsonl`.",
+        *curve_lines(t),
         f"- Best validation loss (MSE on sin/cos): {t['best_val_loss']:.5f}"
         + (f" at the last epoch: it stopped at {epoch_limit(t)}, still improving, not by early stopping."
            if stopped_at_limit(t) else "."),
@@ -301,6 +321,8 @@ def train_info(data: dict, result, out: Path, runs: list[dict], threads: int) ->
                       "n_train": result.n_train, "n_val": result.n_val,
                       "epochs": len(result.history), "best_epoch": result.best_epoch,
                       "best_val_loss": result.best_val_loss, "stopped_early": result.stopped_early,
+                      "patience": result.config.train.patience, "min_delta": result.config.train.min_delta,
+                      "val_curve": [h["val_loss"] for h in result.history],
                       "wall_time_s": sum(r["wall_time_s"] for r in runs), "runs": runs, "threads": threads,
                       "samples_per_s": result.samples_per_s,
                       "parameters": result.parameters, "commit": meta["training"].get("git_commit")},

@@ -383,6 +383,22 @@ def test_early_stopping(tmp_path, data_root):
     assert result.best_epoch == int(np.argmin([h["val_loss"] for h in result.history]))
 
 
+def test_min_delta_counts_only_clear_improvements(tmp_path, data_root):
+    """With min_delta, patience runs from the last epoch that beat the best by more than it
+    (here none after the first), while best.pt still keeps the lowest loss; a run cut and resumed
+    stops at the same epoch; a negative threshold is refused by name."""
+    options = {"epochs": 12, "patience": 2, "min_delta": 10.0}
+    result = train(tiny(data_root, "simpnet", **options), out_dir=tmp_path / "run")
+    assert result.stopped_early and len(result.history) == 3
+    assert result.best_epoch == int(np.argmin([h["val_loss"] for h in result.history]))
+    assert load_checkpoint(tmp_path / "run" / "best.pt")["epoch"] == result.best_epoch
+    train(tiny(data_root, "simpnet", **{**options, "epochs": 2}), out_dir=tmp_path / "cut")
+    resumed = train(tiny(data_root, "simpnet", **options), out_dir=tmp_path / "cut")
+    assert resumed.stopped_early and len(resumed.history) == 3
+    with pytest.raises(ValueError, match="train.min_delta"):
+        tiny(data_root, "simpnet", min_delta=-0.1)
+
+
 def test_smoke_without_data(tmp_path):
     result = train(Config.load(ROOT / "configs" / "smoke.toml"), smoke=True, out_dir=tmp_path / "smoke")
     assert result.epochs_run == 2 and (tmp_path / "smoke" / "smoke-data" / "manifest.json").is_file()

@@ -54,6 +54,23 @@ def test_an_mpnet_card_over_the_bound_after_early_stopping_says_why(repo_module)
     assert "2.0x SIMPNet's" in within and ": met." in within and "## Why" not in within
 
 
+def test_a_card_names_its_stopping_rule_and_shows_the_validation_curve(repo_module):
+    """Runs recorded with their rule (patience, min_delta) say it and whether it ended them; the
+    curve is in the card (every fifth epoch and the last past 15)."""
+    tm = repo_module("scripts/train_models.py")
+    info = _baseline_info(None)
+    curve = [0.5 - 0.01 * e for e in range(17)]
+    info["train"].update(stopped_early=True, best_epoch=11, epochs=17, patience=5, min_delta=0.001, val_curve=curve)
+    text = tm.card("mpnet-simple", info)
+    assert ("early stopping after 5 epochs without a validation loss more than 0.001 below the best: "
+            "it stopped by that rule") in text
+    assert "| epoch | 1 | 6 | 11 | 16 | 17 |" in text and "| val MSE | 0.5000 | 0.4500 |" in text
+    info["train"].update(min_delta=0.0, stopped_early=False, best_epoch=2, val_curve=curve[:3], epochs=3)
+    text = tm.card("mpnet-simple", info)
+    assert "early stopping after 5 epochs without a validation loss below the best)" in text
+    assert "| epoch | 1 | 2 | 3 |" in text
+
+
 def test_max_epochs_must_be_positive_and_not_with_recheck():
     for args, message in ((["--max-epochs", "0", "mpnet-simple"], "--max-epochs: expected >= 1, got 0"),
                           (["--recheck", "--max-epochs", "5", "mpnet-simple"], "--max-epochs: not with --recheck")):

@@ -163,6 +163,10 @@ class TrainConfig:
     lr: float = 3e-4
     #: Early stopping: epochs without a better validation loss before stopping (0 = never stop).
     patience: int = 5
+    #: Early stopping: a validation loss counts as better (resets patience) only when it is below
+    #: the best by more than this (as Lightning's and Keras' min_delta); best.pt keeps the lowest
+    #: loss either way. 0 = any decrease counts.
+    min_delta: float = 0.0
     seed: int = 0
     #: "auto" (CUDA when available, else CPU), "cpu", "cuda", "cuda:1", ...
     device: str = "auto"
@@ -180,6 +184,8 @@ class TrainConfig:
             raise ValueError("train: expected epochs >= 1, batch_size >= 1 and lr > 0")
         if self.patience < 0 or self.threads < 0 or self.max_steps_per_epoch < 0:
             raise ValueError("train: expected patience, threads, max_steps_per_epoch >= 0")
+        if not self.min_delta >= 0:
+            raise ValueError(f"train.min_delta: expected a loss difference >= 0, got {self.min_delta}")
 
 
 @dataclass(frozen=True)

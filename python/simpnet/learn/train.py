@@ -309,6 +309,7 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
                          world_size=env.world_size)
     digest = config.model_digest()
     epochs_since_best, start_epoch = 0, 0
+    patience_best = math.inf  # the last loss that beat the one before it by more than min_delta
     if tc.resume and result.checkpoint.is_file():
         ckpt = load_checkpoint(result.checkpoint)
         if ckpt.get("model_digest") != digest or ckpt["meta"].get("data_hash") != data.data_hash:
@@ -320,6 +321,7 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
         result.best_epoch, result.best_val_loss = ckpt["best_epoch"], ckpt["best_val_loss"]
         result.stopped_early = ckpt["stopped_early"]
         epochs_since_best, start_epoch = ckpt["epochs_since_best"], ckpt["epoch"] + 1
+        patience_best = ckpt.get("patience_best", result.best_val_loss)
 
     wrapped: nn.Module = _SinCos(model)
     if env.world_size > 1:
@@ -373,7 +375,9 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
             criterion = train_loss if val_loss is None else val_loss
             improved = criterion < result.best_val_loss
             if improved:
-                result.best_val_loss, result.best_epoch, epochs_since_best = criterion, epoch, 0
+                result.best_val_loss, result.best_epoch = criterion, epoch
+            if criterion < patience_best - tc.min_delta:
+                patience_best, epochs_since_best = criterion, 0
             else:
                 epochs_since_best += 1
             result.stopped_early = bool(tc.patience and epochs_since_best >= tc.patience and epoch + 1 < tc.epochs)
@@ -395,6 +399,7 @@ def _train(config: Config, out: Path, env: _Distributed, smoke: bool) -> TrainRe
                                           "history": result.history, "best_epoch": result.best_epoch,
                                           "best_val_loss": result.best_val_loss,
                                           "epochs_since_best": epochs_since_best,
+                                          "patience_best": patience_best,
                                           "stopped_early": result.stopped_early})
                 # Rewritten whole from the history each epoch, so it always matches checkpoint.pt.
                 atomic_write_text(out / METRICS, "".join(json.dumps(h) + "\n" for h in result.history))
