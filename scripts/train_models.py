@@ -13,8 +13,8 @@ today's code and default collision backend, rewriting models/<name>.json's "plan
 card (training figures kept). With --max-epochs N: training ends after N epochs in all (a resumed
 checkpoint's included) even where the config's cap and patience would go on, for a run that must
 fit a time budget; the card names the flag and says the run was cut there, and the same command
-with a larger N (or none) resumes it. Threads per run: SIMPNET_TRAIN_THREADS (default 1) so two
-runs can share a 2-core machine.
+with a larger N (or none) resumes it. Threads per run: SIMPNET_TRAIN_THREADS, else the config's
+train.threads, else 1 (so two runs can share a 2-core machine); the card records the number used.
 """
 
 from __future__ import annotations
@@ -182,9 +182,12 @@ def card(name: str, info: dict) -> str:
         + (f"; cut at `--max-epochs {t['max_epochs']}` to fit this machine's time, before the config's cap or "
            "patience ended it: the same command with a larger limit resumes the checkpoint" if t.get("max_epochs")
            else "") + "), "
-        f"wall time {t['wall_time_s']:.0f} s on this machine's CPU ({t['threads']} thread(s)), "
+        f"wall time {t['wall_time_s']:.0f} s on this machine's CPU ("
+        + (f"{t['threads']} thread(s)" if len({r.get("threads", t["threads"]) for r in t.get("runs", [])}) <= 1
+           else "threads per run as listed") + "), "
         f"{t['samples_per_s']:.0f} samples/s"
-        + (" (in " + " + ".join(f"{r['epochs']} epochs / {r['wall_time_s']:.0f} s" for r in t["runs"])
+        + (" (in " + " + ".join(f"{r['epochs']} epochs / {r['wall_time_s']:.0f} s"
+                                + (f" on {r['threads']} thread(s)" if "threads" in r else "") for r in t["runs"])
            + ": the later run resumed the first one's checkpoint, which gives the same weights as one run)"
            if len(t.get("runs", [])) > 1 else "") + ".",
         f"- Training curves: TensorBoard event files in `{run_dir(name, info)}/tensorboard` "
@@ -265,8 +268,7 @@ def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None =
 
     from simpnet._provenance import git_commit
 
-    threads = int(os.environ.get("SIMPNET_TRAIN_THREADS", "1"))
-    torch.set_num_threads(threads)
+    threads_env = os.environ.get("SIMPNET_TRAIN_THREADS")
     commit = git_commit(short=True)  # before this command writes a shipped (tracked) model file
     for name in names:
         config_path = ROOT / "configs" / f"{name}.toml"
@@ -279,10 +281,16 @@ def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None =
         cut = max_epochs is not None and max_epochs < config["train"].get("epochs", TrainConfig.epochs)
         if cut:
             config = {**config, "train": {**config["train"], "epochs": max_epochs}}
-        result = train(config if cut else config_path)
+        # The threads the run uses (and its card records): SIMPNET_TRAIN_THREADS over the config's.
+        threads = int(threads_env) if threads_env else config["train"].get("threads") or 1
+        config = {**config, "train": {**config["train"], "threads": threads}}
+        torch.set_num_threads(threads)
+        result = train(config)
         export(result.best_checkpoint, out, overwrite=True)  # the shipped file it replaces is in git
         wall = time.perf_counter() - start
         runs = card_runs(earlier, result.history, result.epochs_run, wall)
+        if result.epochs_run:  # this run is the last one listed
+            runs[-1]["threads"] = threads
         info = train_info(config["data"], result, out, runs, threads)
         if cut and not result.stopped_early:
             info["train"]["max_epochs"] = max_epochs
@@ -372,6 +380,9 @@ if __name__ == "__main__":
         parser.error(f"--max-epochs: expected >= 1, got {args.max_epochs}")
     if args.max_epochs is not None and args.recheck:
         parser.error("--max-epochs: not with --recheck (which trains nothing)")
+    threads_env = os.environ.get("SIMPNET_TRAIN_THREADS", "")
+    if threads_env and not (threads_env.isdigit() and int(threads_env) >= 1):
+        parser.error(f"SIMPNET_TRAIN_THREADS: expected a number of threads >= 1, got {threads_env!r}")
     if args.cards:
         for card_name in args.names:
             info = json.loads((ROOT / "models" / f"{card_name}.json").read_text())

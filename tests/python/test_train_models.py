@@ -4,6 +4,7 @@ its command and in the comparison with SIMPNet; the flag's bad values are errors
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -69,6 +70,11 @@ def test_a_card_names_its_stopping_rule_and_shows_the_validation_curve(repo_modu
     text = tm.card("mpnet-simple", info)
     assert "early stopping after 5 epochs without a validation loss below the best)" in text
     assert "| epoch | 1 | 2 | 3 |" in text
+    # A run resumed on other threads lists each run's.
+    info["train"].update(runs=[{"epochs": 2, "wall_time_s": 200.0, "threads": 1},
+                               {"epochs": 1, "wall_time_s": 60.0, "threads": 2}], threads=2)
+    text = tm.card("mpnet-simple", info)
+    assert "(threads per run as listed)" in text and "2 epochs / 200 s on 1 thread(s) + 1 epochs / 60 s on 2" in text
 
 
 def test_max_epochs_must_be_positive_and_not_with_recheck():
@@ -77,6 +83,10 @@ def test_max_epochs_must_be_positive_and_not_with_recheck():
         run = subprocess.run([sys.executable, str(ROOT / "scripts" / "train_models.py"), *args],
                              capture_output=True, text=True, timeout=120)
         assert run.returncode == 2 and message in run.stderr
+    run = subprocess.run([sys.executable, str(ROOT / "scripts" / "train_models.py"), "mpnet-simple"],
+                         capture_output=True, text=True, timeout=120,
+                         env={**os.environ, "SIMPNET_TRAIN_THREADS": "two"})
+    assert run.returncode == 2 and "SIMPNET_TRAIN_THREADS: expected a number of threads >= 1, got 'two'" in run.stderr
 
 
 def test_every_shipped_card_is_what_card_writes_from_its_json(repo_module):
