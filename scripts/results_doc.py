@@ -238,6 +238,41 @@ def cost_section(run_dir: str = "results/paper", reference: str = "rrt-connect-1
     return out + [""]
 
 
+#: The hybrids that issue 16's criterion holds against plain RRTConnect (the same queries, checker
+#: and resolution): all solved, median time at most RRTConnect's, median per-query cost at most 0.8x.
+HYBRID_VARIANTS = ["simpnet-anytime-hybrid", "simpnet-hybrid"]
+
+
+def hybrid_section(run_dir: str = "results/paper", reference: str = "rrt-connect") -> list[str]:
+    from simpnet.eval.metrics import cost_ratios, summarize
+    from simpnet.eval.records import load_runs
+    from simpnet.eval.variants import VARIANTS
+
+    records = load_runs(ROOT / run_dir)
+    stats = summarize(records)
+    out = [f"## The hybrids against {VARIANTS[reference].label} ({reference}), query by query", "",
+           f"From `{run_dir}/runs.jsonl` (the paper suite above): success and median planning time of each on "
+           f"the same queries, and the median over the queries both solved of the hybrid's cost over "
+           f"{reference}'s. The goal (issue 16): all solved, time ratio at most 1, cost ratio at most 0.8.", "",
+           f"| environment | variant | subset (queries) | S | S of {reference} | median T | median T of {reference} "
+           "| T ratio | median cost ratio (queries) |", "|---|---|---|---|---|---|---|---|---|"]
+    for variant in HYBRID_VARIANTS:
+        ratios = cost_ratios(records, variant, reference)
+        for env in sorted(stats):
+            if variant not in stats[env] or reference not in stats[env]:
+                continue
+            for subset in ("hard", "all"):
+                a, b = stats[env][variant][subset], stats[env][reference][subset]
+                c = ratios.get(env, {}).get(subset)
+                if not a["n"] or not b["n"]:
+                    continue
+                out.append(f"| {env} | {VARIANTS[variant].label} | {subset} ({a['n']}) | {a['S']:.1f} | {b['S']:.1f} | "
+                           f"{a['T_median'] * 1e3:.2f} ms | {b['T_median'] * 1e3:.2f} ms | "
+                           f"{a['T_median'] / b['T_median']:.2f} | "
+                           + (f"{c['median']:.3f} ({c['n']})" if c else "") + " |")
+    return out + [""]
+
+
 def card_section() -> list[str]:
     rows, dagger = [], None
     for name, what in CARDS:
@@ -310,5 +345,5 @@ if __name__ == "__main__":
         run_evaluations()
     doc = ev.write_results_doc(["results/paper", "results/torchscript/paper"], "docs/results.md",
                                command=COMMANDS)
-    Path(doc).write_text(Path(doc).read_text().rstrip("\n") + "\n\n" + "\n".join(cost_section() + card_section()))
+    Path(doc).write_text(Path(doc).read_text().rstrip("\n") + "\n\n" + "\n".join(cost_section() + hybrid_section() + card_section()))
     print(doc)

@@ -754,3 +754,27 @@ def test_an_ablation_shipped_after_dagger_rounds_is_compared_by_its_round_0(repo
     r0 = {"n_train": 30, "best_val_loss": 0.2, "planning": {"success": 0.8}}
     dagged = {**plain, "dagger": {"rounds": [r0, {"n_train": 40, "best_val_loss": 0.1, "planning": {}}]}}
     assert script.before_dagger(dagged) == (30, 0.2, {"success": 0.8}, 1)
+
+
+def test_the_hybrid_section_holds_each_hybrid_against_rrtconnect_on_the_same_queries(monkeypatch, repo_module,
+                                                                                     tmp_path):
+    """Success and median time of both on each subset, and the per-query cost ratio's median over
+    the queries both solved (issue 16's criterion, read off the suite's records)."""
+    script = repo_module("scripts/results_doc.py")
+    monkeypatch.setattr(script, "ROOT", tmp_path)
+    records = []
+    for q in range(4):
+        hard = q < 2
+        for variant, t, cost, solved in (("rrt-connect", 0.004, 10.0, True),
+                                         ("simpnet-anytime-hybrid", 0.002, 7.0 + q, q != 3)):
+            records.append({"environment": "complex-unseen", "query": q, "variant": variant, "hard": hard,
+                            "solved": solved, "planner_success": solved, "cost": cost if solved else None,
+                            "planning_time": t, "status": "exact" if solved else "failed", "time_limit": 5.0,
+                            "cost_definition": "unwrapped-l2"})
+    (tmp_path / "results" / "paper").mkdir(parents=True)
+    (tmp_path / "results" / "paper" / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+    text = "\n".join(script.hybrid_section())
+    assert ("| complex-unseen | SIMPNet anytime hybrid (library defaults) | hard (2) | 100.0 | 100.0 | 2.00 ms | "
+            "4.00 ms | 0.50 | 0.750 (2) |") in text
+    assert "| all (4) | 75.0 | 100.0 | 2.00 ms | 4.00 ms | 0.50 | 0.800 (3) |" in text
+    assert "SIMPNet hybrid" not in text.split("|---|")[-1]  # no records of it: no row
