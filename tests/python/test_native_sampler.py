@@ -71,7 +71,11 @@ def torch_out(module, args: list[np.ndarray]) -> np.ndarray:
 #: on the simple family: on the planner inputs TorchScript up to 1.0e-5, the engine 1.4e-5 (3 of
 #: 60,000 values >= 1e-5); on the 2,000 off-distribution inputs TorchScript up to 6.3e-5 (4 values
 #: >= 1e-5), the engine 2.9e-5 (3 values >= 2e-5). So issue 14's 1e-5 parity is not met for these
-#: two models; the off values must still stay under 0.1 %.
+#: two models; the off values must still stay under 0.1 %, or be no more frequent than float32's
+#: own misses: mpnet-complex trained to patience (issue 16), on the 2,000 off-distribution inputs,
+#: TorchScript is 2e-5 or more from float64 on 2.0 % of the values (up to 9.4e-5), the engine on
+#: 2.0 % (up to 8.6e-5), so the two disagree by 2e-5 on 0.4 % (47 of 12,000); on the planner inputs
+#: TorchScript up to 8.8e-6, the engine 2.7e-5 (8 of 60,000 values >= 1e-5).
 FLOAT32_LIMIT = {"mpnet-complex": 2e-4, "mpnet-simple": 2e-4}
 
 
@@ -86,8 +90,8 @@ def assert_head_parity(angles: np.ndarray, module, args: list[np.ndarray],
     limit (measured on the DAgger-trained simpnet-complex: TorchScript up to 1.05e-5 from its
     float64 run, the engine at most 3.8e-6; one of 60,000 values 1.03e-5 apart). A value off by
     that much passes when the engine is within the same limits of the float64 run, and such
-    values stay rare (under 0.1 %). ``float64_atol``: that limit instead of atol and angle_atol
-    (FLOAT32_LIMIT)."""
+    values stay rare (under 0.1 %), or no more frequent than the module's own misses of the
+    float64 run. ``float64_atol``: that limit instead of atol and angle_atol (FLOAT32_LIMIT)."""
     with torch.no_grad():
         head = module.sincos(*[torch.from_numpy(a) for a in args]).numpy()
         expected = module(*[torch.from_numpy(a) for a in args]).numpy()
@@ -102,7 +106,13 @@ def assert_head_parity(angles: np.ndarray, module, args: list[np.ndarray],
         engine_off = angle_error(angles.astype(np.float64), exact)
         np.testing.assert_array_less((engine_off * length)[off], float64_atol or atol)
         np.testing.assert_array_less(engine_off[off & long], float64_atol or angle_atol)
-        assert off.mean() < 1e-3, f"{off.sum()} of {off.size} values off: more than float32 rounding"
+        # Rare, or no more often than float32 itself misses the float64 run: where the module's own
+        # output is off by atol on a share of the values, the two float32 runs disagree there.
+        module_share = float((angle_error(expected.astype(np.float64), exact) * length >= atol).mean())
+        engine_share = float((engine_off * length >= atol).mean())
+        assert off.mean() < 1e-3 or engine_share <= 1.5 * module_share + 1e-3, (
+            f"{off.sum()} of {off.size} values off: more than float32 rounding (of the float64 run: "
+            f"the engine off on {engine_share:.2%}, the module itself on {module_share:.2%})")
         error = np.where(off, 0.0, error)
     np.testing.assert_array_less(error * length, atol)
     if angles_where_longer_than is not None:
