@@ -121,7 +121,7 @@ def main(argv: list[str]) -> int:
         data = {"root": config.data.root, "families": families, "extra_roots": rounds[-1]["extra_roots"]}
         # A resumed last round (nothing trained by this call) is timed from its checkpoint's history.
         runs = train_models.card_runs({}, result.history, result.epochs_run, wall)
-        info = train_models.train_info(data, result, shipped, runs, 1)
+        info = train_models.train_info(data, result, shipped, runs)
         shown = " ".join(a for a in argv if a not in ("--ship", args.name))
         info["dagger"] = {"args": shown, "check_queries": args.check_queries, "rounds": rounds}
         train_models.write_card(args.name, info, args.models, min(train_models.CARD_QUERIES, args.check_queries),

@@ -216,12 +216,11 @@ def tool_point_note(states: int = 1000) -> list[str]:
 COST_VARIANTS = ["simpnet", "simpnet-anytime", "simpnet-hybrid", "simpnet-anytime-hybrid", "informed-rrt-star-1s"]
 
 
-def cost_section(run_dir: str = "results/paper", reference: str = "rrt-connect-1s") -> list[str]:
+def cost_section(records: list[dict], run_dir: str = "results/paper", reference: str = "rrt-connect-1s") -> list[str]:
+    """``records``: the runs of ``run_dir`` (``load_runs``)."""
     from simpnet.eval.metrics import cost_ratios
-    from simpnet.eval.records import load_runs
     from simpnet.eval.variants import VARIANTS
 
-    records = load_runs(ROOT / run_dir)
     out = [f"## Path cost against {VARIANTS[reference].label} ({reference}), query by query", "",
            f"From `{run_dir}/runs.jsonl` (the paper suite above): for each query both solved, the variant's "
            f"cost over {reference}'s (unwrapped joint-space L2 of the returned paths, both simplified as their "
@@ -243,12 +242,11 @@ def cost_section(run_dir: str = "results/paper", reference: str = "rrt-connect-1
 HYBRID_VARIANTS = ["simpnet-anytime-hybrid", "simpnet-hybrid"]
 
 
-def hybrid_section(run_dir: str = "results/paper", reference: str = "rrt-connect") -> list[str]:
+def hybrid_section(records: list[dict], run_dir: str = "results/paper", reference: str = "rrt-connect") -> list[str]:
+    """``records``: the runs of ``run_dir`` (``load_runs``)."""
     from simpnet.eval.metrics import cost_ratios, summarize
-    from simpnet.eval.records import load_runs
     from simpnet.eval.variants import VARIANTS
 
-    records = load_runs(ROOT / run_dir)
     stats = summarize(records)
     out = [f"## The hybrids against {VARIANTS[reference].label} ({reference}), query by query", "",
            f"From `{run_dir}/runs.jsonl` (the paper suite above): success and median planning time of each on "
@@ -345,5 +343,7 @@ if __name__ == "__main__":
         run_evaluations()
     doc = ev.write_results_doc(["results/paper", "results/torchscript/paper"], "docs/results.md",
                                command=COMMANDS)
-    Path(doc).write_text(Path(doc).read_text().rstrip("\n") + "\n\n" + "\n".join(cost_section() + hybrid_section() + card_section()))
+    records = ev.load_runs(ROOT / "results" / "paper")  # read once for both query-by-query sections
+    Path(doc).write_text(Path(doc).read_text().rstrip("\n") + "\n\n"
+                         + "\n".join(cost_section(records) + hybrid_section(records) + card_section()))
     print(doc)

@@ -258,7 +258,8 @@ def recheck(names: list[str], queries: int = CARD_QUERIES) -> int:
     return 0
 
 
-def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None = None) -> int:
+def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None = None,
+         threads_override: int | None = None) -> int:
     import tomllib
 
     import torch
@@ -268,7 +269,6 @@ def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None =
 
     from simpnet._provenance import git_commit
 
-    threads_env = os.environ.get("SIMPNET_TRAIN_THREADS")
     commit = git_commit(short=True)  # before this command writes a shipped (tracked) model file
     for name in names:
         config_path = ROOT / "configs" / f"{name}.toml"
@@ -282,7 +282,7 @@ def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None =
         if cut:
             config = {**config, "train": {**config["train"], "epochs": max_epochs}}
         # The threads the run uses (and its card records): SIMPNET_TRAIN_THREADS over the config's.
-        threads = int(threads_env) if threads_env else config["train"].get("threads") or 1
+        threads = threads_override or config["train"].get("threads") or 1
         config = {**config, "train": {**config["train"], "threads": threads}}
         torch.set_num_threads(threads)
         result = train(config)
@@ -291,7 +291,7 @@ def main(names: list[str], queries: int = CARD_QUERIES, max_epochs: int | None =
         runs = card_runs(earlier, result.history, result.epochs_run, wall)
         if result.epochs_run:  # this run is the last one listed
             runs[-1]["threads"] = threads
-        info = train_info(config["data"], result, out, runs, threads)
+        info = train_info(config["data"], result, out, runs)
         if cut and not result.stopped_early:
             info["train"]["max_epochs"] = max_epochs
         write_card(name, info, queries=queries, commit=commit)
@@ -317,9 +317,14 @@ def card_runs(earlier: dict, history: list[dict], epochs_run: int, wall: float) 
     return [r for r in before + runs if r["epochs"]]
 
 
-def train_info(data: dict, result, out: Path, runs: list[dict], threads: int) -> dict:
-    """A card's record of a training run exported to ``out`` (``data``: the config's [data])."""
+def train_info(data: dict, result, out: Path, runs: list[dict]) -> dict:
+    """A card's record of a training run exported to ``out`` (``data``: the config's [data]); its
+    threads: the config's train.threads, else torch's (what train() left in place)."""
+    import torch
+
     from simpnet.learn import read_metadata
+
+    threads = result.config.train.threads or torch.get_num_threads()
 
     meta = read_metadata(out)
     extra = list(data.get("extra_roots", []))
@@ -389,4 +394,4 @@ if __name__ == "__main__":
             (ROOT / "models" / f"{card_name}.md").write_text(card(card_name, info))
         sys.exit(0)
     sys.exit(recheck(args.names, args.check_queries) if args.recheck
-             else main(args.names, args.check_queries, args.max_epochs))
+             else main(args.names, args.check_queries, args.max_epochs, int(threads_env) if threads_env else None))

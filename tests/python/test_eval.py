@@ -773,7 +773,7 @@ def test_the_hybrid_section_holds_each_hybrid_against_rrtconnect_on_the_same_que
                             "cost_definition": "unwrapped-l2"})
     (tmp_path / "results" / "paper").mkdir(parents=True)
     (tmp_path / "results" / "paper" / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
-    text = "\n".join(script.hybrid_section())
+    text = "\n".join(script.hybrid_section(ev.load_runs(tmp_path / "results" / "paper")))
     assert ("| complex-unseen | SIMPNet anytime hybrid (library defaults) | hard (2) | 100.0 | 100.0 | 2.00 ms | "
             "4.00 ms | 0.50 | 0.750 (2) |") in text
     assert "| all (4) | 75.0 | 100.0 | 2.00 ms | 4.00 ms | 0.50 | 0.800 (3) |" in text
