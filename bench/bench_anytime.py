@@ -5,7 +5,8 @@ checker, same plan resolution (0.01 rad) and the evaluator's re-check (0.002 rad
 default model, interleaved per query; anytime and the hybrid hold their paths to the re-check
 themselves (verify_resolution, as `simpnet eval` runs them), paper mode and RRTConnect return what
 they planned; every neural variant otherwise has simpnet.plan's defaults (4 proposals per network
-call, the obstacle encoder without dropout, 3 halvings of corner cutting) unless its name says. Run with OMP_NUM_THREADS=1; writes JSON."""
+call, the obstacle encoder without dropout, 3 halvings of corner cutting, a round of shortcutting) unless
+its name says. Run with OMP_NUM_THREADS=1; writes JSON."""
 import argparse
 import json
 import os
@@ -27,12 +28,16 @@ parser.add_argument("--per-workspace", type=int, default=5,
 parser.add_argument("--time-limit", type=float, default=5.0)
 parser.add_argument("--no-rrt", action="store_true", help="skip RRTConnect and the hybrid")
 parser.add_argument("--simplify", action="store_true",
-                    help="also the hybrid with simplify=True (OMPL's simplifier in the time left)")
+                    help="also the hybrid and the anytime hybrid (fallback_after 0.05 s) with simplify=True "
+                         "(OMPL's simplifier on every path the network built, in the time left)")
 parser.add_argument("--fallback-after", type=float, action="append", default=[],
                     help="also the anytime hybrid whose fallback waits this many seconds (repeatable)")
 parser.add_argument("--corner-cuts", type=int, action="append", default=[],
                     help="also the anytime hybrid (fallback_after 0.05 s) with this many corner-cutting "
                          "halvings (repeatable; 0: none, as before corner cutting; simpnet.plan's default: 3)")
+parser.add_argument("--shortcut-rounds", type=int, action="append", default=[],
+                    help="also the anytime hybrid (fallback_after 0.05 s) with this many rounds of shortcutting "
+                         "(repeatable; 0: none, as before shortcutting; simpnet.plan's default: 1)")
 parser.add_argument("--encoder-dropout", action="store_true",
                     help="also the anytime hybrid (fallback_after 0.05 s) with dropout in the obstacle encoder "
                          "(encoder_dropout=True, the paper's sampler; simpnet.plan's default: False)")
@@ -70,11 +75,16 @@ if not args.no_rrt:
     variants["hybrid-as-joined"] = {**variants["hybrid"], "simplify_fallback": False}
     if args.simplify:
         variants["hybrid-simplify"] = {**variants["hybrid"], "simplify": True}
+        variants["hybrid-anytime-simplify"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
+                                               "simplify": True}
     for after in args.fallback_after:
         variants[f"hybrid-anytime-{after:g}s"] = {**variants["hybrid"], "anytime": True, "fallback_after": after}
     for cuts in args.corner_cuts:
         variants[f"hybrid-anytime-cuts{cuts}"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
                                                   "corner_cuts": cuts}
+    for rounds in args.shortcut_rounds:
+        variants[f"hybrid-anytime-shortcut{rounds}"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
+                                                        "shortcut_rounds": rounds}
     if args.encoder_dropout:
         variants["hybrid-anytime-encoder-dropout"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
                                                       "encoder_dropout": True}
@@ -128,7 +138,8 @@ for (name, env, q), rep in ((problem, rep) for problem in problems for rep in ra
                               "restarts": r.stats.get("restarts"), "replans": r.stats.get("replans"),
                               "whole_query_fallback": r.stats.get("whole_query_fallback"),
                               "fallback_used": r.stats.get("fallback_used"),
-                              "corner_cut": r.stats.get("corner_cut"), "cut_time": r.stats.get("cut_time")})
+                              "corner_cut": r.stats.get("corner_cut"), "cut_time": r.stats.get("cut_time"),
+                              "shortcut": r.stats.get("shortcut"), "shortcut_time": r.stats.get("shortcut_time")})
 
 
 def summary(rs):

@@ -156,6 +156,9 @@ struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
       .field("corner_cuts", &NeuralPlannerOptions::corner_cuts,
              "Halvings per interior state of cut_corners on a path that passes at resolution, kept "
              "when the cut path passes the same checks (0..16; 0 = off, the paper's algorithm).")
+      .field("shortcut_rounds", &NeuralPlannerOptions::shortcut_rounds,
+             "Rounds of shortcut_path (OMPL's shortcutting on the sphere cover) on a solved path the "
+             "network built, kept when it passes the same checks (0..64; 0 = off, the paper's algorithm).")
       .field("proposals", &NeuralPlannerOptions::proposals, "Proposals per sampler call (1..1024).")
       .field("encoder_dropout", &NeuralPlannerOptions::encoder_dropout,
              "Dropout in the sampler's obstacle encoder (True: the paper's sampler). False: the encoder's "

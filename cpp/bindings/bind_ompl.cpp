@@ -90,6 +90,32 @@ least; the GIL is released). Returns the simplified path when it passes check_pa
 `resolution` and its cost (simpnet.path_cost) is not larger, else the input; the ends stay
 exactly. `seed` makes it reproducible. ValueError naming the argument for a bad shape, NaN,
 time_limit <= 0 or a resolution below 1e-4.)doc");
+
+  m.def(
+      "shortcut_path",
+      [](const CollisionChecker& checker, const py::object& path, const py::object& resolution,
+         const py::object& rounds, const py::object& verify_resolution, const py::object& seed) {
+        const RowMatrix p = to_matrix(path, checker.robot().dof(), "path", 2);
+        const double r = to_double(resolution, "resolution");
+        const int k = to_int(rounds, "rounds");
+        const double v = to_double(verify_resolution, "verify_resolution");
+        std::optional<unsigned> s;
+        if (!seed.is_none()) s = to_uint32(seed, "seed");
+        return to_numpy(interruptible([&] { return shortcut_path(checker, p, r, k, v, s); }));
+      },
+      py::arg("checker"), py::arg("path"), py::arg("resolution") = 0.05, py::arg("rounds") = 5,
+      py::arg("verify_resolution") = 0.0, py::arg("seed") = py::none(),
+      R"doc(
+shortcut_path(checker, path, resolution=0.05, rounds=5, verify_resolution=0.0, seed=None) -> (n, dof) array
+
+OMPL's shortcutting on the robot's sphere cover: up to `rounds` rounds of
+PathSimplifier.shortcutPath (random points anywhere on the path joined; a round that shortens
+nothing ends them), then one reduceVertices and collapseCloseVertices: simplify_path without its
+B-spline smoothing. Every edit passes checker.check_motion_conservative at `resolution` (and at
+`verify_resolution` where finer; 0 = off), the rest of the result check_motion at both. Returns
+the shortened path when all of it passes and it is shorter, else the input; the ends stay
+exactly; the GIL is released. ValueError naming the argument for a bad shape, NaN, `rounds`
+outside [1, 64] or a bad resolution. The neural planners' `shortcut_rounds` runs it.)doc");
 }
 
 }  // namespace simpnet::bindings

@@ -46,6 +46,9 @@ void validate(const NeuralPlannerOptions& o) {
   if (o.corner_cuts < 0 || o.corner_cuts > kMaxCornerHalvings)
     throw std::invalid_argument("corner_cuts: expected an integer in [0, " + std::to_string(kMaxCornerHalvings) +
                                 "] (0: off), got " + std::to_string(o.corner_cuts));
+  if (o.shortcut_rounds < 0 || o.shortcut_rounds > kMaxShortcutRounds)
+    throw std::invalid_argument("shortcut_rounds: expected an integer in [0, " + std::to_string(kMaxShortcutRounds) +
+                                "] (0: off), got " + std::to_string(o.shortcut_rounds));
   if (o.proposals < 1 || o.proposals > NeuralPlannerOptions::kMaxProposals)
     throw std::invalid_argument("proposals: expected an integer in [1, " +
                                 std::to_string(NeuralPlannerOptions::kMaxProposals) + "], got " +
@@ -234,7 +237,8 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
                                       {"sampler_time", 0}, {"restarts", 0},
                                       {"restarts_from_partial", 0}, {"simplified", 0},
                                       {"simplify_time", 0}, {"whole_query_fallback", 0},
-                                      {"corner_cut", 0}, {"cut_time", 0}};
+                                      {"corner_cut", 0}, {"cut_time", 0},
+                                      {"shortcut", 0}, {"shortcut_time", 0}};
   double replans = 0, fallback_used = 0, fallback_calls = 0, whole_query_fallback = 0;
   int restarts = 0, restarts_from_partial = 0;
   double corner_cut = 0, cut_time = 0;
@@ -459,6 +463,11 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
             path = to_waypoints(shorter);
           else
             stats["simplified"] = 0;
+        } else if (options.shortcut_rounds > 0 && whole_query_fallback == 0 && path.size() > 2) {
+          // OMPL's shortcutting on the sphere cover; the path it returns passes both checks.
+          const unsigned seed = static_cast<unsigned>(search.draw_seed());
+          path = to_waypoints(shortcut_path(checker, to_path(path), options.resolution, options.shortcut_rounds,
+                                            verifies ? fine : 0, seed, &stats));
         }
         return finish(PlanStatus::Solved, path);
       case End::Timeout: return finish(PlanStatus::Timeout);

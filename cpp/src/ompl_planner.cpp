@@ -318,10 +318,17 @@ class CheckerMotion : public ob::MotionValidator {
     const double* a = s1->as<RealState>()->values;
     const double* b = s2->as<RealState>()->values;
     const int known = cache_ ? cache_->find(a, b) : -1;
-    const bool ok = known >= 0 ? known == 1 : checker_.check_motion(to_config(s1), to_config(s2), resolution_);
+    const bool ok = known >= 0 ? known == 1 : check(to_config(s1), to_config(s2));
     if (cache_ && known < 0) cache_->store(a, b, ok);
     ok ? ++valid_ : ++invalid_;
     return ok;
+  }
+  /// Cover mode (shortcut_path's edits): checkMotion(s1, s2) asks check_motion_conservative at the
+  /// resolution and, where finer, at `verify_resolution`. The last-valid overload (which the
+  /// planners use, not the simplifier's routines) stays exact.
+  void cover(double verify_resolution) {
+    cover_ = true;
+    verify_ = verify_resolution > 0 && verify_resolution < resolution_ ? verify_resolution : 0;
   }
   /// Remember verdicts (a fresh cache) or stop remembering; one thread at a time while on.
   void remember(bool on) {
@@ -359,10 +366,17 @@ class CheckerMotion : public ob::MotionValidator {
   Config to_config(const ob::State* state) const {
     return Eigen::Map<const Config>(state->as<RealState>()->values, dof_);
   }
+  bool check(const Config& a, const Config& b) const {
+    if (!cover_) return checker_.check_motion(a, b, resolution_);
+    return checker_.check_motion_conservative(a, b, resolution_) &&
+           (verify_ == 0 || checker_.check_motion_conservative(a, b, verify_));
+  }
 
   const CollisionChecker& checker_;
   double resolution_;
   int dof_;
+  bool cover_ = false;
+  double verify_ = 0;
   mutable std::optional<VerdictCache> cache_;
 };
 
@@ -691,13 +705,33 @@ PlanResult plan_classical(const CollisionChecker& checker, const Config& start, 
   return call.finish(PlanStatus::Solved, std::move(path), std::move(stats));
 }
 
-Path simplify_path(const CollisionChecker& checker, const Path& path, double resolution, double time_limit,
-                   std::optional<unsigned> seed, std::map<std::string, double>* stats) {
+namespace {
+
+/// simplify_path's and shortcut_path's argument check of `path`.
+void check_path_argument(const CollisionChecker& checker, const Path& path) {
   const int dof = checker.robot().dof();
   if (path.rows() < 2 || path.cols() != dof)
     throw std::invalid_argument("path: expected shape (n >= 2, " + std::to_string(dof) + "), got (" +
                                 std::to_string(path.rows()) + ", " + std::to_string(path.cols()) + ")");
   if (!path.allFinite()) throw std::invalid_argument("path: expected finite values (NaN or inf given)");
+}
+
+/// `path` as an OMPL path of `problem`'s space.
+og::PathGeometric to_geometric(const Problem& problem, const Path& path) {
+  og::PathGeometric geometric(problem.si);
+  ob::ScopedState<> state(problem.space);
+  for (Eigen::Index i = 0; i < path.rows(); ++i) {
+    for (Eigen::Index j = 0; j < path.cols(); ++j) state[j] = path(i, j);
+    geometric.append(state.get());
+  }
+  return geometric;
+}
+
+}  // namespace
+
+Path simplify_path(const CollisionChecker& checker, const Path& path, double resolution, double time_limit,
+                   std::optional<unsigned> seed, std::map<std::string, double>* stats) {
+  check_path_argument(checker, path);
   check_positive(time_limit, "time_limit");
   check_resolution(resolution, "resolution");
   ClassicalPlannerOptions options;
@@ -708,12 +742,7 @@ Path simplify_path(const CollisionChecker& checker, const Path& path, double res
   const DeadlineScope no_deadline(nullptr);
   const Config start = path.row(0).transpose(), goal = path.row(path.rows() - 1).transpose();
   Problem problem = make_problem(checker, start, goal, options, /*optimizing=*/false);
-  og::PathGeometric geometric(problem.si);
-  ob::ScopedState<> state(problem.space);
-  for (Eigen::Index i = 0; i < path.rows(); ++i) {
-    for (int j = 0; j < dof; ++j) state[j] = path(i, j);
-    geometric.append(state.get());
-  }
+  og::PathGeometric geometric = to_geometric(problem, path);
   Path out = path;
   std::map<std::string, double> own;
   if (!stats) stats = &own;
@@ -723,6 +752,61 @@ Path simplify_path(const CollisionChecker& checker, const Path& path, double res
     return path;
   }
   return out;
+}
+
+Path shortcut_path(const CollisionChecker& checker, const Path& path, double resolution, int rounds,
+                   double verify_resolution, std::optional<unsigned> seed, std::map<std::string, double>* stats) {
+  check_path_argument(checker, path);
+  check_resolution(resolution, "resolution");
+  if (rounds < 1 || rounds > kMaxShortcutRounds)
+    throw std::invalid_argument("rounds: expected an integer in [1, " + std::to_string(kMaxShortcutRounds) +
+                                "], got " + std::to_string(rounds));
+  if (verify_resolution != 0) check_resolution(verify_resolution, "verify_resolution");
+  std::map<std::string, double> own;
+  if (!stats) stats = &own;
+  (*stats)["shortcut"] = 0;
+  (*stats)["shortcut_time"] = 0;
+  if (path.rows() < 3) return path;
+  const auto began = std::chrono::steady_clock::now();
+  // Bounded work (rounds x states motion checks), not a plan deadline's: a check past it would
+  // read as a collision.
+  const DeadlineScope no_deadline(nullptr);
+  ClassicalPlannerOptions options;
+  options.resolution = resolution;
+  const Config start = path.row(0).transpose(), goal = path.row(path.rows() - 1).transpose();
+  Problem problem = make_problem(checker, start, goal, options, /*optimizing=*/false);
+  auto* motion = dynamic_cast<CheckerMotion*>(problem.si->getMotionValidator().get());
+  motion->cover(verify_resolution);
+  og::PathGeometric geometric = to_geometric(problem, path);
+  SeededSimplifier simplifier(problem.si);
+  if (seed) simplifier.seed(stream_seed(*seed, kSimplifierStream));
+  const double fine = verify_resolution > 0 && verify_resolution < resolution ? verify_resolution : 0;
+  bool kept = false;
+  Path out;
+  {
+    // Remembered verdicts: the final check below finds the edits' own segments there.
+    const RememberVerdicts remembering(problem.si);
+    for (int round = 0; round < rounds && simplifier.shortcutPath(geometric); ++round) {
+    }
+    simplifier.reduceVertices(geometric);
+    simplifier.collapseCloseVertices(geometric);
+    out = to_path(geometric, checker.robot().dof());
+    out.row(0) = start.transpose();
+    out.row(out.rows() - 1) = goal.transpose();
+    const std::vector<ob::State*>& states = geometric.getStates();
+    kept = out.rows() >= 2 && out.rows() == static_cast<Eigen::Index>(states.size());
+    for (Eigen::Index i = 0; kept && i < out.rows(); ++i) kept = checker.is_valid(out.row(i).data());
+    for (std::size_t i = 1; kept && i < states.size(); ++i) {
+      const Config a = out.row(i - 1).transpose(), b = out.row(i).transpose();
+      // An edit (remembered, or clear of the cover at both resolutions), else exact at both.
+      kept = motion->checkMotion(states[i - 1], states[i]) ||
+             (checker.check_motion(a, b, resolution) && (fine == 0 || checker.check_motion(a, b, fine)));
+    }
+  }
+  kept = kept && path_cost(out) < path_cost(path);
+  (*stats)["shortcut"] = kept ? 1 : 0;
+  (*stats)["shortcut_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  return kept ? out : path;
 }
 
 }  // namespace simpnet

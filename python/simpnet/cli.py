@@ -172,6 +172,9 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
          corner_cuts: Optional[int] = typer.Option(
              None, help="Neural planners: corner-cutting halvings of the path (0: off, the paper's lazy "
              "contraction alone; default 3, README \"corner cutting\")."),
+         shortcut_rounds: Optional[int] = typer.Option(
+             None, help="Neural planners: rounds of OMPL's shortcutting on the sphere cover (0: off, the "
+             "paper's algorithm; default 1, README \"shortcutting\")."),
          encoder_dropout: Optional[bool] = typer.Option(
              None, "--encoder-dropout/--no-encoder-dropout",
              help="Neural planners: dropout in the sampler's obstacle encoder too (the paper's sampler) or not "
@@ -207,6 +210,8 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
         raise ValueError(f"--verify-resolution: only for the neural planners; {planner!r} is classical")
     if corner_cuts is not None and not neural:
         raise ValueError(f"--corner-cuts: only for the neural planners; {planner!r} is classical")
+    if shortcut_rounds is not None and not neural:
+        raise ValueError(f"--shortcut-rounds: only for the neural planners; {planner!r} is classical")
     if encoder_dropout is not None and not neural:
         raise ValueError(f"--encoder-dropout: only for the neural planners; {planner!r} is classical")
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
@@ -221,6 +226,7 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
                           **({"fallback_after": fallback_after} if fallback_after is not None else {}),
                           **({"verify_resolution": verify_resolution} if verify_resolution is not None else {}),
                           **({"corner_cuts": corner_cuts} if corner_cuts is not None else {}),
+                          **({"shortcut_rounds": shortcut_rounds} if shortcut_rounds is not None else {}),
                           **({"encoder_dropout": encoder_dropout} if encoder_dropout is not None else {}))
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}

@@ -336,6 +336,11 @@ DEFAULT_ENCODER_DROPOUT = False
 #: when the caller does not say (``_core.NeuralPlannerOptions`` keeps 0, the paper's algorithm).
 #: Measured: README "corner cutting" (``bench/bench_anytime.py --corner-cuts``).
 DEFAULT_CORNER_CUTS = 3
+#: Rounds of OMPL's shortcutting on the sphere cover (``_core.shortcut_path``) that ``simpnet.plan``
+#: asks a neural planner for when the caller does not say (``_core.NeuralPlannerOptions`` keeps 0,
+#: the paper's algorithm). Measured: README "shortcutting" (``bench/bench_anytime.py
+#: --shortcut-rounds``, chosen on the seen workspaces: more rounds cost time and shortened no more).
+DEFAULT_SHORTCUT_ROUNDS = 1
 #: SPEC's (SIMPNet's) neural replanning rounds, ``_core.NeuralPlannerOptions``' default.
 SPEC_REPLAN_ATTEMPTS = _core.NeuralPlannerOptions().replan_attempts
 #: MPNet's replanning budget: its public planning code stops after 11 neural replanning rounds
@@ -367,7 +372,7 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     are fields of ``_core.NeuralPlannerOptions`` (defaults and ranges there): max_steps,
     resolution, replan_attempts (default here :data:`DEFAULT_REPLAN_ATTEMPTS`, 11), replan_resolutions, try_direct, fallback, fallback_time,
     fallback_after, verify_resolution, simplify, simplify_fallback, corner_cuts (default here
-    :data:`DEFAULT_CORNER_CUTS`, 3), proposals (default here :data:`DEFAULT_PROPOSALS`, 4),
+    :data:`DEFAULT_CORNER_CUTS`, 3), shortcut_rounds (default here :data:`DEFAULT_SHORTCUT_ROUNDS`, 1), proposals (default here :data:`DEFAULT_PROPOSALS`, 4),
     encoder_dropout (default here :data:`DEFAULT_ENCODER_DROPOUT`, False, where the sampler has an
     obstacle encoder; else True, and False a ValueError: KG-Planner and modules without an
     ``encoder`` submodule), anytime. An
@@ -385,6 +390,7 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
                          f"{type(model).__name__}")
     config = _core.NeuralPlannerOptions(time_limit=time_limit, seed=seed,
                                         **{"proposals": DEFAULT_PROPOSALS, "corner_cuts": DEFAULT_CORNER_CUTS,
+                                           "shortcut_rounds": DEFAULT_SHORTCUT_ROUNDS,
                                            "encoder_dropout": DEFAULT_ENCODER_DROPOUT,
                                            "replan_attempts": DEFAULT_REPLAN_ATTEMPTS, **options})
     config.obstacles = obstacles if obstacles is not None else box_rows(

@@ -14,8 +14,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <random>
+#include <string>
 #include <thread>
 
 #include "complex_workspace.h"
@@ -449,6 +451,20 @@ TEST(NeuralPlanner, ReplanningRepairsASegmentThroughABox) {
   EXPECT_EQ(r.stats.at("fallback_used"), 0);
 }
 
+/// validate() rejects each of `values` of an integer option with an error containing `message`.
+void expect_rejected(int NeuralPlannerOptions::*field, std::initializer_list<int> values, const std::string& message) {
+  for (int bad : values) {
+    NeuralPlannerOptions o;
+    o.*field = bad;
+    try {
+      validate(o);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(NeuralPlanner, CornerCutsShortenTheSamePlanAndKeepItsChecks) {
   // The repair above (paper mode, seeded: the same plan every time) with and without corner
   // cutting: the same path before the cut, so the cut one is shorter and passes both checks. (The
@@ -480,16 +496,49 @@ TEST(NeuralPlanner, CornerCutsShortenTheSamePlanAndKeepItsChecks) {
     EXPECT_EQ(cut.path.row(cut.path.rows() - 1), plain.path.row(plain.path.rows() - 1));
   }
   // Out of range: an error naming the option.
-  for (int bad : {-1, 17}) {
-    NeuralPlannerOptions o;
-    o.corner_cuts = bad;
-    try {
-      validate(o);
-      ADD_FAILURE() << bad;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("corner_cuts: expected an integer in [0, 16]"), std::string::npos);
+  expect_rejected(&NeuralPlannerOptions::corner_cuts, {-1, 17}, "corner_cuts: expected an integer in [0, 16]");
+}
+
+TEST(NeuralPlanner, ShortcutRoundsShortenTheSamePlanAndKeepItsChecks) {
+  // The corner-cutting test's repair with and without shortcutting: the same plan up to the
+  // shortcut (seeded), so the shortcut one is never longer and passes both checks; on this
+  // 3-state path a round is 3 random tries, so some seeds find no shortcut and some do.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  auto plan = [&](int rounds, double verify, unsigned seed) {
+    DetourSampler detour(checker, 0.3, /*clear=*/true);
+    JumpThenSampler sampler(arm(0.6), detour);
+    NeuralPlannerOptions o = no_direct();
+    o.shortcut_rounds = rounds;
+    o.verify_resolution = verify;
+    o.seed = seed;
+    return plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  };
+  for (double verify : {0.0, 0.01}) {
+    int shortened = 0;
+    for (unsigned seed = 1; seed <= 12; ++seed) {
+      const PlanResult plain = plan(0, verify, seed), short_ = plan(5, verify, seed);
+      ASSERT_EQ(plain.status, PlanStatus::Solved);
+      ASSERT_EQ(short_.status, PlanStatus::Solved);
+      ASSERT_GT(plain.path.rows(), 2);
+      EXPECT_EQ(plain.stats.at("shortcut"), 0);
+      EXPECT_EQ(plain.stats.at("shortcut_time"), 0);
+      EXPECT_GT(short_.stats.at("shortcut_time"), 0);
+      if (short_.stats.at("shortcut") == 1) {
+        ++shortened;
+        EXPECT_LT(short_.cost, plain.cost - 1e-6);
+      } else {
+        EXPECT_EQ(short_.path, plain.path);
+      }
+      EXPECT_TRUE(checker.check_path(short_.path, 0.05));
+      if (verify > 0) {
+        EXPECT_TRUE(checker.check_path(short_.path, verify));
+      }
+      EXPECT_EQ(short_.path.row(0), plain.path.row(0));
+      EXPECT_EQ(short_.path.row(short_.path.rows() - 1), plain.path.row(plain.path.rows() - 1));
     }
+    EXPECT_GT(shortened, 0) << verify;
   }
+  expect_rejected(&NeuralPlannerOptions::shortcut_rounds, {-1, 65}, "shortcut_rounds: expected an integer in [0, 64]");
 }
 
 TEST(NeuralPlanner, ReplanningGivesUpCleanlyWithoutFallback) {

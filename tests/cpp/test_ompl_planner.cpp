@@ -51,6 +51,14 @@ class OmplPlanner : public ::testing::Test {
   // Both ends valid, the straight segment between them collides.
   const Config start_ = config({2.841, -1.839, 1.988, -1.531, 0.553, 2.519});
   const Config goal_ = config({-0.324, -1.759, -1.194, 1.547, 1.065, 0.797});
+  /// RRTConnect's path start_ -> goal_ as found (seed 5, 0.01 rad), before any simplification.
+  PlanResult raw_plan() const {
+    ClassicalPlannerOptions options;
+    options.seed = 5;
+    options.simplify = false;
+    options.resolution = 0.01;
+    return plan_classical(*checker_, start_, goal_, options);
+  }
 };
 std::unique_ptr<Robot> OmplPlanner::robot_;
 std::unique_ptr<CollisionChecker> OmplPlanner::checker_;
@@ -106,11 +114,7 @@ TEST_F(OmplPlanner, SameSeedSamePathInOneProcess) {
 }
 
 TEST_F(OmplPlanner, SimplifyPathShortensAndKeepsTheEndsAndValidity) {
-  ClassicalPlannerOptions options;
-  options.seed = 5;
-  options.simplify = false;
-  options.resolution = 0.01;
-  const PlanResult raw = plan_classical(*checker_, start_, goal_, options);
+  const PlanResult raw = raw_plan();
   ASSERT_TRUE(raw.success());
   const Path a = simplify_path(*checker_, raw.path, 0.01, 1.0, 9u);
   EXPECT_LT(path_cost(a), raw.cost);
@@ -121,6 +125,49 @@ TEST_F(OmplPlanner, SimplifyPathShortensAndKeepsTheEndsAndValidity) {
   EXPECT_THROW(simplify_path(*checker_, raw.path.topRows(1)), std::invalid_argument);
   EXPECT_THROW(simplify_path(*checker_, raw.path, 0.01, 0.0), std::invalid_argument);
   EXPECT_THROW(simplify_path(*checker_, raw.path, 0.0, 1.0), std::invalid_argument);
+}
+
+TEST_F(OmplPlanner, ShortcutPathShortensOnTheCoverAndPassesBothChecks) {
+  const PlanResult raw = raw_plan();
+  ASSERT_TRUE(raw.success());
+  ASSERT_GT(raw.path.rows(), 2);
+  std::map<std::string, double> stats;
+  const Path a = shortcut_path(*checker_, raw.path, 0.01, 5, 0.005, 9u, &stats);
+  EXPECT_EQ(stats.at("shortcut"), 1);
+  EXPECT_GT(stats.at("shortcut_time"), 0);
+  EXPECT_LT(path_cost(a), raw.cost);
+  EXPECT_TRUE(checker_->check_path(a, 0.01));
+  EXPECT_TRUE(checker_->check_path(a, 0.005));
+  EXPECT_TRUE(a.row(0) == raw.path.row(0));
+  EXPECT_TRUE(a.row(a.rows() - 1) == raw.path.row(raw.path.rows() - 1));
+  // Seeded: the same path again. Never longer than its input (a straight path comes back as is).
+  EXPECT_TRUE(same_bytes(a, shortcut_path(*checker_, raw.path, 0.01, 5, 0.005, 9u)));
+  Path line(3, raw.path.cols());
+  line.row(0) = raw.path.row(0);
+  line.row(2) = raw.path.row(0) + 0.1 * (raw.path.row(1) - raw.path.row(0));
+  line.row(1) = 0.5 * (line.row(0) + line.row(2));
+  stats.clear();
+  const Path kept = shortcut_path(*checker_, line, 0.01, 1, 0, 3u, &stats);
+  EXPECT_LE(path_cost(kept), path_cost(line) + 1e-12);
+  EXPECT_TRUE(checker_->check_path(kept, 0.01));
+  // A path that collides comes back unchanged or valid, never as a collision it did not have.
+  Path through(3, raw.path.cols());
+  through.row(0) = start_.transpose();
+  through.row(1) = 0.5 * (start_ + goal_).transpose();
+  through.row(2) = goal_.transpose();
+  const Path out = shortcut_path(*checker_, through, 0.01, 5, 0, 1u);
+  EXPECT_TRUE(same_bytes(out, through) || checker_->check_path(out, 0.01));
+  for (int bad : {0, kMaxShortcutRounds + 1}) {
+    try {
+      shortcut_path(*checker_, raw.path, 0.01, bad);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("rounds: expected an integer in [1, 64]"), std::string::npos);
+    }
+  }
+  EXPECT_THROW(shortcut_path(*checker_, raw.path.topRows(1), 0.01, 1), std::invalid_argument);
+  EXPECT_THROW(shortcut_path(*checker_, raw.path, 0.0, 1), std::invalid_argument);
+  EXPECT_THROW(shortcut_path(*checker_, raw.path, 0.01, 1, -1.0), std::invalid_argument);
 }
 
 TEST_F(OmplPlanner, ConcurrentCallsMatchSequentialOnes) {

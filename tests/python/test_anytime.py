@@ -185,8 +185,23 @@ def test_cli_plan_corner_cuts():
     # (asserted in C++ on one plan); here the option reaches the planner.
     assert cut["0"]["stats"]["corner_cut"] == 0 and cut["0"]["stats"]["cut_time"] == 0
     assert "corner_cut" in cut["3"]["stats"]
+    # Shortcutting: off, it never runs; the default (1 round) runs on the non-direct path.
+    short = {}
+    for rounds in ("0", None):
+        r = subprocess.run(base + ["--planner", "simpnet"] + (["--shortcut-rounds", rounds] if rounds else []),
+                           capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        short[rounds] = json.loads(r.stdout)
+        assert short[rounds]["status"] == "solved"
+    assert short["0"]["stats"]["shortcut"] == 0 and short["0"]["stats"]["shortcut_time"] == 0
+    if short[None]["stats"]["direct"] == 0 and short[None]["stats"]["simplified"] == 0:
+        assert short[None]["stats"]["shortcut_time"] > 0
     for args, message in ((["--planner", "rrt-connect", "--corner-cuts", "2"], "--corner-cuts: only for the neural planners"),
-                          (["--planner", "simpnet", "--corner-cuts", "17"], "corner_cuts: expected an integer in [0, 16]")):
+                          (["--planner", "simpnet", "--corner-cuts", "17"], "corner_cuts: expected an integer in [0, 16]"),
+                          (["--planner", "rrt-connect", "--shortcut-rounds", "2"],
+                           "--shortcut-rounds: only for the neural planners"),
+                          (["--planner", "simpnet", "--shortcut-rounds", "65"],
+                           "shortcut_rounds: expected an integer in [0, 64]")):
         r = subprocess.run(base[:-1] + args, capture_output=True, text=True)
         assert r.returncode == 2 and message in r.stderr, r.stderr
 

@@ -464,15 +464,15 @@ def test_a_report_refuses_a_config_whose_suite_name_leaves_the_folder(tiny_suite
 def test_variants_come_from_the_registry():
     from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
-    paper = {"proposals": 1, "corner_cuts": 0, "encoder_dropout": True, "replan_attempts": 5}
+    paper = {"proposals": 1, "corner_cuts": 0, "shortcut_rounds": 0, "encoder_dropout": True, "replan_attempts": 5}
     neural = [v for v in ev.VARIANTS.values() if v.neural and dict(v.options) == paper]
     assert [v.id for v in neural] == list(NEURAL_PLANNERS)
     # Every neural variant plans the paper's algorithm, one proposal per network call from the
-    # paper's sampler (dropout in its obstacle encoder too) and no corner cutting, but the anytime
-    # hybrid, which is simpnet.plan's with the library's defaults (4 proposals, the encoder without
-    # dropout, 3 halvings of corner cutting).
+    # paper's sampler (dropout in its obstacle encoder too), no corner cutting and no shortcutting, but
+    # the anytime hybrid, which is simpnet.plan's with the library's defaults (4 proposals, the
+    # encoder without dropout, 3 halvings of corner cutting, a round of shortcutting).
     assert all(dict(v.options)["proposals"] == 1 and dict(v.options)["corner_cuts"] == 0
-               and dict(v.options)["encoder_dropout"] is True
+               and dict(v.options)["shortcut_rounds"] == 0 and dict(v.options)["encoder_dropout"] is True
                for v in ev.VARIANTS.values() if v.neural and v.id != "simpnet-anytime-hybrid")
     # SPEC's 5 replanning rounds (the library's default is MPNet's 11), but the 11-round variant.
     assert all(dict(v.options)["replan_attempts"] == (11 if v.id == ev.ROUNDS_VARIANT else 5)

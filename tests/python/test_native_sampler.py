@@ -420,9 +420,11 @@ def test_plan_backends(robot):
     # corner cutting; the core's own defaults are the paper's algorithm (1 and 0).
     assert _core.NeuralPlannerOptions().proposals == 1 and neural.DEFAULT_PROPOSALS == 4
     assert _core.NeuralPlannerOptions().corner_cuts == 0 and neural.DEFAULT_CORNER_CUTS == 3
+    assert _core.NeuralPlannerOptions().shortcut_rounds == 0 and neural.DEFAULT_SHORTCUT_ROUNDS == 1
     assert _core.NeuralPlannerOptions().encoder_dropout and not neural.DEFAULT_ENCODER_DROPOUT
     result = _core.plan_neural(checker, start, goal, neural.load_native(None), seed=1, obstacles=boxes,
                                proposals=neural.DEFAULT_PROPOSALS, corner_cuts=neural.DEFAULT_CORNER_CUTS,
+                               shortcut_rounds=neural.DEFAULT_SHORTCUT_ROUNDS,
                                encoder_dropout=neural.DEFAULT_ENCODER_DROPOUT)
     np.testing.assert_array_equal(result.path, native_plan.path)
 

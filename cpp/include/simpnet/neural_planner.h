@@ -76,6 +76,16 @@ struct NeuralPlannerOptions {
   /// measurement (README, "corner cutting"). Records "corner_cut" (1 when a cut path was kept)
   /// and "cut_time" (s).
   int corner_cuts = 0;
+  /// Shortcutting (beyond the paper): a solved path the network or the fallback built (not the
+  /// direct segment, not the whole-query fallback's, nor one OMPL's simplifier already shortened:
+  /// `simplify`, `simplify_fallback`) goes, after corner cutting and the check at
+  /// `verify_resolution`, through shortcut_path (ompl_planner.h) with this many rounds of OMPL's
+  /// shortcutPath: its edits clear of the sphere cover at `resolution` and `verify_resolution`,
+  /// the rest re-checked at both, so the returned path meets the same checks. Much of the OMPL
+  /// simplifier's gain for a fraction of its time (no B-spline smoothing). 0: off, the paper's
+  /// algorithm; at most kMaxShortcutRounds. simpnet.plan asks for 1, by measurement (README,
+  /// "shortcutting"). Records "shortcut" (1 when a shortened path was kept) and "shortcut_time" (s).
+  int shortcut_rounds = 0;
   /// Proposals per sampler call (batch k, 1..kMaxProposals). With k > 1 the planner keeps the
   /// valid proposal nearest the target (the first proposal when none is valid). 1 here, the
   /// paper's algorithm and what any sampler callback handles; simpnet.plan asks the shipped

@@ -95,4 +95,25 @@ Path simplify_path(const CollisionChecker& checker, const Path& path, double res
                    double time_limit = 1.0, std::optional<unsigned> seed = std::nullopt,
                    std::map<std::string, double>* stats = nullptr);
 
+/// The most rounds shortcut_path (and NeuralPlannerOptions::shortcut_rounds) accepts.
+inline constexpr int kMaxShortcutRounds = 64;
+
+/// OMPL's shortcutting on the sphere cover: up to `rounds` rounds of PathSimplifier::shortcutPath
+/// (each as many tries as the path has states, joining random points anywhere on the path; a
+/// round that shortens nothing ends them), then one reduceVertices and collapseCloseVertices:
+/// simplify_path's routine without its B-spline smoothing, whose many new states cost most of its
+/// time. Every edit must pass CollisionChecker::check_motion_conservative at `resolution` and, where
+/// finer, at `verify_resolution` (0: off): clear of the sphere cover itself, so no shortcut grazes
+/// an obstacle and the path keeps the cover's margin, which also makes its later checks cheap. The
+/// other segments of the result lie on the input's but interpolate other states: each is
+/// re-checked with check_motion at both resolutions. Returns the shortened path when every
+/// waypoint is valid, every segment passes so and its path_cost is smaller, else `path`
+/// unchanged; the ends stay exactly where they were. `seed` as in simplify_path. `stats`, when
+/// given, receives "shortcut" (1 when the shortened path is returned) and "shortcut_time" (s).
+/// Throws std::invalid_argument naming the argument for a bad path (as simplify_path), `rounds`
+/// outside [1, kMaxShortcutRounds] or a bad resolution. Thread-safe like plan_classical.
+Path shortcut_path(const CollisionChecker& checker, const Path& path, double resolution, int rounds,
+                   double verify_resolution = 0, std::optional<unsigned> seed = std::nullopt,
+                   std::map<std::string, double>* stats = nullptr);
+
 }  // namespace simpnet

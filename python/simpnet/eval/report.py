@@ -23,7 +23,7 @@ from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S,
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
 from simpnet.eval.variants import (ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, MPNET_REPLAN_ROUNDS, ROUNDS_VARIANT, VARIANTS,
                                    runs_here)
-from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS, DEFAULT_REPLAN_ATTEMPTS
+from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS, DEFAULT_REPLAN_ATTEMPTS, DEFAULT_SHORTCUT_ROUNDS
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
 
@@ -410,7 +410,10 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "v + t (a - v) and v + t (b - v) for the largest t of "
             f"{', '.join(f'1/{2 ** i}' for i in range(1, DEFAULT_CORNER_CUTS + 1))} whose segment the robot's collision-sphere "
             "cover itself clears (`check_motion_conservative`: no exact confirmation, so no cut grazes an "
-            "obstacle); the cut path checked at both resolutions). The other neural variants replan "
+            "obstacle); the cut path checked at both resolutions), then shortcutting "
+            f"(`shortcut_rounds` {DEFAULT_SHORTCUT_ROUNDS}: OMPL's shortcutPath, reduceVertices and "
+            "collapseCloseVertices, every edit clear of the sphere cover at both resolutions, the rest of "
+            "the path re-checked at both). The other neural variants replan "
             "up to SPEC's 5 rounds (`replan_attempts`), but SIMPNet "
             f"({MPNET_REPLAN_ROUNDS} rounds), the same planner with MPNet's replanning budget (its public "
             f"code's `MAX_NEURAL_REPLAN = {MPNET_REPLAN_ROUNDS}`; rounds past the fifth at SPEC's last "

@@ -58,7 +58,7 @@ FIXED_SUFFIX = "-1s"
 #: SIMPNet restarting until its time limit (SPEC 5.7) instead of stopping after the paper's rounds.
 ANYTIME_VARIANT = f"{BUDGET_PLANNER}-anytime"
 #: The anytime hybrid with the library's defaults (README, "Python"): DEFAULT_PROPOSALS per network
-#: call, the obstacle encoder without dropout (DEFAULT_ENCODER_DROPOUT), DEFAULT_CORNER_CUTS corner-cutting halvings, restarts of the network alone for the first ANYTIME_HYBRID_WAIT seconds, then RRTConnect
+#: call, the obstacle encoder without dropout (DEFAULT_ENCODER_DROPOUT), DEFAULT_CORNER_CUTS corner-cutting halvings, DEFAULT_SHORTCUT_ROUNDS round(s) of shortcutting, restarts of the network alone for the first ANYTIME_HYBRID_WAIT seconds, then RRTConnect
 #: joining what the network cannot. What a user of ``simpnet.plan(..., anytime=True,
 #: fallback=True, fallback_after=0.05)`` gets; the wait was chosen on the seen workspaces
 #: (bench/bench_anytime.py --seen).
@@ -80,8 +80,9 @@ def _variants() -> dict[str, Variant]:
     # The paper's planner draws one proposal per network call from the paper's sampler (dropout in
     # its obstacle encoder too), shortens its paths by the lazy contraction alone and replans up to
     # SPEC's 5 rounds (the library's defaults: 4 proposals, the encoder without dropout, corner
-    # cutting, MPNet's 11 rounds).
-    one = (("proposals", 1), ("corner_cuts", 0), ("encoder_dropout", True), ("replan_attempts", SPEC_REPLAN_ATTEMPTS))
+    # cutting, shortcutting, MPNet's 11 rounds).
+    one = (("proposals", 1), ("corner_cuts", 0), ("shortcut_rounds", 0), ("encoder_dropout", True),
+           ("replan_attempts", SPEC_REPLAN_ATTEMPTS))
     rounds = tuple((k, MPNET_REPLAN_ROUNDS if k == "replan_attempts" else v) for k, v in one)
     variants = [Variant(name, label[name], name, "neural", one) for name in NEURAL_PLANNERS]
     variants.append(Variant(f"{budget}-hybrid", f"{label[budget]} hybrid", budget, "neural",
