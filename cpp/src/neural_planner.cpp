@@ -467,7 +467,7 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
           // OMPL's shortcutting on the sphere cover; the path it returns passes both checks.
           const unsigned seed = static_cast<unsigned>(search.draw_seed());
           path = to_waypoints(shortcut_path(checker, to_path(path), options.resolution, options.shortcut_rounds,
-                                            verifies ? fine : 0, seed, &stats));
+                                            verifies ? fine : 0, seed, &stats, /*input_checked=*/true));
         }
         return finish(PlanStatus::Solved, path);
       case End::Timeout: return finish(PlanStatus::Timeout);

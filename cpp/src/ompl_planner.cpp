@@ -755,7 +755,8 @@ Path simplify_path(const CollisionChecker& checker, const Path& path, double res
 }
 
 Path shortcut_path(const CollisionChecker& checker, const Path& path, double resolution, int rounds,
-                   double verify_resolution, std::optional<unsigned> seed, std::map<std::string, double>* stats) {
+                   double verify_resolution, std::optional<unsigned> seed, std::map<std::string, double>* stats,
+                   bool input_checked) {
   check_path_argument(checker, path);
   check_resolution(resolution, "resolution");
   if (rounds < 1 || rounds > kMaxShortcutRounds)
@@ -795,8 +796,15 @@ Path shortcut_path(const CollisionChecker& checker, const Path& path, double res
     out.row(out.rows() - 1) = goal.transpose();
     const std::vector<ob::State*>& states = geometric.getStates();
     kept = out.rows() >= 2 && out.rows() == static_cast<Eigen::Index>(states.size());
+    // Whether out's segment i - 1 -> i is one of the input's (checked by the caller).
+    auto given = [&](Eigen::Index i) {
+      for (Eigen::Index k = 1; input_checked && k < path.rows(); ++k)
+        if (out.row(i - 1) == path.row(k - 1) && out.row(i) == path.row(k)) return true;
+      return false;
+    };
     for (Eigen::Index i = 0; kept && i < out.rows(); ++i) kept = checker.is_valid(out.row(i).data());
     for (std::size_t i = 1; kept && i < states.size(); ++i) {
+      if (given(static_cast<Eigen::Index>(i))) continue;
       const Config a = out.row(i - 1).transpose(), b = out.row(i).transpose();
       // An edit (remembered, or clear of the cover at both resolutions), else exact at both.
       kept = motion->checkMotion(states[i - 1], states[i]) ||

@@ -15,6 +15,7 @@ from simpnet._core import (
     path_cost,
     path_length,
     segment_steps,
+    shortcut_path,
     simplify_path,
     wrap_angle,
 )
@@ -41,5 +42,6 @@ __all__ = [
     "plan",
     "simplify_path",
     "segment_steps",
+    "shortcut_path",
     "wrap_angle",
 ]

@@ -284,6 +284,20 @@ def test_simplify_path_shortens_a_valid_path_and_keeps_it_valid(checker):
     np.testing.assert_array_equal(simpnet.simplify_path(checker, free, 0.01, 0.1, seed=1), free)
 
 
+def test_shortcut_path_shortens_on_the_cover_and_passes_both_checks(checker):
+    r = simpnet.plan(START, GOAL, checker, planner="rrt-connect", seed=4, simplify=False, resolution=0.01)
+    assert r.success and len(r.path) > 2
+    short = simpnet.shortcut_path(checker, r.path, resolution=0.01, rounds=5, verify_resolution=0.002, seed=2)
+    assert simpnet.path_cost(short) < r.cost
+    assert checker.check_path(short, 0.01) and checker.check_path(short, 0.002)
+    np.testing.assert_array_equal(short[0], START)
+    np.testing.assert_array_equal(short[-1], GOAL)
+    np.testing.assert_array_equal(short, simpnet.shortcut_path(checker, r.path, 0.01, 5, 0.002, seed=2))
+    # The direct segment cannot get shorter: it comes back as it was.
+    free = np.array([[0.0, -1.5, 1.0, -1.0, 1.0, 0.0], [0.1, -1.5, 1.0, -1.0, 1.0, 0.0]])
+    np.testing.assert_array_equal(simpnet.shortcut_path(checker, free, 0.01, 1, seed=1), free)
+
+
 def test_simplify_path_bad_input(checker):
     good = np.array([START, GOAL])
     for path, message in [(START[None], "path"), (np.zeros((3, 5)), "path"),

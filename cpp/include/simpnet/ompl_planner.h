@@ -110,10 +110,13 @@ inline constexpr int kMaxShortcutRounds = 64;
 /// waypoint is valid, every segment passes so and its path_cost is smaller, else `path`
 /// unchanged; the ends stay exactly where they were. `seed` as in simplify_path. `stats`, when
 /// given, receives "shortcut" (1 when the shortened path is returned) and "shortcut_time" (s).
+/// `input_checked`: the caller vouches that `path` passes check_path at both resolutions (the
+/// neural planner's verified path), so the input's own segments that survive are not re-checked
+/// (most of the routine's cost otherwise); false checks them like the rest.
 /// Throws std::invalid_argument naming the argument for a bad path (as simplify_path), `rounds`
 /// outside [1, kMaxShortcutRounds] or a bad resolution. Thread-safe like plan_classical.
 Path shortcut_path(const CollisionChecker& checker, const Path& path, double resolution, int rounds,
                    double verify_resolution = 0, std::optional<unsigned> seed = std::nullopt,
-                   std::map<std::string, double>* stats = nullptr);
+                   std::map<std::string, double>* stats = nullptr, bool input_checked = false);
 
 }  // namespace simpnet
