@@ -464,10 +464,11 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
           else
             stats["simplified"] = 0;
         } else if (options.shortcut_rounds > 0 && whole_query_fallback == 0 && path.size() > 2) {
-          // OMPL's shortcutting on the sphere cover; the path it returns passes both checks.
+          // OMPL's shortcutting on the sphere cover; the path it returns passes both checks (`fine`
+          // is `resolution` itself when not verifying: no second check).
           const unsigned seed = static_cast<unsigned>(search.draw_seed());
           path = to_waypoints(shortcut_path(checker, to_path(path), options.resolution, options.shortcut_rounds,
-                                            verifies ? fine : 0, seed, &stats, /*input_checked=*/true));
+                                            fine, seed, &stats, /*input_checked=*/true));
         }
         return finish(PlanStatus::Solved, path);
       case End::Timeout: return finish(PlanStatus::Timeout);

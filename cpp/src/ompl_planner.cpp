@@ -324,11 +324,11 @@ class CheckerMotion : public ob::MotionValidator {
     return ok;
   }
   /// Cover mode (shortcut_path's edits): checkMotion(s1, s2) asks check_motion_conservative at the
-  /// resolution and, where finer, at `verify_resolution`. The last-valid overload (which the
+  /// resolution and at `fine` too (a finer resolution; 0: none). The last-valid overload (which the
   /// planners use, not the simplifier's routines) stays exact.
-  void cover(double verify_resolution) {
+  void cover(double fine) {
     cover_ = true;
-    verify_ = verify_resolution > 0 && verify_resolution < resolution_ ? verify_resolution : 0;
+    verify_ = fine;
   }
   /// Remember verdicts (a fresh cache) or stop remembering; one thread at a time while on.
   void remember(bool on) {
@@ -776,12 +776,13 @@ Path shortcut_path(const CollisionChecker& checker, const Path& path, double res
   options.resolution = resolution;
   const Config start = path.row(0).transpose(), goal = path.row(path.rows() - 1).transpose();
   Problem problem = make_problem(checker, start, goal, options, /*optimizing=*/false);
+  // The finer resolution every segment must also pass (0: none).
+  const double fine = verify_resolution > 0 && verify_resolution < resolution ? verify_resolution : 0;
   auto* motion = dynamic_cast<CheckerMotion*>(problem.si->getMotionValidator().get());
-  motion->cover(verify_resolution);
+  motion->cover(fine);
   og::PathGeometric geometric = to_geometric(problem, path);
   SeededSimplifier simplifier(problem.si);
   if (seed) simplifier.seed(stream_seed(*seed, kSimplifierStream));
-  const double fine = verify_resolution > 0 && verify_resolution < resolution ? verify_resolution : 0;
   bool kept = false;
   Path out;
   {
@@ -798,7 +799,8 @@ Path shortcut_path(const CollisionChecker& checker, const Path& path, double res
     kept = out.rows() >= 2 && out.rows() == static_cast<Eigen::Index>(states.size());
     // Whether out's segment i - 1 -> i is one of the input's (checked by the caller).
     auto given = [&](Eigen::Index i) {
-      for (Eigen::Index k = 1; input_checked && k < path.rows(); ++k)
+      if (!input_checked) return false;
+      for (Eigen::Index k = 1; k < path.rows(); ++k)
         if (out.row(i - 1) == path.row(k - 1) && out.row(i) == path.row(k)) return true;
       return false;
     };

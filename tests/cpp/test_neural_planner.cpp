@@ -451,6 +451,26 @@ TEST(NeuralPlanner, ReplanningRepairsASegmentThroughABox) {
   EXPECT_EQ(r.stats.at("fallback_used"), 0);
 }
 
+/// The pillar repair below (paper mode, seeded: the same plan for the same options): a jump to
+/// arm(0.6), whose first segment crosses the pillar, then a detour clear of the sphere cover, so
+/// that its corners can be cut and shortcut.
+PlanResult plan_clear_detour(const CollisionChecker& checker, const NeuralPlannerOptions& o) {
+  DetourSampler detour(checker, 0.3, /*clear=*/true);
+  JumpThenSampler sampler(arm(0.6), detour);
+  return plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+}
+
+/// `shorter` keeps `plain`'s ends and passes the plan's checks (0.05 rad, and `verify` when set).
+void expect_same_ends_and_checks(const CollisionChecker& checker, const PlanResult& shorter,
+                                 const PlanResult& plain, double verify) {
+  EXPECT_TRUE(checker.check_path(shorter.path, 0.05));
+  if (verify > 0) {
+    EXPECT_TRUE(checker.check_path(shorter.path, verify));
+  }
+  EXPECT_EQ(shorter.path.row(0), plain.path.row(0));
+  EXPECT_EQ(shorter.path.row(shorter.path.rows() - 1), plain.path.row(plain.path.rows() - 1));
+}
+
 /// validate() rejects each of `values` of an integer option with an error containing `message`.
 void expect_rejected(int NeuralPlannerOptions::*field, std::initializer_list<int> values, const std::string& message) {
   for (int bad : values) {
@@ -471,12 +491,10 @@ TEST(NeuralPlanner, CornerCutsShortenTheSamePlanAndKeepItsChecks) {
   // detour keeps clear of the sphere cover, so that some of its corners can be cut.)
   const CollisionChecker checker(ur5e(), pillar_scene());
   auto plan = [&](int corner_cuts, double verify) {
-    DetourSampler detour(checker, 0.3, /*clear=*/true);
-    JumpThenSampler sampler(arm(0.6), detour);
     NeuralPlannerOptions o = no_direct();
     o.corner_cuts = corner_cuts;
     o.verify_resolution = verify;
-    return plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+    return plan_clear_detour(checker, o);
   };
   for (double verify : {0.0, 0.01}) {
     const PlanResult plain = plan(0, verify), cut = plan(3, verify);
@@ -488,12 +506,7 @@ TEST(NeuralPlanner, CornerCutsShortenTheSamePlanAndKeepItsChecks) {
     EXPECT_GT(cut.stats.at("cut_time"), 0);
     EXPECT_GT(cut.path.rows(), plain.path.rows());
     EXPECT_LT(cut.cost, plain.cost - 1e-6);
-    EXPECT_TRUE(checker.check_path(cut.path, 0.05));
-    if (verify > 0) {
-      EXPECT_TRUE(checker.check_path(cut.path, verify));
-    }
-    EXPECT_EQ(cut.path.row(0), plain.path.row(0));
-    EXPECT_EQ(cut.path.row(cut.path.rows() - 1), plain.path.row(plain.path.rows() - 1));
+    expect_same_ends_and_checks(checker, cut, plain, verify);
   }
   // Out of range: an error naming the option.
   expect_rejected(&NeuralPlannerOptions::corner_cuts, {-1, 17}, "corner_cuts: expected an integer in [0, 16]");
@@ -505,13 +518,11 @@ TEST(NeuralPlanner, ShortcutRoundsShortenTheSamePlanAndKeepItsChecks) {
   // 3-state path a round is 3 random tries, so some seeds find no shortcut and some do.
   const CollisionChecker checker(ur5e(), pillar_scene());
   auto plan = [&](int rounds, double verify, unsigned seed) {
-    DetourSampler detour(checker, 0.3, /*clear=*/true);
-    JumpThenSampler sampler(arm(0.6), detour);
     NeuralPlannerOptions o = no_direct();
     o.shortcut_rounds = rounds;
     o.verify_resolution = verify;
     o.seed = seed;
-    return plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+    return plan_clear_detour(checker, o);
   };
   for (double verify : {0.0, 0.01}) {
     int shortened = 0;
@@ -529,12 +540,7 @@ TEST(NeuralPlanner, ShortcutRoundsShortenTheSamePlanAndKeepItsChecks) {
       } else {
         EXPECT_EQ(short_.path, plain.path);
       }
-      EXPECT_TRUE(checker.check_path(short_.path, 0.05));
-      if (verify > 0) {
-        EXPECT_TRUE(checker.check_path(short_.path, verify));
-      }
-      EXPECT_EQ(short_.path.row(0), plain.path.row(0));
-      EXPECT_EQ(short_.path.row(short_.path.rows() - 1), plain.path.row(plain.path.rows() - 1));
+      expect_same_ends_and_checks(checker, short_, plain, verify);
     }
     EXPECT_GT(shortened, 0) << verify;
   }
