@@ -19,6 +19,7 @@ import simpnet
 from simpnet import _core, workspaces
 from simpnet._provenance import git_commit
 from simpnet.eval import load_suite
+from simpnet.eval.variants import ANYTIME_HYBRID_WAIT
 from simpnet.neural import DEFAULT_CORNER_CUTS, replan_resolutions_for
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -73,21 +74,19 @@ if not args.no_rrt:
     variants["hybrid"] = {"fallback": True, "verify_resolution": RECHECK}
     # The hybrid before simplify_fallback: a path RRTConnect helped build returned as joined.
     variants["hybrid-as-joined"] = {**variants["hybrid"], "simplify_fallback": False}
+    # The anytime hybrid as the library runs it (fallback_after 0.05 s), which the variants below vary.
+    anytime_hybrid = {**variants["hybrid"], "anytime": True, "fallback_after": ANYTIME_HYBRID_WAIT}
     if args.simplify:
         variants["hybrid-simplify"] = {**variants["hybrid"], "simplify": True}
-        variants["hybrid-anytime-simplify"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
-                                               "simplify": True}
+        variants["hybrid-anytime-simplify"] = {**anytime_hybrid, "simplify": True}
     for after in args.fallback_after:
-        variants[f"hybrid-anytime-{after:g}s"] = {**variants["hybrid"], "anytime": True, "fallback_after": after}
+        variants[f"hybrid-anytime-{after:g}s"] = {**anytime_hybrid, "fallback_after": after}
     for cuts in args.corner_cuts:
-        variants[f"hybrid-anytime-cuts{cuts}"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
-                                                  "corner_cuts": cuts}
+        variants[f"hybrid-anytime-cuts{cuts}"] = {**anytime_hybrid, "corner_cuts": cuts}
     for rounds in args.shortcut_rounds:
-        variants[f"hybrid-anytime-shortcut{rounds}"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
-                                                        "shortcut_rounds": rounds}
+        variants[f"hybrid-anytime-shortcut{rounds}"] = {**anytime_hybrid, "shortcut_rounds": rounds}
     if args.encoder_dropout:
-        variants["hybrid-anytime-encoder-dropout"] = {**variants["hybrid"], "anytime": True, "fallback_after": 0.05,
-                                                      "encoder_dropout": True}
+        variants["hybrid-anytime-encoder-dropout"] = {**anytime_hybrid, "encoder_dropout": True}
     variants["rrt-connect"] = None
     if args.cut_rrt:
         variants["rrt-connect-cut"] = None  # RRTConnect's run above, its path then cut

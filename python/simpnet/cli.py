@@ -200,20 +200,19 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
             raise typer.BadParameter(f"expected comma-separated numbers, got {text!r}", param_hint=name)
 
     neural = simpnet.planners.spec(planner).neural
-    if fallback and not neural:
-        raise ValueError(f"--fallback: only for the neural planners; {planner!r} is classical")
-    if anytime and not neural:
-        raise ValueError(f"--anytime: only for the neural planners; {planner!r} is classical")
-    if fallback_after is not None and not (fallback and anytime):
-        raise ValueError("--fallback-after: only with --fallback and --anytime (the anytime hybrid's wait)")
-    if verify_resolution is not None and not neural:
-        raise ValueError(f"--verify-resolution: only for the neural planners; {planner!r} is classical")
-    if corner_cuts is not None and not neural:
-        raise ValueError(f"--corner-cuts: only for the neural planners; {planner!r} is classical")
-    if shortcut_rounds is not None and not neural:
-        raise ValueError(f"--shortcut-rounds: only for the neural planners; {planner!r} is classical")
-    if encoder_dropout is not None and not neural:
-        raise ValueError(f"--encoder-dropout: only for the neural planners; {planner!r} is classical")
+    # The neural planners' options this call sets (a flag off, an option left out: the planner's
+    # default), in the order they are checked.
+    given = {name: value for name, value in (
+        ("fallback", fallback or None), ("anytime", anytime or None), ("fallback_after", fallback_after),
+        ("verify_resolution", verify_resolution), ("corner_cuts", corner_cuts),
+        ("shortcut_rounds", shortcut_rounds), ("encoder_dropout", encoder_dropout)) if value is not None}
+    for name in given:
+        flag = "--" + name.replace("_", "-")
+        if name == "fallback_after":
+            if not (fallback and anytime):
+                raise ValueError("--fallback-after: only with --fallback and --anytime (the anytime hybrid's wait)")
+        elif not neural:
+            raise ValueError(f"{flag}: only for the neural planners; {planner!r} is classical")
     world = simpnet.Scene.load(scene) if scene else workspaces.generate(family, seed)
     # A generated workspace is the paper's: its network does not see the furniture.
     seen = {"obstacles": workspaces.network_boxes(world)} if neural and not scene else {}
@@ -221,13 +220,7 @@ def plan(start: str = typer.Option(..., help="Start configuration: comma-separat
     checking = simpnet.CollisionChecker(robot, world, backend=checker)
     result = simpnet.plan(parse(start, "--start"), parse(goal, "--goal"), checking, planner=planner,
                           model=str(model) if model else None, time_limit=time_limit,
-                          seed=plan_seed, **seen, **({"fallback": True} if fallback else {}),
-                          **({"anytime": True} if anytime else {}),
-                          **({"fallback_after": fallback_after} if fallback_after is not None else {}),
-                          **({"verify_resolution": verify_resolution} if verify_resolution is not None else {}),
-                          **({"corner_cuts": corner_cuts} if corner_cuts is not None else {}),
-                          **({"shortcut_rounds": shortcut_rounds} if shortcut_rounds is not None else {}),
-                          **({"encoder_dropout": encoder_dropout} if encoder_dropout is not None else {}))
+                          seed=plan_seed, **seen, **given)
     summary = {"status": result.status, "planning_time": result.planning_time, "cost": result.cost,
                "waypoints": len(result.path), "stats": result.stats}
     typer.echo(json.dumps(summary, indent=1))

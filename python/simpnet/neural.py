@@ -339,7 +339,8 @@ DEFAULT_CORNER_CUTS = 3
 #: Rounds of OMPL's shortcutting on the sphere cover (``_core.shortcut_path``) that ``simpnet.plan``
 #: asks a neural planner for when the caller does not say (``_core.NeuralPlannerOptions`` keeps 0,
 #: the paper's algorithm). Measured: README "shortcutting" (``bench/bench_anytime.py
-#: --shortcut-rounds``, chosen on the seen workspaces: more rounds cost time and shortened no more).
+#: --shortcut-rounds``, chosen on the seen workspaces: the first round gave most of the gain, later
+#: ones more time than cost).
 DEFAULT_SHORTCUT_ROUNDS = 1
 #: SPEC's (SIMPNet's) neural replanning rounds, ``_core.NeuralPlannerOptions``' default.
 SPEC_REPLAN_ATTEMPTS = _core.NeuralPlannerOptions().replan_attempts
