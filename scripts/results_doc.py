@@ -216,15 +216,26 @@ def tool_point_note(states: int = 1000) -> list[str]:
 COST_VARIANTS = ["simpnet", "simpnet-anytime", "simpnet-hybrid", "simpnet-anytime-hybrid", "informed-rrt-star-1s"]
 
 
-def cost_section(records: list[dict], run_dir: str = "results/paper", reference: str = "rrt-connect-1s") -> list[str]:
-    """``records``: the runs of ``run_dir`` (``load_runs``)."""
-    from simpnet.eval.metrics import cost_ratios
-    from simpnet.eval.variants import VARIANTS
+def _reference_words(reference: str) -> str:
+    from simpnet.eval.variants import reseeded
 
+    draws = len(reseeded(reference))
+    return (f"{reference} planned each query {draws} times ({', '.join(reseeded(reference))}: seeds of their own), "
+            f"and a query's {reference} cost is the median over its solved draws (one draw's cost varies too much "
+            "for a per-query ratio: `simpnet.eval.variants.REFERENCE_SEEDS`)")
+
+
+def cost_section(records: list[dict], run_dir: str = "results/paper") -> list[str]:
+    """``records``: the runs of ``run_dir`` (``load_runs``)."""
+    from simpnet.eval.metrics import cost_ratios, pool_draws
+    from simpnet.eval.variants import COST_REFERENCE as reference, VARIANTS
+
+    records = pool_draws(records)
     out = [f"## Path cost against {VARIANTS[reference].label} ({reference}), query by query", "",
            f"From `{run_dir}/runs.jsonl` (the paper suite above): for each query both solved, the variant's "
            f"cost over {reference}'s (unwrapped joint-space L2 of the returned paths, both simplified as their "
-           "planners return them); the median over those queries, their count, and the share at or below 0.8.",
+           f"planners return them); the median over those queries, their count, and the share at or below 0.8. "
+           f"{_reference_words(reference)}.",
            "", "| environment | variant | hard: median ratio (queries) | hard: share <= 0.8 | all: median ratio (queries) |",
            "|---|---|---|---|---|"]
     for variant in COST_VARIANTS:
@@ -237,21 +248,23 @@ def cost_section(records: list[dict], run_dir: str = "results/paper", reference:
     return out + [""]
 
 
-#: The hybrids that issue 16's criterion holds against plain RRTConnect (the same queries, checker
-#: and resolution): all solved, median time at most RRTConnect's, median per-query cost at most 0.8x.
+#: The hybrids that issue 16's criterion holds against RRTConnect (the same queries, checker and
+#: resolution): all solved, median time at most RRTConnect's, median per-query cost at most 0.8x.
 HYBRID_VARIANTS = ["simpnet-anytime-hybrid", "simpnet-hybrid"]
 
 
-def hybrid_section(records: list[dict], run_dir: str = "results/paper", reference: str = "rrt-connect") -> list[str]:
+def hybrid_section(records: list[dict], run_dir: str = "results/paper") -> list[str]:
     """``records``: the runs of ``run_dir`` (``load_runs``)."""
-    from simpnet.eval.metrics import cost_ratios, summarize
-    from simpnet.eval.variants import VARIANTS
+    from simpnet.eval.metrics import cost_ratios, pool_draws, summarize
+    from simpnet.eval.variants import COST_REFERENCE as reference, VARIANTS
 
+    records = pool_draws(records)
     stats = summarize(records)
     out = [f"## The hybrids against {VARIANTS[reference].label} ({reference}), query by query", "",
            f"From `{run_dir}/runs.jsonl` (the paper suite above): success and median planning time of each on "
-           f"the same queries, and the median over the queries both solved of the hybrid's cost over "
-           f"{reference}'s. The goal (issue 16): all solved, time ratio at most 1, cost ratio at most 0.8.", "",
+           f"the same queries ({reference}'s over all its draws), and the median over the queries both solved "
+           f"of the hybrid's cost over {reference}'s. {_reference_words(reference)}. The goal (issue 16): all "
+           "solved, time ratio at most 1, cost ratio at most 0.8.", "",
            f"| environment | variant | subset (queries) | S | S of {reference} | median T | median T of {reference} "
            "| T ratio | median cost ratio (queries) |", "|---|---|---|---|---|---|---|---|---|"]
     for variant in HYBRID_VARIANTS:

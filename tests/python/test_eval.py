@@ -676,6 +676,44 @@ def test_cost_ratios_compare_the_same_queries():
     assert got["all"]["n"] == 3 and got["all"]["median"] == pytest.approx(1.0)
 
 
+def test_cost_ratios_take_a_reseeded_references_median_draw():
+    from simpnet.eval.metrics import cost_ratios, pool_draws
+
+    def run(variant, cost):
+        return {"environment": "e", "query": 0, "variant": variant, "solved": cost is not None, "cost": cost,
+                "hard": True, "in_all": True}
+
+    draws = [run(v, c) for v, c in zip(ev.variants.reseeded("rrt-connect-1s"), (10.0, 20.0, None, 16.0, 30.0))]
+    records = [run("simpnet", 9.0), *draws]
+    assert cost_ratios(records, "simpnet", "rrt-connect-1s")["e"]["hard"]["median"] == pytest.approx(0.9)  # one draw
+    pooled = pool_draws(records)
+    assert [r["variant"] for r in pooled] == ["simpnet"] + ["rrt-connect-1s"] * 5
+    assert records[2]["variant"] == "rrt-connect-1s-seed2"  # the caller's records are left as they were
+    # The median of the four solved draws (10, 20, 16, 30): 18.
+    assert cost_ratios(pooled, "simpnet", "rrt-connect-1s")["e"]["hard"]["median"] == pytest.approx(0.5)
+
+
+def test_the_cost_references_reseeded_copies_run_with_seeds_of_their_own_and_stay_out_of_the_tables(tiny_suite,
+                                                                                                    tmp_path):
+    copies = ev.variants.reseeded(ev.variants.COST_REFERENCE)[1:]
+    assert len(copies) == ev.variants.REFERENCE_SEEDS - 1 and set(copies) <= set(ev.DEFAULT_VARIANTS)
+    for vid in copies:
+        v = ev.VARIANTS[vid]
+        base = ev.VARIANTS[v.seed_of]
+        assert (v.planner, v.budget, v.options, v.verify) == (base.planner, base.budget, base.options, base.verify)
+        assert variants.runs_here(vid, ["rrt-connect-1s"]) and not variants.runs_here(vid, ["simpnet"])
+    run_dir = ev.run_eval(tiny_suite, planners=["rrt-connect-1s", copies[0]], out_dir=tmp_path, workers=0,
+                          progress=False, config=ev.EvalConfig(fixed_budget=0.5))
+    runs = current_runs(run_dir)
+    seeds = {(r["environment"], r["query"]): {} for r in runs}
+    for r in runs:
+        seeds[(r["environment"], r["query"])][r["variant"]] = r["seed"]
+    assert all(len(set(s.values())) == 2 for s in seeds.values())  # two draws of each query, two seeds
+    table1 = (run_dir / "table1.md").read_text()
+    assert "Bi-RRT (0.5 s)" in table1 and "seed 2" not in table1
+    assert "\nrrt-connect-1s-seed2\n" in (run_dir / "tiny.ompl.log").read_text()  # its runs are in the benchmark log
+
+
 def _fake_models(root: Path, names: list[str]) -> None:
     (root / "models").mkdir(parents=True)
     for name in names:
@@ -759,22 +797,29 @@ def test_an_ablation_shipped_after_dagger_rounds_is_compared_by_its_round_0(repo
 def test_the_hybrid_section_holds_each_hybrid_against_rrtconnect_on_the_same_queries(monkeypatch, repo_module,
                                                                                      tmp_path):
     """Success and median time of both on each subset, and the per-query cost ratio's median over
-    the queries both solved (issue 16's criterion, read off the suite's records)."""
+    the queries both solved (issue 16's criterion, read off the suite's records), RRTConnect's cost
+    of a query the median over its five draws (the reference and its reseeded copies)."""
     script = repo_module("scripts/results_doc.py")
     monkeypatch.setattr(script, "ROOT", tmp_path)
+    assert ev.variants.reseeded(ev.variants.COST_REFERENCE) == [
+        "rrt-connect-1s", "rrt-connect-1s-seed2", "rrt-connect-1s-seed3", "rrt-connect-1s-seed4", "rrt-connect-1s-seed5"]
     records = []
     for q in range(4):
         hard = q < 2
-        for variant, t, cost, solved in (("rrt-connect", 0.004, 10.0, True),
+        draws = [(variant, 0.004, cost, not (q == 0 and variant.endswith("seed5")))
+                 for variant, cost in zip(ev.variants.reseeded("rrt-connect-1s"), (10.0, 14.0, 14.0, 20.0, 6.0))]
+        for variant, t, cost, solved in (*draws, ("rrt-connect", 0.004, 10.0, True),
                                          ("simpnet-anytime-hybrid", 0.002, 7.0 + q, q != 3)):
             records.append({"environment": "complex-unseen", "query": q, "variant": variant, "hard": hard,
                             "solved": solved, "planner_success": solved, "cost": cost if solved else None,
-                            "planning_time": t, "status": "exact" if solved else "failed", "time_limit": 5.0,
-                            "cost_definition": "unwrapped-l2"})
+                            "planning_time": t if solved else 1.0, "status": "exact" if solved else "failed",
+                            "time_limit": 5.0, "cost_definition": "unwrapped-l2"})
     (tmp_path / "results" / "paper").mkdir(parents=True)
     (tmp_path / "results" / "paper" / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
     text = "\n".join(script.hybrid_section(ev.load_runs(tmp_path / "results" / "paper")))
-    assert ("| complex-unseen | SIMPNet anytime hybrid (library defaults) | hard (2) | 100.0 | 100.0 | 2.00 ms | "
-            "4.00 ms | 0.50 | 0.750 (2) |") in text
-    assert "| all (4) | 75.0 | 100.0 | 2.00 ms | 4.00 ms | 0.50 | 0.800 (3) |" in text
+    # Query 0's costs over its four solved draws and the others' over five: median 14 (one draw: 10).
+    assert ("| complex-unseen | SIMPNet anytime hybrid (library defaults) | hard (2) | 100.0 | 90.0 | 2.00 ms | "
+            "4.00 ms | 0.50 | 0.536 (2) |") in text
+    assert "| all (4) | 75.0 | 95.0 | 2.00 ms | 4.00 ms | 0.50 | 0.571 (3) |" in text
+    assert "rrt-connect-1s planned each query 5 times" in text
     assert "SIMPNet hybrid" not in text.split("|---|")[-1]  # no records of it: no row

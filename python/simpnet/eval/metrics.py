@@ -23,7 +23,7 @@ from typing import Any, Iterable
 
 import numpy as np
 
-__all__ = ["SUBSETS", "cost_ratios", "in_all", "summarize", "subset_stats"]
+__all__ = ["SUBSETS", "cost_ratios", "in_all", "pool_draws", "summarize", "subset_stats"]
 
 SUBSETS = ("all", "hard")
 
@@ -81,23 +81,38 @@ def summarize(records: Iterable[dict[str, Any]]) -> dict[str, dict[str, dict[str
     return out
 
 
+def pool_draws(records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The records, each reseeded copy's runs (``simpnet.eval.variants.Variant.seed_of``) relabelled
+    as runs of the variant it repeats: :func:`summarize` then pools their draws (S and T over all
+    of them), :func:`cost_ratios` takes each query's median cost over them."""
+    from simpnet.eval.variants import VARIANTS  # noqa: PLC0415 - the registry imports the planners
+
+    out = []
+    for r in records:
+        v = VARIANTS.get(r["variant"])
+        out.append({**r, "variant": v.seed_of} if v is not None and v.seed_of else r)
+    return out
+
+
 def cost_ratios(records: Iterable[dict[str, Any]], variant: str, reference: str) -> dict[str, dict[str, Any]]:
     """Per environment and subset: the median over queries of ``variant``'s cost / ``reference``'s
     cost, on the queries both solved (the per-query comparison of the same problems), with the
-    count and the share at or below 0.8."""
-    by: dict[tuple[str, int], dict[str, dict[str, Any]]] = {}
+    count and the share at or below 0.8. A variant with several runs of a query (reseeded copies
+    pooled by :func:`pool_draws`) counts the median cost of its solved ones."""
+    by: dict[tuple[str, int], dict[str, list[dict[str, Any]]]] = {}
     for r in records:
         if r["variant"] in (variant, reference):
-            by.setdefault((r["environment"], r["query"]), {})[r["variant"]] = r
+            by.setdefault((r["environment"], r["query"]), {}).setdefault(r["variant"], []).append(r)
     ratios: dict[str, dict[str, list[float]]] = {}
-    for (env, _), pair in sorted(by.items()):
-        a, b = pair.get(variant), pair.get(reference)
-        if a is None or b is None or not (a["solved"] and b["solved"]) or not b["cost"]:
+    for (env, _), runs in sorted(by.items()):
+        a = [float(r["cost"]) for r in runs.get(variant, []) if r["solved"]]
+        b = [float(r["cost"]) for r in runs.get(reference, []) if r["solved"] and r["cost"]]
+        if not a or not b:
             continue
-        for subset, member in (("all", in_all(a)), ("hard", bool(a["hard"]))):
+        first = runs[variant][0]
+        for subset, member in (("all", in_all(first)), ("hard", bool(first["hard"]))):
             if member:
-                ratios.setdefault(env, {}).setdefault(subset, []).append(float(a["cost"]) / float(b["cost"]))
+                ratios.setdefault(env, {}).setdefault(subset, []).append(float(np.median(a) / np.median(b)))
     return {env: {subset: {"n": len(v), "median": float(np.median(v)),
                            "share_at_most_0.8": float(np.mean(np.asarray(v) <= 0.8))}
                   for subset, v in subsets.items()} for env, subsets in ratios.items()}
-

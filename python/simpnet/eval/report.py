@@ -21,8 +21,8 @@ from simpnet.eval import figures, ompl_log
 from simpnet.eval.metrics import SUBSETS, summarize
 from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S, PAPER_TABLE3_S, paper_figure
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
-from simpnet.eval.variants import (ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, MPNET_REPLAN_ROUNDS, ROUNDS_VARIANT, VARIANTS,
-                                   runs_here)
+from simpnet.eval.variants import (ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, COST_REFERENCE, MPNET_REPLAN_ROUNDS,
+                                   REFERENCE_SEEDS, ROUNDS_VARIANT, VARIANTS, runs_here)
 from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS, DEFAULT_REPLAN_ATTEMPTS, DEFAULT_SHORTCUT_ROUNDS
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
@@ -75,8 +75,13 @@ def _skipped(config: dict[str, Any], env: dict[str, Any], variant: str) -> str |
     return None
 
 
+def _shown(config: dict[str, Any]) -> list[str]:
+    """The variants of the tables and figures: all but the reseeded copies (OMPL logs only)."""
+    return [v for v in config["variants"] if v in VARIANTS and not VARIANTS[v].seed_of]
+
+
 def _env_variants(config: dict[str, Any], env: dict[str, Any]) -> list[str]:
-    return [v for v in config["variants"] if runs_here(v, env["planners"])]
+    return [v for v in _shown(config) if runs_here(v, env["planners"])]
 
 
 def _csv(rows: list[dict[str, Any]], columns: Sequence[str]) -> str:
@@ -299,9 +304,9 @@ def write_report(run_dir: str | os.PathLike, suite: Any = None) -> dict[str, Any
     t1 = [e["name"] for e in config["environments"] if "I" in e["tables"]]
     if t1 and records:
         for subset in SUBSETS:
-            figures.plot_time_vs_success(records, t1, config["variants"], labels,
+            figures.plot_time_vs_success(records, t1, _shown(config), labels,
                                          fig_dir / f"time_vs_success_{subset}.png", subset=subset)
-        figures.plot_cost_distributions(records, t1, config["variants"], labels, fig_dir / "cost.png")
+        figures.plot_cost_distributions(records, t1, _shown(config), labels, fig_dir / "cost.png")
         files["figures"] = "figures/"
     t3 = table_rows.get("table3", [])
     if any(r.get("S") is not None for r in t3):
@@ -420,7 +425,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "resolution): how much of the drop with the obstacle count is the round budget.",
             f"- Budget rule (the paper's): in each environment Bi-RRT and IRRT* get SIMPNet's mean "
             f"planning time there as their time limit; the \"({c['fixed_budget']:g} s)\" rows give them a "
-            f"fixed budget instead. Neural planners are capped at {c['neural_time_limit']:g} s per query. "
+            f"fixed budget instead (Bi-RRT's also with {REFERENCE_SEEDS - 1} more seeds, `{COST_REFERENCE}-seed2` ..., "
+            f"outside the tables: the cost reference). Neural planners are capped at {c['neural_time_limit']:g} s per query. "
             "Bi-RRT stops at its first solution; IRRT* spends its whole budget (then one "
             "simplification round, so its T can exceed the limit slightly).",
             "- T is the planner's own wall clock (`PlanResult.planning_time`) of every run, failures "
@@ -472,11 +478,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
                     f"({rel / rep['files'].get('ompl_log', '')}) (`ompl_benchmark_statistics "
                     f"{rep['files'].get('ompl_log', '')} -d benchmark.db`, then Planner Arena), "
                     f"[CSV tables]({rel}).", ""]
-            for fig in ("time_vs_success_all.png", "time_vs_success_hard.png", "cost.png",
-                        "success_vs_obstacles.png"):
-                if (run_dir / "figures" / fig).is_file():
-                    out.append(f"![{fig[:-4]}]({rel / 'figures' / fig})")
-            out.append("")
+            figs = ("time_vs_success_all.png", "time_vs_success_hard.png", "cost.png", "success_vs_obstacles.png")
+            out += [f"![{f[:-4]}]({rel / 'figures' / f})" for f in figs if (run_dir / "figures" / f).is_file()] + [""]
     atomic_write_text(path, "\n".join(out) + "\n")
     return path
 

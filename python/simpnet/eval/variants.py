@@ -6,7 +6,9 @@ mode (SPEC 5.7: restarts until the time limit), SIMPNet's paper mode with MPNet'
 budget (:data:`ROUNDS_VARIANT`: 11 rounds, not SPEC's 5), and the anytime hybrid as ``simpnet.plan`` runs it
 with the library's defaults (these two are not in the default set, which is the paper's
 fixed-rounds mode: ``select_variants(anytime=True)`` or ``simpnet eval --anytime`` adds them), and
-the paper's two classical baselines under the budget rule plus their fixed-budget "-1s" twins.
+the paper's two classical baselines under the budget rule plus their fixed-budget "-1s" twins,
+and reseeded copies of the classical planner the paths are compared with (:data:`COST_REFERENCE`,
+:data:`REFERENCE_SEEDS` draws per query in all).
 """
 
 from __future__ import annotations
@@ -21,9 +23,9 @@ from simpnet.neural import (BACKENDS as SAMPLER_BACKENDS, MPNET_REPLAN_ROUNDS, S
                             replan_resolutions_for)
 from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
-__all__ = ["ANYTIME_HYBRID_VARIANT", "ANYTIME_VARIANT", "ANYTIME_VARIANTS", "DEFAULT_VARIANTS", "MPNET_REPLAN_ROUNDS",
-           "QUICK_QUERIES", "QUICK_VARIANTS", "ROUNDS_VARIANT", "VARIANTS", "EvalConfig", "Variant",
-           "select_variants"]
+__all__ = ["ANYTIME_HYBRID_VARIANT", "ANYTIME_VARIANT", "ANYTIME_VARIANTS", "COST_REFERENCE", "DEFAULT_VARIANTS",
+           "MPNET_REPLAN_ROUNDS", "QUICK_QUERIES", "QUICK_VARIANTS", "REFERENCE_SEEDS", "ROUNDS_VARIANT", "VARIANTS",
+           "EvalConfig", "Variant", "reseeded", "select_variants"]
 
 
 @dataclass(frozen=True)
@@ -45,6 +47,10 @@ class Variant:
     budget: str
     options: tuple[tuple[str, Any], ...] = ()
     verify: bool = False
+    #: A reseeded copy: the id of the variant it repeats with another seed (its own id; seeds
+    #: derive from the id), pooled with it where a query's cost needs more than one draw
+    #: (:data:`REFERENCE_SEEDS`); None for every other variant.
+    seed_of: str | None = None
 
     @property
     def neural(self) -> bool:
@@ -72,6 +78,13 @@ ANYTIME_VARIANTS = (ANYTIME_VARIANT, ANYTIME_HYBRID_VARIANT)
 ROUNDS_VARIANT = f"{BUDGET_PLANNER}-{MPNET_REPLAN_ROUNDS}-rounds"
 #: The variants of SIMPNet's own planner that run wherever its paper mode does.
 SIMPNET_MODES = (ROUNDS_VARIANT, *ANYTIME_VARIANTS)
+#: The classical planner the neural planners' paths are compared with query by query (docs/results.md).
+COST_REFERENCE = "rrt-connect" + FIXED_SUFFIX
+#: Its draws per query: COST_REFERENCE and its reseeded copies (``<id>-seed2`` ...). One RRTConnect
+#: plan's cost varies by about 18 % (median coefficient of variation over ten seeds on the paper's
+#: hard complex-unseen queries), which swung the median per-query cost ratio of unchanged hybrid
+#: paths from 0.755 to 0.815 across ten single seeds; the ratio to the median of five draws holds still.
+REFERENCE_SEEDS = 5
 
 
 def _variants() -> dict[str, Variant]:
@@ -97,6 +110,10 @@ def _variants() -> dict[str, Variant]:
     variants += [Variant(name, label[name], name, "simpnet-mean") for name in PAPER_CLASSICAL]
     variants += [Variant(name + FIXED_SUFFIX, f"{label[name]} (fixed)", name, "fixed")
                  for name in PAPER_CLASSICAL]
+    reference = next(v for v in variants if v.id == COST_REFERENCE)
+    variants += [Variant(f"{reference.id}-seed{k}", f"{reference.label}, seed {k}", reference.planner, reference.budget,
+                         reference.options, reference.verify, seed_of=reference.id)
+                 for k in range(2, REFERENCE_SEEDS + 1)]
     return {v.id: v for v in variants}
 
 
@@ -113,10 +130,19 @@ QUICK_QUERIES = 5
 def runs_here(variant: str, planners: Sequence[str] | None) -> bool:
     """Whether ``variant`` runs in an environment whose suite lists ``planners`` (None: every
     variant). The anytime variants and the 11-round one run wherever SIMPNet's paper mode does:
-    they are that planner using its time limit or MPNet's rounds (so Table III reports them)."""
+    they are that planner using its time limit or MPNet's rounds (so Table III reports them); a
+    reseeded copy wherever the variant it repeats does."""
     if planners is None or variant in planners:
         return True
+    twin_of = VARIANTS[variant].seed_of if variant in VARIANTS else None
+    if twin_of is not None:
+        return runs_here(twin_of, planners)
     return variant in SIMPNET_MODES and BUDGET_PLANNER in planners
+
+
+def reseeded(variant: str) -> list[str]:
+    """``variant`` and its reseeded copies (:attr:`Variant.seed_of`), in table order."""
+    return [v.id for v in VARIANTS.values() if variant in (v.id, v.seed_of)]
 
 
 def select_variants(planners: Sequence[str] | None, quick: bool, anytime: bool = False) -> list[str]:
