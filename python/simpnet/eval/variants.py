@@ -81,9 +81,9 @@ SIMPNET_MODES = (ROUNDS_VARIANT, *ANYTIME_VARIANTS)
 #: The classical planner the neural planners' paths are compared with query by query (docs/results.md).
 COST_REFERENCE = "rrt-connect" + FIXED_SUFFIX
 #: Its draws per query: COST_REFERENCE and its reseeded copies (``<id>-seed2`` ...). One RRTConnect
-#: plan's cost varies by about 18 % (median coefficient of variation over ten seeds on the paper's
-#: hard complex-unseen queries), which swung the median per-query cost ratio of unchanged hybrid
-#: paths from 0.755 to 0.815 across ten single seeds; the ratio to the median of five draws holds still.
+#: plan's cost varies by 19 % per query (the median coefficient of variation of the five draws on
+#: the paper's hard complex-unseen queries, eccc85c): against one draw alone the median per-query
+#: cost ratio of the same hybrid paths ranged from 0.776 to 0.817 over the five.
 REFERENCE_SEEDS = 5
 
 
