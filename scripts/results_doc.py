@@ -1,7 +1,8 @@
 """Write docs/results.md from the evaluations it reports, listing the commands that made
 them: the paper suite with the default sampler backend (auto: every shipped model has its
 native engine file), and its neural variants again on the TorchScript sampler, side by side;
-then the complex-family models' training figures and planning checks from their cards
+then the extended suite (40 workspaces) pooled per family and seen/unseen; then the
+complex-family models' training figures and planning checks from their cards
 (models/*.json: ablations of the obstacle encoder and the node features, the baselines, the
 DAgger rounds), and those ablations again on the paper suite's complex queries (ablation_evaluations).
 
@@ -23,11 +24,18 @@ from simpnet import eval as ev
 
 ROOT = Path(__file__).resolve().parent.parent
 #: The two evaluations the document reports, in order.
+#: The extended suite's variants: the paper suite's default ones but IRRT* (1 s), which spends its
+#: whole second on every one of the suite's 5,183 queries (43 min on 2 workers); with --anytime,
+#: the anytime ones too.
+EXTENDED_VARIANTS = [v for v in ev.DEFAULT_VARIANTS if v != "informed-rrt-star-1s"]
+EXTENDED_EVALUATION = ("simpnet eval --suite extended --anytime " + " ".join(f"--planner {v}" for v in EXTENDED_VARIANTS)
+                       + " --workers 2 --out results --no-progress --no-resume")
 EVALUATIONS = [
     "simpnet eval --suite paper --anytime --workers 2 --out results --no-progress --no-resume",
     "simpnet eval --suite paper --planner simpnet --planner simpnet-relaxedfk --planner mpnet "
     "--planner kg-planner --planner simpnet-hybrid --sampler-backend torchscript --workers 2 "
     "--out results/torchscript --no-progress --no-resume",
+    EXTENDED_EVALUATION,
 ]
 #: The suite ablation's evaluation of one model NAME (ablation_evaluations): models/ but NAME as
 #: simpnet-complex, SIMPNet in paper mode on the paper suite.
@@ -284,6 +292,53 @@ def hybrid_section(records: list[dict], run_dir: str = "results/paper") -> list[
     return out + [""]
 
 
+def extended_section(run_dir: str = "results/extended") -> list[str]:
+    """The extended suite (EVALUATIONS' last), its workspaces pooled per family and seen/unseen:
+    every query of the ten workspaces of a group counts once (S, median T over all of them; the
+    reference's draws pooled as in hybrid_section), and each variant's median per-query cost
+    ratio against the reference on the hard queries."""
+    from simpnet.eval.metrics import cost_ratios, pool_draws, summarize
+    from simpnet.eval.records import read_header
+    from simpnet.eval.variants import COST_REFERENCE as reference, VARIANTS
+
+    folder = ROOT / run_dir
+    if not (folder / "config.json").is_file():
+        return []
+    header = read_header(folder)
+    envs = header["environments"]
+    group = {e["name"]: f"{e['family']}-{'seen' if e['seen'] else 'unseen'}" for e in envs}
+    index = {e["name"]: i for i, e in enumerate(envs)}
+    # A query's identity across the pooled workspaces: (workspace, query) as one number.
+    records = [{**r, "environment": group[r["environment"]], "query": index[r["environment"]] * 100_000 + r["query"]}
+               for r in pool_draws(ev.load_runs(folder)) if r["environment"] in group]
+    stats = summarize(records)
+    sizes = {g: sum(1 for e in envs if group[e["name"]] == g) for g in set(group.values())}
+    minutes = sum(i["seconds"] for i in header.get("invocations", [])) / 60
+    out = [f"## The extended suite, pooled over its workspaces", "",
+           f"`{run_dir}/runs.jsonl` (the last evaluation command at the top): {len(records)} runs at commit "
+           f"{header.get('commit')}, {minutes:.1f} min of wall time on this machine; the suite's every seen "
+           "workspace (seeds 0..9) and ten unseen ones (seeds 1000..1009) of both families, each with 50 "
+           "uniform queries (all) and hard ones added until it holds 100. Per group the queries of its "
+           f"workspaces pooled: S (%) and median T over all of them, all (hard); cost: the median over the "
+           f"hard queries both solved of the variant's cost over {reference}'s ({_reference_words(reference)}).",
+           "", f"| group (workspaces) | variant | S all | S hard | median T hard | T hard / {reference}'s | "
+           "hard: median cost ratio (queries) |", "|---|---|---|---|---|---|---|"]
+    shown = [v for v in header["variants"] if v in VARIANTS and not VARIANTS[v].seed_of]
+    for g in sorted(stats):
+        ref = stats[g].get(reference, {}).get("hard")
+        for variant in shown:
+            if variant not in stats[g]:
+                continue
+            a, h = stats[g][variant]["all"], stats[g][variant]["hard"]
+            c = cost_ratios(records, variant, reference).get(g, {}).get("hard") if variant != reference else None
+            t_ratio = (f"{h['T_median'] / ref['T_median']:.2f}" if ref and ref["T_median"] and h["T_median"] is not None
+                       else "")
+            out.append(f"| {g} ({sizes[g]}) | {VARIANTS[variant].label} | {a['S']:.1f} | {h['S']:.1f} | "
+                       f"{h['T_median'] * 1e3:.2f} ms | {t_ratio} | " + (f"{c['median']:.3f} ({c['n']})" if c else "")
+                       + " |")
+    return out + [""]
+
+
 def card_section() -> list[str]:
     rows, dagger = [], None
     for name, what in CARDS:
@@ -337,16 +392,22 @@ def run_evaluations() -> None:
             argv[0] = str(simpnet_cli)
         print("+", command, flush=True)
         subprocess.run(argv, cwd=ROOT, check=True)
+        if command == EXTENDED_EVALUATION:
+            drop_bulk(ROOT / "results" / "extended")
     for argv in ablation_evaluations():
         print("+", shlex.join(argv), flush=True)
         if simpnet_cli.is_file():
             argv[0] = str(simpnet_cli)
         subprocess.run(argv, cwd=ROOT, check=True)
-        # The document reads results.json; the figures and OMPL logs of these runs are not kept.
-        run = ROOT / argv[argv.index("--out") + 1] / "paper"
-        shutil.rmtree(run / "figures", ignore_errors=True)
-        shutil.rmtree(run / "ompl", ignore_errors=True)
-        (run / "paper.ompl.log").unlink(missing_ok=True)
+        drop_bulk(ROOT / argv[argv.index("--out") + 1] / "paper")
+
+
+def drop_bulk(run: Path) -> None:
+    """The document reads the run's results.json and runs.jsonl: its figures and OMPL logs (megabytes
+    for the extended suite's 40 workspaces) are not kept."""
+    shutil.rmtree(run / "figures", ignore_errors=True)
+    shutil.rmtree(run / "ompl", ignore_errors=True)
+    (run / f"{run.name}.ompl.log").unlink(missing_ok=True)
 
 
 if __name__ == "__main__":
@@ -358,5 +419,6 @@ if __name__ == "__main__":
                                command=COMMANDS)
     records = ev.load_runs(ROOT / "results" / "paper")  # read once for both query-by-query sections
     Path(doc).write_text(Path(doc).read_text().rstrip("\n") + "\n\n"
-                         + "\n".join(cost_section(records) + hybrid_section(records) + card_section()))
+                         + "\n".join(cost_section(records) + hybrid_section(records) + extended_section()
+                                   + card_section()))
     print(doc)

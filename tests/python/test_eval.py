@@ -721,7 +721,7 @@ def _fake_models(root: Path, names: list[str]) -> None:
             (root / "models" / f"{name}.{ext}").write_text(f"{name}.{ext}")
 
 
-def test_results_doc_run_refuses_a_dirty_checkout_and_runs_both_evaluations_on_a_clean_one(monkeypatch, repo_module,
+def test_results_doc_run_refuses_a_dirty_checkout_and_runs_every_evaluation_on_a_clean_one(monkeypatch, repo_module,
                                                                                            tmp_path):
     import subprocess
 
@@ -739,12 +739,12 @@ def test_results_doc_run_refuses_a_dirty_checkout_and_runs_both_evaluations_on_a
     assert calls == []  # nothing ran on a dirty checkout
     monkeypatch.setattr(provenance, "git_commit", lambda **kw: "abc1234")
     script.run_evaluations()
-    assert len(calls) == 2 + 2 and len(script.EVALUATIONS) == 2
+    assert len(calls) == 3 + 2 and len(script.EVALUATIONS) == 3
     for (argv, kw), command in zip(calls, script.EVALUATIONS):
         assert argv[1:] == command.split()[1:] and Path(argv[0]).name == "simpnet"
         assert kw["cwd"] == script.ROOT and kw["check"] is True
     # Then the suite ablation: the shipped model and each ablation, as simpnet-complex beside the other models.
-    for (argv, kw), name in zip(calls[2:], ["simpnet-complex", "simpnet-complex-3x"]):
+    for (argv, kw), name in zip(calls[3:], ["simpnet-complex", "simpnet-complex-3x"]):
         assert argv[1:4] == ["eval", "--suite", "paper"] and argv[argv.index("--out") + 1] == f"results/ablations/{name}"
         folder = tmp_path / argv[argv.index("--models") + 1]
         assert sorted(f.name for f in folder.iterdir()) == sorted(f"{m}.{e}" for m in ("simpnet-complex", "mpnet-complex")
@@ -753,6 +753,12 @@ def test_results_doc_run_refuses_a_dirty_checkout_and_runs_both_evaluations_on_a
         assert (folder / "simpnet-complex.simpnet").read_text() == f"{name}.simpnet"
         assert (folder / "mpnet-complex.pt").read_text() == "mpnet-complex.pt"
     assert "--sampler-backend torchscript" in script.EVALUATIONS[1]
+    # The extended suite: every default variant (the reference's draws too) but IRRT* (1 s), and the anytime ones.
+    extended = script.EVALUATIONS[2].split()
+    assert extended[:4] == ["simpnet", "eval", "--suite", "extended"] and "--anytime" in extended
+    planners = [extended[i + 1] for i, a in enumerate(extended) if a == "--planner"]
+    assert planners == [v for v in ev.DEFAULT_VARIANTS if v != "informed-rrt-star-1s"]
+    assert set(ev.variants.reseeded("rrt-connect-1s")) <= set(planners)
     assert script.COMMANDS[0] == "python scripts/results_doc.py --run"
 
 
@@ -783,6 +789,37 @@ def test_the_suite_ablation_counts_every_complex_environment_and_names_the_best(
     assert "the same 500 queries (250 hard)" in text
     assert "the shipped model (round 0's settings + 1 DAgger round(s))" in text
     assert "`data/oracle-3x` + 2 DAgger round(s) |" in text
+
+
+def test_the_extended_section_pools_each_groups_workspaces_query_by_query(monkeypatch, repo_module, tmp_path):
+    """Two unseen complex workspaces whose query indices overlap: S, median T and the cost ratio
+    count every (workspace, query) once; the reference's draws are pooled."""
+    script = repo_module("scripts/results_doc.py")
+    monkeypatch.setattr(script, "ROOT", tmp_path)
+    folder = tmp_path / "results" / "extended"
+    folder.mkdir(parents=True)
+    envs = [{"name": f"complex-unseen-s{s}", "family": "complex", "seen": False} for s in (1000, 1001)]
+    variants = ["simpnet-anytime-hybrid", *ev.variants.reseeded("rrt-connect-1s")]
+    (folder / "config.json").write_text(json.dumps({"environments": envs, "variants": variants, "commit": "abc1234",
+                                                    "invocations": [{"seconds": 120.0}]}))
+    records = []
+    for w, env in enumerate(envs):
+        for q in range(2):  # hard queries 0, 1 in both workspaces
+            for k, variant in enumerate(ev.variants.reseeded("rrt-connect-1s")):
+                records.append({"environment": env["name"], "query": q, "variant": variant, "hard": True,
+                                "solved": True, "planner_success": True, "cost": 10.0 + k - 2,  # median 10
+                                "planning_time": 0.004, "status": "exact", "time_limit": 1.0})
+            records.append({"environment": env["name"], "query": q, "variant": "simpnet-anytime-hybrid", "hard": True,
+                            "solved": True, "planner_success": True, "cost": 6.0 + 2 * w, "planning_time": 0.001 + 0.002 * w,
+                            "status": "exact", "time_limit": 5.0})
+    (folder / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+    text = "\n".join(script.extended_section())
+    assert "24 runs at commit abc1234, 2.0 min" in text
+    # Four hybrid runs (two per workspace): median T 2 ms, cost ratios 0.6, 0.6, 0.8, 0.8 -> 0.7.
+    assert "| complex-unseen (2) | SIMPNet anytime hybrid (library defaults) | 100.0 | 100.0 | 2.00 ms | 0.50 | 0.700 (4) |" in text
+    assert "| complex-unseen (2) | Bi-RRT (fixed) | 100.0 | 100.0 | 4.00 ms | 1.00 |  |" in text
+    assert "seed 2" not in text  # the draws are pooled into the reference's row
+    assert script.extended_section("results/none") == []
 
 
 def test_an_ablation_shipped_after_dagger_rounds_is_compared_by_its_round_0(repo_module):
