@@ -336,7 +336,24 @@ def extended_section(run_dir: str = "results/extended") -> list[str]:
             out.append(f"| {g} ({sizes[g]}) | {VARIANTS[variant].label} | {a['S']:.1f} | {h['S']:.1f} | "
                        f"{h['T_median'] * 1e3:.2f} ms | {t_ratio} | " + (f"{c['median']:.3f} ({c['n']})" if c else "")
                        + " |")
-    return out + [""]
+    return out + ["", unsolved_note(ev.load_runs(folder)), ""]
+
+
+def unsolved_note(records: list[dict]) -> str:
+    """The queries no run of any variant solved, per workspace: S's ceiling there."""
+    solved: dict[tuple[str, int], bool] = {}
+    for r in records:
+        key = (r["environment"], r["query"])
+        solved[key] = solved.get(key, False) or bool(r["solved"])
+    per: dict[str, int] = {}
+    for (env, _), ok in sorted(solved.items()):
+        if not ok:
+            per[env] = per.get(env, 0) + 1
+    if not per:
+        return "Every query was solved by some variant."
+    where = ", ".join(f"{n} of {sum(1 for k in solved if k[0] == env)} in {env}" for env, n in per.items())
+    return (f"Queries no variant solved (five Bi-RRT draws of 1 s, the neural ones up to 5 s): {sum(per.values())}: "
+            f"{where}; no group's S can pass 100 % less their share.")
 
 
 def card_section() -> list[str]:

@@ -819,6 +819,10 @@ def test_the_extended_section_pools_each_groups_workspaces_query_by_query(monkey
     assert "| complex-unseen (2) | SIMPNet anytime hybrid (library defaults) | 100.0 | 100.0 | 2.00 ms | 0.50 | 0.700 (4) |" in text
     assert "| complex-unseen (2) | Bi-RRT (fixed) | 100.0 | 100.0 | 4.00 ms | 1.00 |  |" in text
     assert "seed 2" not in text  # the draws are pooled into the reference's row
+    assert "Every query was solved by some variant." in text
+    runs = [{"environment": "w1", "query": 0, "solved": False}, {"environment": "w1", "query": 0, "solved": True},
+            {"environment": "w1", "query": 1, "solved": False}, {"environment": "w2", "query": 0, "solved": True}]
+    assert script.unsolved_note(runs).endswith(": 1: 1 of 2 in w1; no group's S can pass 100 % less their share.")
     assert script.extended_section("results/none") == []
 
 
