@@ -25,8 +25,8 @@ from simpnet import eval as ev
 ROOT = Path(__file__).resolve().parent.parent
 #: The two evaluations the document reports, in order.
 #: The extended suite's variants: the paper suite's default ones but IRRT* (1 s), which spends its
-#: whole second on every one of the suite's 5,183 queries (43 min on 2 workers); with --anytime,
-#: the anytime ones too.
+#: whole second on every one of the suite's 5,183 queries (5,183 s of planning); with --anytime, the
+#: anytime ones too.
 EXTENDED_VARIANTS = [v for v in ev.DEFAULT_VARIANTS if v != "informed-rrt-star-1s"]
 EXTENDED_EVALUATION = ("simpnet eval --suite extended --anytime " + " ".join(f"--planner {v}" for v in EXTENDED_VARIANTS)
                        + " --workers 2 --out results --no-progress --no-resume")
@@ -309,8 +309,9 @@ def extended_section(run_dir: str = "results/extended") -> list[str]:
     group = {e["name"]: f"{e['family']}-{'seen' if e['seen'] else 'unseen'}" for e in envs}
     index = {e["name"]: i for i, e in enumerate(envs)}
     # A query's identity across the pooled workspaces: (workspace, query) as one number.
+    runs = ev.load_runs(folder)
     records = [{**r, "environment": group[r["environment"]], "query": index[r["environment"]] * 100_000 + r["query"]}
-               for r in pool_draws(ev.load_runs(folder)) if r["environment"] in group]
+               for r in pool_draws(runs) if r["environment"] in group]
     stats = summarize(records)
     sizes = {g: sum(1 for e in envs if group[e["name"]] == g) for g in set(group.values())}
     minutes = sum(i["seconds"] for i in header.get("invocations", [])) / 60
@@ -324,19 +325,20 @@ def extended_section(run_dir: str = "results/extended") -> list[str]:
            "", f"| group (workspaces) | variant | S all | S hard | median T hard | T hard / {reference}'s | "
            "hard: median cost ratio (queries) |", "|---|---|---|---|---|---|---|"]
     shown = [v for v in header["variants"] if v in VARIANTS and not VARIANTS[v].seed_of]
+    ratios = {v: cost_ratios(records, v, reference) for v in shown if v != reference}
     for g in sorted(stats):
         ref = stats[g].get(reference, {}).get("hard")
         for variant in shown:
             if variant not in stats[g]:
                 continue
             a, h = stats[g][variant]["all"], stats[g][variant]["hard"]
-            c = cost_ratios(records, variant, reference).get(g, {}).get("hard") if variant != reference else None
+            c = ratios[variant].get(g, {}).get("hard") if variant in ratios else None
             t_ratio = (f"{h['T_median'] / ref['T_median']:.2f}" if ref and ref["T_median"] and h["T_median"] is not None
                        else "")
             out.append(f"| {g} ({sizes[g]}) | {VARIANTS[variant].label} | {a['S']:.1f} | {h['S']:.1f} | "
                        f"{h['T_median'] * 1e3:.2f} ms | {t_ratio} | " + (f"{c['median']:.3f} ({c['n']})" if c else "")
                        + " |")
-    return out + ["", unsolved_note(ev.load_runs(folder)), ""]
+    return out + ["", unsolved_note(runs), ""]
 
 
 def unsolved_note(records: list[dict]) -> str:

@@ -134,9 +134,9 @@ def runs_here(variant: str, planners: Sequence[str] | None) -> bool:
     reseeded copy wherever the variant it repeats does."""
     if planners is None or variant in planners:
         return True
-    twin_of = VARIANTS[variant].seed_of if variant in VARIANTS else None
-    if twin_of is not None:
-        return runs_here(twin_of, planners)
+    repeats = VARIANTS[variant].seed_of if variant in VARIANTS else None
+    if repeats is not None:
+        return runs_here(repeats, planners)
     return variant in SIMPNET_MODES and BUDGET_PLANNER in planners
 
 
