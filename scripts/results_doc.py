@@ -227,8 +227,8 @@ COST_VARIANTS = ["simpnet", "simpnet-anytime", "simpnet-hybrid", "simpnet-anytim
 def _reference_words(reference: str) -> str:
     from simpnet.eval.variants import reseeded
 
-    draws = len(reseeded(reference))
-    return (f"{reference} planned each query {draws} times ({', '.join(reseeded(reference))}: seeds of their own), "
+    draws = reseeded(reference)
+    return (f"{reference} planned each query {len(draws)} times ({', '.join(draws)}: seeds of their own), "
             f"and a query's {reference} cost is the median over its solved draws (one draw's cost varies too much "
             "for a per-query ratio: `simpnet.eval.variants.REFERENCE_SEEDS`)")
 
@@ -299,7 +299,7 @@ def extended_section(run_dir: str = "results/extended") -> list[str]:
     ratio against the reference on the hard queries."""
     from simpnet.eval.metrics import cost_ratios, pool_draws, summarize
     from simpnet.eval.records import read_header
-    from simpnet.eval.variants import COST_REFERENCE as reference, VARIANTS
+    from simpnet.eval.variants import COST_REFERENCE as reference, VARIANTS, tabled
 
     folder = ROOT / run_dir
     if not (folder / "config.json").is_file():
@@ -315,7 +315,7 @@ def extended_section(run_dir: str = "results/extended") -> list[str]:
     stats = summarize(records)
     sizes = {g: sum(1 for e in envs if group[e["name"]] == g) for g in set(group.values())}
     minutes = sum(i["seconds"] for i in header.get("invocations", [])) / 60
-    out = [f"## The extended suite, pooled over its workspaces", "",
+    out = ["## The extended suite, pooled over its workspaces", "",
            f"`{run_dir}/runs.jsonl` (the last evaluation command at the top): {len(records)} runs at commit "
            f"{header.get('commit')}, {minutes:.1f} min of wall time on this machine; the suite's every seen "
            "workspace (seeds 0..9) and ten unseen ones (seeds 1000..1009) of both families, each with 50 "
@@ -324,7 +324,7 @@ def extended_section(run_dir: str = "results/extended") -> list[str]:
            f"hard queries both solved of the variant's cost over {reference}'s ({_reference_words(reference)}).",
            "", f"| group (workspaces) | variant | S all | S hard | median T hard | T hard / {reference}'s | "
            "hard: median cost ratio (queries) |", "|---|---|---|---|---|---|---|"]
-    shown = [v for v in header["variants"] if v in VARIANTS and not VARIANTS[v].seed_of]
+    shown = tabled(header["variants"])
     ratios = {v: cost_ratios(records, v, reference) for v in shown if v != reference}
     for g in sorted(stats):
         ref = stats[g].get(reference, {}).get("hard")

@@ -23,6 +23,8 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from simpnet.eval.variants import VARIANTS
+
 __all__ = ["SUBSETS", "cost_ratios", "in_all", "pool_draws", "summarize", "subset_stats"]
 
 SUBSETS = ("all", "hard")
@@ -85,8 +87,6 @@ def pool_draws(records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
     """The records, each reseeded copy's runs (``simpnet.eval.variants.Variant.seed_of``) relabelled
     as runs of the variant it repeats: :func:`summarize` then pools their draws (S and T over all
     of them), :func:`cost_ratios` takes each query's median cost over them."""
-    from simpnet.eval.variants import VARIANTS  # noqa: PLC0415 - the registry imports the planners
-
     out = []
     for r in records:
         v = VARIANTS.get(r["variant"])

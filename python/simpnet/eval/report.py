@@ -22,7 +22,7 @@ from simpnet.eval.metrics import SUBSETS, summarize
 from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S, PAPER_TABLE3_S, paper_figure
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
 from simpnet.eval.variants import (ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, COST_REFERENCE, MPNET_REPLAN_ROUNDS,
-                                   REFERENCE_SEEDS, ROUNDS_VARIANT, VARIANTS, runs_here)
+                                   REFERENCE_SEEDS, ROUNDS_VARIANT, VARIANTS, runs_here, tabled)
 from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS, DEFAULT_REPLAN_ATTEMPTS, DEFAULT_SHORTCUT_ROUNDS
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
@@ -75,13 +75,8 @@ def _skipped(config: dict[str, Any], env: dict[str, Any], variant: str) -> str |
     return None
 
 
-def _shown(config: dict[str, Any]) -> list[str]:
-    """The variants of the tables and figures: all but the reseeded copies (OMPL logs only)."""
-    return [v for v in config["variants"] if v in VARIANTS and not VARIANTS[v].seed_of]
-
-
 def _env_variants(config: dict[str, Any], env: dict[str, Any]) -> list[str]:
-    return [v for v in _shown(config) if runs_here(v, env["planners"])]
+    return [v for v in tabled(config["variants"]) if runs_here(v, env["planners"])]
 
 
 def _csv(rows: list[dict[str, Any]], columns: Sequence[str]) -> str:
@@ -304,9 +299,9 @@ def write_report(run_dir: str | os.PathLike, suite: Any = None) -> dict[str, Any
     t1 = [e["name"] for e in config["environments"] if "I" in e["tables"]]
     if t1 and records:
         for subset in SUBSETS:
-            figures.plot_time_vs_success(records, t1, _shown(config), labels,
+            figures.plot_time_vs_success(records, t1, tabled(config["variants"]), labels,
                                          fig_dir / f"time_vs_success_{subset}.png", subset=subset)
-        figures.plot_cost_distributions(records, t1, _shown(config), labels, fig_dir / "cost.png")
+        figures.plot_cost_distributions(records, t1, tabled(config["variants"]), labels, fig_dir / "cost.png")
         files["figures"] = "figures/"
     t3 = table_rows.get("table3", [])
     if any(r.get("S") is not None for r in t3):

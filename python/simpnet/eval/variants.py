@@ -25,7 +25,7 @@ from simpnet.planners import NEURAL_PLANNERS, REGISTRY
 
 __all__ = ["ANYTIME_HYBRID_VARIANT", "ANYTIME_VARIANT", "ANYTIME_VARIANTS", "COST_REFERENCE", "DEFAULT_VARIANTS",
            "MPNET_REPLAN_ROUNDS", "QUICK_QUERIES", "QUICK_VARIANTS", "REFERENCE_SEEDS", "ROUNDS_VARIANT", "VARIANTS",
-           "EvalConfig", "Variant", "reseeded", "select_variants"]
+           "EvalConfig", "Variant", "reseeded", "select_variants", "tabled"]
 
 
 @dataclass(frozen=True)
@@ -138,6 +138,12 @@ def runs_here(variant: str, planners: Sequence[str] | None) -> bool:
     if repeats is not None:
         return runs_here(repeats, planners)
     return variant in SIMPNET_MODES and BUDGET_PLANNER in planners
+
+
+def tabled(variants: Sequence[str]) -> list[str]:
+    """The ids of ``variants`` the tables and figures show: the known ones but the reseeded copies
+    (pooled into the variant they repeat where their draws count: ``metrics.pool_draws``)."""
+    return [v for v in variants if v in VARIANTS and not VARIANTS[v].seed_of]
 
 
 def reseeded(variant: str) -> list[str]:
