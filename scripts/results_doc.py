@@ -25,7 +25,7 @@ from simpnet import eval as ev
 ROOT = Path(__file__).resolve().parent.parent
 #: The two evaluations the document reports, in order.
 #: The extended suite's variants: the paper suite's default ones but IRRT* (1 s), which spends its
-#: whole second on every one of the suite's 5,183 queries (5,183 s of planning); with --anytime, the
+#: whole second on every one of the suite's 5,202 queries (5,202 s of planning); with --anytime, the
 #: anytime ones too.
 EXTENDED_VARIANTS = [v for v in ev.DEFAULT_VARIANTS if v != "informed-rrt-star-1s"]
 EXTENDED_EVALUATION = ("simpnet eval --suite extended --anytime " + " ".join(f"--planner {v}" for v in EXTENDED_VARIANTS)

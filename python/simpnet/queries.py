@@ -8,7 +8,7 @@ import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -152,6 +152,7 @@ def hard_mask(checker: _core.CollisionChecker, queries: Any, resolution: float =
 def sample_with_hard(robot: _core.Robot, scene: _core.Scene, n: int, min_hard: int, seed: int, *,
                      checker: _core.CollisionChecker | None = None, resolution: float = 0.05,
                      max_queries: int | None = None,
+                     accept: Callable[[np.ndarray, np.ndarray], bool] | None = None,
                      **sample_options: Any) -> tuple[np.ndarray, np.ndarray, int]:
     """``(queries, hard, n_all)``: the first ``n_all = n`` queries are :func:`sample_queries`'s
     first ``n`` (the uniform sample, the "all" subset); after them come the hard queries (see
@@ -160,9 +161,15 @@ def sample_with_hard(robot: _core.Robot, scene: _core.Scene, n: int, min_hard: i
     subset has ``max(min_hard, hard among the first n)`` queries, drawn from the same
     distribution, and the first ``n`` do not depend on ``min_hard``.
 
-    ``max_queries`` (default ``max(50 * n, 50 * min_hard)``) caps the queries drawn in all;
-    ``RuntimeError`` saying how many hard ones were found when it is reached. ``sample_options``
-    go to :func:`sample_queries`.
+    ``accept(start, goal)``, when given, is asked about every hard query the stream draws (an
+    easy one is solved by its direct segment): one it rejects is dropped, and the stream's next
+    query takes its place, in the uniform sample as among the added hard ones. So the uniform
+    sample is then a uniform sample of the accepted queries (the suites' solvability rule,
+    :class:`simpnet.eval.suites.SolvableRule`).
+
+    ``max_queries`` (default ``max(50 * n, 50 * min_hard)``) caps the queries drawn in all
+    (rejected ones included); ``RuntimeError`` saying how many hard ones were found when it is
+    reached. ``sample_options`` go to :func:`sample_queries`.
     """
     n = _count(n, "n")
     if isinstance(min_hard, bool) or not isinstance(min_hard, int) or min_hard < 0:
@@ -182,19 +189,35 @@ def sample_with_hard(robot: _core.Robot, scene: _core.Scene, n: int, min_hard: i
                           joint_bounds=sample_options.pop("joint_bounds", None))
     if sample_options:
         raise ValueError(f"sample_options: not options of sample_queries: {sorted(sample_options)}")
-    queries = stream.take(n, max_tries)
-    hard = hard_mask(checker, queries, resolution)
-    drawn = n
+    drawn = 0
+
+    def take(k: int) -> tuple[np.ndarray, np.ndarray]:
+        """The stream's next k queries and their hard mask, rejected hard ones dropped."""
+        nonlocal drawn
+        chunk = stream.take(k, max_tries)
+        drawn += k
+        chunk_hard = hard_mask(checker, chunk, resolution)
+        if accept is not None:
+            kept = np.array([not h or bool(accept(s, g)) for (s, g), h in zip(chunk, chunk_hard)], dtype=bool)
+            chunk, chunk_hard = chunk[kept], chunk_hard[kept]
+        return chunk, chunk_hard
+
+    def cap_reached(what: str) -> RuntimeError:
+        return RuntimeError(f"sample_with_hard: {what} in {drawn} queries (max_queries={max_queries}); "
+                            "raise max_queries or lower min_hard")
+
+    queries, hard = take(n)
+    while len(queries) < n:  # rejected queries: the next ones take their places
+        if drawn >= max_queries:
+            raise cap_reached(f"{len(queries)} of the n={n} accepted queries found")
+        more, more_hard = take(min(n - len(queries), max_queries - drawn))
+        queries, hard = np.concatenate([queries, more]), np.concatenate([hard, more_hard])
     extra = []
     found = int(hard.sum())
     while found < min_hard:
         if drawn >= max_queries:
-            raise RuntimeError(
-                f"sample_with_hard: {found} of the min_hard={min_hard} hard queries found in "
-                f"{drawn} queries (max_queries={max_queries}); raise max_queries or lower min_hard")
-        chunk = stream.take(min(256, max_queries - drawn), max_tries)
-        drawn += len(chunk)
-        chunk_hard = hard_mask(checker, chunk, resolution)
+            raise cap_reached(f"{found} of the min_hard={min_hard} hard queries found")
+        chunk, chunk_hard = take(min(256, max_queries - drawn))
         keep = chunk[chunk_hard][:min_hard - found]
         extra.append(keep)
         found += len(keep)

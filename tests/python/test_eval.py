@@ -82,7 +82,7 @@ def test_saved_suites_are_what_make_suites_writes(tmp_path):
         assert path.read_bytes() == (REPO / "suites" / path.name).read_bytes(), path.name
     extended = ev.load_suite(REPO / "suites" / "extended.json")
     robot = simpnet.Robot.ur5e()
-    for family, seed in (("simple", 1003), ("complex", 4)):
+    for family, seed in (("simple", 1003), ("complex", 9)):  # complex seed 9: the rule drops queries
         env = suites.extended_environment(robot, family, seed)
         assert env.to_dict() == extended.environment(env.name).to_dict()
 
@@ -123,6 +123,64 @@ def test_sample_with_hard_is_the_sample_then_hard_queries_and_has_a_cap(table_sc
         simpnet.workspaces.sample_with_hard(robot, scene, 10, 1, seed=2, bogus=1)
 
 
+def test_sample_with_hard_replaces_the_hard_queries_accept_rejects():
+    robot = simpnet.Robot.ur5e()
+    scene = simpnet.workspaces.generate("simple", 3)
+    checker = simpnet.CollisionChecker(robot, scene)
+    stream = simpnet.workspaces.sample_queries(robot, scene, 1000, 2)
+    stream_hard = simpnet.workspaces.hard_mask(checker, stream, 0.01)
+    asked = []
+
+    def accept(start, goal):  # a rule that rejects the hard queries starting with shoulder_pan > 0
+        asked.append(start)
+        return bool(start[0] <= 0)
+
+    queries, hard, n_all = simpnet.workspaces.sample_with_hard(robot, scene, 10, 6, seed=2, checker=checker,
+                                                               resolution=0.01, accept=accept)
+    kept = [i for i in range(1000) if not stream_hard[i] or stream[i][0][0] <= 0]
+    # the uniform sample: the stream's first 10 accepted queries; then accepted hard ones only
+    assert n_all == 10 and len(queries) >= 10
+    np.testing.assert_array_equal(queries[:10], stream[kept[:10]])
+    assert hard[10:].all() and hard.sum() >= 6
+    assert all(q[0][0] <= 0 for q, h in zip(queries, hard) if h)
+    assert any(stream_hard[i] and stream[i][0][0] > 0 for i in range(kept[9]))  # something was rejected
+    # only hard queries are asked about (an easy one's direct segment solves it)
+    hard_starts = [stream[i][0] for i in range(1000) if stream_hard[i]]
+    assert asked and all(any(np.array_equal(a, h) for h in hard_starts) for a in asked)
+    assert len(asked) > hard.sum()  # the rejected ones were asked too
+
+
+# One query of workspace simple seed 9 (the extended suite's before the rule): its goal, shoulder_pan
+# near +pi, cannot reach the start's component; and a solvable hard query of the same workspace.
+_TRAPPED = ([-0.2199748720018162, -1.4958422261608106, -1.8211603502535492, 2.9481010084343087,
+             1.019704986423318, -2.690169466512006],
+            [2.34409205799959, -1.6868282506107306, 0.9200677723479691, -0.4161470924383348,
+             1.9356461852032494, -2.493001424517689])
+_SOLVABLE = ([-0.837297830998871, -2.2072265668495348, -0.32356370337152107, -2.0810862055114185,
+              -1.604965526238689, 0.21588664920436917],
+             [-0.04976207778801678, -2.8437992631638607, 0.30408279867095045, 3.0108052801902945,
+              -2.4798694943651967, -0.616779267663599])
+
+
+def test_solvable_rule_drops_a_query_with_an_end_out_of_reach():
+    robot = simpnet.Robot.ur5e()
+    checker = simpnet.CollisionChecker(robot, simpnet.workspaces.generate("simple", 9))
+    rule = suites.SOLVABLE_RULE
+    trapped = tuple(np.asarray(q) for q in _TRAPPED)
+    solvable = tuple(np.asarray(q) for q in _SOLVABLE)
+    assert simpnet.workspaces.is_hard(checker, *trapped, 0.01) and simpnet.workspaces.is_hard(checker, *solvable, 0.01)
+    assert not rule.solves(checker, *trapped)
+    assert rule.solves(checker, *solvable)
+    assert rule.seed(*solvable) == rule.seed(*solvable) != rule.seed(*trapped)
+    # nor does RRT* (2 s)
+    assert not simpnet.plan(*trapped, checker, planner="rrt-star", time_limit=2.0, seed=1).success
+    suite = ev.load_suite(REPO / "suites" / "extended.json")
+    assert suite.meta["solvable"] == rule.to_dict()
+    qs = suite.environment("simple-seen-s9").query_set
+    assert qs.meta["unsolvable_dropped"] > 0
+    assert not any(np.array_equal(q, np.asarray(_TRAPPED)) for q in qs.queries)
+
+
 def test_toy_suites_are_configurable():
     toy = suites.build_suite("paper", n_queries=4, min_hard=3)
     for env in toy.environments:
@@ -143,7 +201,7 @@ def test_paper_suite_follows_the_protocol(paper_suite):
     assert all(int(e.query_set.in_all.sum()) == 200 and e.planners is None for e in table1)
     assert [e.seen for e in table1] == [True, False, True, False]
     assert [e.family for e in table1] == ["simple", "simple", "complex", "complex"]
-    assert paper_suite.environment("simple-unseen").query_set.meta == {"layout": "paper_unseen"}
+    assert paper_suite.environment("simple-unseen").query_set.meta == {"layout": "paper_unseen", "unsolvable_dropped": 0}
     table3 = sorted((e for e in paper_suite.environments if "III" in e.tables), key=lambda e: e.n_objects)
     assert [e.n_objects for e in table3] == [4, 5, 6, 7]
     assert all(e.model_family == "complex" and int(e.query_set.in_all.sum()) == 200 for e in table3)

@@ -21,6 +21,7 @@ from simpnet.eval import figures, ompl_log
 from simpnet.eval.metrics import SUBSETS, summarize
 from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S, PAPER_TABLE3_S, paper_figure
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
+from simpnet.eval.suites import SOLVABLE_RULE
 from simpnet.eval.variants import (ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, COST_REFERENCE, MPNET_REPLAN_ROUNDS,
                                    REFERENCE_SEEDS, ROUNDS_VARIANT, VARIANTS, runs_here, tabled)
 from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS, DEFAULT_REPLAN_ATTEMPTS, DEFAULT_SHORTCUT_ROUNDS
@@ -379,7 +380,11 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             f"{_SAMPLER_TEXT.get(c.get('sampler', 'torchscript'), c.get('sampler')) if len(samplers) == 1 else 'per section below'}.", "",
             "## Protocol and decisions", "",
             "- Problems: the saved suites in `suites/` (JSON; `simpnet.eval.make_suites` rebuilds them "
-            "byte for byte). Every planner plans the identical queries with the identical collision checker.",
+            "byte for byte). Every planner plans the identical queries with the identical collision checker. "
+            "Every hard query of a suite is solvable: one that OMPL's RRTConnect, seeded by the query, "
+            f"does not solve in {SOLVABLE_RULE.max_iterations:,} iterations (solvable queries needed at most 5,319) is replaced by "
+            "the next one drawn (`simpnet.eval.suites.SolvableRule`; before it, the extended suite's "
+            "seed-9 workspaces held 139 queries with one end out of the other's reach).",
             f"- Resolution: every planner plans at {c['plan_resolution']:g} rad (classical and neural "
             f"`resolution`; the neural replanning resolutions are SPEC's scaled by "
             f"{c['plan_resolution']:g}/0.05). Every returned path is re-checked by the evaluator at "

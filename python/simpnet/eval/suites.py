@@ -9,7 +9,9 @@ Every environment holds a uniform sample of queries (the "all" subset: ``QuerySe
 of them, 200 in ``paper``) and at least :data:`MIN_HARD` hard ones (the direct segment collides
 at :data:`HARD_RESOLUTION`): where the sample holds fewer, the queries the same seeded stream
 draws next are added, hard ones only, until there are (``simpnet.workspaces.sample_with_hard``),
-so the simple family measures planning too (SPEC.md section 6).
+so the simple family measures planning too (SPEC.md section 6). Every hard query is solvable:
+one that RRTConnect does not solve in :data:`SOLVABLE_RULE`'s iterations is replaced by the next
+one drawn (:class:`SolvableRule`; each environment's ``meta["unsolvable_dropped"]`` counts them).
 
 The shipped suites (:data:`SUITE_NAMES`), all built by :func:`make_suites` from seeds alone,
 so rebuilding them gives byte-identical files:
@@ -38,6 +40,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
 
 from simpnet import _core
 from simpnet._atomic import atomic_write_text, check_header, read_json
@@ -53,6 +56,8 @@ __all__ = [
     "SUITE_NAMES",
     "SUITE_VERSION",
     "Environment",
+    "SOLVABLE_RULE",
+    "SolvableRule",
     "Suite",
     "build_suite",
     "default_suites_dir",
@@ -211,6 +216,45 @@ def _query_seed(suite: str, env: str) -> int:
     return seed_hash("simpnet.eval", suite, env)
 
 
+@dataclass(frozen=True)
+class SolvableRule:
+    """Which hard queries a shipped suite keeps: those OMPL's RRTConnect solves (no
+    simplification) within ``max_iterations`` sampled states at ``resolution``, seeded by the
+    query itself (:meth:`seed`), so the rule is reproducible and a rebuilt suite byte-identical.
+
+    Why: a valid start or goal can lie in a C-space component the other end cannot reach
+    (measured in workspace seed 9: the trapped ends have shoulder_pan near +pi, the bound they
+    cannot pass). Such a query measures nothing: before this rule the extended suite held 93 of
+    the 100 hard simple queries and 46 of the 100 complex ones in seed 9 that no variant solved, RRT*
+    (5 s) included, and RRTConnect ran 200,000 iterations on each without a solution. The cap is
+    well above what solvable queries need: over the hard queries of the paper and extended
+    suites as they were (4,786), RRTConnect capped at 50,000 iterations failed on exactly those
+    139 and needed at most 5,319 iterations on the rest (median environment maximum about
+    770). An unsolvable query costs the cap, about 0.2 s on this machine.
+    """
+
+    max_iterations: int = 20_000
+    resolution: float = 0.05
+
+    def seed(self, start: np.ndarray, goal: np.ndarray) -> int:
+        """RRTConnect's seed for one query: a hash of its values (not of its place in a stream)."""
+        return seed_hash("simpnet.eval.solvable", np.asarray([start, goal], dtype=np.float64).tobytes().hex())
+
+    def solves(self, checker: _core.CollisionChecker, start: np.ndarray, goal: np.ndarray) -> bool:
+        result = _core.plan_classical(checker, start, goal, planner="rrt-connect", time_limit=600.0,
+                                      seed=self.seed(start, goal), resolution=self.resolution,
+                                      simplify=False, max_iterations=self.max_iterations, log_level="none")
+        return bool(result.success)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"planner": "rrt-connect", "max_iterations": self.max_iterations,
+                "resolution": self.resolution, "simplify": False}
+
+
+#: The rule every shipped suite's queries pass (recorded in the suite's meta).
+SOLVABLE_RULE = SolvableRule()
+
+
 def _query_set(robot: _core.Robot, family: str, seed: int | None, n: int, query_seed: int,
                n_objects: int | None = None, min_hard: int = MIN_HARD) -> QuerySet:
     if seed is None:
@@ -218,9 +262,18 @@ def _query_set(robot: _core.Robot, family: str, seed: int | None, n: int, query_
     else:
         scene = generate(family, seed, n_objects)
     checker = _core.CollisionChecker(robot, scene)
+    rejected = 0
+
+    def accept(start: np.ndarray, goal: np.ndarray) -> bool:
+        nonlocal rejected
+        ok = SOLVABLE_RULE.solves(checker, start, goal)
+        rejected += not ok
+        return ok
+
     queries, hard, n_all = sample_with_hard(robot, scene, n, min_hard, query_seed, checker=checker,
-                                            resolution=HARD_RESOLUTION)
+                                            resolution=HARD_RESOLUTION, accept=accept)
     meta = {"layout": "paper_unseen"} if seed is None else {}
+    meta["unsolvable_dropped"] = rejected
     return QuerySet(family=family, seed=seed, scene=scene, queries=queries, hard=hard, robot=robot.name,
                     query_seed=query_seed, resolution=HARD_RESOLUTION, n_objects=n_objects, meta=meta,
                     n_all=n_all if len(queries) > n_all else None)
@@ -287,8 +340,11 @@ def build_suite(name: str, *, robot: _core.Robot | None = None, n_queries: int |
     else:
         raise ValueError(f"suite: expected one of {SUITE_NAMES} or a suite file, got {name!r}")
     desc += f" Each environment adds hard queries until it holds at least {min_hard}."
+    desc += (" Hard queries RRTConnect cannot solve in "
+             f"{SOLVABLE_RULE.max_iterations} iterations are replaced by the next ones drawn (SolvableRule).")
     return Suite(name, desc, envs, meta={"robot": robot.name, "hard_resolution": HARD_RESOLUTION,
-                                         "min_hard": min_hard, "generator": "simpnet.eval.suites.build_suite"})
+                                         "min_hard": min_hard, "solvable": SOLVABLE_RULE.to_dict(),
+                                         "generator": "simpnet.eval.suites.build_suite"})
 
 
 def make_suites(out_dir: str | os.PathLike = "suites", *, names: Sequence[str] = SUITE_NAMES) -> list[Path]:
