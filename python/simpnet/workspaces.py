@@ -68,15 +68,6 @@ __all__ = [
 ]
 
 
-
-
-
-
-
-
-
-
-
 # Stream tags: layouts and queries of one seed draw from independent streams.
 _LAYOUT_STREAM = 0
 _MAX_LAYOUT_ATTEMPTS = 1000
@@ -112,8 +103,6 @@ class LayoutRules:
             if value < 0:
                 raise ValueError(f"{name}: expected >= 0, got {value}")
             object.__setattr__(self, name, value)
-
-
 
 
 def unseen_seeds(n: int, start: int = UNSEEN_START) -> tuple[int, ...]:
@@ -192,18 +181,6 @@ def network_boxes(scene: _core.Scene) -> np.ndarray:
     return box_rows(scene, skip=FURNITURE)
 
 
-
-
-
-
-
-
-
-
-
-
-
-
 def make_query_set(robot: _core.Robot, family: str, seed: int, n: int = 200, *,
                    n_objects: int | None = None, query_seed: int | None = None,
                    resolution: float = 0.05, **sample_options: Any) -> QuerySet:
@@ -271,22 +248,6 @@ def _obstacles(scene: Any) -> list[dict[str, Any]]:
     if not isinstance(scene, _core.Scene):
         raise ValueError(f"scene: expected a simpnet.Scene, got {type(scene).__name__}")
     return scene.obstacles
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 
 
 def _positions(positions: Any) -> np.ndarray:

@@ -109,8 +109,6 @@ def test_self_collision_skip_contains_adjacent(robot):
     assert (names.index("upper_arm_link"), names.index("wrist_1_link")) not in skip
 
 
-
-
 def test_seven_dof_urdf(tmp_path, seven_dof_urdf):
     path = tmp_path / "seven.urdf"
     path.write_text(seven_dof_urdf)

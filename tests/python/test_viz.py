@@ -19,8 +19,6 @@ def orange_pixels(rgb):
     return int(np.count_nonzero((r > 100) & (g > 0.35 * r) & (g < 0.75 * r) & (b < 0.25 * r)))
 
 
-
-
 @pytest.fixture(scope="module")
 def scene():
     return workspaces.generate("complex", 3)
