@@ -150,8 +150,9 @@ def test_sample_with_hard_replaces_the_hard_queries_accept_rejects():
     assert len(asked) > hard.sum()  # the rejected ones were asked too
 
 
-# One query of workspace simple seed 9 (the extended suite's before the rule): its goal, shoulder_pan
-# near +pi, cannot reach the start's component; and a solvable hard query of the same workspace.
+# One query of workspace simple seed 9 (the extended suite's before the rule): RRTConnect joins its
+# start, not its goal (shoulder_pan 2.34 rad), to a state of a solvable query; and a solvable hard
+# query of the same workspace.
 _TRAPPED = ([-0.2199748720018162, -1.4958422261608106, -1.8211603502535492, 2.9481010084343087,
              1.019704986423318, -2.690169466512006],
             [2.34409205799959, -1.6868282506107306, 0.9200677723479691, -0.4161470924383348,

@@ -223,8 +223,9 @@ class SolvableRule:
     query itself (:meth:`seed`), so the rule is reproducible and a rebuilt suite byte-identical.
 
     Why: a valid start or goal can lie in a C-space component the other end cannot reach
-    (measured in workspace seed 9: the trapped ends have shoulder_pan near +pi, the bound they
-    cannot pass). Such a query measures nothing: before this rule the extended suite held 93 of
+    (measured in workspace seed 9: each end of 40 such queries planned to a state of a solvable
+    query, one end of each failed; the 12 trapped ends looked at have shoulder_pan between 2.06
+    and 3.07 rad, near the +pi bound they cannot pass). Such a query measures nothing: before this rule the extended suite held 93 of
     the 100 hard simple queries and 46 of the 100 complex ones in seed 9 that no variant solved, RRT*
     (5 s) included, and RRTConnect ran 200,000 iterations on each without a solution. The cap is
     well above what solvable queries need: over the hard queries of the paper and extended
