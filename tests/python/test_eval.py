@@ -148,6 +148,9 @@ def test_sample_with_hard_replaces_the_hard_queries_accept_rejects():
     hard_starts = [stream[i][0] for i in range(1000) if stream_hard[i]]
     assert asked and all(any(np.array_equal(a, h) for h in hard_starts) for a in asked)
     assert len(asked) > hard.sum()  # the rejected ones were asked too
+    with pytest.raises(RuntimeError, match="of the n=10 accepted queries .*max_queries=10"):
+        simpnet.workspaces.sample_with_hard(robot, scene, 10, 0, seed=2, checker=checker, resolution=0.01,
+                                            max_queries=10, accept=lambda start, goal: False)
 
 
 # One query of workspace simple seed 9 (the extended suite's before the rule): RRTConnect joins its

@@ -225,13 +225,14 @@ class SolvableRule:
     Why: a valid start or goal can lie in a C-space component the other end cannot reach
     (measured in workspace seed 9: each end of 40 such queries planned to a state of a solvable
     query, one end of each failed; the 12 trapped ends looked at have shoulder_pan between 2.06
-    and 3.07 rad, near the +pi bound they cannot pass). Such a query measures nothing: before this rule the extended suite held 93 of
-    the 100 hard simple queries and 46 of the 100 complex ones in seed 9 that no variant solved, RRT*
-    (5 s) included, and RRTConnect ran 200,000 iterations on each without a solution. The cap is
-    well above what solvable queries need: over the hard queries of the paper and extended
-    suites as they were (4,786), RRTConnect capped at 50,000 iterations failed on exactly those
-    139 and needed at most 5,319 iterations on the rest (median environment maximum about
-    770). An unsolvable query costs the cap, about 0.2 s on this machine.
+    and 3.07 rad, near the +pi bound they cannot pass). Such a query measures nothing: before
+    this rule the extended suite held 93 of the 100 hard simple queries and 46 of the 100
+    complex ones in seed 9 that no variant solved, RRT* (5 s) included (RRTConnect ran 200,000
+    iterations on ten of each without a solution). The cap is well above what solvable queries
+    need: over the hard queries of the paper and extended suites as they were (4,786),
+    RRTConnect capped at 50,000 iterations failed on exactly those 139 and needed at most 5,319
+    iterations on the rest (median environment maximum about 770). An unsolvable query costs
+    the cap, about 0.2 s on this machine.
     """
 
     max_iterations: int = 20_000
