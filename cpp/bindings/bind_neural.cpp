@@ -135,6 +135,9 @@ struct. NeuralPlannerOptions(max_steps=100, fallback=True).)doc")
       .field("replan_resolutions", &NeuralPlannerOptions::replan_resolutions,
              "Steering resolution of each replanning round (the last repeats).")
       .field("try_direct", &NeuralPlannerOptions::try_direct, "Try the straight segment first.")
+      .field("checked_steps", &NeuralPlannerOptions::checked_steps,
+             "Drop a proposal whose segment from its chain's head collides (the other chain grows "
+             "next); False: the paper's lazy search.")
       .field("fallback", &NeuralPlannerOptions::fallback,
              "Hybrid: OMPL RRTConnect joins what the network cannot.")
       .field("fallback_time", &NeuralPlannerOptions::fallback_time, "Seconds per fallback call (> 0).")

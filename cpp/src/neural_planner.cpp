@@ -172,7 +172,8 @@ class NeuralSearch {
   }
 
   // SPEC step 2 between `a` (start side) and `b` (goal side): grows the two chains
-  // alternately until the heads join by a collision-free segment at `resolution`.
+  // alternately until the heads join by a collision-free segment at `resolution`; with
+  // checked_steps, a proposal whose segment from the head collides there is dropped instead.
   Outcome bidirectional(const Config& a, const Config& b, double resolution, std::vector<Config>* path) {
     std::vector<Config> grow{a}, other{b};
     bool grow_is_start = true;
@@ -181,6 +182,12 @@ class NeuralSearch {
       if (deadline_.expired()) return Outcome::Timeout;
       Config next = propose(grow.back(), other.back());
       ++steps;
+      if (options_.checked_steps && !checker_.check_motion(grow.back(), next, resolution)) {
+        ++rejected_steps;
+        std::swap(grow, other);
+        grow_is_start = !grow_is_start;
+        continue;
+      }
       grow.push_back(std::move(next));
       if (deadline_.expired()) return Outcome::Timeout;
       if (checker_.check_motion(grow.back(), other.back(), resolution)) {
@@ -196,7 +203,7 @@ class NeuralSearch {
     return Outcome::Exhausted;
   }
 
-  double steps = 0, network_calls = 0, samples = 0, sampler_time = 0;
+  double steps = 0, network_calls = 0, samples = 0, sampler_time = 0, rejected_steps = 0;
 
  private:
   const CollisionChecker& checker_;
@@ -238,12 +245,13 @@ PlanResult plan_neural(const CollisionChecker& checker, const Config& start, con
                                       {"restarts_from_partial", 0}, {"simplified", 0},
                                       {"simplify_time", 0}, {"whole_query_fallback", 0},
                                       {"corner_cut", 0}, {"cut_time", 0},
-                                      {"shortcut", 0}, {"shortcut_time", 0}};
+                                      {"shortcut", 0}, {"shortcut_time", 0}, {"rejected_steps", 0}};
   double replans = 0, fallback_used = 0, fallback_calls = 0, whole_query_fallback = 0;
   int restarts = 0, restarts_from_partial = 0;
   double corner_cut = 0, cut_time = 0;
   auto finish = [&](PlanStatus status, const std::vector<Config>& path = {}) {
     stats["steps"] = search.steps;
+    stats["rejected_steps"] = search.rejected_steps;
     stats["network_calls"] = search.network_calls;
     stats["samples"] = search.samples;
     stats["sampler_time"] = search.sampler_time;

@@ -371,7 +371,7 @@ def plan_neural(checker: _core.CollisionChecker, start: Any, goal: Any, planner:
     without the GIL), "torchscript" (the TorchScript module called back from C++), or None:
     native when that file exists, else torchscript. ``options``
     are fields of ``_core.NeuralPlannerOptions`` (defaults and ranges there): max_steps,
-    resolution, replan_attempts (default here :data:`DEFAULT_REPLAN_ATTEMPTS`, 11), replan_resolutions, try_direct, fallback, fallback_time,
+    resolution, replan_attempts (default here :data:`DEFAULT_REPLAN_ATTEMPTS`, 11), replan_resolutions, try_direct, checked_steps, fallback, fallback_time,
     fallback_after, verify_resolution, simplify, simplify_fallback, corner_cuts (default here
     :data:`DEFAULT_CORNER_CUTS`, 3), shortcut_rounds (default here :data:`DEFAULT_SHORTCUT_ROUNDS`, 1), proposals (default here :data:`DEFAULT_PROPOSALS`, 4),
     encoder_dropout (default here :data:`DEFAULT_ENCODER_DROPOUT`, False, where the sampler has an

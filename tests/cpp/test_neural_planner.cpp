@@ -449,6 +449,47 @@ TEST(NeuralPlanner, ReplanningRepairsASegmentThroughABox) {
   EXPECT_GE(r.stats.at("replans"), 1);
   EXPECT_TRUE(checker.check_path(r.path, 0.05));
   EXPECT_EQ(r.stats.at("fallback_used"), 0);
+  EXPECT_EQ(r.stats.at("rejected_steps"), 0);  // the paper's lazy search keeps the jump
+}
+
+TEST(NeuralPlanner, CheckedStepsDropAJumpThroughABoxInsteadOfReplanning) {
+  // The same jump across the pillar with checked_steps: the jump's segment from the start
+  // collides, so it never joins the chain; the detour sampler's steps are free, so the first
+  // search's path passes the full check with no replanning round.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  DetourSampler detour(checker);
+  JumpThenSampler sampler(arm(0.6), detour);
+  NeuralPlannerOptions o = no_direct();
+  o.checked_steps = true;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), sampler, o);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << to_string(r.status);
+  EXPECT_EQ(r.stats.at("rejected_steps"), 1);
+  EXPECT_EQ(r.stats.at("replans"), 0);
+  EXPECT_TRUE(checker.check_path(r.path, 0.05));
+  for (Eigen::Index i = 0; i < r.path.rows(); ++i) EXPECT_FALSE(Config(r.path.row(i).transpose()).isApprox(arm(0.6)));
+}
+
+TEST(NeuralPlanner, CheckedStepsRejectEveryStepOfASamplerThatOnlyCrossesTheBox) {
+  // A sampler that always answers the jump: the lazy search joins it at once and spends its
+  // rounds on the crossing; the checked one rejects every step and ends the search exhausted.
+  const CollisionChecker checker(ur5e(), pillar_scene());
+  NeuralPlannerOptions o = no_direct();
+  o.max_steps = 12;
+  o.checked_steps = true;
+  struct Always : Sampler {
+    FeatureKind feature_kind() const override { return FeatureKind::Relaxed; }
+    void propose(const SamplerQuery& q, float* out) override {
+      for (int b = 0; b < q.batch; ++b)
+        for (int j = 0; j < q.dof; ++j) out[b * q.dof + j] = static_cast<float>(arm(0.6)[j]);
+    }
+  } always;
+  const PlanResult r = plan_neural(checker, arm(-1.0), arm(1.0), always, o);
+  EXPECT_EQ(r.status, PlanStatus::Failed);
+  EXPECT_EQ(r.stats.at("steps"), 12);
+  // The goal side's proposals (arm(0.6), from arm(1.0) and then from itself) are free and join
+  // its chain; every one from the start side crosses the pillar.
+  EXPECT_EQ(r.stats.at("rejected_steps"), 6);
+  EXPECT_EQ(r.stats.at("replans"), 0);
 }
 
 /// The pillar repair below (paper mode, seeded: the same plan for the same options): a jump to

@@ -603,29 +603,35 @@ def test_anytime_runs_where_simpnet_runs_and_table_iii_reports_both(paper_suite,
     assert 0 <= row["S_anytime"] <= 100 and row["n"] == 3
 
 
-def test_the_11_round_variant_is_the_paper_mode_with_mpnets_replanning_budget(paper_suite, models_dir, tmp_path):
-    """SIMPNet (11 rounds) differs from the paper mode by replan_attempts alone, runs wherever
-    SIMPNet does (Table III's environments list only SIMPNet) and gets its own Table III columns."""
+@pytest.mark.parametrize("variant, option, paper_value, value, heading, key", [
+    (ev.ROUNDS_VARIANT, "replan_attempts", 5, 11, "11 rounds", "rounds"),
+    (ev.CHECKED_VARIANT, "checked_steps", None, True, "checked steps", "checked")])
+def test_simpnet_modes_are_the_paper_mode_with_one_option_changed(paper_suite, models_dir, tmp_path, variant, option,
+                                                                  paper_value, value, heading, key):
+    """SIMPNet (11 rounds: MPNet's replanning budget) and SIMPNet (checked steps) each differ from
+    the paper mode by one option, run wherever SIMPNet does (Table III's environments list only
+    SIMPNet) and get their own Table III columns."""
     from simpnet.eval import runner
 
-    assert ev.ROUNDS_VARIANT == "simpnet-11-rounds" and ev.ROUNDS_VARIANT in ev.DEFAULT_VARIANTS
+    assert variant in (ev.ROUNDS_VARIANT, ev.CHECKED_VARIANT) and variant in ev.DEFAULT_VARIANTS
+    assert ev.ROUNDS_VARIANT == "simpnet-11-rounds" and ev.CHECKED_VARIANT == "simpnet-checked-steps"
     sub = paper_suite.subset(3)
     four = sub.environment("complex-unseen-4obs")
     suite_path = ev.Suite("tiny3", "test", [four]).save(tmp_path / "tiny3.json")
     suite = ev.load_suite(suite_path)
-    evaluation = runner._Evaluation(suite, ["simpnet", ev.ROUNDS_VARIANT], ev.EvalConfig(), tmp_path / "o",
+    evaluation = runner._Evaluation(suite, ["simpnet", variant], ev.EvalConfig(), tmp_path / "o",
                                     quick=False, models_dir=models_dir, resume=False, workers=0)
     paper = evaluation.options_for(suite.environments[0], "simpnet")
-    rounds = evaluation.options_for(suite.environments[0], ev.ROUNDS_VARIANT)
-    assert rounds.pop("replan_attempts") == 11 and paper.pop("replan_attempts") == 5 and rounds == paper
-    run_dir = ev.run_eval(suite_path, planners=["simpnet", ev.ROUNDS_VARIANT], out_dir=tmp_path, workers=0,
+    changed = evaluation.options_for(suite.environments[0], variant)
+    assert changed.pop(option) == value and paper.pop(option, None) == paper_value and changed == paper
+    run_dir = ev.run_eval(suite_path, planners=["simpnet", variant], out_dir=tmp_path, workers=0,
                           models_dir=models_dir, progress=False, config=ev.EvalConfig(neural_time_limit=0.3))
-    assert {r["variant"] for r in current_runs(run_dir)} == {"simpnet", ev.ROUNDS_VARIANT}
+    assert {r["variant"] for r in current_runs(run_dir)} == {"simpnet", variant}
     table = (run_dir / "table3.md").read_text()
-    assert "S all, 11 rounds (%) | S hard, 11 rounds (%)" in table and "anytime" not in table
+    assert f"S all, {heading} (%) | S hard, {heading} (%)" in table and "anytime" not in table
     assert "Drop in S" not in table  # one obstacle count: no drop to report
     row = json.loads((run_dir / "results.json").read_text())["tables"]["table3"][0]
-    assert 0 <= row["S_rounds"] <= 100 and "S_anytime" not in row
+    assert 0 <= row[f"S_{key}"] <= 100 and "S_anytime" not in row
 
 
 def test_ray_backend_gives_the_same_runs(tiny_suite, tmp_path):

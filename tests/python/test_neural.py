@@ -548,6 +548,18 @@ def test_simpnet_plan_fallback_option(tmp_path, pillar_checker):
     assert r.success and r.stats["fallback_used"] >= 1
 
 
+def test_simpnet_plan_checked_steps_option(tmp_path, pillar_checker):
+    """checked_steps drops the straight steps that cross the pillar (the paper's lazy search
+    keeps them and fails in its rounds); neither keeps a colliding path."""
+    model = save(tmp_path, StepToward())
+    runs = {checked: simpnet.plan(arm(-1.0), arm(1.0), pillar_checker, planner="simpnet", model=model, seed=1,
+                                  max_steps=20, replan_attempts=5, checked_steps=checked)
+            for checked in (False, True)}
+    assert runs[False].stats["rejected_steps"] == 0 and runs[False].stats["replans"] == 5
+    assert runs[True].stats["rejected_steps"] >= 1 and runs[True].stats["replans"] == 0
+    assert not runs[False].success and not runs[True].success
+
+
 class EncodedStep(nn.Module):
     """StepToward with an ``encoder`` submodule: a dropout whose training flag the step reports
     (1 rad added to joint 0 when it is in training mode)."""

@@ -25,6 +25,14 @@ struct NeuralPlannerOptions {
   std::vector<double> replan_resolutions{0.04, 0.04, 0.03, 0.02, 0.02};
   /// Try the straight segment start -> goal before asking the network.
   bool try_direct = true;
+  /// Checked steps (beyond the paper): in every bidirectional search, a proposal whose segment
+  /// from its chain's head collides (at the search's steering resolution) is dropped and the
+  /// other chain grows next; the step still counts against max_steps. Off: the paper's lazy
+  /// search, which checks only the segment joining the two heads, so a chain may pass through
+  /// an obstacle between two free states and the replanning rounds repair it. Records
+  /// "rejected_steps". Measured (README, "checked steps"): on Table III's 7-obstacle workspace it
+  /// solves about 70 % of the hard queries paper mode fails, in the same 5 rounds.
+  bool checked_steps = false;
   /// Hybrid fallback: OMPL RRTConnect (plan_classical, at most `fallback_time` seconds per
   /// call) joins a pair the network cannot: when a bidirectional search runs out of steps,
   /// and, after the last replanning round, every segment that still collides. The network

@@ -16,13 +16,14 @@ figures), ``report`` (tables, results document), ``ompl_log``, ``figures``.
 from simpnet.eval.records import current_runs, load_runs
 from simpnet.eval.report import load_report, write_report, write_results_doc
 from simpnet.eval.runner import run_eval
-from simpnet.eval.variants import DEFAULT_VARIANTS, QUICK_VARIANTS, ROUNDS_VARIANT, VARIANTS, EvalConfig, Variant
+from simpnet.eval.variants import CHECKED_VARIANT, DEFAULT_VARIANTS, QUICK_VARIANTS, ROUNDS_VARIANT, VARIANTS, EvalConfig, Variant
 from simpnet.eval.suites import SUITE_NAMES, Environment, Suite, build_suite, load_suite, make_suites
 
 __all__ = [
     "DEFAULT_VARIANTS",
     "QUICK_VARIANTS",
     "ROUNDS_VARIANT",
+    "CHECKED_VARIANT",
     "SUITE_NAMES",
     "VARIANTS",
     "Environment",

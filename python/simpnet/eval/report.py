@@ -23,7 +23,7 @@ from simpnet.eval.paper import PAPER_PLANNER, PAPER_TABLE2_PAIR, PAPER_TABLE2_S,
 from simpnet.eval.records import CONFIG_FILE, RUNS_FILE, current_runs, read_header
 from simpnet.eval.suites import SOLVABLE_RULE
 from simpnet.eval.variants import (ANYTIME_HYBRID_WAIT, ANYTIME_VARIANT, COST_REFERENCE, MPNET_REPLAN_ROUNDS,
-                                   REFERENCE_SEEDS, ROUNDS_VARIANT, VARIANTS, runs_here, tabled)
+                                   CHECKED_VARIANT, REFERENCE_SEEDS, ROUNDS_VARIANT, VARIANTS, runs_here, tabled)
 from simpnet.neural import DEFAULT_CORNER_CUTS, DEFAULT_PROPOSALS, DEFAULT_REPLAN_ATTEMPTS, DEFAULT_SHORTCUT_ROUNDS
 
 __all__ = ["RESULTS_FILE", "load_report", "write_report", "write_results_doc"]
@@ -180,7 +180,7 @@ def _table2(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[
 
 
 #: Table III's columns beside the paper mode, where their variant ran: (variant, heading, key suffix).
-TABLE3_EXTRA = ((ROUNDS_VARIANT, f"{MPNET_REPLAN_ROUNDS} rounds", "rounds"), (ANYTIME_VARIANT, "anytime", "anytime"))
+TABLE3_EXTRA = ((ROUNDS_VARIANT, f"{MPNET_REPLAN_ROUNDS} rounds", "rounds"), (CHECKED_VARIANT, "checked steps", "checked"), (ANYTIME_VARIANT, "anytime", "anytime"))
 
 
 def _table3(config: dict[str, Any], summary: dict[str, Any]) -> tuple[str, list[dict[str, Any]]]:

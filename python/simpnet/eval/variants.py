@@ -3,7 +3,8 @@
 A variant is one planner setting the evaluation runs: every neural planner of the registry
 (:data:`simpnet.planners.REGISTRY`), SIMPNet with the hybrid fallback, SIMPNet in anytime
 mode (SPEC 5.7: restarts until the time limit), SIMPNet's paper mode with MPNet's replanning
-budget (:data:`ROUNDS_VARIANT`: 11 rounds, not SPEC's 5), and the anytime hybrid as ``simpnet.plan`` runs it
+budget (:data:`ROUNDS_VARIANT`: 11 rounds, not SPEC's 5), its paper mode with checked steps
+(:data:`CHECKED_VARIANT`), and the anytime hybrid as ``simpnet.plan`` runs it
 with the library's defaults (these two are not in the default set, which is the paper's
 fixed-rounds mode: ``select_variants(anytime=True)`` or ``simpnet eval --anytime`` adds them), and
 the paper's two classical baselines under the budget rule plus their fixed-budget "-1s" twins,
@@ -76,8 +77,12 @@ ANYTIME_VARIANTS = (ANYTIME_VARIANT, ANYTIME_HYBRID_VARIANT)
 #: MPNet's replanning budget: how much of Table III's drop with the obstacle count is the round
 #: budget rather than the network. Rounds past SPEC's five use its last resolution.
 ROUNDS_VARIANT = f"{BUDGET_PLANNER}-{MPNET_REPLAN_ROUNDS}-rounds"
+#: SIMPNet's paper mode with checked steps (``checked_steps``): each proposal whose segment from its
+#: chain's head collides is dropped, where the paper's lazy search keeps it and leaves the crossing
+#: to the replanning rounds. SPEC's 5 rounds: how much of Table III's drop is the lazy search.
+CHECKED_VARIANT = f"{BUDGET_PLANNER}-checked-steps"
 #: The variants of SIMPNet's own planner that run wherever its paper mode does.
-SIMPNET_MODES = (ROUNDS_VARIANT, *ANYTIME_VARIANTS)
+SIMPNET_MODES = (ROUNDS_VARIANT, CHECKED_VARIANT, *ANYTIME_VARIANTS)
 #: The classical planner the neural planners' paths are compared with query by query (docs/results.md).
 COST_REFERENCE = "rrt-connect" + FIXED_SUFFIX
 #: Its draws per query: COST_REFERENCE and its reseeded copies (``<id>-seed2`` ...). One RRTConnect
@@ -102,6 +107,8 @@ def _variants() -> dict[str, Variant]:
                             (("fallback", True),) + one, verify=True))
     variants.append(Variant(ROUNDS_VARIANT, f"{label[budget]} ({MPNET_REPLAN_ROUNDS} rounds)", budget, "neural",
                             rounds))
+    variants.append(Variant(CHECKED_VARIANT, f"{label[budget]} (checked steps)", budget, "neural",
+                            one + (("checked_steps", True),)))
     variants.append(Variant(ANYTIME_VARIANT, f"{label[budget]} anytime", budget, "neural",
                             (("anytime", True),) + one, verify=True))
     variants.append(Variant(ANYTIME_HYBRID_VARIANT, f"{label[budget]} anytime hybrid (library defaults)", budget,
@@ -129,8 +136,9 @@ QUICK_QUERIES = 5
 
 def runs_here(variant: str, planners: Sequence[str] | None) -> bool:
     """Whether ``variant`` runs in an environment whose suite lists ``planners`` (None: every
-    variant). The anytime variants and the 11-round one run wherever SIMPNet's paper mode does:
-    they are that planner using its time limit or MPNet's rounds (so Table III reports them); a
+    variant). The anytime variants, the 11-round one and the checked-steps one run wherever
+    SIMPNet's paper mode does: they are that planner using its time limit, MPNet's rounds or
+    checked steps (so Table III reports them); a
     reseeded copy wherever the variant it repeats does."""
     if planners is None or variant in planners:
         return True
