@@ -422,7 +422,8 @@ def write_results_doc(run_dirs: Sequence[str | os.PathLike], path: str | os.Path
             "up to SPEC's 5 rounds (`replan_attempts`), but SIMPNet "
             f"({MPNET_REPLAN_ROUNDS} rounds), the same planner with MPNet's replanning budget (its public "
             f"code's `MAX_NEURAL_REPLAN = {MPNET_REPLAN_ROUNDS}`; rounds past the fifth at SPEC's last "
-            "resolution): how much of the drop with the obstacle count is the round budget.",
+            "resolution): how much of the drop with the obstacle count is the round budget; and SIMPNet (checked steps), the paper mode "
+            "whose search drops a proposal whose segment from its chain's head collides (`checked_steps`), where the paper's lazy search keeps it for the rounds: how much is the lazy search.",
             f"- Budget rule (the paper's): in each environment Bi-RRT and IRRT* get SIMPNet's mean "
             f"planning time there as their time limit; the \"({c['fixed_budget']:g} s)\" rows give them a "
             f"fixed budget instead (Bi-RRT's also with {REFERENCE_SEEDS - 1} more seeds, `{COST_REFERENCE}-seed2` ..., "
